@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.25)
+project(medmesh VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MEDMESH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MEDMESH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Boost 1.74 REQUIRED)              # Boost.Polygon segment Voronoi (header only)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# ---------------------------------------------------------------- core (src/)
+add_library(medmesh_core
+  src/geometry/face.cpp
+  src/geometry/face_builder.cpp
+  src/geometry/face_validation.cpp
+  src/io/face_json.cpp
+  src/io/cad_face.cpp
+  src/io/atomic_file.cpp
+  src/io/medial_json.cpp
+  src/io/medial_svg.cpp
+  src/medial/medial_object.cpp
+  src/medial/medial_axis_2d.cpp
+  src/toolkit/toolkit.cpp
+  src/toolkit/inspect.cpp
+)
+target_include_directories(medmesh_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(medmesh_core PUBLIC nlohmann_json::nlohmann_json
+                                   PRIVATE Boost::headers Eigen3::Eigen ${GMSH_LIBRARY})
+target_include_directories(medmesh_core PRIVATE ${GMSH_INCLUDE_DIR})
+
+# ---------------------------------------------------------------- applications (subdivide/)
+add_library(medmesh_subdivide subdivide/subdivide.cpp)
+target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
+
+# ---------------------------------------------------------------- meshers and writers (meshing/)
+add_library(medmesh_meshing meshing/mesh.cpp)
+target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide)
+
+# ---------------------------------------------------------------- the command
+add_executable(medmesh
+  src/cli/main.cpp
+  src/cli/cmd_medial.cpp
+  src/cli/cmd_inspect.cpp
+)
+target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11)
+
+if(MEDMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

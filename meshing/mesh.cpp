@@ -1,0 +1,7 @@
+#include "meshing/mesh.hpp"
+
+#include "subdivide/subdivide.hpp"
+
+namespace medmesh::meshing {
+std::string_view layer_name() { return "meshing"; }
+}  // namespace medmesh::meshing

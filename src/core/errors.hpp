@@ -1,0 +1,35 @@
+// The typed exceptions of medmesh. Library code throws these; only the CLI (src/cli) turns
+// them into exit codes: UsageError -> 2, InputError -> 3, everything else -> 1.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace medmesh {
+
+/// Base of every medmesh exception.
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The input (a file, its contents, a requested entity) is invalid. The message names the
+/// problem and where it is (file, loop, point index, tag), on one line.
+struct InputError : Error {
+  using Error::Error;
+};
+
+/// The command was called wrongly (bad option value, missing argument).
+struct UsageError : Error {
+  using Error::Error;
+};
+
+/// A precondition of an API call was violated by the caller (wrong id, point off the entity).
+struct InvalidArgument : Error {
+  using Error::Error;
+};
+
+/// An algorithm failed although its input was valid: a bug or a numerical breakdown.
+struct InternalError : Error {
+  using Error::Error;
+};
+
+}  // namespace medmesh

@@ -1,0 +1,36 @@
+# One GoogleTest executable for the unit tests (fewer links, faster build), test files found by
+# glob so that a new tests/<folder>/test_*.cpp needs no edit here.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB MEDMESH_UNIT_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/medial/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/test_*.cpp)
+add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp)
+target_include_directories(medmesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(medmesh_tests PRIVATE medmesh_meshing GTest::gtest_main)
+target_compile_definitions(medmesh_tests PRIVATE
+  MEDMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MEDMESH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+gtest_discover_tests(medmesh_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# End-to-end tests of the medmesh command (run the built executable, check outputs with
+# Debian's /usr/bin/python3 where an independent reader is needed).
+file(GLOB MEDMESH_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.cpp)
+if(MEDMESH_CLI_TESTS)
+  add_executable(medmesh_cli_tests ${MEDMESH_CLI_TESTS} support/test_faces.cpp)
+  target_include_directories(medmesh_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(medmesh_cli_tests PRIVATE medmesh_meshing GTest::gtest_main)
+  target_compile_definitions(medmesh_cli_tests PRIVATE
+    MEDMESH_EXE="$<TARGET_FILE:medmesh>"
+    MEDMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MEDMESH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  add_dependencies(medmesh_cli_tests medmesh)
+  gtest_discover_tests(medmesh_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
+
+if(MEDMESH_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
