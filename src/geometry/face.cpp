@@ -236,6 +236,12 @@ void Face::normalise() {
       }
     }
   }
+  in_edge_.assign(vertices.size(), -1);
+  out_edge_.assign(vertices.size(), -1);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (edges[i].v1 >= 0 && edges[i].v1 < static_cast<int>(vertices.size())) in_edge_[edges[i].v1] = static_cast<int>(i);
+    if (edges[i].v0 >= 0 && edges[i].v0 < static_cast<int>(vertices.size())) out_edge_[edges[i].v0] = static_cast<int>(i);
+  }
 }
 
 int Face::vertex_index(int id) const {
@@ -369,6 +375,11 @@ bool Face::contains(Vec2 q) const {
 std::vector<int> Face::edges_at_vertex(int vertex_id) const {
   int vi = vertex_index(vertex_id);
   std::vector<int> out;
+  if (vi < static_cast<int>(in_edge_.size())) {
+    if (in_edge_[vi] >= 0) out.push_back(edges[in_edge_[vi]].id);
+    if (out_edge_[vi] >= 0 && out_edge_[vi] != in_edge_[vi]) out.push_back(edges[out_edge_[vi]].id);
+    return out;
+  }
   for (const auto& e : edges)
     if (e.v0 == vi || e.v1 == vi) out.push_back(e.id);
   return out;
@@ -377,9 +388,9 @@ std::vector<int> Face::edges_at_vertex(int vertex_id) const {
 double Face::interior_angle(int vertex_id) const {
   int vi = vertex_index(vertex_id);
   const ObjectEdge *in = nullptr, *out = nullptr;
-  for (const auto& e : edges) {
-    if (e.v1 == vi && !in) in = &e;
-    if (e.v0 == vi && !out) out = &e;
+  if (vi < static_cast<int>(in_edge_.size())) {
+    if (in_edge_[vi] >= 0) in = &edges[in_edge_[vi]];
+    if (out_edge_[vi] >= 0) out = &edges[out_edge_[vi]];
   }
   if (!in || !out) throw InvalidArgument("object vertex " + std::to_string(vertex_id) + " is not on a loop");
   Vec2 ti = in->tangent_at(*this, 1.0), to = out->tangent_at(*this, 0.0);

@@ -105,6 +105,7 @@ struct Face {
 
  private:
   std::unordered_map<int, int> vertex_index_, edge_index_;
+  std::vector<int> in_edge_, out_edge_;  // per vertex index: the edge ending / starting there
 };
 
 /// Shared, immutable face: the medial object keeps one to answer geometric queries.

@@ -1,1 +1,926 @@
-// placeholder: being written
+// Medial axis of a planar face from Boost.Polygon's segment Voronoi diagram, refined onto the
+// exact bisectors of the object entities. See medial_axis_2d.hpp for the method.
+#include "medial/medial_axis_2d.hpp"
+
+#include <algorithm>
+#include <boost/polygon/voronoi.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
+#include "core/errors.hpp"
+
+// ------------------------------------------------------------------ Boost.Polygon traits
+namespace medmesh::detail {
+struct IPoint {
+  int x, y;
+};
+struct ISegment {
+  IPoint p0, p1;
+};
+}  // namespace medmesh::detail
+
+namespace boost::polygon {
+template <>
+struct geometry_concept<medmesh::detail::IPoint> {
+  typedef point_concept type;
+};
+template <>
+struct point_traits<medmesh::detail::IPoint> {
+  typedef int coordinate_type;
+  static inline coordinate_type get(const medmesh::detail::IPoint& p, orientation_2d o) {
+    return o == HORIZONTAL ? p.x : p.y;
+  }
+};
+template <>
+struct geometry_concept<medmesh::detail::ISegment> {
+  typedef segment_concept type;
+};
+template <>
+struct segment_traits<medmesh::detail::ISegment> {
+  typedef int coordinate_type;
+  typedef medmesh::detail::IPoint point_type;
+  static inline point_type get(const medmesh::detail::ISegment& s, direction_1d d) {
+    return d.to_int() ? s.p1 : s.p0;
+  }
+};
+}  // namespace boost::polygon
+
+namespace medmesh {
+namespace {
+
+using detail::IPoint;
+using detail::ISegment;
+using VD = boost::polygon::voronoi_diagram<double>;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// One Voronoi input segment: a straight piece of an object edge (the whole edge for a line,
+// a chord for an arc or polyline), in loop order so the interior is on its left.
+struct Site {
+  Vec2 a, b;            // original (unsnapped) coordinates
+  int edge = -1;        // index into face.edges
+  int chord = 0;        // index of the chord within its edge
+  int vertex_a = -1;    // index into face.vertices if `a` is an object vertex, else -1
+  int vertex_b = -1;
+  int prev = -1, next = -1;  // neighbouring sites along the loop
+};
+
+// What a Voronoi cell stands for.
+struct CellInfo {
+  bool is_segment = false;
+  int site = -1;        // the Site this cell comes from
+  bool at_start = true; // for a point cell: site.a (true) or site.b (false)
+  ObjectRef entity;     // the object entity
+  Vec2 point;           // for a point cell: its position
+};
+
+// Residual of "distance from p to the entity of this cell = r", smooth near the solution:
+// signed distance to the supporting line / circle for segment cells, distance to the point
+// for point cells (an arc's joints are on its circle and use the circle).
+struct Residual {
+  enum Kind { Line, Circle, Point, Polyline } kind = Point;
+  Vec2 a, n;           // Line: point and unit inward normal
+  Vec2 c;              // Circle centre
+  double R = 0;        // Circle radius
+  double sign = 1;     // Circle: +1 if the interior is inside the circle (R - |p-c|), else -1
+  Vec2 q;              // Point
+  int edge = -1;       // Polyline: face edge
+  ObjectRef entity;
+};
+
+struct Node {  // a vertex of the extracted graph
+  Vec2 p;
+  double r = 0;
+  std::vector<int> cells;       // Voronoi cells around it
+  bool arc_centre = false;      // snapped to the centre of an arc it touches along its length
+  int merged = -1;              // representative after merging
+};
+
+struct Piece {  // an inner primary Voronoi edge
+  int n0 = -1, n1 = -1;         // nodes
+  int c0 = -1, c1 = -1;         // cells on its two sides
+  ObjectRef e0, e1;             // their entities (e0 <= e1)
+  bool alive = true;
+};
+
+struct Context {
+  const Face& face;
+  double diag;
+  std::vector<Site> sites;
+  std::vector<CellInfo> cells;
+};
+
+double signed_dist(const Residual& s, Vec2 p, const Face& face) {
+  switch (s.kind) {
+    case Residual::Line: return dot(p - s.a, s.n);
+    case Residual::Circle: return s.sign * (s.R - dist(p, s.c));
+    case Residual::Point: return dist(p, s.q);
+    case Residual::Polyline: return face.edges[s.edge].closest(face, p).distance;
+  }
+  return 0;
+}
+
+Vec2 dist_gradient(const Residual& s, Vec2 p, const Face& face) {
+  switch (s.kind) {
+    case Residual::Line: return s.n;
+    case Residual::Circle: {
+      Vec2 d = p - s.c;
+      double l = norm(d);
+      return l > 0 ? d * (-s.sign / l) : Vec2{};
+    }
+    case Residual::Point: {
+      Vec2 d = p - s.q;
+      double l = norm(d);
+      return l > 0 ? d / l : Vec2{};
+    }
+    case Residual::Polyline: {
+      ClosestPoint c = face.edges[s.edge].closest(face, p);
+      return c.distance > 0 ? (p - c.point) / c.distance : Vec2{};
+    }
+  }
+  return {};
+}
+
+Residual residual_of(const Context& ctx, const CellInfo& cell) {
+  Residual r;
+  r.entity = cell.entity;
+  const ObjectEdge* e = cell.entity.kind == EntityKind::Edge ? &ctx.face.edges[ctx.sites[cell.site].edge] : nullptr;
+  if (!e) {
+    r.kind = Residual::Point;
+    r.q = cell.point;
+    return r;
+  }
+  if (e->kind == CurveKind::Arc) {
+    r.kind = Residual::Circle;
+    r.c = e->center;
+    r.R = e->radius;
+    r.sign = e->sweep > 0 ? 1.0 : -1.0;
+    return r;
+  }
+  if (e->kind == CurveKind::Polyline) {
+    r.kind = Residual::Polyline;
+    r.edge = ctx.sites[cell.site].edge;
+    return r;
+  }
+  // A line edge: its segment cell (point cells of a line are object vertices, handled above).
+  const Site& s = ctx.sites[cell.site];
+  r.kind = Residual::Line;
+  r.a = s.a;
+  r.n = perp(normalized(s.b - s.a));  // interior on the left
+  return r;
+}
+
+// Levenberg-Marquardt on (x, y, r): d_i(p) - r = 0 for every residual. Returns false if it did
+// not converge to within `tol`.
+bool solve_tangent_disc(const std::vector<Residual>& res, const Face& face, Vec2& p, double& r, double tol) {
+  if (res.empty()) return false;
+  double lambda = 1e-9;
+  auto cost = [&](Vec2 q, double rr) {
+    double c = 0;
+    for (const auto& s : res) {
+      double f = signed_dist(s, q, face) - rr;
+      c += f * f;
+    }
+    return c;
+  };
+  double c = cost(p, r);
+  for (int it = 0; it < 60 && c > tol * tol * 1e-4; ++it) {
+    // Normal equations J^T J dx = -J^T f, J rows = (grad_x, grad_y, -1).
+    double A[3][3] = {{0}}, g[3] = {0};
+    for (const auto& s : res) {
+      double f = signed_dist(s, p, face) - r;
+      Vec2 gr = dist_gradient(s, p, face);
+      double j[3] = {gr.x, gr.y, -1.0};
+      for (int a = 0; a < 3; ++a) {
+        g[a] += j[a] * f;
+        for (int b = 0; b < 3; ++b) A[a][b] += j[a] * j[b];
+      }
+    }
+    bool improved = false;
+    for (int tries = 0; tries < 12; ++tries) {
+      double M[3][4];
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) M[a][b] = A[a][b] + (a == b ? lambda * (1.0 + A[a][a]) : 0.0);
+        M[a][3] = -g[a];
+      }
+      // Gaussian elimination with partial pivoting.
+      bool ok = true;
+      for (int col = 0; col < 3 && ok; ++col) {
+        int piv = col;
+        for (int row = col + 1; row < 3; ++row)
+          if (std::fabs(M[row][col]) > std::fabs(M[piv][col])) piv = row;
+        if (std::fabs(M[piv][col]) < 1e-300) { ok = false; break; }
+        if (piv != col) for (int k = 0; k < 4; ++k) std::swap(M[col][k], M[piv][k]);
+        for (int row = 0; row < 3; ++row) {
+          if (row == col) continue;
+          double f = M[row][col] / M[col][col];
+          for (int k = col; k < 4; ++k) M[row][k] -= f * M[col][k];
+        }
+      }
+      if (!ok) { lambda *= 10; continue; }
+      Vec2 np{p.x + M[0][3] / M[0][0], p.y + M[1][3] / M[1][1]};
+      double nr = r + M[2][3] / M[2][2];
+      double nc = cost(np, nr);
+      if (nc <= c) {
+        p = np;
+        r = nr;
+        improved = nc < c;
+        c = nc;
+        lambda = std::max(lambda * 0.1, 1e-15);
+        break;
+      }
+      lambda *= 10;
+    }
+    if (!improved) break;
+  }
+  return std::sqrt(c / res.size()) <= tol;
+}
+
+// Bisection along the segment p0 + s * dir, s in [-w, w], for f = dA - dB = 0.
+bool project_on_bisector(const Face& face, ObjectRef A, ObjectRef B, Vec2& p, Vec2 dir, double w) {
+  auto f = [&](double s) {
+    Vec2 q = p + dir * s;
+    return face.closest(A, q).distance - face.closest(B, q).distance;
+  };
+  double f0 = f(0);
+  if (f0 == 0) return true;
+  double lo = 0, hi = 0, flo = f0, fhi = f0;
+  bool found = false;
+  for (double scale = w; scale <= 64 * w && !found; scale *= 4) {
+    for (double s : {scale, -scale}) {
+      double fs = f(s);
+      if ((fs > 0) != (f0 > 0)) {
+        lo = 0; flo = f0; hi = s; fhi = fs;
+        found = true;
+        break;
+      }
+    }
+  }
+  if (!found) return false;
+  for (int it = 0; it < 100; ++it) {
+    double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;
+    double fm = f(mid);
+    if (fm == 0) { lo = hi = mid; break; }
+    if ((fm > 0) == (flo > 0)) { lo = mid; flo = fm; } else { hi = mid; fhi = fm; }
+  }
+  (void)fhi;
+  p = p + dir * (0.5 * (lo + hi));
+  return true;
+}
+
+// If the node touches a smooth object vertex J and exactly one entity X that does not meet J,
+// solves dist_X(J + nJ r) = r for r by Newton's method (nJ the inward normal at J).
+bool solve_on_joint_normal(const Face& face, const Context& ctx, Node& n, const std::vector<Residual>& res) {
+  const Residual* joint = nullptr;
+  for (const auto& r : res) {
+    if (r.entity.kind != EntityKind::Vertex) continue;
+    if (std::fabs(face.interior_angle(r.entity.id) - M_PI) < 1e-6) joint = &r;
+  }
+  if (!joint) return false;
+  std::vector<int> at_joint = face.edges_at_vertex(joint->entity.id);
+  const Residual* other = nullptr;
+  int others = 0;
+  for (const auto& r : res) {
+    if (&r == joint) continue;
+    if (r.entity.kind == EntityKind::Edge &&
+        std::find(at_joint.begin(), at_joint.end(), r.entity.id) != at_joint.end())
+      continue;
+    // Two arcs of one circle are one equation.
+    if (other && other->kind == Residual::Circle && r.kind == Residual::Circle &&
+        dist(other->c, r.c) <= 1e-12 * ctx.diag && std::fabs(other->R - r.R) <= 1e-12 * ctx.diag &&
+        other->sign == r.sign)
+      continue;
+    other = &r;
+    ++others;
+  }
+  if (others != 1) return false;
+  int vi = face.vertex_index(joint->entity.id);
+  std::vector<int> around = face.edges_at_vertex(joint->entity.id);
+  const ObjectEdge* out = nullptr;
+  for (int id : around)
+    if (face.edges[face.edge_index(id)].v0 == vi) out = &face.edges[face.edge_index(id)];
+  if (!out) return false;
+  Vec2 J = face.vertices[vi].p, nJ = perp(out->tangent_at(face, 0.0));
+  double r = std::max(dist(n.p, J), 1e-300);
+  const double eps = 1e-7 * std::max(r, 1e-12 * ctx.diag);
+  for (int it = 0; it < 50; ++it) {
+    double g = signed_dist(*other, J + nJ * r, face) - r;
+    double g2 = signed_dist(*other, J + nJ * (r + eps), face) - (r + eps);
+    double dg = (g2 - g) / eps;
+    if (dg == 0) return false;
+    double step = g / dg;
+    r -= step;
+    if (std::fabs(step) <= 1e-15 * std::max(r, ctx.diag)) break;
+  }
+  if (!(r > 0) || dist(J + nJ * r, n.p) > 0.2 * r + 1e-6 * ctx.diag) return false;
+  n.p = J + nJ * r;
+  n.r = r;
+  return true;
+}
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+BisectorKind kind_of(const Face& face, ObjectRef a, ObjectRef b) {
+  auto curve = [&](ObjectRef r) -> int {  // 0 point, 1 line, 2 arc, 3 other
+    if (r.kind == EntityKind::Vertex) return 0;
+    const ObjectEdge& e = face.edges[face.edge_index(r.id)];
+    return e.kind == CurveKind::Line ? 1 : e.kind == CurveKind::Arc ? 2 : 3;
+  };
+  int ca = curve(a), cb = curve(b);
+  if (ca == 3 || cb == 3) return BisectorKind::Sampled;
+  if (ca == 2 || cb == 2) return BisectorKind::Conic;
+  if (ca == cb) return BisectorKind::Line;
+  return BisectorKind::Parabola;
+}
+
+}  // namespace
+
+// ====================================================================== the algorithm
+
+MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DOptions& options,
+                                    MedialAxis2DStats* stats) {
+  if (!face_ptr) throw InvalidArgument("compute_medial_axis_2d: null face");
+  const Face& face = *face_ptr;
+  MedialAxis2DStats st;
+  auto progress = [&](const char* stage, double f) {
+    if (options.progress) options.progress(stage, f);
+  };
+  Context ctx{face, std::max(face.diagonal(), 1e-300), {}, {}};
+  const double diag = ctx.diag;
+
+  // ---------------------------------------------------------------- 1. sites
+  auto t0 = Clock::now();
+  progress("sites", 0);
+  const double chord_angle = options.arc_chord_angle > 0 ? options.arc_chord_angle : 5.0 * M_PI / 180.0;
+  for (const Loop& loop : face.loops) {
+    std::size_t first = ctx.sites.size();
+    for (int ei : loop.edges) {
+      const ObjectEdge& e = face.edges[ei];
+      std::vector<Vec2> pts;
+      if (e.kind == CurveKind::Line) pts = {face.vertices[e.v0].p, face.vertices[e.v1].p};
+      else pts = e.discretise(face, 0, chord_angle);
+      if (e.kind == CurveKind::Polyline) {
+        pts.front() = face.vertices[e.v0].p;
+        pts.back() = face.vertices[e.v1].p;
+      }
+      for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+        Site s;
+        s.a = pts[i];
+        s.b = pts[i + 1];
+        s.edge = ei;
+        s.chord = static_cast<int>(i);
+        s.vertex_a = i == 0 ? e.v0 : -1;
+        s.vertex_b = i + 2 == pts.size() ? e.v1 : -1;
+        ctx.sites.push_back(s);
+      }
+    }
+    std::size_t n = ctx.sites.size() - first;
+    for (std::size_t i = 0; i < n; ++i) {
+      ctx.sites[first + i].prev = static_cast<int>(first + (i + n - 1) % n);
+      ctx.sites[first + i].next = static_cast<int>(first + (i + 1) % n);
+    }
+  }
+  // Snap to the integer grid: centre of the box at 0, half the larger extent at 2^30.
+  Box2 box = face.bbox();
+  Vec2 centre = (box.lo + box.hi) * 0.5;
+  double half = 0.5 * std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
+  if (!(half > 0)) throw InputError(face.source + ": the face has no extent");
+  const double scale = double(1 << 30) / half;
+  auto snap = [&](Vec2 p) {
+    return IPoint{static_cast<int>(std::llround((p.x - centre.x) * scale)),
+                  static_cast<int>(std::llround((p.y - centre.y) * scale))};
+  };
+  auto unsnap = [&](double x, double y) { return Vec2{x / scale + centre.x, y / scale + centre.y}; };
+  std::vector<ISegment> isegs;
+  std::vector<int> iseg_site;
+  isegs.reserve(ctx.sites.size());
+  for (std::size_t i = 0; i < ctx.sites.size(); ++i) {
+    ISegment s{snap(ctx.sites[i].a), snap(ctx.sites[i].b)};
+    if (s.p0.x == s.p1.x && s.p0.y == s.p1.y) continue;  // shorter than the grid: its neighbours join
+    isegs.push_back(s);
+    iseg_site.push_back(static_cast<int>(i));
+  }
+  st.sites = isegs.size();
+  st.seconds_sites = seconds_since(t0);
+
+  // ---------------------------------------------------------------- 2. Voronoi diagram
+  t0 = Clock::now();
+  progress("voronoi", 0);
+  VD vd;
+  try {
+    boost::polygon::construct_voronoi(isegs.begin(), isegs.end(), &vd);
+  } catch (const std::exception& ex) {
+    throw InternalError(std::string("segment Voronoi construction failed: ") + ex.what());
+  }
+  st.voronoi_edges = vd.num_edges() / 2;
+  st.seconds_voronoi = seconds_since(t0);
+
+  // ---------------------------------------------------------------- 3. inner primary pieces
+  t0 = Clock::now();
+  progress("extract", 0);
+  ctx.cells.resize(vd.num_cells());
+  {
+    std::size_t ci = 0;
+    for (auto it = vd.cells().begin(); it != vd.cells().end(); ++it, ++ci) {
+      CellInfo& c = ctx.cells[ci];
+      int site = iseg_site[it->source_index()];
+      const Site& s = ctx.sites[site];
+      c.site = site;
+      if (it->contains_segment()) {
+        c.is_segment = true;
+        c.entity = {EntityKind::Edge, face.edges[s.edge].id};
+      } else {
+        c.at_start = it->source_category() == boost::polygon::SOURCE_CATEGORY_SEGMENT_START_POINT;
+        c.point = c.at_start ? s.a : s.b;
+        int v = c.at_start ? s.vertex_a : s.vertex_b;
+        // Snapped chord dropped next to the vertex: the point still is the vertex if it snaps there.
+        c.entity = v >= 0 ? ObjectRef{EntityKind::Vertex, face.vertices[v].id}
+                          : ObjectRef{EntityKind::Edge, face.edges[s.edge].id};
+      }
+    }
+  }
+  auto cell_index = [&](const VD::cell_type* c) { return static_cast<int>(c - &vd.cells()[0]); };
+  auto vertex_index = [&](const VD::vertex_type* v) { return static_cast<int>(v - &vd.vertices()[0]); };
+
+  // Interior test of a point near a cell's site.
+  auto inside_of_cell = [&](const CellInfo& c, Vec2 q) {
+    const Site& s = ctx.sites[c.site];
+    if (c.is_segment) return cross(s.b - s.a, q - s.a) > 0;
+    // Point cell: inside the interior wedge at the point.
+    const Site& in = c.at_start ? ctx.sites[s.prev] : s;
+    const Site& out = c.at_start ? s : ctx.sites[s.next];
+    Vec2 din = in.b - in.a, dout = out.b - out.a, d = q - c.point;
+    bool left_in = cross(din, d) > 0, left_out = cross(dout, d) > 0;
+    return cross(din, dout) > 0 ? (left_in && left_out) : (left_in || left_out);
+  };
+
+  std::vector<int> node_of_vertex(vd.num_vertices(), -1);
+  std::vector<Node> nodes;
+  std::vector<Piece> pieces;
+  auto node_for = [&](const VD::vertex_type* v) {
+    int vi = vertex_index(v);
+    if (node_of_vertex[vi] < 0) {
+      node_of_vertex[vi] = static_cast<int>(nodes.size());
+      Node n;
+      n.p = unsnap(v->x(), v->y());
+      const VD::edge_type* e = v->incident_edge();
+      do {
+        n.cells.push_back(cell_index(e->cell()));
+        e = e->rot_next();
+      } while (e != v->incident_edge());
+      nodes.push_back(std::move(n));
+    }
+    return node_of_vertex[vi];
+  };
+  for (auto it = vd.edges().begin(); it != vd.edges().end(); ++it) {
+    const VD::edge_type& e = *it;
+    if (&e > e.twin()) continue;  // each pair once
+    if (!e.is_primary() || !e.is_finite()) continue;
+    int c0 = cell_index(e.cell()), c1 = cell_index(e.twin()->cell());
+    const CellInfo &a = ctx.cells[c0], &b = ctx.cells[c1];
+    Vec2 p0 = unsnap(e.vertex0()->x(), e.vertex0()->y()), p1 = unsnap(e.vertex1()->x(), e.vertex1()->y());
+    Vec2 mid = (p0 + p1) * 0.5;
+    // For a curved (parabolic) edge the chord midpoint is off the curve, but both ends lie on
+    // the same side of the segment site, so the chord midpoint does too.
+    const CellInfo& judge = a.is_segment ? a : b.is_segment ? b : a;
+    if (!inside_of_cell(judge, mid)) continue;
+    int n0 = node_for(e.vertex0()), n1 = node_for(e.vertex1());  // kept even if the piece is not
+    if (a.entity == b.entity) {
+      // Two pieces of the same object edge: a line never bisects itself; an arc only at its
+      // centre (handled as a vertex); a polyline may fold back on itself far along the curve.
+      const ObjectEdge& oe = face.edges[ctx.sites[a.site].edge];
+      if (oe.kind != CurveKind::Polyline) continue;
+      if (std::abs(ctx.sites[a.site].chord - ctx.sites[b.site].chord) <= 2) continue;
+    }
+    Piece pc;
+    pc.n0 = n0;
+    pc.n1 = n1;
+    pc.c0 = c0;
+    pc.c1 = c1;
+    pc.e0 = std::min(a.entity, b.entity);
+    pc.e1 = std::max(a.entity, b.entity);
+    pieces.push_back(pc);
+  }
+  st.seconds_extract = seconds_since(t0);
+
+  // ---------------------------------------------------------------- 4. contract smooth joints
+  // At an object vertex where the boundary is smooth (a tangent joint, a collinear point) the
+  // set of points whose closest boundary point is that vertex is a segment of its normal: every
+  // piece defined by such a vertex collapses to one node of the exact medial axis.
+  std::vector<int> parent(nodes.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto unite = [&](int a, int b) {
+    a = find_root(parent, a);
+    b = find_root(parent, b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  {
+    std::vector<signed char> smooth(face.vertices.size(), -1);
+    auto is_smooth = [&](ObjectRef r) {
+      if (r.kind != EntityKind::Vertex) return false;
+      int vi = face.vertex_index(r.id);
+      if (smooth[vi] < 0) smooth[vi] = std::fabs(face.interior_angle(r.id) - M_PI) < 1e-6 ? 1 : 0;
+      return smooth[vi] == 1;
+    };
+    for (Piece& pc : pieces)
+      if (is_smooth(pc.e0) || is_smooth(pc.e1)) {
+        unite(pc.n0, pc.n1);
+        pc.alive = false;
+      }
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    int root = find_root(parent, static_cast<int>(i));
+    if (root != static_cast<int>(i))
+      nodes[root].cells.insert(nodes[root].cells.end(), nodes[i].cells.begin(), nodes[i].cells.end());
+  }
+  for (Node& n : nodes) {
+    std::sort(n.cells.begin(), n.cells.end());
+    n.cells.erase(std::unique(n.cells.begin(), n.cells.end()), n.cells.end());
+  }
+
+  // ---------------------------------------------------------------- 5. refine nodes
+  t0 = Clock::now();
+  progress("refine", 0);
+  const double tol = 1e-13 * diag;
+  const double chord_sag = 1.0 - std::cos(0.5 * chord_angle);  // relative to an arc's radius
+  // How exact a node's position is, to choose the survivor when nodes merge.
+  std::vector<int> priority(nodes.size(), 0);  // 3 object vertex, 2 arc centre, 1 refined, 0 estimate
+  for (std::size_t ni = 0; ni < nodes.size(); ++ni) {
+    if (find_root(parent, static_cast<int>(ni)) != static_cast<int>(ni)) continue;
+    Node& n = nodes[ni];
+    // A node on an object vertex (a convex corner, r = 0): exactly there.
+    bool on_vertex = false;
+    for (int ci : n.cells) {
+      const CellInfo& c = ctx.cells[ci];
+      if (!c.is_segment && c.entity.kind == EntityKind::Vertex && dist(c.point, n.p) <= 1e-8 * diag) {
+        n.p = c.point;
+        n.r = 0;
+        on_vertex = true;
+        break;
+      }
+    }
+    if (on_vertex) {
+      priority[ni] = 3;
+      continue;
+    }
+    // A disc touching one arc at two far apart chords touches its whole circle: the centre.
+    bool snapped = false;
+    for (std::size_t i = 0; i < n.cells.size() && !snapped; ++i) {
+      for (std::size_t j = i + 1; j < n.cells.size() && !snapped; ++j) {
+        const CellInfo &a = ctx.cells[n.cells[i]], &b = ctx.cells[n.cells[j]];
+        if (a.entity != b.entity || a.entity.kind != EntityKind::Edge) continue;
+        const ObjectEdge& oe = face.edges[ctx.sites[a.site].edge];
+        if (oe.kind != CurveKind::Arc) continue;
+        int ka = ctx.sites[a.site].chord * 2 + (a.is_segment ? 1 : (a.at_start ? 0 : 2));
+        int kb = ctx.sites[b.site].chord * 2 + (b.is_segment ? 1 : (b.at_start ? 0 : 2));
+        if (std::abs(ka - kb) > 4 && oe.sweep > 0) {
+          n.p = oe.center;
+          n.r = oe.radius;
+          n.arc_centre = true;
+          snapped = true;
+        }
+      }
+    }
+    if (snapped) {
+      priority[ni] = 2;
+      continue;
+    }
+    std::vector<Residual> res;
+    for (int ci : n.cells) {
+      Residual r = residual_of(ctx, ctx.cells[ci]);
+      bool dup = false;
+      for (const auto& o : res) dup = dup || o.entity == r.entity;
+      if (!dup) res.push_back(r);
+    }
+    // Touching a smooth joint J: the centre is on J's normal, p = J + nJ r, and one other
+    // entity X fixes r. This 1D problem is well conditioned where the 2D one is not (the disc
+    // around J is tangent to the joint's curves).
+    if (solve_on_joint_normal(face, ctx, n, res)) {
+      priority[ni] = 1;
+      continue;
+    }
+    Vec2 p = n.p;
+    double r = 0;
+    if (!res.empty()) {
+      // Start from the Boost estimate; accept the refined disc if it stays close.
+      double r_sum = 0;
+      for (const auto& s : res) r_sum += signed_dist(s, p, face);
+      Vec2 q = p;
+      double rq = r_sum / res.size();
+      bool ok = solve_tangent_disc(res, face, q, rq, 1e-12 * diag);
+      double moved = dist(q, p);
+      // Chords move the Voronoi estimate by up to about r * chord angle near smooth joints.
+      double allowed = 1e-6 * diag + (4 * chord_sag + 2 * chord_angle) * std::fabs(rq);
+      if ((ok || moved < allowed) && moved <= allowed && rq >= -tol) {
+        p = q;
+        r = std::max(rq, 0.0);
+        priority[ni] = 1;
+      } else {  // keep the Voronoi estimate; radius = distance to the nearest of its entities
+        r = INFINITY;
+        for (const auto& s : res) r = std::min(r, std::fabs(signed_dist(s, p, face)));
+      }
+    }
+    n.p = p;
+    n.r = r;
+    if (options.progress && (ni & 0xFFFF) == 0) progress("refine", 0.5 * double(ni) / double(nodes.size()));
+  }
+
+  // ---------------------------------------------------------------- 6. merge coincident nodes
+  const double merge_tol = 1e-9 * diag;
+  {
+    // Spatial hash with cells of size merge_tol; compare with the 9 neighbouring cells.
+    std::unordered_map<long long, std::vector<int>> grid;
+    grid.reserve(nodes.size() * 2);
+    auto key = [&](long long ix, long long iy) { return ix * 73856093LL ^ iy * 19349663LL; };
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      if (find_root(parent, static_cast<int>(i)) != static_cast<int>(i)) continue;
+      long long ix = static_cast<long long>(std::floor((nodes[i].p.x - box.lo.x) / merge_tol));
+      long long iy = static_cast<long long>(std::floor((nodes[i].p.y - box.lo.y) / merge_tol));
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy) {
+          auto it = grid.find(key(ix + dx, iy + dy));
+          if (it == grid.end()) continue;
+          for (int j : it->second)
+            if (dist(nodes[i].p, nodes[j].p) <= merge_tol) unite(static_cast<int>(i), j);
+        }
+      grid[key(ix, iy)].push_back(static_cast<int>(i));
+    }
+  }
+  // The survivor takes the most exact position of its group.
+  std::vector<int> best(nodes.size(), -1);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    int root = find_root(parent, static_cast<int>(i));
+    nodes[i].merged = root;
+    // The root (smallest index) was refined itself; a member replaces it only if more exact.
+    if (best[root] < 0 || priority[i] > priority[best[root]]) best[root] = static_cast<int>(i);
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    int root = nodes[i].merged;
+    if (nodes[i].arc_centre) nodes[root].arc_centre = true;
+    if (root != static_cast<int>(i))
+      nodes[root].cells.insert(nodes[root].cells.end(), nodes[i].cells.begin(), nodes[i].cells.end());
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i].merged != static_cast<int>(i)) continue;
+    int b = best[i];
+    if (b >= 0 && b != static_cast<int>(i)) {
+      nodes[i].p = nodes[b].p;
+      nodes[i].r = nodes[b].r;
+    }
+  }
+  for (Piece& pc : pieces) {
+    pc.n0 = nodes[pc.n0].merged;
+    pc.n1 = nodes[pc.n1].merged;
+    if (pc.n0 == pc.n1) pc.alive = false;  // collapsed to a point
+  }
+
+  // ---------------------------------------------------------------- 7. drop spurious pieces
+  // A piece is a medial edge only if its disc touches the boundary at two distinct points. At
+  // collinear points, tangent joints and the joints of a discretised curve the exact touching
+  // points coincide: such pieces are not part of the medial axis.
+  auto touch_separation = [&](const Piece& pc, Vec2 q, double* r_out) {
+    ClosestPoint ta = face.closest(pc.e0, q), tb = face.closest(pc.e1, q);
+    if (r_out) *r_out = 0.5 * (ta.distance + tb.distance);
+    return dist(ta.point, tb.point);
+  };
+  for (Piece& pc : pieces) {
+    if (!pc.alive) continue;
+    Vec2 a = nodes[pc.n0].p, b = nodes[pc.n1].p;
+    Vec2 q = (a + b) * 0.5;
+    BisectorKind k = kind_of(face, pc.e0, pc.e1);
+    Vec2 dir = perp(normalized(b - a));
+    double w = std::max(dist(a, b), 1e-9 * diag);
+    if (k != BisectorKind::Line) project_on_bisector(face, pc.e0, pc.e1, q, dir, w);
+    double r = 0;
+    double sep = touch_separation(pc, q, &r);
+    if (sep <= 1e-6 * r + 1e-12 * diag) pc.alive = false;
+  }
+
+  // ---------------------------------------------------------------- 8. chains -> medial edges
+  std::vector<std::vector<int>> node_pieces(nodes.size());
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (!pieces[i].alive) continue;
+    node_pieces[pieces[i].n0].push_back(static_cast<int>(i));
+    node_pieces[pieces[i].n1].push_back(static_cast<int>(i));
+  }
+  auto is_through = [&](int n) {  // a degree-2 node inside one bisector: merged away
+    const auto& np = node_pieces[n];
+    if (np.size() != 2 || nodes[n].arc_centre) return false;
+    const Piece &a = pieces[np[0]], &b = pieces[np[1]];
+    return np[0] != np[1] && a.e0 == b.e0 && a.e1 == b.e1;
+  };
+  MedialObject mo;
+  mo.dimension = 2;
+  mo.face = face_ptr;
+  mo.tolerance = std::max(options.curve_tolerance, 1e-12) * diag;
+  std::vector<int> vertex_of_node(nodes.size(), -1);
+  auto vertex_for = [&](int n) {
+    if (vertex_of_node[n] < 0) {
+      vertex_of_node[n] = static_cast<int>(mo.vertices.size());
+      MedialVertex v;
+      v.point = Vec3(nodes[n].p);
+      v.radius = nodes[n].r;
+      mo.vertices.push_back(v);
+    }
+    return vertex_of_node[n];
+  };
+  struct Chain {
+    std::vector<int> nodes;  // node path
+    ObjectRef e0, e1;
+  };
+  std::vector<Chain> chains;
+  std::vector<char> piece_done(pieces.size(), 0);
+  auto walk = [&](int start_node, int first_piece) {
+    Chain ch;
+    ch.e0 = pieces[first_piece].e0;
+    ch.e1 = pieces[first_piece].e1;
+    ch.nodes.push_back(start_node);
+    int n = start_node, p = first_piece;
+    while (true) {
+      piece_done[p] = 1;
+      int next = pieces[p].n0 == n ? pieces[p].n1 : pieces[p].n0;
+      ch.nodes.push_back(next);
+      if (!is_through(next) || next == start_node) break;
+      const auto& np = node_pieces[next];
+      int q = np[0] == p ? np[1] : np[0];
+      if (piece_done[q]) break;
+      n = next;
+      p = q;
+    }
+    chains.push_back(std::move(ch));
+  };
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    if (node_pieces[n].empty() || is_through(static_cast<int>(n))) continue;
+    for (int p : node_pieces[n])
+      if (!piece_done[p]) walk(static_cast<int>(n), p);
+  }
+  for (std::size_t p = 0; p < pieces.size(); ++p)  // closed loops of through nodes (an annulus)
+    if (pieces[p].alive && !piece_done[p]) walk(pieces[p].n0, static_cast<int>(p));
+  // Isolated nodes that touch a whole arc (the centre of a disc) are medial vertices too.
+  for (std::size_t n = 0; n < nodes.size(); ++n)
+    if (nodes[n].merged == static_cast<int>(n) && nodes[n].arc_centre && node_pieces[n].empty())
+      vertex_for(static_cast<int>(n));
+
+  // ---------------------------------------------------------------- 9. exact edge geometry
+  const double curve_tol = mo.tolerance;
+  for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+    const Chain& ch = chains[ci];
+    MedialEdge me;
+    me.v0 = vertex_for(ch.nodes.front());
+    me.v1 = vertex_for(ch.nodes.back());
+    me.defining = {ch.e0, ch.e1};
+    me.kind = kind_of(face, ch.e0, ch.e1);
+    auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
+    std::vector<Vec2> path;
+    for (int n : ch.nodes) path.push_back(nodes[n].p);
+    std::vector<MedialSample> geo;
+    auto push = [&](Vec2 q, double r) { geo.push_back({Vec3(q), r}); };
+    if (me.kind == BisectorKind::Line) {
+      // Straight: the ends suffice (interior path points lie on the same line).
+      push(path.front(), nodes[ch.nodes.front()].r);
+      push(path.back(), nodes[ch.nodes.back()].r);
+    } else if (me.kind == BisectorKind::Parabola) {
+      // Exact parametrisation by the foot on the directrix: p(t) = a + u t + n h(t).
+      ObjectRef pt = ch.e0.kind == EntityKind::Vertex ? ch.e0 : ch.e1;
+      ObjectRef ln = ch.e0.kind == EntityKind::Vertex ? ch.e1 : ch.e0;
+      Vec2 F = face.vertices[face.vertex_index(pt.id)].p;
+      const ObjectEdge& le = face.edges[face.edge_index(ln.id)];
+      Vec2 a = face.vertices[le.v0].p, u = normalized(face.vertices[le.v1].p - a), nrm = perp(u);
+      auto at = [&](double t) {
+        Vec2 w = a + u * t - F;
+        double wn = dot(w, nrm);
+        double h = wn != 0 ? -norm2(w) / (2 * wn) : 0;
+        return a + u * t + nrm * h;
+      };
+      double ta = dot(path.front() - a, u), tb = dot(path.back() - a, u);
+      // Adaptive subdivision on t until the chord error is below tolerance.
+      std::vector<double> ts{ta, tb};
+      for (int pass = 0; pass < 40; ++pass) {
+        std::vector<double> nt{ts[0]};
+        bool split = false;
+        for (std::size_t i = 1; i < ts.size(); ++i) {
+          double tm = 0.5 * (ts[i - 1] + ts[i]);
+          Vec2 pm = at(tm), c = (at(ts[i - 1]) + at(ts[i])) * 0.5;
+          if (dist(pm, c) > curve_tol && std::fabs(ts[i] - ts[i - 1]) > 1e-12 * diag) {
+            nt.push_back(tm);
+            split = true;
+          }
+          nt.push_back(ts[i]);
+        }
+        ts.swap(nt);
+        if (!split) break;
+      }
+      for (std::size_t i = 0; i < ts.size(); ++i) {
+        Vec2 q = i == 0 ? path.front() : i + 1 == ts.size() ? path.back() : at(ts[i]);
+        double r = i == 0 ? nodes[ch.nodes.front()].r : i + 1 == ts.size() ? nodes[ch.nodes.back()].r : radius_at(q);
+        push(q, r);
+      }
+    } else {
+      // Conic / sampled: the Voronoi path, densified and projected onto the exact bisector,
+      // then subdivided until each chord's midpoint (projected) is within tolerance.
+      auto project = [&](Vec2 q, Vec2 tangent, double w) {
+        Vec2 d = perp(normalized(tangent));
+        if (norm2(d) == 0) return q;
+        Vec2 r = q;
+        if (project_on_bisector(face, ch.e0, ch.e1, r, d, w)) return r;
+        return q;
+      };
+      std::vector<Vec2> pts{path.front()};
+      double len = 0;
+      for (std::size_t i = 1; i < path.size(); ++i) len += dist(path[i - 1], path[i]);
+      double step = std::max(len / 8.0, 1e-9 * diag);
+      for (std::size_t i = 1; i < path.size(); ++i) {
+        double l = dist(path[i - 1], path[i]);
+        int k = std::max(1, static_cast<int>(std::ceil(l / step)));
+        for (int j = 1; j <= k; ++j) {
+          Vec2 q = path[i - 1] + (path[i] - path[i - 1]) * (double(j) / k);
+          if (!(i + 1 == path.size() && j == k)) q = project(q, path[i] - path[i - 1], std::max(l, step));
+          pts.push_back(q);
+        }
+      }
+      for (int pass = 0; pass < 30; ++pass) {
+        std::vector<Vec2> np{pts[0]};
+        bool split = false;
+        for (std::size_t i = 1; i < pts.size(); ++i) {
+          Vec2 c = (pts[i - 1] + pts[i]) * 0.5;
+          double l = dist(pts[i - 1], pts[i]);
+          if (l > 1e-9 * diag) {
+            Vec2 m = project(c, pts[i] - pts[i - 1], l);
+            if (dist(m, c) > curve_tol) {
+              np.push_back(m);
+              split = true;
+            }
+          }
+          np.push_back(pts[i]);
+        }
+        pts.swap(np);
+        if (!split) break;
+      }
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        double r = i == 0 ? nodes[ch.nodes.front()].r : i + 1 == pts.size() ? nodes[ch.nodes.back()].r : radius_at(pts[i]);
+        push(pts[i], r);
+      }
+    }
+    me.geometry = std::move(geo);
+    int eid = static_cast<int>(mo.edges.size());
+    mo.vertices[me.v0].edges.push_back(eid);
+    mo.vertices[me.v1].edges.push_back(eid);
+    mo.edges.push_back(std::move(me));
+    if (options.progress && (ci & 0xFFFF) == 0) progress("refine", 0.5 + 0.5 * double(ci) / double(chains.size()));
+  }
+
+  // ---------------------------------------------------------------- 10. vertices: defining, touching
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    int vi = vertex_of_node[n];
+    if (vi < 0) continue;
+    MedialVertex& v = mo.vertices[vi];
+    std::vector<ObjectRef> ents;
+    for (int ei : v.edges)
+      for (const ObjectRef& r : mo.edges[ei].defining) ents.push_back(r);
+    for (int ci : nodes[n].cells) ents.push_back(ctx.cells[ci].entity);
+    std::sort(ents.begin(), ents.end());
+    ents.erase(std::unique(ents.begin(), ents.end()), ents.end());
+    Vec2 p = v.point.xy();
+    double touch_tol = 1e-7 * diag + 1e-6 * v.radius;
+    for (const ObjectRef& r : ents) {
+      ClosestPoint c = face.closest(r, p);
+      if (std::fabs(c.distance - v.radius) > touch_tol) continue;  // a neighbour's cell, not touched
+      v.defining.push_back(r);
+      bool dup = false;
+      for (const auto& t : v.touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
+      if (!dup) v.touching.push_back({r, Vec3(c.point), c.parameter, 0});
+    }
+  }
+
+  // ---------------------------------------------------------------- 11. primary flags
+  for (MedialEdge& e : mo.edges) {
+    for (int vi : {e.v0, e.v1}) {
+      const MedialVertex& v = mo.vertices[vi];
+      if (v.radius > 1e-12 * diag) continue;
+      for (const ObjectRef& r : v.defining)
+        if (r.kind == EntityKind::Vertex && face.interior_angle(r.id) < M_PI - 1e-12) e.primary = false;
+    }
+  }
+  mo.build_index();
+  st.seconds_refine = seconds_since(t0);
+  progress("done", 1);
+  if (stats) *stats = st;
+  return mo;
+}
+
+}  // namespace medmesh
