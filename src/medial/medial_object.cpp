@@ -1,1 +1,126 @@
-// placeholder: being written
+// The medial object data structure: the object-to-medial index and the topology check.
+#include "medial/medial_object.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/errors.hpp"
+
+namespace medmesh {
+
+std::string_view to_string(BisectorKind k) {
+  switch (k) {
+    case BisectorKind::Line: return "line";
+    case BisectorKind::Parabola: return "parabola";
+    case BisectorKind::Conic: return "conic";
+    case BisectorKind::Sampled: return "sampled";
+  }
+  return "?";
+}
+
+void MedialObject::build_index() {
+  object_to_medial_.clear();
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    for (const ObjectRef& o : vertices[i].defining)
+      object_to_medial_[o].push_back({EntityKind::Vertex, static_cast<int>(i)});
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    for (const ObjectRef& o : edges[i].defining)
+      object_to_medial_[o].push_back({EntityKind::Edge, static_cast<int>(i)});
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    for (const ObjectRef& o : faces[i].defining)
+      object_to_medial_[o].push_back({EntityKind::Face, static_cast<int>(i)});
+  for (auto& [object, refs] : object_to_medial_) {
+    std::sort(refs.begin(), refs.end());
+    refs.erase(std::unique(refs.begin(), refs.end()), refs.end());
+  }
+}
+
+const std::vector<MedialRef>& MedialObject::medial_of(ObjectRef object) const {
+  static const std::vector<MedialRef> empty;
+  auto it = object_to_medial_.find(object);
+  return it == object_to_medial_.end() ? empty : it->second;
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw InternalError("medial object: " + what); }
+
+std::string name(const char* kind, std::size_t i) { return std::string("medial ") + kind + " " + std::to_string(i); }
+
+bool in_range(int id, std::size_t n) { return id >= 0 && static_cast<std::size_t>(id) < n; }
+
+}  // namespace
+
+void MedialObject::validate() const {
+  const std::size_t nv = vertices.size(), ne = edges.size(), nf = faces.size();
+
+  // Absolute tolerance for "same point": the stored tolerance, or 1e-9 of the model size.
+  double tol = tolerance;
+  if (!(tol > 0)) {
+    double scale = face ? face->diagonal() : 0.0;
+    Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    for (const MedialVertex& v : vertices) {
+      lo = {std::fmin(lo.x, v.point.x), std::fmin(lo.y, v.point.y), std::fmin(lo.z, v.point.z)};
+      hi = {std::fmax(hi.x, v.point.x), std::fmax(hi.y, v.point.y), std::fmax(hi.z, v.point.z)};
+    }
+    if (nv > 0) scale = std::max(scale, dist(lo, hi));
+    tol = 1e-9 * scale;
+  }
+
+  for (std::size_t i = 0; i < nv; ++i) {
+    const MedialVertex& v = vertices[i];
+    for (int e : v.edges) {
+      if (!in_range(e, ne)) fail(name("vertex", i) + " lists medial edge " + std::to_string(e) + ", out of range (" +
+                                 std::to_string(ne) + " edges)");
+      const MedialEdge& me = edges[e];
+      if (me.v0 != static_cast<int>(i) && me.v1 != static_cast<int>(i))
+        fail(name("vertex", i) + " lists medial edge " + std::to_string(e) + ", which does not end at it (ends " +
+             std::to_string(me.v0) + ", " + std::to_string(me.v1) + ")");
+    }
+  }
+
+  for (std::size_t i = 0; i < ne; ++i) {
+    const MedialEdge& e = edges[i];
+    if (!in_range(e.v0, nv) || !in_range(e.v1, nv))
+      fail(name("edge", i) + " has end vertex ids " + std::to_string(e.v0) + ", " + std::to_string(e.v1) +
+           " out of range (" + std::to_string(nv) + " vertices)");
+    for (int end : {e.v0, e.v1}) {
+      const auto& list = vertices[end].edges;
+      if (std::find(list.begin(), list.end(), static_cast<int>(i)) == list.end())
+        fail(name("edge", i) + " ends at medial vertex " + std::to_string(end) + ", which does not list it");
+    }
+    for (int f : e.faces)
+      if (!in_range(f, nf)) fail(name("edge", i) + " lists medial face " + std::to_string(f) + ", out of range (" +
+                                 std::to_string(nf) + " faces)");
+    if (e.geometry.empty()) fail(name("edge", i) + " has no geometry");
+    double d0 = dist(e.geometry.front().p, vertices[e.v0].point);
+    double d1 = dist(e.geometry.back().p, vertices[e.v1].point);
+    if (!(d0 <= tol)) {
+      std::ostringstream m;
+      m << name("edge", i) << " geometry starts " << d0 << " away from its vertex " << e.v0 << " (tolerance " << tol
+        << ")";
+      fail(m.str());
+    }
+    if (!(d1 <= tol)) {
+      std::ostringstream m;
+      m << name("edge", i) << " geometry ends " << d1 << " away from its vertex " << e.v1 << " (tolerance " << tol
+        << ")";
+      fail(m.str());
+    }
+  }
+
+  for (std::size_t i = 0; i < nf; ++i) {
+    const MedialFace& f = faces[i];
+    for (int e : f.edges)
+      if (!in_range(e, ne)) fail(name("face", i) + " lists medial edge " + std::to_string(e) + ", out of range (" +
+                                 std::to_string(ne) + " edges)");
+    for (std::size_t t = 0; t < f.triangles.size(); ++t)
+      for (int k : f.triangles[t])
+        if (!in_range(k, f.points.size()))
+          fail(name("face", i) + " triangle " + std::to_string(t) + " uses point " + std::to_string(k) +
+               ", out of range (" + std::to_string(f.points.size()) + " points)");
+  }
+}
+
+}  // namespace medmesh

@@ -1,1 +1,654 @@
-// placeholder: being written
+// The medial object toolkit of Price, Stops & Butlin, "A medial object toolkit for meshing and
+// other applications" (IMR 1995): low-level functions (radius, edge length, face area, defining
+// entities, medial entities, touching points), intermediate functions (min/max radius, aspect
+// ratio, taper) and topology traversal.
+//
+// A medial edge is a polyline of samples on its exact bisector. Lengths are polyline lengths.
+// Radii are evaluated exactly wherever the object face is known (2D): the radius at a point of a
+// medial edge is its distance to the edge's defining entities (their mean, see EdgeCurve::radius).
+// Otherwise the stored sample radii are interpolated linearly.
+#include "toolkit/toolkit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/errors.hpp"
+
+namespace medmesh::toolkit {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string ref_name(MedialRef m) {
+  return "medial " + std::string(to_string(m.kind)) + " " + std::to_string(m.id);
+}
+
+const MedialVertex& vertex_at(const MedialObject& mo, int i, const char* fn) {
+  if (i < 0 || static_cast<std::size_t>(i) >= mo.vertices.size())
+    throw InvalidArgument(std::string(fn) + ": no medial vertex " + std::to_string(i) + " (the medial object has " +
+                          std::to_string(mo.vertices.size()) + ")");
+  return mo.vertices[i];
+}
+
+const MedialEdge& edge_at(const MedialObject& mo, int i, const char* fn) {
+  if (i < 0 || static_cast<std::size_t>(i) >= mo.edges.size())
+    throw InvalidArgument(std::string(fn) + ": no medial edge " + std::to_string(i) + " (the medial object has " +
+                          std::to_string(mo.edges.size()) + ")");
+  const MedialEdge& e = mo.edges[i];
+  if (e.geometry.empty())
+    throw InvalidArgument(std::string(fn) + ": medial edge " + std::to_string(i) + " has no geometry");
+  return e;
+}
+
+const MedialFace& face_at(const MedialObject& mo, int i, const char* fn) {
+  if (mo.dimension == 2)
+    throw InvalidArgument(std::string(fn) + ": medial face " + std::to_string(i) +
+                          " requested, but a medial axis (2D) has no faces");
+  if (i < 0 || static_cast<std::size_t>(i) >= mo.faces.size())
+    throw InvalidArgument(std::string(fn) + ": no medial face " + std::to_string(i) + " (the medial object has " +
+                          std::to_string(mo.faces.size()) + ")");
+  return mo.faces[i];
+}
+
+void check_triangles(const MedialFace& f, int id, const char* fn) {
+  for (std::size_t t = 0; t < f.triangles.size(); ++t)
+    for (int k : f.triangles[t])
+      if (k < 0 || static_cast<std::size_t>(k) >= f.points.size())
+        throw InvalidArgument(std::string(fn) + ": medial face " + std::to_string(id) + " triangle " +
+                              std::to_string(t) + " uses point " + std::to_string(k) + ", out of range");
+}
+
+Vec3 lerp(Vec3 a, Vec3 b, double f) { return a + (b - a) * f; }
+
+/// Closest point on segment ab to p; `f` receives the fraction along ab.
+Vec3 closest_on_segment(Vec3 a, Vec3 b, Vec3 p, double* f) {
+  Vec3 d = b - a;
+  double l2 = dot(d, d);
+  double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  *f = t;
+  return a + d * t;
+}
+
+/// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5), with
+/// barycentric weights of a, b, c.
+Vec3 closest_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c, double w[3]) {
+  Vec3 ab = b - a, ac = c - a, ap = p - a;
+  double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  auto set = [&](double wa, double wb, double wc) { w[0] = wa; w[1] = wb; w[2] = wc; };
+  if (d1 <= 0 && d2 <= 0) { set(1, 0, 0); return a; }
+  Vec3 bp = p - b;
+  double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) { set(0, 1, 0); return b; }
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    set(1 - v, v, 0);
+    return a + ab * v;
+  }
+  Vec3 cp = p - c;
+  double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) { set(0, 0, 1); return c; }
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double v = d2 / (d2 - d6);
+    set(1 - v, 0, v);
+    return a + ac * v;
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double v = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    set(0, 1 - v, v);
+    return b + (c - b) * v;
+  }
+  double denom = va + vb + vc;
+  if (!(denom != 0)) {  // degenerate triangle: fall back to its edges
+    double f;
+    Vec3 q0 = closest_on_segment(a, b, p, &f);
+    double best = dist(p, q0);
+    Vec3 best_q = q0;
+    set(1 - f, f, 0);
+    Vec3 q1 = closest_on_segment(a, c, p, &f);
+    if (dist(p, q1) < best) { best = dist(p, q1); best_q = q1; set(1 - f, 0, f); }
+    Vec3 q2 = closest_on_segment(b, c, p, &f);
+    if (dist(p, q2) < best) { best_q = q2; set(0, 1 - f, f); }
+    return best_q;
+  }
+  double v = vb / denom, u = vc / denom;
+  set(1 - v - u, v, u);
+  return a + ab * v + ac * u;
+}
+
+/// A medial edge as a curve parametrised by arc length, with its (exact where possible) radius.
+class EdgeCurve {
+ public:
+  EdgeCurve(const MedialObject& mo, int index, const char* fn) : mo_(mo), e_(edge_at(mo, index, fn)), index_(index) {
+    cum_.reserve(e_.geometry.size());
+    double acc = 0;
+    cum_.push_back(0);
+    for (std::size_t i = 1; i < e_.geometry.size(); ++i) {
+      acc += dist(e_.geometry[i - 1].p, e_.geometry[i].p);
+      cum_.push_back(acc);
+    }
+    if (mo.dimension == 2 && mo.face && !e_.defining.empty() && mo.face->has(e_.defining[0])) {
+      exact_ = true;
+      all_defining_ = std::all_of(e_.defining.begin(), e_.defining.end(),
+                                  [&](const ObjectRef& d) { return mo.face->has(d); });
+    }
+  }
+
+  const MedialEdge& edge() const { return e_; }
+  int index() const { return index_; }
+  double length() const { return cum_.back(); }
+  std::size_t segments() const { return e_.geometry.size() - 1; }
+  double cum(std::size_t i) const { return cum_[i]; }
+
+  /// Index of the polyline segment holding arc length s (clamped), for a polyline of >= 2 points.
+  std::size_t segment_of(double s) const {
+    if (segments() == 0) return 0;
+    auto it = std::upper_bound(cum_.begin(), cum_.end(), s);
+    std::size_t i = it == cum_.begin() ? 0 : static_cast<std::size_t>(it - cum_.begin()) - 1;
+    return std::min(i, segments() - 1);
+  }
+
+  /// Point and interpolated sample radius at arc length s (clamped).
+  MedialSample interpolate(double s) const {
+    if (segments() == 0) return e_.geometry.front();
+    s = std::clamp(s, 0.0, length());
+    std::size_t i = segment_of(s);
+    double l = cum_[i + 1] - cum_[i];
+    double f = l > 0 ? std::clamp((s - cum_[i]) / l, 0.0, 1.0) : 0.0;
+    const MedialSample &a = e_.geometry[i], &b = e_.geometry[i + 1];
+    if (s >= length()) return e_.geometry.back();
+    return {lerp(a.p, b.p, f), a.r + (b.r - a.r) * f};
+  }
+
+  /// The radius at a point of the edge (exact when the face is known, else `fallback`).
+  /// On the exact bisector every defining entity is at the same distance, the radius. The stored
+  /// polyline is within the tolerance of the bisector, and at a point off it by delta the mean of
+  /// the distances to the defining entities errs by O(delta^2) (the first-order terms cancel, the
+  /// distance gradients being mirror images across the bisector), where one distance errs by
+  /// O(delta); so the mean is used.
+  double radius(Vec3 p, double fallback) const {
+    if (!exact_) return fallback;
+    if (!all_defining_ || e_.defining.size() == 1) return mo_.face->closest(e_.defining[0], p.xy()).distance;
+    double sum = 0;
+    for (const ObjectRef& d : e_.defining) sum += mo_.face->closest(d, p.xy()).distance;
+    return sum / static_cast<double>(e_.defining.size());
+  }
+
+  /// Point and radius (exact where possible) at arc length s.
+  MedialSample at(double s) const {
+    MedialSample m = interpolate(s);
+    m.r = radius(m.p, m.r);
+    return m;
+  }
+  double radius_at_length(double s) const { return at(s).r; }
+
+  struct Projection {
+    Vec3 point;
+    double s = 0;
+    double distance = kInf;
+    double sample_r = 0;  ///< interpolated stored radius there
+  };
+  Projection project(Vec3 p) const {
+    Projection best;
+    if (segments() == 0) {
+      best.point = e_.geometry.front().p;
+      best.distance = dist(p, best.point);
+      best.sample_r = e_.geometry.front().r;
+      return best;
+    }
+    for (std::size_t i = 0; i < segments(); ++i) {
+      const MedialSample &a = e_.geometry[i], &b = e_.geometry[i + 1];
+      double f;
+      Vec3 q = closest_on_segment(a.p, b.p, p, &f);
+      double d = dist(p, q);
+      if (d < best.distance) {
+        best.distance = d;
+        best.point = q;
+        best.s = cum_[i] + f * (cum_[i + 1] - cum_[i]);
+        best.sample_r = a.r + f * (b.r - a.r);
+      }
+    }
+    return best;
+  }
+
+ private:
+  const MedialObject& mo_;
+  const MedialEdge& e_;
+  int index_;
+  std::vector<double> cum_;
+  bool exact_ = false;
+  bool all_defining_ = false;
+};
+
+/// Fine samples along an edge: every geometry point plus an even number of equal subdivisions of
+/// every polyline segment (so that consecutive pairs of intervals never straddle two segments).
+struct Fine {
+  std::vector<double> s;
+  std::vector<MedialSample> m;
+  std::size_t size() const { return s.size(); }
+};
+
+Fine fine_samples(const EdgeCurve& c) {
+  Fine out;
+  std::size_t nseg = c.segments();
+  if (nseg == 0) {
+    out.s.push_back(0);
+    out.m.push_back(c.at(0));
+    return out;
+  }
+  int sub = static_cast<int>(std::ceil(256.0 / static_cast<double>(nseg)));
+  sub = std::clamp(sub + (sub % 2), 2, 256);
+  out.s.reserve(nseg * sub + 1);
+  out.m.reserve(nseg * sub + 1);
+  const auto& g = c.edge().geometry;
+  for (std::size_t i = 0; i < nseg; ++i) {
+    double s0 = c.cum(i), s1 = c.cum(i + 1);
+    for (int k = i == 0 ? 0 : 1; k <= sub; ++k) {
+      double f = double(k) / sub;
+      MedialSample m{lerp(g[i].p, g[i + 1].p, f), g[i].r + (g[i + 1].r - g[i].r) * f};
+      if (k == sub) m = g[i + 1];
+      m.r = c.radius(m.p, m.r);
+      out.s.push_back(k == sub ? s1 : s0 + f * (s1 - s0));
+      out.m.push_back(m);
+    }
+  }
+  return out;
+}
+
+/// Golden-section search for the minimum of f on [a, b]; returns the best abscissa found.
+template <class F>
+double golden_min(F&& f, double a, double b) {
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  double tol = 1e-13 * std::max({1.0, std::fabs(a), std::fabs(b)});
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = f(x1), f2 = f(x2);
+  for (int it = 0; it < 200 && b - a > tol; ++it) {
+    if (f1 <= f2) {
+      b = x2; x2 = x1; f2 = f1;
+      x1 = b - g * (b - a); f1 = f(x1);
+    } else {
+      a = x1; x1 = x2; f1 = f2;
+      x2 = a + g * (b - a); f2 = f(x2);
+    }
+  }
+  return f1 <= f2 ? x1 : x2;
+}
+
+/// Refines the extreme near fine sample k (sign +1: minimum, -1: maximum).
+RadiusExtreme refine(const EdgeCurve& c, const Fine& fine, std::size_t k, double sign) {
+  RadiusExtreme best{fine.m[k].r, fine.m[k].p, fine.s[k]};
+  std::size_t lo = k > 0 ? k - 1 : k, hi = k + 1 < fine.size() ? k + 1 : k;
+  if (fine.s[hi] > fine.s[lo]) {
+    double s = golden_min([&](double x) { return sign * c.radius_at_length(x); }, fine.s[lo], fine.s[hi]);
+    MedialSample m = c.at(s);
+    if (sign * m.r < sign * best.radius) best = {m.r, m.p, s};
+  }
+  return best;
+}
+
+RadiusExtreme edge_extreme(const EdgeCurve& c, double sign) {
+  Fine fine = fine_samples(c);
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < fine.size(); ++i)
+    if (sign * fine.m[i].r < sign * fine.m[k].r) k = i;
+  return refine(c, fine, k, sign);
+}
+
+RadiusExtreme point_extreme(const std::vector<MedialSample>& pts, double sign, const std::string& what) {
+  if (pts.empty()) throw InvalidArgument(what + " has no points");
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i)
+    if (sign * pts[i].r < sign * pts[k].r) k = i;
+  return {pts[k].r, pts[k].p, 0};
+}
+
+RadiusExtreme extreme(const MedialObject& mo, MedialRef m, double sign, const char* fn) {
+  switch (m.kind) {
+    case EntityKind::Vertex: {
+      const MedialVertex& v = vertex_at(mo, m.id, fn);
+      return {v.radius, v.point, 0};
+    }
+    case EntityKind::Edge:
+      return edge_extreme(EdgeCurve(mo, m.id, fn), sign);
+    case EntityKind::Face:
+      return point_extreme(face_at(mo, m.id, fn).points, sign, ref_name(m));
+  }
+  throw InvalidArgument(std::string(fn) + ": bad medial entity kind");
+}
+
+/// Integral of r ds along the edge (composite Simpson on the fine samples).
+double radius_integral(const Fine& fine) {
+  double sum = 0;
+  std::size_t n = fine.size();
+  if (n < 3) return n == 2 ? 0.5 * (fine.m[0].r + fine.m[1].r) * (fine.s[1] - fine.s[0]) : 0.0;
+  for (std::size_t i = 0; i + 2 < n; i += 2) {
+    double h = fine.s[i + 2] - fine.s[i];
+    sum += h / 6 * (fine.m[i].r + 4 * fine.m[i + 1].r + fine.m[i + 2].r);
+  }
+  return sum;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ low level
+
+double radius_at(const MedialObject& mo, Vec3 p, MedialRef on, double* off_distance) {
+  const char* fn = "radius_at";
+  auto report = [&](double d) {
+    if (off_distance) *off_distance = d;
+  };
+  if (on.id >= 0) {
+    switch (on.kind) {
+      case EntityKind::Vertex: {
+        const MedialVertex& v = vertex_at(mo, on.id, fn);
+        report(dist(p, v.point));
+        return v.radius;
+      }
+      case EntityKind::Edge: {
+        EdgeCurve c(mo, on.id, fn);
+        auto pr = c.project(p);
+        report(pr.distance);
+        return c.radius(pr.point, pr.sample_r);
+      }
+      case EntityKind::Face: {
+        const MedialFace& f = face_at(mo, on.id, fn);
+        check_triangles(f, on.id, fn);
+        double best = kInf, r = 0;
+        for (const auto& t : f.triangles) {
+          double w[3];
+          Vec3 q = closest_on_triangle(p, f.points[t[0]].p, f.points[t[1]].p, f.points[t[2]].p, w);
+          double d = dist(p, q);
+          if (d < best) {
+            best = d;
+            r = w[0] * f.points[t[0]].r + w[1] * f.points[t[1]].r + w[2] * f.points[t[2]].r;
+          }
+        }
+        if (best == kInf) {  // no triangles: the nearest point
+          for (const auto& s : f.points)
+            if (dist(p, s.p) < best) { best = dist(p, s.p); r = s.r; }
+        }
+        if (best == kInf) throw InvalidArgument("radius_at: " + ref_name(on) + " has no points");
+        report(best);
+        return r;
+      }
+    }
+    throw InvalidArgument("radius_at: bad medial entity kind");
+  }
+
+  // Nearest medial entity: vertices first (they win ties), then edges, then faces.
+  double best = kInf;
+  MedialRef which{EntityKind::Vertex, -1};
+  for (std::size_t i = 0; i < mo.vertices.size(); ++i) {
+    double d = dist(p, mo.vertices[i].point);
+    if (d < best) { best = d; which = {EntityKind::Vertex, static_cast<int>(i)}; }
+  }
+  for (std::size_t i = 0; i < mo.edges.size(); ++i) {
+    if (mo.edges[i].geometry.empty()) continue;
+    double d = EdgeCurve(mo, static_cast<int>(i), fn).project(p).distance;
+    if (d < best) { best = d; which = {EntityKind::Edge, static_cast<int>(i)}; }
+  }
+  if (mo.dimension != 2) {
+    for (std::size_t i = 0; i < mo.faces.size(); ++i) {
+      double d;
+      radius_at(mo, p, {EntityKind::Face, static_cast<int>(i)}, &d);
+      if (d < best) { best = d; which = {EntityKind::Face, static_cast<int>(i)}; }
+    }
+  }
+  if (which.id < 0) throw InvalidArgument("radius_at: the medial object is empty");
+  return radius_at(mo, p, which, off_distance);
+}
+
+double edge_length(const MedialObject& mo, int edge) { return EdgeCurve(mo, edge, "edge_length").length(); }
+
+double face_area(const MedialObject& mo, int face) {
+  const MedialFace& f = face_at(mo, face, "face_area");
+  double a = 0;
+  check_triangles(f, face, "face_area");
+  for (const auto& tr : f.triangles) {
+    a += 0.5 * norm(cross(f.points[tr[1]].p - f.points[tr[0]].p, f.points[tr[2]].p - f.points[tr[0]].p));
+  }
+  return a;
+}
+
+std::vector<ObjectRef> defining_entities(const MedialObject& mo, MedialRef m) {
+  const char* fn = "defining_entities";
+  switch (m.kind) {
+    case EntityKind::Vertex: return vertex_at(mo, m.id, fn).defining;
+    case EntityKind::Edge:
+      if (m.id < 0 || static_cast<std::size_t>(m.id) >= mo.edges.size())
+        throw InvalidArgument(std::string(fn) + ": no medial edge " + std::to_string(m.id) + " (the medial object has " +
+                              std::to_string(mo.edges.size()) + ")");
+      return mo.edges[m.id].defining;
+    case EntityKind::Face: return face_at(mo, m.id, fn).defining;
+  }
+  throw InvalidArgument(std::string(fn) + ": bad medial entity kind");
+}
+
+std::vector<MedialRef> medial_entities(const MedialObject& mo, ObjectRef o) {
+  if (mo.dimension == 2 && mo.face) {
+    if (o.kind == EntityKind::Face)
+      throw InvalidArgument("medial_entities: object face " + std::to_string(o.id) +
+                            " requested, but a 2D object has only vertices and edges");
+    if (!mo.face->has(o))
+      throw InvalidArgument("medial_entities: no object " + std::string(to_string(o.kind)) + " with id " +
+                            std::to_string(o.id));
+  }
+  return mo.medial_of(o);
+}
+
+std::vector<TouchingPoint> touching_points(const MedialObject& mo, MedialRef m, Vec3 p) {
+  const char* fn = "touching_points";
+  switch (m.kind) {
+    case EntityKind::Vertex: return vertex_at(mo, m.id, fn).touching;
+    case EntityKind::Edge: {
+      EdgeCurve c(mo, m.id, fn);
+      if (!mo.face || mo.dimension != 2)
+        throw InvalidArgument("touching_points: medial edge " + std::to_string(m.id) +
+                              ": touching points need the object face (2D)");
+      Vec3 q = c.project(p).point;
+      std::vector<TouchingPoint> out;
+      for (const ObjectRef& d : c.edge().defining) {
+        if (!mo.face->has(d))
+          throw InternalError("touching_points: medial edge " + std::to_string(m.id) + " is defined by object " +
+                              std::string(to_string(d.kind)) + " " + std::to_string(d.id) + ", which the face lacks");
+        ClosestPoint cp = mo.face->closest(d, q.xy());
+        TouchingPoint t;
+        t.entity = d;
+        t.point = Vec3(cp.point);
+        t.parameter = d.kind == EntityKind::Vertex ? 0.0 : cp.parameter;
+        out.push_back(t);
+      }
+      return out;
+    }
+    case EntityKind::Face:
+      face_at(mo, m.id, fn);
+      throw InvalidArgument("touching_points: medial face " + std::to_string(m.id) +
+                            ": touching points on a medial face need the solid model, which is not available");
+  }
+  throw InvalidArgument(std::string(fn) + ": bad medial entity kind");
+}
+
+// ------------------------------------------------------------------ intermediate
+
+RadiusExtreme min_radius(const MedialObject& mo, MedialRef m) { return extreme(mo, m, +1, "min_radius"); }
+RadiusExtreme max_radius(const MedialObject& mo, MedialRef m) { return extreme(mo, m, -1, "max_radius"); }
+
+std::vector<RadiusExtreme> constrictions(const MedialObject& mo, int edge) {
+  EdgeCurve c(mo, edge, "constrictions");
+  Fine fine = fine_samples(c);
+  std::vector<RadiusExtreme> out;
+  std::size_t n = fine.size();
+  if (n < 3) return out;
+  double rmax = 0;
+  for (const auto& m : fine.m) rmax = std::max(rmax, m.r);
+  if (!(rmax > 0)) return out;
+  const double delta = 1e-9 * rmax;
+  const double r_end = std::min(fine.m.front().r, fine.m.back().r);
+
+  // Minima with a prominence of more than delta on both sides (peak detection with hysteresis),
+  // so round-off ripples on a constant radius are not reported.
+  std::vector<std::size_t> minima;
+  double mx = fine.m[0].r, mn = kInf;
+  std::size_t mn_at = 0;
+  bool look_for_max = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    double r = fine.m[i].r;
+    if (r > mx) mx = r;
+    if (r < mn) { mn = r; mn_at = i; }
+    if (look_for_max) {
+      if (r < mx - delta) { look_for_max = false; mn = r; mn_at = i; }
+    } else if (r > mn + delta) {
+      minima.push_back(mn_at);
+      look_for_max = true;
+      mx = r;
+    }
+  }
+  for (std::size_t k : minima) {
+    if (k == 0 || k + 1 >= n) continue;
+    RadiusExtreme e = refine(c, fine, k, +1);
+    if (e.radius < r_end - delta) out.push_back(e);
+  }
+  return out;
+}
+
+double aspect_ratio(const MedialObject& mo, int edge, AspectVariant v) {
+  EdgeCurve c(mo, edge, "aspect_ratio");
+  double len = c.length();
+  if (!(len > 0)) return kInf;
+  switch (v) {
+    case AspectVariant::Average: return radius_integral(fine_samples(c)) / len / len;
+    case AspectVariant::Maximum: return edge_extreme(c, -1).radius / len;
+    case AspectVariant::Minimum: return edge_extreme(c, +1).radius / len;
+  }
+  throw InvalidArgument("aspect_ratio: bad variant");
+}
+
+double object_edge_aspect_ratio(const MedialObject& mo, int object_edge_id, AspectVariant v) {
+  if (!mo.face)
+    throw InvalidArgument("object_edge_aspect_ratio: object edge " + std::to_string(object_edge_id) +
+                          ": the medial object has no object face");
+  const ObjectEdge& oe = mo.face->edges[mo.face->edge_index(object_edge_id)];
+  double olen = oe.length(*mo.face);
+  double integral = 0, total = 0, rmax = -kInf, rmin = kInf, rsum = 0;
+  int count = 0;
+  for (const MedialRef& m : mo.medial_of({EntityKind::Edge, object_edge_id})) {
+    if (m.kind != EntityKind::Edge) continue;
+    EdgeCurve c(mo, m.id, "object_edge_aspect_ratio");
+    Fine fine = fine_samples(c);
+    integral += radius_integral(fine);
+    total += c.length();
+    RadiusExtreme lo = edge_extreme(c, +1), hi = edge_extreme(c, -1);
+    rmin = std::min(rmin, lo.radius);
+    rmax = std::max(rmax, hi.radius);
+    rsum += 0.5 * (lo.radius + hi.radius);
+    ++count;
+  }
+  if (count == 0) return 0;
+  double r = 0;
+  switch (v) {
+    case AspectVariant::Average: r = total > 0 ? integral / total : rsum / count; break;
+    case AspectVariant::Maximum: r = rmax; break;
+    case AspectVariant::Minimum: r = rmin; break;
+  }
+  if (!(olen > 0)) return kInf;
+  return r / olen;
+}
+
+Taper taper(const MedialObject& mo, int edge) {
+  EdgeCurve c(mo, edge, "taper");
+  Fine fine = fine_samples(c);
+  Taper t;
+  double r0 = fine.m.front().r, r1 = fine.m.back().r;
+  double hi = std::max(r0, r1);
+  t.end_ratio = hi > 0 ? std::min(r0, r1) / hi : 1.0;
+  t.max_rate = 0;
+  t.max_rate_at = fine.m.front().p;
+  for (std::size_t i = 1; i < fine.size(); ++i) {
+    double ds = fine.s[i] - fine.s[i - 1];
+    if (!(ds > 0)) continue;
+    double rate = std::fabs(fine.m[i].r - fine.m[i - 1].r) / ds;
+    if (rate > t.max_rate) {
+      t.max_rate = rate;
+      t.max_rate_at = (fine.m[i].p + fine.m[i - 1].p) * 0.5;
+    }
+  }
+  return t;
+}
+
+// ------------------------------------------------------------------ traversal
+
+const std::vector<int>& edges_at_vertex(const MedialObject& mo, int vertex) {
+  return vertex_at(mo, vertex, "edges_at_vertex").edges;
+}
+
+int other_end(const MedialObject& mo, int edge, int vertex) {
+  if (edge < 0 || static_cast<std::size_t>(edge) >= mo.edges.size())
+    throw InvalidArgument("other_end: no medial edge " + std::to_string(edge) + " (the medial object has " +
+                          std::to_string(mo.edges.size()) + ")");
+  const MedialEdge& e = mo.edges[edge];
+  if (vertex == e.v0) return e.v1;
+  if (vertex == e.v1) return e.v0;
+  throw InvalidArgument("other_end: medial vertex " + std::to_string(vertex) + " is not an end of medial edge " +
+                        std::to_string(edge) + " (ends " + std::to_string(e.v0) + ", " + std::to_string(e.v1) + ")");
+}
+
+MedialSample point_at_length(const MedialObject& mo, int edge, double s) {
+  EdgeCurve c(mo, edge, "point_at_length");
+  if (std::isnan(s)) throw InvalidArgument("point_at_length: medial edge " + std::to_string(edge) + ": s is NaN");
+  return c.at(std::clamp(s, 0.0, c.length()));
+}
+
+Vec3 tangent(const MedialObject& mo, int edge, double s) {
+  EdgeCurve c(mo, edge, "tangent");
+  const auto& g = c.edge().geometry;
+  if (c.segments() == 0 || !(c.length() > 0))
+    throw InvalidArgument("tangent: medial edge " + std::to_string(edge) + " has zero length");
+  s = std::clamp(std::isnan(s) ? 0.0 : s, 0.0, c.length());
+  std::size_t i = c.segment_of(s);
+  // Skip zero-length segments: forwards first, then backwards.
+  std::size_t j = i;
+  while (j < c.segments() && !(c.cum(j + 1) > c.cum(j))) ++j;
+  if (j == c.segments()) {
+    j = i;
+    while (j > 0 && !(c.cum(j + 1) > c.cum(j))) --j;
+  }
+  return normalized(g[j + 1].p - g[j].p);
+}
+
+Vec3 tangent_at_vertex(const MedialObject& mo, int edge, int vertex) {
+  if (edge < 0 || static_cast<std::size_t>(edge) >= mo.edges.size())
+    throw InvalidArgument("tangent_at_vertex: no medial edge " + std::to_string(edge) + " (the medial object has " +
+                          std::to_string(mo.edges.size()) + ")");
+  const MedialEdge& e = mo.edges[edge];
+  if (vertex == e.v0) return tangent(mo, edge, 0.0);
+  if (vertex == e.v1) return -tangent(mo, edge, edge_length(mo, edge));
+  throw InvalidArgument("tangent_at_vertex: medial vertex " + std::to_string(vertex) +
+                        " is not an end of medial edge " + std::to_string(edge));
+}
+
+std::vector<MedialSample> resample(const MedialObject& mo, int edge, double step) {
+  EdgeCurve c(mo, edge, "resample");
+  if (!(step > 0) || !std::isfinite(step))
+    throw InvalidArgument("resample: medial edge " + std::to_string(edge) + ": step must be positive and finite, got " +
+                          std::to_string(step));
+  double len = c.length();
+  double nd = std::ceil(len / step);
+  if (nd > 1e8)
+    throw InvalidArgument("resample: medial edge " + std::to_string(edge) + ": step " + std::to_string(step) +
+                          " gives too many samples for length " + std::to_string(len));
+  std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(nd));
+  while (len / static_cast<double>(n) > step) ++n;
+  std::vector<MedialSample> out;
+  out.reserve(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) {
+    double s = i == n ? len : len * static_cast<double>(i) / static_cast<double>(n);
+    out.push_back(c.at(s));
+  }
+  return out;
+}
+
+}  // namespace medmesh::toolkit
