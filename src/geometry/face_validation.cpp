@@ -11,13 +11,12 @@
 #include "geometry/face_validation.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <memory_resource>
 #include <set>
 #include <sstream>
 #include <string>
@@ -113,16 +112,24 @@ struct SweepState {
   double x = 0, y = 0;
 };
 
+// What the sweep keeps of a piece: its end points left to right (kept in the tree node itself,
+// so that comparisons do not chase pointers).
+struct Key {
+  Vec2 l, r;
+  int piece = 0;
+  int arc = -1;
+  bool upper = false;
+};
+
 // Vertical order of the pieces crossing the sweep line; ties (pieces through one point) are
 // broken by the slope and then the curvature just to the right of the point.
 struct Order {
-  const std::vector<Piece>* pieces;
   const std::vector<ArcPiece>* arcs;
   const SweepState* at;
 
-  double y_of(const Piece& p) const {
-    Vec2 l = p.left(), r = p.right();
-    double x = at->x;
+  double y_of(const Key& p) const {
+    const Vec2 l = p.l, r = p.r;
+    const double x = at->x;
     if (l.x == r.x) return std::clamp(at->y, l.y, r.y);
     if (x <= l.x) return l.y;
     if (x >= r.x) return r.y;
@@ -132,35 +139,34 @@ struct Order {
     double h = std::sqrt(std::max(0.0, a.r * a.r - dx * dx));
     return p.upper ? a.c.y + h : a.c.y - h;
   }
-  double slope_of(const Piece& p, double y) const {
-    Vec2 l = p.left(), r = p.right();
-    if (p.arc < 0) return l.x == r.x ? kInf : (r.y - l.y) / (r.x - l.x);
+  double slope_of(const Key& p, double y) const {
+    if (p.arc < 0) return p.l.x == p.r.x ? kInf : (p.r.y - p.l.y) / (p.r.x - p.l.x);
     const ArcPiece& a = (*arcs)[p.arc];
     double dx = at->x - a.c.x, dy = y - a.c.y;
     double s = p.upper ? 1.0 : -1.0;
     if (dy == 0 || (dy > 0) != p.upper) return (dx < 0 ? s : -s) * kInf;
     return -dx / dy;
   }
-  double curvature_of(const Piece& p, double y) const {
+  double curvature_of(const Key& p, double y) const {
     if (p.arc < 0) return 0;
     const ArcPiece& a = (*arcs)[p.arc];
     double dy = y - a.c.y;
     if (dy == 0 || (dy > 0) != p.upper) return p.upper ? -kInf : kInf;
     return -a.r * a.r / (dy * dy * dy);
   }
-  bool operator()(int i, int j) const {
-    if (i == j) return false;
-    const Piece& a = (*pieces)[i];
-    const Piece& b = (*pieces)[j];
+  bool operator()(const Key& a, const Key& b) const {
+    if (a.piece == b.piece) return false;
     double ya = y_of(a), yb = y_of(b);
     if (ya != yb) return ya < yb;
     double sa = slope_of(a, ya), sb = slope_of(b, yb);
     if (sa != sb) return sa < sb;
     double ka = curvature_of(a, ya), kb = curvature_of(b, yb);
     if (ka != kb) return ka < kb;
-    return i < j;
+    return a.piece < b.piece;
   }
 };
+
+using Status = std::pmr::set<Key, Order>;
 
 class Checker {
  public:
@@ -180,6 +186,7 @@ class Checker {
   std::vector<ArcPiece> arcs_;
   std::vector<int> loop_pieces_;  // piece count per loop
   std::string containment_error_;
+  int zero_area_loop_ = -1;
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(src_ + ": " + what); }
 
@@ -213,7 +220,8 @@ class Checker {
   std::optional<Vec2> adjacent_overlap(const Piece& a, const Piece& b) const;
   void test_pair(int i, int j);
   [[noreturn]] void report_pair(const Piece& a, const Piece& b, Vec2 where) const;
-  void classify_hole(int piece, std::set<int, Order>::iterator it, const std::set<int, Order>& status);
+  void classify_hole(int piece, Status::iterator it, const Status& status);
+  bool inside_loop(int loop, Vec2 q) const;
 
 };
 
@@ -290,11 +298,31 @@ void Checker::check_entities() {
   }
 }
 
+// A loop of zero area is reported at once when it is flat (all its points on one line, like
+// collinear points); otherwise (a bow tie whose two halves cancel) the sweep reports where it
+// crosses itself, and the zero area is the fallback.
 void Checker::check_areas() {
   for (std::size_t li = 0; li < face_.loops.size(); ++li) {
     double a = face_.loop_area(static_cast<int>(li));
-    if (!std::isfinite(a) || std::fabs(a) <= 1e-12 * diag_ * diag_)
-      fail("loop " + std::to_string(li) + " has zero area");
+    if (std::isfinite(a) && std::fabs(a) > 1e-12 * diag_ * diag_) continue;
+    std::vector<Vec2> pts;
+    bool curved = false;
+    for (int ei : face_.loops[li].edges) {
+      const ObjectEdge& e = face_.edges[ei];
+      pts.push_back(face_.vertices[e.v0].p);
+      pts.insert(pts.end(), e.polyline.begin(), e.polyline.end());
+      curved = curved || e.kind == CurveKind::Arc;
+    }
+    Vec2 p0 = pts.front(), p1 = p0;
+    for (const Vec2& p : pts)
+      if (dist(p, p0) > dist(p1, p0)) p1 = p;
+    bool flat = !curved;
+    double len = dist(p0, p1);
+    for (const Vec2& p : pts)
+      if (flat && len > 0 && std::fabs(cross(p1 - p0, p - p0)) / len > 1e-9 * diag_) flat = false;
+    if (!std::isfinite(a)) fail("loop " + std::to_string(li) + " has a non-finite area (coordinates too large)");
+    if (flat) fail("loop " + std::to_string(li) + " has zero area");
+    if (zero_area_loop_ < 0) zero_area_loop_ = static_cast<int>(li);
   }
 }
 
@@ -302,6 +330,10 @@ void Checker::check_areas() {
 
 void Checker::build_pieces() {
   loop_pieces_.assign(face_.loops.size(), 0);
+  std::size_t estimate = 0;
+  for (const auto& e : face_.edges)
+    estimate += e.kind == CurveKind::Line ? 1 : e.kind == CurveKind::Polyline ? e.polyline.size() : 6;
+  pieces_.reserve(estimate);
   auto add_segment = [&](Vec2 a, Vec2 b, int li, int ei) {
     if (a == b) return;
     Piece p;
@@ -483,7 +515,6 @@ std::optional<Vec2> Checker::adjacent_overlap(const Piece& a, const Piece& b) co
   if (a.arc < 0 && b.arc < 0) return std::nullopt;
   if (a.arc < 0 || b.arc < 0) {
     // Line and circle through P: the second intersection is P + t d with t = -2 d.(P - c) / |d|^2.
-    const Piece& seg = a.arc < 0 ? a : b;
     const Piece& arcp = a.arc < 0 ? b : a;
     const ArcPiece& arc = arcs_[arcp.arc];
     Vec2 far = a.arc < 0 ? a.p0 : b.p1;
@@ -493,7 +524,6 @@ std::optional<Vec2> Checker::adjacent_overlap(const Piece& a, const Piece& b) co
     double t = -2 * dot(d, P - arc.c) / (l * l);
     Vec2 q = P + d * t;
     if (t * l > tol_ && t <= 1 + tol_ / l && in_span(arc, q, tol_ / arc.r)) return q;
-    (void)seg;
     return std::nullopt;
   }
   const ArcPiece& A = arcs_[a.arc];
@@ -554,15 +584,15 @@ void Checker::test_pair(int i, int j) {
 
 // ------------------------------------------------------------------ the sweep
 
-void Checker::classify_hole(int piece, std::set<int, Order>::iterator it, const std::set<int, Order>& status) {
+void Checker::classify_hole(int piece, Status::iterator it, const Status& status) {
   if (!containment_error_.empty()) return;
   const int hole = pieces_[piece].loop;
   // The first piece below the hole's leftmost point that belongs to another loop.
   const Piece* below = nullptr;
   while (it != status.begin()) {
     --it;
-    if (pieces_[*it].loop != hole) {
-      below = &pieces_[*it];
+    if (pieces_[it->piece].loop != hole) {
+      below = &pieces_[it->piece];
       break;
     }
   }
@@ -572,13 +602,14 @@ void Checker::classify_hole(int piece, std::set<int, Order>::iterator it, const 
     containment_error_ = o.str();
     return;
   }
+  // Outer loop counter-clockwise: above a rightward piece is inside. Holes clockwise: above a
+  // leftward piece is inside the hole. A vertical piece (rare in the turned frame) has no
+  // above; then count crossings.
   bool rightward = below->p1.x > below->p0.x;
   if (below->p1.x == below->p0.x) {
-    // A vertical piece right below (rare in the turned frame): decide from its neighbour's side.
-    rightward = below->p1.y < below->p0.y;  // going down: interior (left) side faces +x
+    bool inside = inside_loop(below->loop, pieces_[piece].left());
+    rightward = below->loop == 0 ? inside : !inside;
   }
-  // Outer loop counter-clockwise: above a rightward piece is inside. Holes clockwise: above a
-  // leftward piece is inside the hole.
   if (below->loop == 0) {
     if (!rightward) {
       o << "loop " << hole << " (a hole) lies outside the outer loop";
@@ -588,6 +619,26 @@ void Checker::classify_hole(int piece, std::set<int, Order>::iterator it, const 
     o << "loop " << hole << " (a hole) lies inside loop " << below->loop << " (another hole)";
     containment_error_ = o.str();
   }
+}
+
+// Even-odd test of a point against one loop (a ray towards +x; pieces are y-monotone).
+bool Checker::inside_loop(int loop, Vec2 q) const {
+  bool inside = false;
+  for (const Piece& p : pieces_) {
+    if (p.loop != loop || (p.p0.y > q.y) == (p.p1.y > q.y)) continue;
+    double x;
+    if (p.arc < 0) {
+      x = p.p0.x + (q.y - p.p0.y) * (p.p1.x - p.p0.x) / (p.p1.y - p.p0.y);
+    } else {
+      const ArcPiece& a = arcs_[p.arc];
+      double dy = q.y - a.c.y;
+      double dx = std::sqrt(std::max(0.0, a.r * a.r - dy * dy));
+      double mid = a.a0 + 0.5 * a.sw;
+      x = std::cos(mid) >= 0 ? a.c.x + dx : a.c.x - dx;
+    }
+    if (x > q.x) inside = !inside;
+  }
+  return inside;
 }
 
 void Checker::sweep() {
@@ -611,29 +662,43 @@ void Checker::sweep() {
   });
 
   SweepState at;
-  std::set<int, Order> status(Order{&pieces_, &arcs_, &at});
-  std::vector<std::set<int, Order>::iterator> where(pieces_.size(), status.end());
+  std::pmr::unsynchronized_pool_resource pool;
+  Status status(Order{&arcs_, &at}, &pool);
+  std::vector<Status::iterator> where(pieces_.size(), status.end());
   std::vector<char> seen(face_.loops.size(), 0);
   for (const Event& ev : events) {
     at.x = ev.x;
     at.y = ev.y;
     if (ev.type == 0) {
-      auto it = status.insert(ev.piece).first;
+      const Piece& p = pieces_[ev.piece];
+      const Key key{p.left(), p.right(), ev.piece, p.arc, p.upper};
+      // The loop neighbour sharing the left end point is, in a valid face, right next to the new
+      // piece: when it is in the tree, it is a hint that makes the insertion O(1).
+      const int m = loop_pieces_[p.loop];
+      const int shared = key.l == p.p0 ? (p.seq == 0 ? ev.piece + m - 1 : ev.piece - 1)
+                                       : (p.seq == m - 1 ? ev.piece - (m - 1) : ev.piece + 1);
+      Status::iterator it;
+      if (m > 1 && where[shared] != status.end()) {
+        auto hint = where[shared];
+        it = status.key_comp()(key, *hint) ? status.insert(hint, key) : status.insert(std::next(hint), key);
+      } else {
+        it = status.insert(key).first;
+      }
       where[ev.piece] = it;
-      if (it != status.begin()) test_pair(*std::prev(it), ev.piece);
-      if (std::next(it) != status.end()) test_pair(ev.piece, *std::next(it));
-      int loop = pieces_[ev.piece].loop;
-      if (!seen[loop]) {
-        seen[loop] = 1;
-        if (loop > 0) classify_hole(ev.piece, it, status);
+      if (it != status.begin()) test_pair(std::prev(it)->piece, ev.piece);
+      if (std::next(it) != status.end()) test_pair(ev.piece, std::next(it)->piece);
+      if (!seen[p.loop]) {
+        seen[p.loop] = 1;
+        if (p.loop > 0) classify_hole(ev.piece, it, status);
       }
     } else {
       auto it = where[ev.piece];
       auto next = std::next(it);
       bool has_prev = it != status.begin();
-      int prev = has_prev ? *std::prev(it) : -1;
+      int prev = has_prev ? std::prev(it)->piece : -1;
       status.erase(it);
-      if (has_prev && next != status.end()) test_pair(prev, *next);
+      where[ev.piece] = status.end();
+      if (has_prev && next != status.end()) test_pair(prev, next->piece);
     }
   }
 }
@@ -655,36 +720,38 @@ void Checker::check_close_nodes() {
   }
   auto key_less = [](const Node& a, const Node& b) { return a.kx != b.kx ? a.kx < b.kx : a.ky < b.ky; };
   std::sort(nodes.begin(), nodes.end(), key_less);
-  for (const Node& n : nodes) {
+  auto check = [&](const Node& n, const Node& m) {
     const Piece& a = pieces_[n.piece];
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        Node probe{n.kx + dx, n.ky + dy, 0};
-        auto range = std::equal_range(nodes.begin(), nodes.end(), probe, key_less);
-        for (auto it = range.first; it != range.second; ++it) {
-          if (it->piece <= n.piece) continue;
-          const Piece& b = pieces_[it->piece];
-          if (dist(a.p0, b.p0) > tol_) continue;
-          if (a.loop == b.loop) {
-            int m = loop_pieces_[a.loop];
-            int d = std::abs(a.seq - b.seq);
-            if (d <= 1 || d == m - 1) continue;
-          }
-          report_pair(a, b, a.p0);
-        }
-      }
+    const Piece& b = pieces_[m.piece];
+    if (dist(a.p0, b.p0) > tol_) return;
+    if (a.loop == b.loop) {
+      int count = loop_pieces_[a.loop];
+      int d = std::abs(a.seq - b.seq);
+      if (d <= 1 || d == count - 1) return;
     }
+    report_pair(a, b, a.p0);
+  };
+  // Cells (kx, ky) and (kx, ky + 1) follow in the sorted order; cells (kx + 1, ky - 1..ky + 1)
+  // are found by a second cursor that only moves forward.
+  std::size_t cursor = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const Node& n = nodes[i];
+    for (std::size_t j = i + 1; j < nodes.size() && nodes[j].kx == n.kx && nodes[j].ky <= n.ky + 1; ++j)
+      check(n, nodes[j]);
+    Node from{n.kx + 1, n.ky - 1, 0};
+    while (cursor < nodes.size() && key_less(nodes[cursor], from)) ++cursor;
+    for (std::size_t j = cursor; j < nodes.size() && nodes[j].kx == n.kx + 1 && nodes[j].ky <= n.ky + 1; ++j)
+      check(n, nodes[j]);
   }
 }
 
 void Checker::run() {
-  auto T = [](const char* w) { static auto last = std::chrono::steady_clock::now(); auto now = std::chrono::steady_clock::now(); fprintf(stderr, "%s %.3f\n", w, std::chrono::duration<double>(now-last).count()); last = now; };
-  T("start");
-  check_entities(); T("entities");
-  check_areas(); T("areas");
-  build_pieces(); T("pieces");
-  sweep(); T("sweep");
-  check_close_nodes(); T("nodes");
+  check_entities();
+  check_areas();
+  build_pieces();
+  sweep();
+  check_close_nodes();
+  if (zero_area_loop_ >= 0) fail("loop " + std::to_string(zero_area_loop_) + " has zero area");
   if (!containment_error_.empty()) fail(containment_error_);
 }
 

@@ -23,6 +23,8 @@ bool is_cad_file(const std::string& path);
 /// (origin and axes reported in `frame` if not null: origin, u axis, v axis, 3 x 3 values).
 /// Object ids are the Gmsh tags after occ.importShapes + synchronize: edges are curve tags,
 /// vertices point tags. Lines and circles stay exact; other curves become polylines.
+/// Gmsh is initialised if needed (silently: General.Terminal = 0) and its current model is
+/// replaced by the file's, which stays loaded afterwards (callers may query it with Gmsh).
 /// \throw InputError if the file is missing/unreadable/not CAD, the tag does not exist,
 ///        or the face is not planar; and every failure of validate_face.
 Face read_cad_face(const std::string& path, int face_tag, const CadFaceOptions& options = {},
