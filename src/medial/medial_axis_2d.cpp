@@ -79,6 +79,8 @@ struct CellInfo {
   int site = -1;        // the Site this cell comes from
   bool at_start = true; // for a point cell: site.a (true) or site.b (false)
   ObjectRef entity;     // the object entity
+  int edge = -1;        // index into face.edges when `entity` is an edge
+  int joint = -1;       // a point cell at a smooth object vertex (mapped to an adjacent edge)
   Vec2 point;           // for a point cell: its position
 };
 
@@ -149,15 +151,44 @@ Vec2 dist_gradient(const Residual& s, Vec2 p, const Face& face) {
   return {};
 }
 
+// The residual of an object entity itself (no cell): lines by their supporting line.
+Residual residual_of_entity(const Face& face, ObjectRef ent) {
+  Residual r;
+  r.entity = ent;
+  if (ent.kind == EntityKind::Vertex) {
+    r.kind = Residual::Point;
+    r.q = face.vertices[face.vertex_index(ent.id)].p;
+    return r;
+  }
+  int ei = face.edge_index(ent.id);
+  const ObjectEdge& e = face.edges[ei];
+  if (e.kind == CurveKind::Arc) {
+    r.kind = Residual::Circle;
+    r.c = e.center;
+    r.R = e.radius;
+    r.sign = e.sweep > 0 ? 1.0 : -1.0;
+  } else if (e.kind == CurveKind::Polyline) {
+    r.kind = Residual::Polyline;
+    r.edge = ei;
+  } else {
+    Vec2 a = face.vertices[e.v0].p, b = face.vertices[e.v1].p;
+    r.kind = Residual::Line;
+    r.a = a;
+    r.n = perp(normalized(b - a));
+  }
+  return r;
+}
+
 Residual residual_of(const Context& ctx, const CellInfo& cell) {
   Residual r;
   r.entity = cell.entity;
-  const ObjectEdge* e = cell.entity.kind == EntityKind::Edge ? &ctx.face.edges[ctx.sites[cell.site].edge] : nullptr;
+  const ObjectEdge* e = cell.entity.kind == EntityKind::Edge ? &ctx.face.edges[cell.edge] : nullptr;
   if (!e) {
     r.kind = Residual::Point;
     r.q = cell.point;
     return r;
   }
+  if (e->kind == CurveKind::Line && (cell.joint >= 0 || !cell.is_segment)) return residual_of_entity(ctx.face, cell.entity);
   if (e->kind == CurveKind::Arc) {
     r.kind = Residual::Circle;
     r.c = e->center;
@@ -167,7 +198,7 @@ Residual residual_of(const Context& ctx, const CellInfo& cell) {
   }
   if (e->kind == CurveKind::Polyline) {
     r.kind = Residual::Polyline;
-    r.edge = ctx.sites[cell.site].edge;
+    r.edge = cell.edge;
     return r;
   }
   // A line edge: its segment cell (point cells of a line are object vertices, handled above).
@@ -254,7 +285,8 @@ bool project_on_bisector(const Face& face, ObjectRef A, ObjectRef B, Vec2& p, Ve
   if (f0 == 0) return true;
   double lo = 0, hi = 0, flo = f0, fhi = f0;
   bool found = false;
-  for (double scale = w; scale <= 64 * w && !found; scale *= 4) {
+  // Nearest root first: the bisector may have other branches farther away.
+  for (double scale = w / 256; scale <= w * 1.0001 && !found; scale *= 4) {
     for (double s : {scale, -scale}) {
       double fs = f(s);
       if ((fs > 0) != (f0 > 0)) {
@@ -277,51 +309,28 @@ bool project_on_bisector(const Face& face, ObjectRef A, ObjectRef B, Vec2& p, Ve
   return true;
 }
 
-// If the node touches a smooth object vertex J and exactly one entity X that does not meet J,
-// solves dist_X(J + nJ r) = r for r by Newton's method (nJ the inward normal at J).
-bool solve_on_joint_normal(const Face& face, const Context& ctx, Node& n, const std::vector<Residual>& res) {
-  const Residual* joint = nullptr;
-  for (const auto& r : res) {
-    if (r.entity.kind != EntityKind::Vertex) continue;
-    if (std::fabs(face.interior_angle(r.entity.id) - M_PI) < 1e-6) joint = &r;
-  }
-  if (!joint) return false;
-  std::vector<int> at_joint = face.edges_at_vertex(joint->entity.id);
-  const Residual* other = nullptr;
-  int others = 0;
-  for (const auto& r : res) {
-    if (&r == joint) continue;
-    if (r.entity.kind == EntityKind::Edge &&
-        std::find(at_joint.begin(), at_joint.end(), r.entity.id) != at_joint.end())
-      continue;
-    // Two arcs of one circle are one equation.
-    if (other && other->kind == Residual::Circle && r.kind == Residual::Circle &&
-        dist(other->c, r.c) <= 1e-12 * ctx.diag && std::fabs(other->R - r.R) <= 1e-12 * ctx.diag &&
-        other->sign == r.sign)
-      continue;
-    other = &r;
-    ++others;
-  }
-  if (others != 1) return false;
-  int vi = face.vertex_index(joint->entity.id);
-  std::vector<int> around = face.edges_at_vertex(joint->entity.id);
-  const ObjectEdge* out = nullptr;
-  for (int id : around)
-    if (face.edges[face.edge_index(id)].v0 == vi) out = &face.edges[face.edge_index(id)];
-  if (!out) return false;
-  Vec2 J = face.vertices[vi].p, nJ = perp(out->tangent_at(face, 0.0));
-  double r = std::max(dist(n.p, J), 1e-300);
-  const double eps = 1e-7 * std::max(r, 1e-12 * ctx.diag);
+// The centre of a disc touching the smooth object vertex J (index vi) and entity X lies on J's
+// normal, p = J + nJ r: solves dist_X(J + nJ r) = r for r by Newton's method, starting from the
+// estimate `n`. This 1D problem is well conditioned where the 2D one is not (the disc at J is
+// tangent to both curves meeting there).
+bool solve_on_joint_normal(const Face& face, double diag, int vi, const Residual& X, Node& n) {
+  int out = -1;
+  for (int id : face.edges_at_vertex(face.vertices[vi].id))
+    if (face.edges[face.edge_index(id)].v0 == vi) out = face.edge_index(id);
+  if (out < 0) return false;
+  Vec2 J = face.vertices[vi].p, nJ = perp(face.edges[out].tangent_at(face, 0.0));
+  double r = std::max(dist(n.p, J), 1e-12 * diag);
   for (int it = 0; it < 50; ++it) {
-    double g = signed_dist(*other, J + nJ * r, face) - r;
-    double g2 = signed_dist(*other, J + nJ * (r + eps), face) - (r + eps);
+    double eps = 1e-7 * std::max(r, 1e-9 * diag);
+    double g = signed_dist(X, J + nJ * r, face) - r;
+    double g2 = signed_dist(X, J + nJ * (r + eps), face) - (r + eps);
     double dg = (g2 - g) / eps;
-    if (dg == 0) return false;
+    if (dg == 0 || !std::isfinite(dg)) return false;
     double step = g / dg;
     r -= step;
-    if (std::fabs(step) <= 1e-15 * std::max(r, ctx.diag)) break;
+    if (std::fabs(step) <= 1e-15 * diag) break;
   }
-  if (!(r > 0) || dist(J + nJ * r, n.p) > 0.2 * r + 1e-6 * ctx.diag) return false;
+  if (!(r > 0) || dist(J + nJ * r, n.p) > 0.2 * r + 1e-6 * diag) return false;
   n.p = J + nJ * r;
   n.r = r;
   return true;
@@ -434,6 +443,11 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   t0 = Clock::now();
   progress("extract", 0);
   ctx.cells.resize(vd.num_cells());
+  std::vector<signed char> smooth(face.vertices.size(), -1);
+  auto is_smooth_vertex = [&](int vi) {
+    if (smooth[vi] < 0) smooth[vi] = std::fabs(face.interior_angle(face.vertices[vi].id) - M_PI) < 1e-6 ? 1 : 0;
+    return smooth[vi] == 1;
+  };
   {
     std::size_t ci = 0;
     for (auto it = vd.cells().begin(); it != vd.cells().end(); ++it, ++ci) {
@@ -443,14 +457,25 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       c.site = site;
       if (it->contains_segment()) {
         c.is_segment = true;
+        c.edge = s.edge;
         c.entity = {EntityKind::Edge, face.edges[s.edge].id};
       } else {
         c.at_start = it->source_category() == boost::polygon::SOURCE_CATEGORY_SEGMENT_START_POINT;
         c.point = c.at_start ? s.a : s.b;
         int v = c.at_start ? s.vertex_a : s.vertex_b;
-        // Snapped chord dropped next to the vertex: the point still is the vertex if it snaps there.
-        c.entity = v >= 0 ? ObjectRef{EntityKind::Vertex, face.vertices[v].id}
-                          : ObjectRef{EntityKind::Edge, face.edges[s.edge].id};
+        if (v >= 0 && is_smooth_vertex(v)) {
+          // A smooth joint (tangent or collinear): the points closest to it are on its normal,
+          // where they are also closest to the edge arriving there. Mapping it to that edge keeps
+          // the medial edges whole; the vertex where the label changes is fixed afterwards.
+          c.joint = v;
+          c.edge = c.at_start ? ctx.sites[s.prev].edge : s.edge;
+          c.entity = {EntityKind::Edge, face.edges[c.edge].id};
+        } else if (v >= 0) {
+          c.entity = {EntityKind::Vertex, face.vertices[v].id};
+        } else {
+          c.edge = s.edge;
+          c.entity = {EntityKind::Edge, face.edges[s.edge].id};
+        }
       }
     }
   }
@@ -470,6 +495,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   };
 
   std::vector<int> node_of_vertex(vd.num_vertices(), -1);
+  std::vector<std::pair<int, int>> degenerate;  // node pairs to merge
   std::vector<Node> nodes;
   std::vector<Piece> pieces;
   auto node_for = [&](const VD::vertex_type* v) {
@@ -500,10 +526,22 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     const CellInfo& judge = a.is_segment ? a : b.is_segment ? b : a;
     if (!inside_of_cell(judge, mid)) continue;
     int n0 = node_for(e.vertex0()), n1 = node_for(e.vertex1());  // kept even if the piece is not
+    // A vertex and an edge ending at it: the edge's closest point is the vertex itself, so the
+    // disc touches once (Boost flags this as secondary only when the edge is one segment).
+    if (a.entity.kind != b.entity.kind) {
+      const CellInfo& pv = a.entity.kind == EntityKind::Vertex ? a : b;
+      const CellInfo& pe = a.entity.kind == EntityKind::Vertex ? b : a;
+      const ObjectEdge& oe = face.edges[pe.edge];
+      int vi = face.vertex_index(pv.entity.id);
+      if (oe.v0 == vi || oe.v1 == vi) {
+        degenerate.push_back({n0, n1});  // collapses: its ends are one point of the exact axis
+        continue;
+      }
+    }
     if (a.entity == b.entity) {
       // Two pieces of the same object edge: a line never bisects itself; an arc only at its
       // centre (handled as a vertex); a polyline may fold back on itself far along the curve.
-      const ObjectEdge& oe = face.edges[ctx.sites[a.site].edge];
+      const ObjectEdge& oe = face.edges[a.edge];
       if (oe.kind != CurveKind::Polyline) continue;
       if (std::abs(ctx.sites[a.site].chord - ctx.sites[b.site].chord) <= 2) continue;
     }
@@ -518,10 +556,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   }
   st.seconds_extract = seconds_since(t0);
 
-  // ---------------------------------------------------------------- 4. contract smooth joints
-  // At an object vertex where the boundary is smooth (a tangent joint, a collinear point) the
-  // set of points whose closest boundary point is that vertex is a segment of its normal: every
-  // piece defined by such a vertex collapses to one node of the exact medial axis.
+  // ---------------------------------------------------------------- 4. node groups
   std::vector<int> parent(nodes.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto unite = [&](int a, int b) {
@@ -529,20 +564,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     b = find_root(parent, b);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   };
-  {
-    std::vector<signed char> smooth(face.vertices.size(), -1);
-    auto is_smooth = [&](ObjectRef r) {
-      if (r.kind != EntityKind::Vertex) return false;
-      int vi = face.vertex_index(r.id);
-      if (smooth[vi] < 0) smooth[vi] = std::fabs(face.interior_angle(r.id) - M_PI) < 1e-6 ? 1 : 0;
-      return smooth[vi] == 1;
-    };
-    for (Piece& pc : pieces)
-      if (is_smooth(pc.e0) || is_smooth(pc.e1)) {
-        unite(pc.n0, pc.n1);
-        pc.alive = false;
-      }
-  }
+  for (auto [a, b] : degenerate) unite(a, b);
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     int root = find_root(parent, static_cast<int>(i));
     if (root != static_cast<int>(i))
@@ -578,19 +600,39 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       priority[ni] = 3;
       continue;
     }
-    // A disc touching one arc at two far apart chords touches its whole circle: the centre.
+    // A disc touching one circle (one or several arcs of it) at two far apart places touches
+    // the whole circle: its centre.
     bool snapped = false;
     for (std::size_t i = 0; i < n.cells.size() && !snapped; ++i) {
+      const CellInfo& a = ctx.cells[n.cells[i]];
+      if (a.entity.kind != EntityKind::Edge || face.edges[a.edge].kind != CurveKind::Arc) continue;
+      const ObjectEdge& ea = face.edges[a.edge];
+      if (ea.sweep <= 0) continue;
       for (std::size_t j = i + 1; j < n.cells.size() && !snapped; ++j) {
-        const CellInfo &a = ctx.cells[n.cells[i]], &b = ctx.cells[n.cells[j]];
-        if (a.entity != b.entity || a.entity.kind != EntityKind::Edge) continue;
-        const ObjectEdge& oe = face.edges[ctx.sites[a.site].edge];
-        if (oe.kind != CurveKind::Arc) continue;
-        int ka = ctx.sites[a.site].chord * 2 + (a.is_segment ? 1 : (a.at_start ? 0 : 2));
-        int kb = ctx.sites[b.site].chord * 2 + (b.is_segment ? 1 : (b.at_start ? 0 : 2));
-        if (std::abs(ka - kb) > 4 && oe.sweep > 0) {
-          n.p = oe.center;
-          n.r = oe.radius;
+        const CellInfo& b = ctx.cells[n.cells[j]];
+        if (b.entity.kind != EntityKind::Edge || face.edges[b.edge].kind != CurveKind::Arc) continue;
+        const ObjectEdge& eb = face.edges[b.edge];
+        if (eb.sweep <= 0 || dist(ea.center, eb.center) > 1e-12 * diag || std::fabs(ea.radius - eb.radius) > 1e-12 * diag)
+          continue;
+        auto where = [&](const CellInfo& c) {
+          const Site& st = ctx.sites[c.site];
+          Vec2 q = c.is_segment ? (st.a + st.b) * 0.5 : c.point;
+          return std::atan2(q.y - ea.center.y, q.x - ea.center.x);
+        };
+        double d = std::fabs(std::remainder(where(a) - where(b), 2 * M_PI));
+        // The centre is the node only if every other entity it touches is at distance R there.
+        bool others_agree = d > 2.5 * chord_angle;
+        for (std::size_t k = 0; k < n.cells.size() && others_agree; ++k) {
+          const CellInfo& c = ctx.cells[n.cells[k]];
+          bool on_circle = c.entity.kind == EntityKind::Edge && face.edges[c.edge].kind == CurveKind::Arc &&
+                           dist(face.edges[c.edge].center, ea.center) <= 1e-12 * diag &&
+                           std::fabs(face.edges[c.edge].radius - ea.radius) <= 1e-12 * diag;
+          if (!on_circle && std::fabs(face.closest(c.entity, ea.center).distance - ea.radius) > 1e-9 * diag)
+            others_agree = false;
+        }
+        if (others_agree) {
+          n.p = ea.center;
+          n.r = ea.radius;
           n.arc_centre = true;
           snapped = true;
         }
@@ -606,13 +648,6 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       bool dup = false;
       for (const auto& o : res) dup = dup || o.entity == r.entity;
       if (!dup) res.push_back(r);
-    }
-    // Touching a smooth joint J: the centre is on J's normal, p = J + nJ r, and one other
-    // entity X fixes r. This 1D problem is well conditioned where the 2D one is not (the disc
-    // around J is tangent to the joint's curves).
-    if (solve_on_joint_normal(face, ctx, n, res)) {
-      priority[ni] = 1;
-      continue;
     }
     Vec2 p = n.p;
     double r = 0;
@@ -632,7 +667,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         priority[ni] = 1;
       } else {  // keep the Voronoi estimate; radius = distance to the nearest of its entities
         r = INFINITY;
-        for (const auto& s : res) r = std::min(r, std::fabs(signed_dist(s, p, face)));
+        for (const auto& s : res) r = std::min(r, face.closest(s.entity, p).distance);
       }
     }
     n.p = p;
@@ -659,6 +694,38 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
             if (dist(nodes[i].p, nodes[j].p) <= merge_tol) unite(static_cast<int>(i), j);
         }
       grid[key(ix, iy)].push_back(static_cast<int>(i));
+    }
+  }
+  // Near the centre of a circle touched all round, the chords leave a cluster of nodes of size
+  // about R * chord sagitta: every node there whose cells are all on that circle joins the centre.
+  {
+    struct Centre { Vec2 c; double R; int node; };
+    std::vector<Centre> centres;
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i].arc_centre && find_root(parent, static_cast<int>(i)) == static_cast<int>(i))
+        centres.push_back({nodes[i].p, nodes[i].r, static_cast<int>(i)});
+    if (!centres.empty()) {
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        if (nodes[i].cells.empty()) continue;
+        const CellInfo& c0 = ctx.cells[nodes[i].cells[0]];
+        if (c0.entity.kind != EntityKind::Edge || face.edges[c0.edge].kind != CurveKind::Arc) continue;
+        const ObjectEdge& e0 = face.edges[c0.edge];
+        bool one_circle = true;  // every cell an arc of this circle or a point on it
+        for (int ci : nodes[i].cells) {
+          const CellInfo& c = ctx.cells[ci];
+          if (c.entity.kind == EntityKind::Vertex) {
+            one_circle = one_circle && std::fabs(dist(c.point, e0.center) - e0.radius) <= 1e-12 * diag;
+            continue;
+          }
+          one_circle = one_circle && face.edges[c.edge].kind == CurveKind::Arc &&
+                       dist(face.edges[c.edge].center, e0.center) <= 1e-12 * diag &&
+                       std::fabs(face.edges[c.edge].radius - e0.radius) <= 1e-12 * diag;
+        }
+        if (!one_circle) continue;
+        for (const Centre& ce : centres)
+          if (dist(ce.c, e0.center) <= 1e-12 * diag && dist(nodes[i].p, ce.c) <= 4 * ce.R * chord_sag + merge_tol)
+            unite(static_cast<int>(i), ce.node);
+      }
     }
   }
   // The survivor takes the most exact position of its group.
@@ -724,6 +791,66 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     const Piece &a = pieces[np[0]], &b = pieces[np[1]];
     return np[0] != np[1] && a.e0 == b.e0 && a.e1 == b.e1;
   };
+  // Where a medial edge passes a smooth joint J of its other side, its label changes from
+  // (A, X) to (B, X) at a vertex on J's normal: place it exactly there.
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    const auto& np = node_pieces[n];
+    if (np.size() != 2 || is_through(static_cast<int>(n)) || nodes[n].arc_centre) continue;
+    const Piece &p = pieces[np[0]], &q = pieces[np[1]];
+    ObjectRef X, A, B;
+    if (p.e0 == q.e0) { X = p.e0; A = p.e1; B = q.e1; }
+    else if (p.e0 == q.e1) { X = p.e0; A = p.e1; B = q.e0; }
+    else if (p.e1 == q.e0) { X = p.e1; A = p.e0; B = q.e1; }
+    else if (p.e1 == q.e1) { X = p.e1; A = p.e0; B = q.e0; }
+    else continue;
+    if (A.kind != EntityKind::Edge || B.kind != EntityKind::Edge) continue;
+    const ObjectEdge &ea = face.edges[face.edge_index(A.id)], &eb = face.edges[face.edge_index(B.id)];
+    // The shared smooth vertex nearest to the node (two arcs of a circle share both ends).
+    int J = -1;
+    for (int cand : {ea.v1 == eb.v0 ? ea.v1 : -1, ea.v0 == eb.v1 ? ea.v0 : -1})
+      if (cand >= 0 && is_smooth_vertex(cand) &&
+          (J < 0 || dist(face.vertices[cand].p, nodes[n].p) < dist(face.vertices[J].p, nodes[n].p)))
+        J = cand;
+    if (J < 0) continue;
+    // Accept the exact position only if its disc is empty: near a third entity the chords can
+    // order the vertices differently from the exact axis, and then the estimate is better.
+    Node moved = nodes[n];
+    if (solve_on_joint_normal(face, diag, J, residual_of_entity(face, X), moved) &&
+        face.closest_boundary(moved.p).distance >= moved.r - 1e-9 * diag)
+      nodes[n] = moved;
+  }
+
+  // Pieces whose ends now coincide (two joints on one normal) collapse.
+  {
+    bool any = false;
+    for (Piece& pc : pieces)
+      if (pc.alive && dist(nodes[pc.n0].p, nodes[pc.n1].p) <= merge_tol) {
+        unite(pc.n0, pc.n1);
+        pc.alive = false;
+        any = true;
+      }
+    if (any) {
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        int root = find_root(parent, static_cast<int>(i));
+        if (root == static_cast<int>(i) || nodes[i].merged != static_cast<int>(i)) continue;
+        nodes[i].merged = root;
+        nodes[root].cells.insert(nodes[root].cells.end(), nodes[i].cells.begin(), nodes[i].cells.end());
+        if (nodes[i].arc_centre) nodes[root].arc_centre = true;
+      }
+      for (Node& n : nodes) n.merged = find_root(parent, n.merged);
+      for (Piece& pc : pieces) {
+        pc.n0 = nodes[pc.n0].merged;
+        pc.n1 = nodes[pc.n1].merged;
+        if (pc.n0 == pc.n1) pc.alive = false;
+      }
+      for (auto& np : node_pieces) np.clear();
+      for (std::size_t i = 0; i < pieces.size(); ++i) {
+        if (!pieces[i].alive) continue;
+        node_pieces[pieces[i].n0].push_back(static_cast<int>(i));
+        node_pieces[pieces[i].n1].push_back(static_cast<int>(i));
+      }
+    }
+  }
   MedialObject mo;
   mo.dimension = 2;
   mo.face = face_ptr;
@@ -837,7 +964,10 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         Vec2 d = perp(normalized(tangent));
         if (norm2(d) == 0) return q;
         Vec2 r = q;
-        if (project_on_bisector(face, ch.e0, ch.e1, r, d, w)) return r;
+        // The chords put the Voronoi path within a small fraction of the radius of the exact
+        // curve: search no farther.
+        double reach = std::min(w, 0.2 * face.closest(ch.e0, q).distance + 1e-9 * diag);
+        if (project_on_bisector(face, ch.e0, ch.e1, r, d, reach)) return r;
         return q;
       };
       std::vector<Vec2> pts{path.front()};
@@ -892,7 +1022,16 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     std::vector<ObjectRef> ents;
     for (int ei : v.edges)
       for (const ObjectRef& r : mo.edges[ei].defining) ents.push_back(r);
-    for (int ci : nodes[n].cells) ents.push_back(ctx.cells[ci].entity);
+    for (int ci : nodes[n].cells) {
+      ents.push_back(ctx.cells[ci].entity);
+      if (ctx.cells[ci].joint >= 0) ents.push_back({EntityKind::Vertex, face.vertices[ctx.cells[ci].joint].id});
+    }
+    for (std::size_t k = 0, m = ents.size(); k < m; ++k)  // the ends of touched edges (joints)
+      if (ents[k].kind == EntityKind::Edge) {
+        const ObjectEdge& oe = face.edges[face.edge_index(ents[k].id)];
+        ents.push_back({EntityKind::Vertex, face.vertices[oe.v0].id});
+        ents.push_back({EntityKind::Vertex, face.vertices[oe.v1].id});
+      }
     std::sort(ents.begin(), ents.end());
     ents.erase(std::unique(ents.begin(), ents.end()), ents.end());
     Vec2 p = v.point.xy();
