@@ -1,0 +1,35 @@
+// The subcommands of the `medmesh` command and the helpers they share. Only src/cli prints or
+// exits: library code throws the typed errors of core/errors.hpp and main.cpp maps them to
+// exit codes (0 ok, 1 internal, 2 usage, 3 bad input).
+#pragma once
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "geometry/face.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace medmesh::cli {
+
+/// Adds `medmesh medial FACE ...` to `app` (cmd_medial.cpp).
+void register_medial(CLI::App& app);
+/// Adds `medmesh inspect FACE ...` to `app` (cmd_inspect.cpp).
+void register_inspect(CLI::App& app);
+
+/// Prints "medmesh: warning: <message>" on stderr (one line).
+void print_warning(const std::string& message);
+
+/// Reads the input face: a JSON face file, or planar face `face_tag` of a CAD file.
+/// Reading warnings are printed unless `quiet`.
+/// \throw InputError for a missing file, a CAD file without a tag (the message lists the planar
+///        face tags), and every reader failure.
+FacePtr load_face(const std::string& path, std::optional<int> face_tag, bool quiet);
+
+/// A progress callback for compute_medial_axis_2d: prints "medmesh: <stage> ..." on stderr once
+/// per stage that has been running for over a second; an empty function when `quiet`.
+std::function<void(const std::string&, double)> progress_printer(bool quiet);
+
+}  // namespace medmesh::cli
