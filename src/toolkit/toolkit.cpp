@@ -240,7 +240,19 @@ Fine fine_samples(const EdgeCurve& c) {
     out.m.push_back(c.at(0));
     return out;
   }
-  int sub = static_cast<int>(std::ceil(256.0 / static_cast<double>(nseg)));
+  // How finely to look depends on how the radius can vary: linear along a line-line bisector
+  // (the ends suffice), unimodal along point-point and point-line bisectors, anything along
+  // conics and sampled curves.
+  const MedialEdge& me = c.edge();
+  double target = 256.0;
+  if (me.kind == BisectorKind::Line) {
+    bool line_line = me.defining.size() == 2 && me.defining[0].kind == EntityKind::Edge &&
+                     me.defining[1].kind == EntityKind::Edge;
+    target = line_line ? 2.0 : 128.0;
+  } else if (me.kind == BisectorKind::Parabola) {
+    target = 64.0;
+  }
+  int sub = static_cast<int>(std::ceil(target / static_cast<double>(nseg)));
   sub = std::clamp(sub + (sub % 2), 2, 256);
   out.s.reserve(nseg * sub + 1);
   out.m.reserve(nseg * sub + 1);
