@@ -22,7 +22,8 @@ inline constexpr Vec2 operator*(double s, Vec2 v) { return v * s; }
 inline constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 /// z component of the 3D cross product (positive when b is counter-clockwise of a).
 inline constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+// sqrt rather than hypot: several times faster, and coordinates here never approach overflow.
+inline double norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 inline constexpr double norm2(Vec2 a) { return a.x * a.x + a.y * a.y; }
 inline double dist(Vec2 a, Vec2 b) { return norm(a - b); }
 inline Vec2 normalized(Vec2 a) { double n = norm(a); return n > 0 ? a / n : Vec2{}; }

@@ -245,12 +245,15 @@ void Face::normalise() {
 }
 
 int Face::vertex_index(int id) const {
+  // JSON faces number their entities 0..n-1 in storage order: no hashing needed.
+  if (id >= 0 && id < static_cast<int>(vertices.size()) && vertices[id].id == id) return id;
   auto it = vertex_index_.find(id);
   if (it == vertex_index_.end()) throw InvalidArgument("no object vertex with id " + std::to_string(id));
   return it->second;
 }
 
 int Face::edge_index(int id) const {
+  if (id >= 0 && id < static_cast<int>(edges.size()) && edges[id].id == id) return id;
   auto it = edge_index_.find(id);
   if (it == edge_index_.end()) throw InvalidArgument("no object edge with id " + std::to_string(id));
   return it->second;

@@ -678,23 +678,16 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // ---------------------------------------------------------------- 6. merge coincident nodes
   const double merge_tol = 1e-9 * diag;
   {
-    // Spatial hash with cells of size merge_tol; compare with the 9 neighbouring cells.
-    std::unordered_map<long long, std::vector<int>> grid;
-    grid.reserve(nodes.size() * 2);
-    auto key = [&](long long ix, long long iy) { return ix * 73856093LL ^ iy * 19349663LL; };
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      if (find_root(parent, static_cast<int>(i)) != static_cast<int>(i)) continue;
-      long long ix = static_cast<long long>(std::floor((nodes[i].p.x - box.lo.x) / merge_tol));
-      long long iy = static_cast<long long>(std::floor((nodes[i].p.y - box.lo.y) / merge_tol));
-      for (long long dx = -1; dx <= 1; ++dx)
-        for (long long dy = -1; dy <= 1; ++dy) {
-          auto it = grid.find(key(ix + dx, iy + dy));
-          if (it == grid.end()) continue;
-          for (int j : it->second)
-            if (dist(nodes[i].p, nodes[j].p) <= merge_tol) unite(static_cast<int>(i), j);
-        }
-      grid[key(ix, iy)].push_back(static_cast<int>(i));
-    }
+    // Sort the group representatives by x and compare each with the following ones within
+    // merge_tol in x: merges are rare and the window tiny, so this is O(n log n).
+    std::vector<int> order;
+    order.reserve(nodes.size());
+    for (std::size_t i = 0; i < nodes.size(); ++i)
+      if (find_root(parent, static_cast<int>(i)) == static_cast<int>(i)) order.push_back(static_cast<int>(i));
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return nodes[a].p.x < nodes[b].p.x; });
+    for (std::size_t i = 0; i < order.size(); ++i)
+      for (std::size_t j = i + 1; j < order.size() && nodes[order[j]].p.x - nodes[order[i]].p.x <= merge_tol; ++j)
+        if (dist(nodes[order[i]].p, nodes[order[j]].p) <= merge_tol) unite(order[i], order[j]);
   }
   // Near the centre of a circle touched all round, the chords leave a cluster of nodes of size
   // about R * chord sagitta: every node there whose cells are all on that circle joins the centre.
@@ -765,8 +758,25 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     if (r_out) *r_out = 0.5 * (ta.distance + tb.distance);
     return dist(ta.point, tb.point);
   };
+  // Two entities of a valid face meet only at shared vertices, so only pieces between entities
+  // sharing a vertex can have coincident touching points: test just those.
+  auto share_vertex = [&](ObjectRef x, ObjectRef y) {
+    auto ends = [&](ObjectRef r, int out[2]) {
+      if (r.kind == EntityKind::Vertex) {
+        out[0] = out[1] = face.vertex_index(r.id);
+      } else {
+        const ObjectEdge& e = face.edges[face.edge_index(r.id)];
+        out[0] = e.v0;
+        out[1] = e.v1;
+      }
+    };
+    int ex[2], ey[2];
+    ends(x, ex);
+    ends(y, ey);
+    return ex[0] == ey[0] || ex[0] == ey[1] || ex[1] == ey[0] || ex[1] == ey[1];
+  };
   for (Piece& pc : pieces) {
-    if (!pc.alive) continue;
+    if (!pc.alive || !share_vertex(pc.e0, pc.e1)) continue;
     Vec2 a = nodes[pc.n0].p, b = nodes[pc.n1].p;
     Vec2 q = (a + b) * 0.5;
     BisectorKind k = kind_of(face, pc.e0, pc.e1);

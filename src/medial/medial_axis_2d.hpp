@@ -22,8 +22,9 @@ struct MedialAxis2DOptions {
   /// Largest angle (radians) spanned by one chord of a discretised arc. Only the topology depends
   /// on it; geometry is refined onto the exact curves. Default 5 degrees.
   double arc_chord_angle = 5.0 * 3.14159265358979323846 / 180.0;
-  /// Accuracy of the stored edge geometry polylines, relative to the face diagonal. Default 1e-8.
-  double curve_tolerance = 1e-8;
+  /// Accuracy of the stored edge geometry polylines, relative to the face diagonal. Default 1e-6.
+  /// (Points handed out by the toolkit are projected onto the exact curve, whatever this is.)
+  double curve_tolerance = 1e-6;
   /// Called with a stage name and a fraction in [0, 1] on long runs; may be empty.
   std::function<void(const std::string& stage, double fraction)> progress;
 };

@@ -1,6 +1,8 @@
 // The medial object data structure: the object-to-medial index and the topology check.
 #include "medial/medial_object.hpp"
 
+#include <cstdint>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -20,26 +22,51 @@ std::string_view to_string(BisectorKind k) {
 }
 
 void MedialObject::build_index() {
-  object_to_medial_.clear();
+  // Pack (object, medial) into one 64-bit key and sort integers: this runs on medial axes of
+  // millions of edges. Layout: object kind (2 bits), object id + 2^31 (32), medial kind (2),
+  // medial index (28).
+  auto pack = [](ObjectRef o, MedialRef m) {
+    return (static_cast<std::uint64_t>(o.kind) << 62) |
+           (static_cast<std::uint64_t>(static_cast<std::int64_t>(o.id) + (1LL << 31)) << 30) |
+           (static_cast<std::uint64_t>(m.kind) << 28) | static_cast<std::uint64_t>(m.id);
+  };
+  std::size_t n = 0;
+  for (const auto& v : vertices) n += v.defining.size();
+  for (const auto& e : edges) n += e.defining.size();
+  for (const auto& f : faces) n += f.defining.size();
+  if (vertices.size() >= (1u << 28) || edges.size() >= (1u << 28) || faces.size() >= (1u << 28))
+    throw InternalError("medial object too large to index");
+  std::vector<std::uint64_t> keys;
+  keys.reserve(n);
   for (std::size_t i = 0; i < vertices.size(); ++i)
-    for (const ObjectRef& o : vertices[i].defining)
-      object_to_medial_[o].push_back({EntityKind::Vertex, static_cast<int>(i)});
+    for (const ObjectRef& o : vertices[i].defining) keys.push_back(pack(o, {EntityKind::Vertex, static_cast<int>(i)}));
   for (std::size_t i = 0; i < edges.size(); ++i)
-    for (const ObjectRef& o : edges[i].defining)
-      object_to_medial_[o].push_back({EntityKind::Edge, static_cast<int>(i)});
+    for (const ObjectRef& o : edges[i].defining) keys.push_back(pack(o, {EntityKind::Edge, static_cast<int>(i)}));
   for (std::size_t i = 0; i < faces.size(); ++i)
-    for (const ObjectRef& o : faces[i].defining)
-      object_to_medial_[o].push_back({EntityKind::Face, static_cast<int>(i)});
-  for (auto& [object, refs] : object_to_medial_) {
-    std::sort(refs.begin(), refs.end());
-    refs.erase(std::unique(refs.begin(), refs.end()), refs.end());
+    for (const ObjectRef& o : faces[i].defining) keys.push_back(pack(o, {EntityKind::Face, static_cast<int>(i)}));
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  index_keys_.clear();
+  index_offsets_.clear();
+  index_refs_.clear();
+  index_refs_.reserve(keys.size());
+  for (std::uint64_t k : keys) {
+    ObjectRef o{static_cast<EntityKind>(k >> 62), static_cast<int>(static_cast<std::int64_t>((k >> 30) & 0xFFFFFFFFull) - (1LL << 31))};
+    MedialRef m{static_cast<EntityKind>((k >> 28) & 3), static_cast<int>(k & ((1u << 28) - 1))};
+    if (index_keys_.empty() || index_keys_.back() != o) {
+      index_keys_.push_back(o);
+      index_offsets_.push_back(index_refs_.size());
+    }
+    index_refs_.push_back(m);
   }
+  index_offsets_.push_back(index_refs_.size());
 }
 
-const std::vector<MedialRef>& MedialObject::medial_of(ObjectRef object) const {
-  static const std::vector<MedialRef> empty;
-  auto it = object_to_medial_.find(object);
-  return it == object_to_medial_.end() ? empty : it->second;
+std::span<const MedialRef> MedialObject::medial_of(ObjectRef object) const {
+  auto it = std::lower_bound(index_keys_.begin(), index_keys_.end(), object);
+  if (it == index_keys_.end() || *it != object) return {};
+  std::size_t k = static_cast<std::size_t>(it - index_keys_.begin());
+  return {index_refs_.data() + index_offsets_[k], index_offsets_[k + 1] - index_offsets_[k]};
 }
 
 namespace {

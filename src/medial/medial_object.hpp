@@ -7,8 +7,8 @@
 // (toolkit/toolkit.hpp) can answer exact geometric questions (touching points, radius).
 #pragma once
 #include <array>
-#include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -79,14 +79,17 @@ class MedialObject {
 
   /// Rebuild the object-to-medial index (call after filling or editing entities).
   void build_index();
-  /// The medial entities that an object entity helps define (empty if none).
-  const std::vector<MedialRef>& medial_of(ObjectRef object) const;
+  /// The medial entities that an object entity helps define (empty if none), sorted.
+  std::span<const MedialRef> medial_of(ObjectRef object) const;
   /// Checks the topology (ids in range, vertex-edge incidence symmetric, edge ends at its
   /// geometry ends). \throw InternalError naming the first inconsistency.
   void validate() const;
 
  private:
-  std::map<ObjectRef, std::vector<MedialRef>> object_to_medial_;
+  // Object-to-medial index in compressed rows: keys sorted, refs of key k in [offset[k], offset[k+1]).
+  std::vector<ObjectRef> index_keys_;
+  std::vector<std::size_t> index_offsets_;
+  std::vector<MedialRef> index_refs_;
 };
 
 }  // namespace medmesh

@@ -449,7 +449,8 @@ std::vector<MedialRef> medial_entities(const MedialObject& mo, ObjectRef o) {
       throw InvalidArgument("medial_entities: no object " + std::string(to_string(o.kind)) + " with id " +
                             std::to_string(o.id));
   }
-  return mo.medial_of(o);
+  auto refs = mo.medial_of(o);
+  return {refs.begin(), refs.end()};
 }
 
 std::vector<TouchingPoint> touching_points(const MedialObject& mo, MedialRef m, Vec3 p) {

@@ -15,6 +15,10 @@
 
 namespace medmesh {
 namespace {
+std::vector<medmesh::MedialRef> as_vector(std::span<const medmesh::MedialRef> s) { return {s.begin(), s.end()}; }
+}  // namespace
+
+namespace {
 
 using namespace medmesh::toolkit;
 constexpr double kEps = 1e-12;
@@ -149,14 +153,14 @@ TEST(Toolkit, IndexIsSortedAndUnique) {
   MedialObject mo = rectangle_medial();
   // The bottom edge defines both inner vertices, the primary edge and the two flaps at its corners.
   std::vector<MedialRef> want{MV(0), MV(1), ME(0), ME(1), ME(3)};
-  EXPECT_EQ(mo.medial_of(OE(0)), want);
-  EXPECT_EQ(mo.medial_of(OV(2)), (std::vector<MedialRef>{MV(4)}));
+  EXPECT_EQ(as_vector(mo.medial_of(OE(0))), want);
+  EXPECT_EQ(as_vector(mo.medial_of(OV(2))), (std::vector<MedialRef>{MV(4)}));
   EXPECT_TRUE(mo.medial_of(OE(42)).empty());
   // Duplicated defining entries are reported once.
   mo.edges[0].defining.push_back(OE(0));
   mo.vertices[0].defining.push_back(OE(0));
   mo.build_index();
-  EXPECT_EQ(mo.medial_of(OE(0)), want);
+  EXPECT_EQ(as_vector(mo.medial_of(OE(0))), want);
 }
 
 TEST(Toolkit, ValidateAcceptsConsistentObjects) {
