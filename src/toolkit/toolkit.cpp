@@ -303,6 +303,17 @@ RadiusExtreme refine(const EdgeCurve& c, const Fine& fine, std::size_t k, double
 }
 
 RadiusExtreme edge_extreme(const EdgeCurve& c, double sign) {
+  // Along line and parabola bisectors the radius is linear or has a single minimum: the maximum
+  // is at an end, and so is the minimum of a line-line bisector. No sampling needed there.
+  const MedialEdge& me = c.edge();
+  bool straight_sites = me.kind == BisectorKind::Line || me.kind == BisectorKind::Parabola;
+  bool line_line = me.kind == BisectorKind::Line && me.defining.size() == 2 &&
+                   me.defining[0].kind == EntityKind::Edge && me.defining[1].kind == EntityKind::Edge;
+  if (straight_sites && (sign < 0 || line_line) && !me.geometry.empty()) {
+    const MedialSample &a = me.geometry.front(), &b = me.geometry.back();
+    bool first = sign * a.r <= sign * b.r;
+    return first ? RadiusExtreme{a.r, a.p, 0.0} : RadiusExtreme{b.r, b.p, c.length()};
+  }
   Fine fine = fine_samples(c);
   std::size_t k = 0;
   for (std::size_t i = 1; i < fine.size(); ++i)
