@@ -503,6 +503,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     if (node_of_vertex[vi] < 0) {
       node_of_vertex[vi] = static_cast<int>(nodes.size());
       Node n;
+      n.cells.reserve(4);
       n.p = unsnap(v->x(), v->y());
       const VD::edge_type* e = v->incident_edge();
       do {
@@ -945,28 +946,20 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         return a + u * t + nrm * h;
       };
       double ta = dot(path.front() - a, u), tb = dot(path.back() - a, u);
-      // Adaptive subdivision on t until the chord error is below tolerance.
-      std::vector<double> ts{ta, tb};
-      for (int pass = 0; pass < 40; ++pass) {
-        std::vector<double> nt{ts[0]};
-        bool split = false;
-        for (std::size_t i = 1; i < ts.size(); ++i) {
-          double tm = 0.5 * (ts[i - 1] + ts[i]);
-          Vec2 pm = at(tm), c = (at(ts[i - 1]) + at(ts[i])) * 0.5;
-          if (dist(pm, c) > curve_tol && std::fabs(ts[i] - ts[i - 1]) > 1e-12 * diag) {
-            nt.push_back(tm);
-            split = true;
-          }
-          nt.push_back(ts[i]);
+      // Recursive subdivision on t until each chord's midpoint is within tolerance of the curve.
+      push(path.front(), nodes[ch.nodes.front()].r);
+      auto emit = [&](auto&& self, double t0, Vec2 p0, double t1, Vec2 p1, int depth) -> void {
+        double tm = 0.5 * (t0 + t1);
+        Vec2 pm = at(tm);
+        if (depth < 40 && dist(pm, (p0 + p1) * 0.5) > curve_tol && std::fabs(t1 - t0) > 1e-12 * diag) {
+          self(self, t0, p0, tm, pm, depth + 1);
+          self(self, tm, pm, t1, p1, depth + 1);
+        } else {
+          push(p1, radius_at(p1));
         }
-        ts.swap(nt);
-        if (!split) break;
-      }
-      for (std::size_t i = 0; i < ts.size(); ++i) {
-        Vec2 q = i == 0 ? path.front() : i + 1 == ts.size() ? path.back() : at(ts[i]);
-        double r = i == 0 ? nodes[ch.nodes.front()].r : i + 1 == ts.size() ? nodes[ch.nodes.back()].r : radius_at(q);
-        push(q, r);
-      }
+      };
+      emit(emit, ta, path.front(), tb, path.back(), 0);
+      geo.back() = {Vec3(path.back()), nodes[ch.nodes.back()].r};
     } else {
       // Conic / sampled: the Voronoi path, densified and projected onto the exact bisector,
       // then subdivided until each chord's midpoint (projected) is within tolerance.
@@ -1025,11 +1018,12 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   }
 
   // ---------------------------------------------------------------- 10. vertices: defining, touching
+  std::vector<ObjectRef> ents;  // reused: this loop runs once per medial vertex
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     int vi = vertex_of_node[n];
     if (vi < 0) continue;
     MedialVertex& v = mo.vertices[vi];
-    std::vector<ObjectRef> ents;
+    ents.clear();
     for (int ei : v.edges)
       for (const ObjectRef& r : mo.edges[ei].defining) ents.push_back(r);
     for (int ci : nodes[n].cells) {
