@@ -16,6 +16,7 @@ find_package(Boost 1.74 REQUIRED)              # Boost.Polygon segment Voronoi (
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)                  # two cores: edge geometry and vertices in parallel
 find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 
@@ -38,7 +39,7 @@ add_library(medmesh_core
 )
 target_include_directories(medmesh_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(medmesh_core PUBLIC nlohmann_json::nlohmann_json
-                                   PRIVATE Boost::headers Eigen3::Eigen ${GMSH_LIBRARY})
+                                   PRIVATE Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX ${GMSH_LIBRARY})
 target_include_directories(medmesh_core PRIVATE ${GMSH_INCLUDE_DIR})
 
 # ---------------------------------------------------------------- applications (subdivide/)

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -916,11 +917,20 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
 
   // ---------------------------------------------------------------- 9. exact edge geometry
   const double curve_tol = mo.tolerance;
+  // Vertices first (sequential, cheap), then the edges' geometry in parallel: each edge only
+  // reads the face and the nodes and writes its own MedialEdge.
+  mo.edges.resize(chains.size());
   for (std::size_t ci = 0; ci < chains.size(); ++ci) {
+    mo.edges[ci].v0 = vertex_for(chains[ci].nodes.front());
+    mo.edges[ci].v1 = vertex_for(chains[ci].nodes.back());
+  }
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long long cl = 0; cl < static_cast<long long>(chains.size()); ++cl) {
+   try {
+    const std::size_t ci = static_cast<std::size_t>(cl);
     const Chain& ch = chains[ci];
-    MedialEdge me;
-    me.v0 = vertex_for(ch.nodes.front());
-    me.v1 = vertex_for(ch.nodes.back());
+    MedialEdge& me = mo.edges[ci];
     me.defining = {ch.e0, ch.e1};
     me.kind = kind_of(face, ch.e0, ch.e1);
     auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
@@ -1010,18 +1020,30 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       }
     }
     me.geometry = std::move(geo);
-    int eid = static_cast<int>(mo.edges.size());
-    mo.vertices[me.v0].edges.push_back(eid);
-    mo.vertices[me.v1].edges.push_back(eid);
-    mo.edges.push_back(std::move(me));
-    if (options.progress && (ci & 0xFFFF) == 0) progress("refine", 0.5 + 0.5 * double(ci) / double(chains.size()));
+   } catch (...) {
+#pragma omp critical(medial_failure)
+    if (!failure) failure = std::current_exception();
+   }
   }
+  if (failure) std::rethrow_exception(failure);
+  for (std::size_t ci = 0; ci < mo.edges.size(); ++ci) {
+    mo.vertices[mo.edges[ci].v0].edges.push_back(static_cast<int>(ci));
+    mo.vertices[mo.edges[ci].v1].edges.push_back(static_cast<int>(ci));
+  }
+  progress("refine", 0.75);
 
   // ---------------------------------------------------------------- 10. vertices: defining, touching
+  // Each vertex independently (in parallel): its defining entities are those of its edges and
+  // cells, and the ends of touched edges, that lie at distance r.
+#pragma omp parallel
+  {
   std::vector<ObjectRef> ents;  // reused: this loop runs once per medial vertex
-  for (std::size_t n = 0; n < nodes.size(); ++n) {
+#pragma omp for schedule(dynamic, 512)
+  for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
+    const std::size_t n = static_cast<std::size_t>(nl);
     int vi = vertex_of_node[n];
     if (vi < 0) continue;
+   try {
     MedialVertex& v = mo.vertices[vi];
     ents.clear();
     for (int ei : v.edges)
@@ -1048,7 +1070,13 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       for (const auto& t : v.touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
       if (!dup) v.touching.push_back({r, Vec3(c.point), c.parameter, 0});
     }
+   } catch (...) {
+#pragma omp critical(medial_failure)
+    if (!failure) failure = std::current_exception();
+   }
   }
+  }
+  if (failure) std::rethrow_exception(failure);
 
   // ---------------------------------------------------------------- 11. primary flags
   for (MedialEdge& e : mo.edges) {
