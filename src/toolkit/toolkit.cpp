@@ -7,11 +7,14 @@
 // Radii are evaluated exactly wherever the object face is known (2D): the radius at a point of a
 // medial edge is its distance to the edge's defining entities (their mean, see EdgeCurve::radius).
 // Otherwise the stored sample radii are interpolated linearly.
+// The points handed out by point_at_length and resample are moreover moved onto the exact bisector
+// in 2D (EdgeCurve::onto_bisector): the polyline is only within MedialObject::tolerance of it.
 #include "toolkit/toolkit.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "core/errors.hpp"
@@ -120,6 +123,37 @@ Vec3 closest_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c, double w[3]) {
   return a + ab * v + ac * u;
 }
 
+/// The face diagonal, cached per thread for the last face asked: Face::diagonal scans the whole
+/// boundary, and resample runs once per edge on axes of 200k edges. The cached weak_ptr keeps the
+/// control block (and so the address) of the face it names, so a face is never mistaken for
+/// another that reused its address.
+double cached_diagonal(const FacePtr& face) {
+  thread_local std::weak_ptr<const Face> cached;
+  thread_local double diag = 0;
+  std::shared_ptr<const Face> held = cached.lock();
+  if (!held || held.get() != face.get()) {
+    diag = face->diagonal();
+    cached = face;
+  }
+  return diag;
+}
+
+/// Distance from a point to one object entity of a face, resolved once (no id look-up per call).
+/// Gives exactly Face::closest(entity, q).distance.
+class EntityDistance {
+ public:
+  EntityDistance(const Face& face, ObjectRef d) : face_(face) {
+    if (d.kind == EntityKind::Vertex) point_ = face.vertices[face.vertex_index(d.id)].p;
+    else edge_ = &face.edges[face.edge_index(d.id)];
+  }
+  double operator()(Vec2 q) const { return edge_ ? edge_->closest(face_, q).distance : dist(q, point_); }
+
+ private:
+  const Face& face_;
+  const ObjectEdge* edge_ = nullptr;
+  Vec2 point_;
+};
+
 /// A medial edge as a curve parametrised by arc length, with its (exact where possible) radius.
 class EdgeCurve {
  public:
@@ -135,6 +169,8 @@ class EdgeCurve {
       exact_ = true;
       all_defining_ = std::all_of(e_.defining.begin(), e_.defining.end(),
                                   [&](const ObjectRef& d) { return mo.face->has(d); });
+      // Line edges are exact with their two ends; the others are projected (onto_bisector).
+      projects_ = all_defining_ && e_.defining.size() == 2 && e_.kind != BisectorKind::Line;
     }
   }
 
@@ -186,6 +222,60 @@ class EdgeCurve {
   }
   double radius_at_length(double s) const { return at(s).r; }
 
+  /// Point and radius at arc length s (clamped), the point on the exact bisector: as `at`, then
+  /// moved by onto_bisector. The two ends are the vertices and are never moved.
+  MedialSample on_curve_at(double s) const {
+    s = std::clamp(s, 0.0, length());
+    MedialSample m = interpolate(s);
+    if (projects_ && s > 0 && s < length()) m.p = onto_bisector(m.p, segment_of(s));
+    m.r = radius(m.p, m.r);
+    return m;
+  }
+
+  /// Moves p, a point of polyline segment i, onto the exact bisector of the two defining entities
+  /// A and B: the root of f(q) = d(q, A) - d(q, B) along the segment's normal within
+  /// +-(4 tolerance + 1e-12 diagonal) (the polyline is within the tolerance of the curve),
+  /// bracketed by a sign change and bisected until the point stops changing (at most 64 steps).
+  /// Without a sign change there (or off a zero-length segment) p is returned unchanged.
+  Vec3 onto_bisector(Vec3 p, std::size_t i) const {
+    if (!projects_) return p;
+    const auto& g = e_.geometry;
+    Vec2 n = perp(normalized(g[i + 1].p.xy() - g[i].p.xy()));
+    if (n == Vec2{}) return p;
+    const Face& face = *mo_.face;
+    EntityDistance da(face, e_.defining[0]), db(face, e_.defining[1]);
+    const Vec2 q0 = p.xy();
+    auto point = [&](double t) { return q0 + n * t; };
+    auto f = [&](Vec2 q) { return da(q) - db(q); };
+    const double f0 = f(q0);
+    if (f0 == 0 || !std::isfinite(f0)) return p;
+    if (window_ < 0) window_ = 4 * mo_.tolerance + 1e-12 * cached_diagonal(mo_.face);
+    const double h = window_;
+    if (!(h > 0)) return p;
+    auto opposite = [&](double fx) { return fx == 0 || (fx > 0) != (f0 > 0); };
+    const double fp = f(point(h)), fm = f(point(-h));
+    bool up = opposite(fp), down = opposite(fm);
+    if (up && down) {  // two roots in reach (rare): the nearer, by the larger |f| at the far end
+      up = std::fabs(fp) >= std::fabs(fm);
+      down = !up;
+    }
+    if (!up && !down) return p;
+    double lo = 0, hi = up ? h : -h;  // f(lo) has the sign of f0, f(hi) the other (or is 0)
+    double flo = f0, fhi = up ? fp : fm;
+    Vec2 qlo = q0, qhi = point(hi);
+    for (int it = 0; it < 64 && fhi != 0; ++it) {
+      double mid = 0.5 * (lo + hi);
+      Vec2 qm = point(mid);
+      if (qm == qlo || qm == qhi) break;  // adjacent representable points: done
+      double fmid = f(qm);
+      if (!std::isfinite(fmid)) break;
+      if (opposite(fmid)) { hi = mid; qhi = qm; fhi = fmid; }
+      else { lo = mid; qlo = qm; flo = fmid; }
+    }
+    Vec2 q = std::fabs(fhi) <= std::fabs(flo) ? qhi : qlo;
+    return Vec3(q, p.z);
+  }
+
   struct Projection {
     Vec3 point;
     double s = 0;
@@ -222,6 +312,8 @@ class EdgeCurve {
   std::vector<double> cum_;
   bool exact_ = false;
   bool all_defining_ = false;
+  bool projects_ = false;       ///< points handed out are moved onto the exact bisector
+  mutable double window_ = -1;  ///< half-width of the projection search, computed on first use
 };
 
 /// Fine samples along an edge: every geometry point plus an even number of equal subdivisions of
@@ -623,7 +715,7 @@ int other_end(const MedialObject& mo, int edge, int vertex) {
 MedialSample point_at_length(const MedialObject& mo, int edge, double s) {
   EdgeCurve c(mo, edge, "point_at_length");
   if (std::isnan(s)) throw InvalidArgument("point_at_length: medial edge " + std::to_string(edge) + ": s is NaN");
-  return c.at(std::clamp(s, 0.0, c.length()));
+  return c.on_curve_at(s);
 }
 
 Vec3 tangent(const MedialObject& mo, int edge, double s) {
@@ -670,7 +762,7 @@ std::vector<MedialSample> resample(const MedialObject& mo, int edge, double step
   out.reserve(n + 1);
   for (std::size_t i = 0; i <= n; ++i) {
     double s = i == n ? len : len * static_cast<double>(i) / static_cast<double>(n);
-    out.push_back(c.at(s));
+    out.push_back(c.on_curve_at(s));
   }
   return out;
 }

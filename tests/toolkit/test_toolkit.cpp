@@ -12,6 +12,8 @@
 
 #include "core/errors.hpp"
 #include "geometry/face_builder.hpp"
+#include "medial/medial_axis_2d.hpp"
+#include "support/test_faces.hpp"
 
 namespace medmesh {
 namespace {
@@ -133,6 +135,8 @@ double polyline_length(const MedialEdge& e) {
   for (std::size_t i = 1; i < e.geometry.size(); ++i) l += dist(e.geometry[i - 1].p, e.geometry[i].p);
   return l;
 }
+
+Vec3 lerp_point(Vec3 a, Vec3 b, double f) { return a + (b - a) * f; }
 
 void expect_vec(Vec3 a, Vec3 b, double tol = kEps) {
   EXPECT_NEAR(a.x, b.x, tol);
@@ -625,6 +629,139 @@ TEST(Toolkit, Resample) {
   EXPECT_THROW(resample(mo, 0, 0), InvalidArgument);
   EXPECT_THROW(resample(mo, 0, -1), InvalidArgument);
   EXPECT_THROW(resample(mo, 0, std::nan("")), InvalidArgument);
+}
+
+// ------------------------------------------------------------------ points on the exact curve
+
+/// The L-shape of parabola_medial as a face (reflex corner (2,2) = object vertex 3).
+FacePtr l_shape() {
+  return std::make_shared<const Face>(
+      build_face({LoopInput{{{0, 0}, {4, 0}, {4, 2}, {2, 2}, {2, 4}, {0, 4}}, {}}}, "L"));
+}
+
+/// Largest |d(q, A) - d(q, B)| over the stored chord midpoints of edge e: how far off the exact
+/// bisector plain interpolation of the polyline would be.
+double worst_chord_midpoint(const MedialObject& mo, const MedialEdge& e) {
+  double worst = 0;
+  for (std::size_t i = 1; i < e.geometry.size(); ++i) {
+    Vec2 q = ((e.geometry[i - 1].p + e.geometry[i].p) * 0.5).xy();
+    worst = std::max(worst, std::fabs(mo.face->closest(e.defining[0], q).distance -
+                                      mo.face->closest(e.defining[1], q).distance));
+  }
+  return worst;
+}
+
+/// Every resample(mo, e, step) point of every edge of the given kind is equidistant (to tol) from
+/// its two defining entities (for a parabola: the focus and the line), at distance r from both and
+/// from the whole boundary; the ends are the vertices. \return the number of edges checked.
+int expect_samples_exact(const MedialObject& mo, BisectorKind kind, double step, double tol) {
+  int checked = 0;
+  for (std::size_t i = 0; i < mo.edges.size(); ++i) {
+    const MedialEdge& e = mo.edges[i];
+    if (e.kind != kind) continue;
+    ++checked;
+    EXPECT_EQ(e.defining.size(), 2u);
+    auto samples = resample(mo, static_cast<int>(i), step);
+    EXPECT_GE(samples.size(), 3u) << "edge " << i;
+    // The ends are never moved: they are the stored ends, at the vertices.
+    EXPECT_EQ(samples.front().p, e.geometry.front().p) << "edge " << i;
+    EXPECT_EQ(samples.back().p, e.geometry.back().p) << "edge " << i;
+    EXPECT_LE(dist(samples.front().p, mo.vertices[e.v0].point), 1e-12) << "edge " << i;
+    EXPECT_LE(dist(samples.back().p, mo.vertices[e.v1].point), 1e-12) << "edge " << i;
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const MedialSample& m = samples[k];
+      double da = mo.face->closest(e.defining[0], m.p.xy()).distance;
+      double db = mo.face->closest(e.defining[1], m.p.xy()).distance;
+      double dboundary = mo.face->closest_boundary(m.p.xy()).distance;
+      EXPECT_NEAR(da, db, tol) << "edge " << i << " sample " << k;
+      EXPECT_NEAR(da, m.r, tol) << "edge " << i << " sample " << k;
+      EXPECT_NEAR(db, m.r, tol) << "edge " << i << " sample " << k;
+      EXPECT_NEAR(dboundary, m.r, tol) << "edge " << i << " sample " << k;
+      if (k > 0) {
+        EXPECT_LE(dist(samples[k - 1].p, m.p), step + 1e-9) << "edge " << i << " sample " << k;
+      }
+    }
+  }
+  return checked;
+}
+
+TEST(Toolkit, ResampledPointsAreOnTheExactParabola) {
+  MedialObject mo = compute_medial_axis_2d(l_shape());
+  // The reflex corner makes two parabolas: with the bottom and with the left edge.
+  EXPECT_EQ(expect_samples_exact(mo, BisectorKind::Parabola, 0.01, 1e-11), 2);
+}
+
+TEST(Toolkit, ResampledPointsAreOnTheExactParabolaWithCoarseStorage) {
+  MedialAxis2DOptions opt;
+  opt.curve_tolerance = 1e-4;
+  MedialObject mo = compute_medial_axis_2d(l_shape(), opt);
+  // The stored polylines are coarse: interpolating them is far off the curve...
+  double worst = 0;
+  for (const MedialEdge& e : mo.edges)
+    if (e.kind == BisectorKind::Parabola) worst = std::max(worst, worst_chord_midpoint(mo, e));
+  EXPECT_GT(worst, 1e-7);
+  // ... but the points handed out are on it.
+  EXPECT_EQ(expect_samples_exact(mo, BisectorKind::Parabola, 0.01, 1e-11), 2);
+}
+
+TEST(Toolkit, ResampledPointsAreOnTheExactConics) {
+  // Annulus between circles of radii 1 and 3 (4 arcs each): the medial axis is the circle of
+  // radius 2 (arc-arc conics), radius 1. Coarse storage, so interpolation alone is far off.
+  MedialAxis2DOptions opt;
+  opt.curve_tolerance = 1e-4;
+  MedialObject mo = compute_medial_axis_2d(std::make_shared<const Face>(testing::annulus(1, 3, 4)), opt);
+  int conics = 0;
+  for (std::size_t i = 0; i < mo.edges.size(); ++i) {
+    if (mo.edges[i].kind != BisectorKind::Conic) continue;
+    ++conics;
+    for (const MedialSample& m : resample(mo, static_cast<int>(i), 0.01)) {
+      EXPECT_NEAR(norm(m.p), 2.0, 1e-11) << "edge " << i;
+      EXPECT_NEAR(m.r, 1.0, 1e-11) << "edge " << i;
+    }
+  }
+  EXPECT_GE(conics, 4);
+  EXPECT_GE(expect_samples_exact(mo, BisectorKind::Conic, 0.01, 1e-11), 4);
+
+  // The L-shape with a fillet of radius 1/2 centred (2.5, 2.5) at its reflex corner: conics between
+  // the fillet and the bottom and left edges.
+  LoopInput l{{{0, 0}, {4, 0}, {4, 2}, {2.5, 2}, {2, 2.5}, {2, 4}, {0, 4}}, {0, 0, 0, -std::tan(std::numbers::pi / 8), 0, 0, 0}};
+  for (double tol : {1e-6, 1e-4}) {
+    opt.curve_tolerance = tol;
+    MedialObject f = compute_medial_axis_2d(std::make_shared<const Face>(build_face({l}, "fillet")), opt);
+    EXPECT_GE(expect_samples_exact(f, BisectorKind::Conic, 0.01, 1e-11), 2) << tol;
+  }
+}
+
+TEST(Toolkit, PointAtLengthIsOnTheExactParabola) {
+  // The hand-made parabola: 200 chords, whose midpoints are ~1e-6 off the curve.
+  MedialObject p = parabola_medial();
+  const auto& g = p.edges[0].geometry;
+  ASSERT_GT(worst_chord_midpoint(p, p.edges[0]), 1e-7);
+  // With the tolerance unknown (0) the search reaches only round-off: chord points are kept (as
+  // PointAtLengthAndTangents checks). With the tolerance declared they go onto the curve.
+  p.tolerance = 2e-6;
+  double s = 0;
+  for (std::size_t i = 1; i < g.size(); ++i) {
+    double l = dist(g[i - 1].p, g[i].p);
+    for (double f : {0.25, 0.5, 0.75}) {
+      MedialSample m = point_at_length(p, 0, s + f * l);
+      double to_focus = dist(m.p.xy(), Vec2(2, 2)), to_line = m.p.y;
+      EXPECT_NEAR(to_focus, to_line, 1e-11) << i << " " << f;
+      EXPECT_NEAR(m.r, to_line, 1e-11) << i << " " << f;
+      EXPECT_NEAR(m.p.y, parabola_y(m.p.x), 1e-11) << i << " " << f;
+      EXPECT_LT(dist(m.p, lerp_point(g[i - 1].p, g[i].p, f)), 2e-6) << i << " " << f;
+    }
+    s += l;
+  }
+  // The ends are the vertices, exactly.
+  EXPECT_EQ(point_at_length(p, 0, 0).p, p.vertices[0].point);
+  EXPECT_EQ(point_at_length(p, 0, -1).p, p.vertices[0].point);
+  EXPECT_EQ(point_at_length(p, 0, edge_length(p, 0)).p, p.vertices[1].point);
+  EXPECT_EQ(point_at_length(p, 0, 1e9).p, p.vertices[1].point);
+  // Line edges are exact as stored and not moved.
+  MedialObject mo = rectangle_medial();
+  mo.tolerance = 1e-3;
+  expect_vec(point_at_length(mo, 0, 0.5).p, Vec3(1.5, 1, 0), 0.0);
 }
 
 // ------------------------------------------------------------------ misuse
