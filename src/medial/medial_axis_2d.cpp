@@ -376,14 +376,37 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // ---------------------------------------------------------------- 1. sites
   auto t0 = Clock::now();
   progress("sites", 0);
+  constexpr double kMaxSag = 1e-4;  // relative to the diagonal
   const double chord_angle = options.arc_chord_angle > 0 ? options.arc_chord_angle : 5.0 * M_PI / 180.0;
   for (const Loop& loop : face.loops) {
     std::size_t first = ctx.sites.size();
     for (int ei : loop.edges) {
       const ObjectEdge& e = face.edges[ei];
       std::vector<Vec2> pts;
-      if (e.kind == CurveKind::Line) pts = {face.vertices[e.v0].p, face.vertices[e.v1].p};
-      else pts = e.discretise(face, 0, chord_angle);
+      if (e.kind == CurveKind::Line) {
+        pts = {face.vertices[e.v0].p, face.vertices[e.v1].p};
+      } else if (e.kind == CurveKind::Arc) {
+        // Circumscribed polygon: tangent to the arc at both ends and at n - 1 points between, so
+        // that (a) the Voronoi boundary between the end piece and the end vertex is the exact
+        // normal of the arc there (where the medial edges change from the arc to the vertex), and
+        // (b) the centre of a convex arc is at distance exactly R from every piece (one Voronoi
+        // vertex there, not a cluster of chord branches reaching past it). Inscribed chords get
+        // both wrong by about r * chord angle / 2.
+        // Pieces also stay within kMaxSag * diag of the arc (sagitta R (1 / cos(d / 2) - 1) ~ R d^2 / 8):
+        // the topology of the diagram is wrong where the exact medial axis has features closer
+        // together than that, which on large radii the angle alone does not bound.
+        double max_d = std::min({chord_angle, M_PI / 3, std::sqrt(8 * kMaxSag * diag / e.radius)});
+        int n = std::max(1, static_cast<int>(std::ceil(std::fabs(e.sweep) / max_d)));
+        double d = e.sweep / n, Rc = e.radius / std::cos(0.5 * d);
+        pts.push_back(face.vertices[e.v0].p);
+        for (int k = 0; k < n; ++k) {  // corner between the tangents at angle0 + k d and angle0 + (k + 1) d
+          double a = e.angle0 + d * (k + 0.5);
+          pts.push_back({e.center.x + Rc * std::cos(a), e.center.y + Rc * std::sin(a)});
+        }
+        pts.push_back(face.vertices[e.v1].p);
+      } else {
+        pts = e.discretise(face, 0, chord_angle);
+      }
       if (e.kind == CurveKind::Polyline) {
         pts.front() = face.vertices[e.v0].p;
         pts.back() = face.vertices[e.v1].p;
@@ -691,8 +714,11 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       for (std::size_t j = i + 1; j < order.size() && nodes[order[j]].p.x - nodes[order[i]].p.x <= merge_tol; ++j)
         if (dist(nodes[order[i]].p, nodes[order[j]].p) <= merge_tol) unite(order[i], order[j]);
   }
-  // Near the centre of a circle touched all round, the chords leave a cluster of nodes of size
-  // about R * chord sagitta: every node there whose cells are all on that circle joins the centre.
+  // Near the centre of a circle touched all round, the pieces leave a cluster of nodes (chords:
+  // of size about R * chord sagitta; tangent pieces: all at distance R from the centre, so the
+  // snapping spreads the degenerate Voronoi vertex): every node there whose cells all belong to
+  // entities touching the centre's disc (arcs of that circle, points on it, or any entity at
+  // distance R, such as a line tangent to the arc at a smooth joint) joins the centre.
   {
     struct Centre { Vec2 c; double R; int node; };
     std::vector<Centre> centres;
@@ -700,26 +726,30 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       if (nodes[i].arc_centre && find_root(parent, static_cast<int>(i)) == static_cast<int>(i))
         centres.push_back({nodes[i].p, nodes[i].r, static_cast<int>(i)});
     if (!centres.empty()) {
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        if (nodes[i].cells.empty()) continue;
-        const CellInfo& c0 = ctx.cells[nodes[i].cells[0]];
-        if (c0.entity.kind != EntityKind::Edge || face.edges[c0.edge].kind != CurveKind::Arc) continue;
-        const ObjectEdge& e0 = face.edges[c0.edge];
-        bool one_circle = true;  // every cell an arc of this circle or a point on it
-        for (int ci : nodes[i].cells) {
-          const CellInfo& c = ctx.cells[ci];
-          if (c.entity.kind == EntityKind::Vertex) {
-            one_circle = one_circle && std::fabs(dist(c.point, e0.center) - e0.radius) <= 1e-12 * diag;
-            continue;
+      std::vector<int> order;
+      for (std::size_t i = 0; i < nodes.size(); ++i)
+        if (find_root(parent, static_cast<int>(i)) == static_cast<int>(i) && !nodes[i].cells.empty())
+          order.push_back(static_cast<int>(i));
+      std::sort(order.begin(), order.end(), [&](int a, int b) { return nodes[a].p.x < nodes[b].p.x; });
+      for (const Centre& ce : centres) {
+        const double w = 4 * ce.R * chord_sag + merge_tol;
+        auto it = std::lower_bound(order.begin(), order.end(), ce.c.x - w,
+                                   [&](int a, double x) { return nodes[a].p.x < x; });
+        for (; it != order.end() && nodes[*it].p.x <= ce.c.x + w; ++it) {
+          int i = *it;
+          if (i == ce.node || dist(nodes[i].p, ce.c) > w) continue;
+          bool touches = true;
+          for (std::size_t k = 0; k < nodes[i].cells.size() && touches; ++k) {
+            const CellInfo& c = ctx.cells[nodes[i].cells[k]];
+            bool on_circle = c.entity.kind == EntityKind::Vertex
+                                 ? std::fabs(dist(c.point, ce.c) - ce.R) <= 1e-12 * diag
+                                 : face.edges[c.edge].kind == CurveKind::Arc &&
+                                       dist(face.edges[c.edge].center, ce.c) <= 1e-12 * diag &&
+                                       std::fabs(face.edges[c.edge].radius - ce.R) <= 1e-12 * diag;
+            touches = on_circle || std::fabs(face.closest(c.entity, ce.c).distance - ce.R) <= 1e-9 * diag;
           }
-          one_circle = one_circle && face.edges[c.edge].kind == CurveKind::Arc &&
-                       dist(face.edges[c.edge].center, e0.center) <= 1e-12 * diag &&
-                       std::fabs(face.edges[c.edge].radius - e0.radius) <= 1e-12 * diag;
+          if (touches) unite(i, ce.node);
         }
-        if (!one_circle) continue;
-        for (const Centre& ce : centres)
-          if (dist(ce.c, e0.center) <= 1e-12 * diag && dist(nodes[i].p, ce.c) <= 4 * ce.R * chord_sag + merge_tol)
-            unite(static_cast<int>(i), ce.node);
       }
     }
   }
@@ -936,6 +966,27 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
     std::vector<Vec2> path;
     for (int n : ch.nodes) path.push_back(nodes[n].p);
+    if (me.kind == BisectorKind::Conic || me.kind == BisectorKind::Sampled) {
+      // The touching point on each defining curve moves monotonically along a medial edge. The
+      // end vertices are refined exactly but the interior nodes are Voronoi estimates, which can
+      // lie past a refined end (by about the chords' sagitta): keep only the interior nodes whose
+      // touching point lies strictly between those of their kept predecessor and the last node.
+      ObjectRef curve = ch.e0.kind == EntityKind::Edge ? ch.e0 : ch.e1;
+      if (path.size() > 2 && ch.nodes.front() != ch.nodes.back()) {
+        double tb = face.closest(curve, path.back()).t, tprev = face.closest(curve, path.front()).t;
+        double sgn = tb > tprev ? 1.0 : -1.0;
+        std::vector<Vec2> kept{path.front()};
+        for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+          double ti = face.closest(curve, path[i]).t;
+          if (sgn * (ti - tprev) > 0 && sgn * (tb - ti) > 0) {
+            kept.push_back(path[i]);
+            tprev = ti;
+          }
+        }
+        kept.push_back(path.back());
+        path.swap(kept);
+      }
+    }
     std::vector<MedialSample> geo;
     auto push = [&](Vec2 q, double r) { geo.push_back({Vec3(q), r}); };
     if (me.kind == BisectorKind::Line) {

@@ -1,8 +1,9 @@
 // Medial axis of a planar face bounded by lines and circular arcs (and polylines for other
 // curves), from the segment Voronoi diagram of Boost.Polygon.
 //
-// Method: the boundary is cut into sites (points and segments; arcs and other curves are
-// discretised into chords) snapped to a 2^30 integer grid; Boost.Polygon builds the exact
+// Method: the boundary is cut into sites (points and segments; an arc becomes the polygon
+// circumscribed about it, tangent at its ends and at points between, within 5 degrees and 1e-4 of
+// the diagonal; other curves their polyline) snapped to a 2^30 integer grid; Boost.Polygon builds the exact
 // Voronoi diagram of the snapped sites; the inner primary Voronoi edges are kept, their
 // sites mapped back to the object entities (an arc's chords and joints map to the arc);
 // branches whose two exact touching points coincide (collinear points, tangent joints,
@@ -19,8 +20,9 @@
 namespace medmesh {
 
 struct MedialAxis2DOptions {
-  /// Largest angle (radians) spanned by one chord of a discretised arc. Only the topology depends
-  /// on it; geometry is refined onto the exact curves. Default 5 degrees.
+  /// Largest angle (radians) spanned by one piece of an arc's circumscribed polygon (pieces also
+  /// stay within 1e-4 of the diagonal of the arc). Only the topology depends on it; geometry is
+  /// refined onto the exact curves. Default 5 degrees.
   double arc_chord_angle = 5.0 * 3.14159265358979323846 / 180.0;
   /// Accuracy of the stored edge geometry polylines, relative to the face diagonal. Default 1e-6.
   /// (Points handed out by the toolkit are projected onto the exact curve, whatever this is.)

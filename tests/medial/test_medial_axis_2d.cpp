@@ -326,11 +326,6 @@ TEST(MedialAxis2D, InvariantsOnRandomPolygonsWithHoles) {
   EXPECT_GE(checked, 40);
 }
 
-// On faces with arcs the exact-bisector refinement holds where the chords give the exact topology;
-// near arc joints close to a third entity it does not yet (see README "Known limitations"). This
-// test asserts what holds on every face: validity, every vertex inside, straight-straight edges
-// exact. The full invariant check is DISABLED_FullInvariantsOnRandomFacesWithArcs (run it with
-// --gtest_also_run_disabled_tests).
 TEST(MedialAxis2D, InvariantsOnRandomFacesWithArcs) {
   int checked = 0;
   for (std::uint32_t seed = 101; seed <= 140; ++seed) {
@@ -340,35 +335,11 @@ TEST(MedialAxis2D, InvariantsOnRandomFacesWithArcs) {
     } catch (const InputError&) {
       continue;
     }
-    MedialObject mo = compute_medial_axis_2d(std::make_shared<const Face>(f));
-    ASSERT_NO_THROW(mo.validate()) << seed;
-    const double diag = f.diagonal();
-    for (const auto& v : mo.vertices) EXPECT_TRUE(f.contains(v.point.xy())) << seed;
-    for (const auto& e : mo.edges) {
-      if (e.kind != BisectorKind::Line && e.kind != BisectorKind::Parabola) continue;
-      bool ends_exact = true;
-      for (int vi : {e.v0, e.v1}) {
-        const MedialVertex& v = mo.vertices[vi];
-        ends_exact = ends_exact && std::fabs(f.closest_boundary(v.point.xy()).distance - v.radius) <= 1e-9 * diag;
-      }
-      if (!ends_exact) continue;
-      for (const auto& s : e.geometry) EXPECT_NEAR(f.closest(e.defining[0], s.p.xy()).distance, s.r, 1e-9 * diag) << seed;
-    }
+    check_random_face(f, false, "random face with arcs " + std::to_string(seed));
+    if (HasFatalFailure()) return;
     ++checked;
   }
   EXPECT_GE(checked, 25);
-}
-
-TEST(MedialAxis2D, DISABLED_FullInvariantsOnRandomFacesWithArcs) {
-  for (std::uint32_t seed = 101; seed <= 140; ++seed) {
-    Face f = tf::random_face(seed, 3, true);
-    try {
-      validate_face(f);
-    } catch (const InputError&) {
-      continue;
-    }
-    check_random_face(f, false, "random face with arcs " + std::to_string(seed));
-  }
 }
 
 TEST(MedialAxis2D, StarPolygonsOfManySegments) {
