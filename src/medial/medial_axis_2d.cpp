@@ -380,7 +380,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   const double chord_angle = options.arc_chord_angle > 0 ? options.arc_chord_angle : 5.0 * M_PI / 180.0;
   for (const Loop& loop : face.loops) {
     std::size_t first = ctx.sites.size();
-    for (int ei : loop.edges) {
+    for (const int& ei : loop.edges) {
       const ObjectEdge& e = face.edges[ei];
       std::vector<Vec2> pts;
       if (e.kind == CurveKind::Line) {
@@ -397,12 +397,48 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         // together than that, which on large radii the angle alone does not bound.
         double max_d = std::min({chord_angle, M_PI / 3, std::sqrt(8 * kMaxSag * diag / e.radius)});
         int n = std::max(1, static_cast<int>(std::ceil(std::fabs(e.sweep) / max_d)));
-        double d = e.sweep / n, Rc = e.radius / std::cos(0.5 * d);
-        pts.push_back(face.vertices[e.v0].p);
-        for (int k = 0; k < n; ++k) {  // corner between the tangents at angle0 + k d and angle0 + (k + 1) d
-          double a = e.angle0 + d * (k + 0.5);
-          pts.push_back({e.center.x + Rc * std::cos(a), e.center.y + Rc * std::sin(a)});
+        double d = e.sweep / n;
+        // Tangent points (angles from angle0): uniform, graded geometrically toward ends at sharp
+        // corners (interior angle far from 180 degrees: near-cusps, where the region next to the
+        // end is a sliver thinner than the pieces' sagitta). At such an end the first piece is a
+        // chord to the first tangent point instead of the end's tangent when the neighbouring
+        // edge leaves on the outer side of the circle (at an exact cusp it runs along that
+        // tangent: the sites would overlap); chords stay inside the circle, tangents outside.
+        std::vector<double> T;
+        for (int k = 0; k <= n; ++k) T.push_back(k == n ? e.sweep : d * k);
+        bool chord_end[2] = {false, false};
+        const std::size_t li = static_cast<std::size_t>(&ei - loop.edges.data());
+        for (int end = 0; end < 2; ++end) {
+          int vi = end == 0 ? e.v0 : e.v1;
+          if (e.v0 == e.v1) break;
+          double ang = face.interior_angle(face.vertices[vi].id);
+          if (ang > M_PI / 4 && ang < 2 * M_PI - M_PI / 4) continue;
+          const std::size_t m = loop.edges.size();
+          const ObjectEdge& nb = face.edges[loop.edges[end == 0 ? (li + m - 1) % m : (li + 1) % m]];
+          double len = nb.length(face);
+          double delta = 0.25 * std::min(len, e.radius * std::fabs(d));
+          double tn = len > 0 ? std::min(1.0, delta / len) : 0.5;
+          Vec2 qn = nb.point_at(face, end == 0 ? 1.0 - tn : tn);
+          chord_end[end] = dist(qn, e.center) > e.radius;
+          // Grade until the sliver left next to the end is far below the tolerance of the result.
+          double s_min = std::sqrt(1e-8 * diag / e.radius);
+          for (double s = 0.5 * std::fabs(d); s > s_min && T.size() < 200; s *= 0.5)
+            T.push_back(end == 0 ? std::copysign(s, e.sweep) : e.sweep - std::copysign(s, e.sweep));
         }
+        std::sort(T.begin(), T.end(), [&](double x, double y) { return e.sweep > 0 ? x < y : x > y; });
+        auto on_arc = [&](double t, double rad) {
+          double a = e.angle0 + t;
+          return Vec2{e.center.x + rad * std::cos(a), e.center.y + rad * std::sin(a)};
+        };
+        const std::size_t nt = T.size() - 1;  // pieces between tangent points
+        pts.push_back(face.vertices[e.v0].p);
+        if (chord_end[0] && nt > 1) pts.push_back(on_arc(T[1], e.radius));
+        for (std::size_t k = chord_end[0] && nt > 1 ? 1 : 0; k < (chord_end[1] && nt > 1 ? nt - 1 : nt); ++k) {
+          // corner between the tangents at T[k] and T[k + 1]
+          double h = 0.5 * (T[k + 1] - T[k]);
+          pts.push_back(on_arc(T[k] + h, e.radius / std::cos(h)));
+        }
+        if (chord_end[1] && nt > 1 && !(chord_end[0] && nt == 2)) pts.push_back(on_arc(T[nt - 1], e.radius));
         pts.push_back(face.vertices[e.v1].p);
       } else {
         pts = e.discretise(face, 0, chord_angle);
@@ -817,7 +853,30 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     if (k != BisectorKind::Line) project_on_bisector(face, pc.e0, pc.e1, q, dir, w);
     double r = 0;
     double sep = touch_separation(pc, q, &r);
-    if (sep <= 1e-6 * r + 1e-12 * diag) pc.alive = false;
+    if (sep <= 1e-6 * r + 1e-12 * diag) {
+      pc.alive = false;
+      continue;
+    }
+    // Two curves tangent at a shared smooth joint J with the interior on opposite sides of their
+    // circles (an S-joint) have the normal of J as a degenerate bisector: the distance difference
+    // does not change sign across it, so the projection above cannot find it, and the estimate's
+    // offset shows up as a separation of the touching points. Test the point on J's normal.
+    if (pc.e0.kind != EntityKind::Edge || pc.e1.kind != EntityKind::Edge) continue;
+    const ObjectEdge &x0 = face.edges[face.edge_index(pc.e0.id)], &x1 = face.edges[face.edge_index(pc.e1.id)];
+    for (int J : {x0.v0, x0.v1}) {
+      if (!(J == x1.v0 || J == x1.v1) || !is_smooth_vertex(J)) continue;
+      const ObjectEdge& out = x0.v0 == J ? x0 : x1;
+      if (out.v0 != J) continue;
+      Vec2 PJ = face.vertices[J].p, nJ = perp(out.tangent_at(face, 0.0));
+      double sq = dot(q - PJ, nJ);
+      Vec2 on = PJ + nJ * sq;
+      if (!(sq > 0) || dist(on, q) > 1e-3 * sq + 1e-9 * diag) continue;
+      double r2 = 0;
+      if (touch_separation(pc, on, &r2) <= 1e-6 * r2 + 1e-12 * diag) {
+        pc.alive = false;
+        break;
+      }
+    }
   }
 
   // ---------------------------------------------------------------- 8. chains -> medial edges
@@ -856,10 +915,18 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     if (J < 0) continue;
     // Accept the exact position only if its disc is empty: near a third entity the chords can
     // order the vertices differently from the exact axis, and then the estimate is better.
+    // The entities that can enter the disc are those of the Voronoi cells around this node and
+    // its neighbours (checking them is O(1), the whole boundary would be O(n) per node).
     Node moved = nodes[n];
-    if (solve_on_joint_normal(face, diag, J, residual_of_entity(face, X), moved) &&
-        face.closest_boundary(moved.p).distance >= moved.r - 1e-9 * diag)
-      nodes[n] = moved;
+    if (!solve_on_joint_normal(face, diag, J, residual_of_entity(face, X), moved)) continue;
+    bool empty = true;
+    auto check_cells = [&](int node) {
+      for (int ci : nodes[node].cells)
+        if (face.closest(ctx.cells[ci].entity, moved.p).distance < moved.r - 1e-9 * diag) empty = false;
+    };
+    check_cells(static_cast<int>(n));
+    for (int pi : np) check_cells(pieces[pi].n0 == static_cast<int>(n) ? pieces[pi].n1 : pieces[pi].n0);
+    if (empty) nodes[n] = moved;
   }
 
   // Pieces whose ends now coincide (two joints on one normal) collapse.
@@ -971,13 +1038,27 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       // end vertices are refined exactly but the interior nodes are Voronoi estimates, which can
       // lie past a refined end (by about the chords' sagitta): keep only the interior nodes whose
       // touching point lies strictly between those of their kept predecessor and the last node.
-      ObjectRef curve = ch.e0.kind == EntityKind::Edge ? ch.e0 : ch.e1;
+      // Prefer an open curve: on a closed one (a full circle) t jumps from 1 to 0 at its vertex,
+      // so its values are unwrapped along the path (consecutive nodes are close together).
+      auto is_closed = [&](ObjectRef r) {
+        if (r.kind != EntityKind::Edge) return false;
+        const ObjectEdge& oe = face.edges[face.edge_index(r.id)];
+        return oe.v0 == oe.v1;
+      };
+      ObjectRef curve = ch.e0.kind == EntityKind::Edge && !(is_closed(ch.e0) && ch.e1.kind == EntityKind::Edge &&
+                                                             !is_closed(ch.e1))
+                            ? ch.e0
+                            : ch.e1;
       if (path.size() > 2 && ch.nodes.front() != ch.nodes.back()) {
-        double tb = face.closest(curve, path.back()).t, tprev = face.closest(curve, path.front()).t;
+        std::vector<double> ts(path.size());
+        for (std::size_t i = 0; i < path.size(); ++i) ts[i] = face.closest(curve, path[i]).t;
+        if (is_closed(curve))
+          for (std::size_t i = 1; i < path.size(); ++i) ts[i] = ts[i - 1] + std::remainder(ts[i] - ts[i - 1], 1.0);
+        double tb = ts.back(), tprev = ts.front();
         double sgn = tb > tprev ? 1.0 : -1.0;
         std::vector<Vec2> kept{path.front()};
         for (std::size_t i = 1; i + 1 < path.size(); ++i) {
-          double ti = face.closest(curve, path[i]).t;
+          double ti = ts[i];
           if (sgn * (ti - tprev) > 0 && sgn * (tb - ti) > 0) {
             kept.push_back(path[i]);
             tprev = ti;

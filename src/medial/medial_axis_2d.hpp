@@ -2,8 +2,9 @@
 // curves), from the segment Voronoi diagram of Boost.Polygon.
 //
 // Method: the boundary is cut into sites (points and segments; an arc becomes the polygon
-// circumscribed about it, tangent at its ends and at points between, within 5 degrees and 1e-4 of
-// the diagonal; other curves their polyline) snapped to a 2^30 integer grid; Boost.Polygon builds the exact
+// circumscribed about it, tangent at points at most 5 degrees and 1e-4 of the diagonal apart and at
+// its ends, graded towards ends that are sharp corners or cusps; other curves their polyline)
+// snapped to a 2^30 integer grid; Boost.Polygon builds the exact
 // Voronoi diagram of the snapped sites; the inner primary Voronoi edges are kept, their
 // sites mapped back to the object entities (an arc's chords and joints map to the arc);
 // branches whose two exact touching points coincide (collinear points, tangent joints,
