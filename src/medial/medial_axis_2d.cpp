@@ -1024,138 +1024,138 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 256)
   for (long long cl = 0; cl < static_cast<long long>(chains.size()); ++cl) {
-   try {
-    const std::size_t ci = static_cast<std::size_t>(cl);
-    const Chain& ch = chains[ci];
-    MedialEdge& me = mo.edges[ci];
-    me.defining = {ch.e0, ch.e1};
-    me.kind = kind_of(face, ch.e0, ch.e1);
-    auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
-    std::vector<Vec2> path;
-    for (int n : ch.nodes) path.push_back(nodes[n].p);
-    if (me.kind == BisectorKind::Conic || me.kind == BisectorKind::Sampled) {
-      // The touching point on each defining curve moves monotonically along a medial edge. The
-      // end vertices are refined exactly but the interior nodes are Voronoi estimates, which can
-      // lie past a refined end (by about the chords' sagitta): keep only the interior nodes whose
-      // touching point lies strictly between those of their kept predecessor and the last node.
-      // Prefer an open curve: on a closed one (a full circle) t jumps from 1 to 0 at its vertex,
-      // so its values are unwrapped along the path (consecutive nodes are close together).
-      auto is_closed = [&](ObjectRef r) {
-        if (r.kind != EntityKind::Edge) return false;
-        const ObjectEdge& oe = face.edges[face.edge_index(r.id)];
-        return oe.v0 == oe.v1;
-      };
-      ObjectRef curve = ch.e0.kind == EntityKind::Edge && !(is_closed(ch.e0) && ch.e1.kind == EntityKind::Edge &&
-                                                             !is_closed(ch.e1))
-                            ? ch.e0
-                            : ch.e1;
-      if (path.size() > 2 && ch.nodes.front() != ch.nodes.back()) {
-        std::vector<double> ts(path.size());
-        for (std::size_t i = 0; i < path.size(); ++i) ts[i] = face.closest(curve, path[i]).t;
-        if (is_closed(curve))
-          for (std::size_t i = 1; i < path.size(); ++i) ts[i] = ts[i - 1] + std::remainder(ts[i] - ts[i - 1], 1.0);
-        double tb = ts.back(), tprev = ts.front();
-        double sgn = tb > tprev ? 1.0 : -1.0;
-        std::vector<Vec2> kept{path.front()};
-        for (std::size_t i = 1; i + 1 < path.size(); ++i) {
-          double ti = ts[i];
-          if (sgn * (ti - tprev) > 0 && sgn * (tb - ti) > 0) {
-            kept.push_back(path[i]);
-            tprev = ti;
-          }
-        }
-        kept.push_back(path.back());
-        path.swap(kept);
-      }
-    }
-    std::vector<MedialSample> geo;
-    auto push = [&](Vec2 q, double r) { geo.push_back({Vec3(q), r}); };
-    if (me.kind == BisectorKind::Line) {
-      // Straight: the ends suffice (interior path points lie on the same line).
-      push(path.front(), nodes[ch.nodes.front()].r);
-      push(path.back(), nodes[ch.nodes.back()].r);
-    } else if (me.kind == BisectorKind::Parabola) {
-      // Exact parametrisation by the foot on the directrix: p(t) = a + u t + n h(t).
-      ObjectRef pt = ch.e0.kind == EntityKind::Vertex ? ch.e0 : ch.e1;
-      ObjectRef ln = ch.e0.kind == EntityKind::Vertex ? ch.e1 : ch.e0;
-      Vec2 F = face.vertices[face.vertex_index(pt.id)].p;
-      const ObjectEdge& le = face.edges[face.edge_index(ln.id)];
-      Vec2 a = face.vertices[le.v0].p, u = normalized(face.vertices[le.v1].p - a), nrm = perp(u);
-      auto at = [&](double t) {
-        Vec2 w = a + u * t - F;
-        double wn = dot(w, nrm);
-        double h = wn != 0 ? -norm2(w) / (2 * wn) : 0;
-        return a + u * t + nrm * h;
-      };
-      double ta = dot(path.front() - a, u), tb = dot(path.back() - a, u);
-      // Recursive subdivision on t until each chord's midpoint is within tolerance of the curve.
-      push(path.front(), nodes[ch.nodes.front()].r);
-      auto emit = [&](auto&& self, double t0, Vec2 p0, double t1, Vec2 p1, int depth) -> void {
-        double tm = 0.5 * (t0 + t1);
-        Vec2 pm = at(tm);
-        if (depth < 40 && dist(pm, (p0 + p1) * 0.5) > curve_tol && std::fabs(t1 - t0) > 1e-12 * diag) {
-          self(self, t0, p0, tm, pm, depth + 1);
-          self(self, tm, pm, t1, p1, depth + 1);
-        } else {
-          push(p1, radius_at(p1));
-        }
-      };
-      emit(emit, ta, path.front(), tb, path.back(), 0);
-      geo.back() = {Vec3(path.back()), nodes[ch.nodes.back()].r};
-    } else {
-      // Conic / sampled: the Voronoi path, densified and projected onto the exact bisector,
-      // then subdivided until each chord's midpoint (projected) is within tolerance.
-      auto project = [&](Vec2 q, Vec2 tangent, double w) {
-        Vec2 d = perp(normalized(tangent));
-        if (norm2(d) == 0) return q;
-        Vec2 r = q;
-        // The chords put the Voronoi path within a small fraction of the radius of the exact
-        // curve: search no farther.
-        double reach = std::min(w, 0.2 * face.closest(ch.e0, q).distance + 1e-9 * diag);
-        if (project_on_bisector(face, ch.e0, ch.e1, r, d, reach)) return r;
-        return q;
-      };
-      std::vector<Vec2> pts{path.front()};
-      double len = 0;
-      for (std::size_t i = 1; i < path.size(); ++i) len += dist(path[i - 1], path[i]);
-      double step = std::max(len / 8.0, 1e-9 * diag);
-      for (std::size_t i = 1; i < path.size(); ++i) {
-        double l = dist(path[i - 1], path[i]);
-        int k = std::max(1, static_cast<int>(std::ceil(l / step)));
-        for (int j = 1; j <= k; ++j) {
-          Vec2 q = path[i - 1] + (path[i] - path[i - 1]) * (double(j) / k);
-          if (!(i + 1 == path.size() && j == k)) q = project(q, path[i] - path[i - 1], std::max(l, step));
-          pts.push_back(q);
-        }
-      }
-      for (int pass = 0; pass < 30; ++pass) {
-        std::vector<Vec2> np{pts[0]};
-        bool split = false;
-        for (std::size_t i = 1; i < pts.size(); ++i) {
-          Vec2 c = (pts[i - 1] + pts[i]) * 0.5;
-          double l = dist(pts[i - 1], pts[i]);
-          if (l > 1e-9 * diag) {
-            Vec2 m = project(c, pts[i] - pts[i - 1], l);
-            if (dist(m, c) > curve_tol) {
-              np.push_back(m);
-              split = true;
+    try {
+      const std::size_t ci = static_cast<std::size_t>(cl);
+      const Chain& ch = chains[ci];
+      MedialEdge& me = mo.edges[ci];
+      me.defining = {ch.e0, ch.e1};
+      me.kind = kind_of(face, ch.e0, ch.e1);
+      auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
+      std::vector<Vec2> path;
+      for (int n : ch.nodes) path.push_back(nodes[n].p);
+      if (me.kind == BisectorKind::Conic || me.kind == BisectorKind::Sampled) {
+        // The touching point on each defining curve moves monotonically along a medial edge. The
+        // end vertices are refined exactly but the interior nodes are Voronoi estimates, which can
+        // lie past a refined end (by about the chords' sagitta): keep only the interior nodes whose
+        // touching point lies strictly between those of their kept predecessor and the last node.
+        // Prefer an open curve: on a closed one (a full circle) t jumps from 1 to 0 at its vertex,
+        // so its values are unwrapped along the path (consecutive nodes are close together).
+        auto is_closed = [&](ObjectRef r) {
+          if (r.kind != EntityKind::Edge) return false;
+          const ObjectEdge& oe = face.edges[face.edge_index(r.id)];
+          return oe.v0 == oe.v1;
+        };
+        ObjectRef curve = ch.e0.kind == EntityKind::Edge && !(is_closed(ch.e0) && ch.e1.kind == EntityKind::Edge &&
+                                                               !is_closed(ch.e1))
+                              ? ch.e0
+                              : ch.e1;
+        if (path.size() > 2 && ch.nodes.front() != ch.nodes.back()) {
+          std::vector<double> ts(path.size());
+          for (std::size_t i = 0; i < path.size(); ++i) ts[i] = face.closest(curve, path[i]).t;
+          if (is_closed(curve))
+            for (std::size_t i = 1; i < path.size(); ++i) ts[i] = ts[i - 1] + std::remainder(ts[i] - ts[i - 1], 1.0);
+          double tb = ts.back(), tprev = ts.front();
+          double sgn = tb > tprev ? 1.0 : -1.0;
+          std::vector<Vec2> kept{path.front()};
+          for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+            double ti = ts[i];
+            if (sgn * (ti - tprev) > 0 && sgn * (tb - ti) > 0) {
+              kept.push_back(path[i]);
+              tprev = ti;
             }
           }
-          np.push_back(pts[i]);
+          kept.push_back(path.back());
+          path.swap(kept);
         }
-        pts.swap(np);
-        if (!split) break;
       }
-      for (std::size_t i = 0; i < pts.size(); ++i) {
-        double r = i == 0 ? nodes[ch.nodes.front()].r : i + 1 == pts.size() ? nodes[ch.nodes.back()].r : radius_at(pts[i]);
-        push(pts[i], r);
+      std::vector<MedialSample> geo;
+      auto push = [&](Vec2 q, double r) { geo.push_back({Vec3(q), r}); };
+      if (me.kind == BisectorKind::Line) {
+        // Straight: the ends suffice (interior path points lie on the same line).
+        push(path.front(), nodes[ch.nodes.front()].r);
+        push(path.back(), nodes[ch.nodes.back()].r);
+      } else if (me.kind == BisectorKind::Parabola) {
+        // Exact parametrisation by the foot on the directrix: p(t) = a + u t + n h(t).
+        ObjectRef pt = ch.e0.kind == EntityKind::Vertex ? ch.e0 : ch.e1;
+        ObjectRef ln = ch.e0.kind == EntityKind::Vertex ? ch.e1 : ch.e0;
+        Vec2 F = face.vertices[face.vertex_index(pt.id)].p;
+        const ObjectEdge& le = face.edges[face.edge_index(ln.id)];
+        Vec2 a = face.vertices[le.v0].p, u = normalized(face.vertices[le.v1].p - a), nrm = perp(u);
+        auto at = [&](double t) {
+          Vec2 w = a + u * t - F;
+          double wn = dot(w, nrm);
+          double h = wn != 0 ? -norm2(w) / (2 * wn) : 0;
+          return a + u * t + nrm * h;
+        };
+        double ta = dot(path.front() - a, u), tb = dot(path.back() - a, u);
+        // Recursive subdivision on t until each chord's midpoint is within tolerance of the curve.
+        push(path.front(), nodes[ch.nodes.front()].r);
+        auto emit = [&](auto&& self, double t0, Vec2 p0, double t1, Vec2 p1, int depth) -> void {
+          double tm = 0.5 * (t0 + t1);
+          Vec2 pm = at(tm);
+          if (depth < 40 && dist(pm, (p0 + p1) * 0.5) > curve_tol && std::fabs(t1 - t0) > 1e-12 * diag) {
+            self(self, t0, p0, tm, pm, depth + 1);
+            self(self, tm, pm, t1, p1, depth + 1);
+          } else {
+            push(p1, radius_at(p1));
+          }
+        };
+        emit(emit, ta, path.front(), tb, path.back(), 0);
+        geo.back() = {Vec3(path.back()), nodes[ch.nodes.back()].r};
+      } else {
+        // Conic / sampled: the Voronoi path, densified and projected onto the exact bisector,
+        // then subdivided until each chord's midpoint (projected) is within tolerance.
+        auto project = [&](Vec2 q, Vec2 tangent, double w) {
+          Vec2 d = perp(normalized(tangent));
+          if (norm2(d) == 0) return q;
+          Vec2 r = q;
+          // The chords put the Voronoi path within a small fraction of the radius of the exact
+          // curve: search no farther.
+          double reach = std::min(w, 0.2 * face.closest(ch.e0, q).distance + 1e-9 * diag);
+          if (project_on_bisector(face, ch.e0, ch.e1, r, d, reach)) return r;
+          return q;
+        };
+        std::vector<Vec2> pts{path.front()};
+        double len = 0;
+        for (std::size_t i = 1; i < path.size(); ++i) len += dist(path[i - 1], path[i]);
+        double step = std::max(len / 8.0, 1e-9 * diag);
+        for (std::size_t i = 1; i < path.size(); ++i) {
+          double l = dist(path[i - 1], path[i]);
+          int k = std::max(1, static_cast<int>(std::ceil(l / step)));
+          for (int j = 1; j <= k; ++j) {
+            Vec2 q = path[i - 1] + (path[i] - path[i - 1]) * (double(j) / k);
+            if (!(i + 1 == path.size() && j == k)) q = project(q, path[i] - path[i - 1], std::max(l, step));
+            pts.push_back(q);
+          }
+        }
+        for (int pass = 0; pass < 30; ++pass) {
+          std::vector<Vec2> np{pts[0]};
+          bool split = false;
+          for (std::size_t i = 1; i < pts.size(); ++i) {
+            Vec2 c = (pts[i - 1] + pts[i]) * 0.5;
+            double l = dist(pts[i - 1], pts[i]);
+            if (l > 1e-9 * diag) {
+              Vec2 m = project(c, pts[i] - pts[i - 1], l);
+              if (dist(m, c) > curve_tol) {
+                np.push_back(m);
+                split = true;
+              }
+            }
+            np.push_back(pts[i]);
+          }
+          pts.swap(np);
+          if (!split) break;
+        }
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          double r = i == 0 ? nodes[ch.nodes.front()].r : i + 1 == pts.size() ? nodes[ch.nodes.back()].r : radius_at(pts[i]);
+          push(pts[i], r);
+        }
       }
-    }
-    me.geometry = std::move(geo);
-   } catch (...) {
+      me.geometry = std::move(geo);
+    } catch (...) {
 #pragma omp critical(medial_failure)
-    if (!failure) failure = std::current_exception();
-   }
+      if (!failure) failure = std::current_exception();
+    }
   }
   if (failure) std::rethrow_exception(failure);
   for (std::size_t ci = 0; ci < mo.edges.size(); ++ci) {
@@ -1169,43 +1169,43 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // cells, and the ends of touched edges, that lie at distance r.
 #pragma omp parallel
   {
-  std::vector<ObjectRef> ents;  // reused: this loop runs once per medial vertex
+    std::vector<ObjectRef> ents;  // reused: this loop runs once per medial vertex
 #pragma omp for schedule(dynamic, 512)
   for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
     const std::size_t n = static_cast<std::size_t>(nl);
     int vi = vertex_of_node[n];
     if (vi < 0) continue;
-   try {
-    MedialVertex& v = mo.vertices[vi];
-    ents.clear();
-    for (int ei : v.edges)
-      for (const ObjectRef& r : mo.edges[ei].defining) ents.push_back(r);
-    for (int ci : nodes[n].cells) {
-      ents.push_back(ctx.cells[ci].entity);
-      if (ctx.cells[ci].joint >= 0) ents.push_back({EntityKind::Vertex, face.vertices[ctx.cells[ci].joint].id});
-    }
-    for (std::size_t k = 0, m = ents.size(); k < m; ++k)  // the ends of touched edges (joints)
-      if (ents[k].kind == EntityKind::Edge) {
-        const ObjectEdge& oe = face.edges[face.edge_index(ents[k].id)];
-        ents.push_back({EntityKind::Vertex, face.vertices[oe.v0].id});
-        ents.push_back({EntityKind::Vertex, face.vertices[oe.v1].id});
+    try {
+      MedialVertex& v = mo.vertices[vi];
+      ents.clear();
+      for (int ei : v.edges)
+        for (const ObjectRef& r : mo.edges[ei].defining) ents.push_back(r);
+      for (int ci : nodes[n].cells) {
+        ents.push_back(ctx.cells[ci].entity);
+        if (ctx.cells[ci].joint >= 0) ents.push_back({EntityKind::Vertex, face.vertices[ctx.cells[ci].joint].id});
       }
-    std::sort(ents.begin(), ents.end());
-    ents.erase(std::unique(ents.begin(), ents.end()), ents.end());
-    Vec2 p = v.point.xy();
-    double touch_tol = 1e-7 * diag + 1e-6 * v.radius;
-    for (const ObjectRef& r : ents) {
-      ClosestPoint c = face.closest(r, p);
-      if (std::fabs(c.distance - v.radius) > touch_tol) continue;  // a neighbour's cell, not touched
-      v.defining.push_back(r);
-      bool dup = false;
-      for (const auto& t : v.touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
-      if (!dup) v.touching.push_back({r, Vec3(c.point), c.parameter, 0});
-    }
-   } catch (...) {
+      for (std::size_t k = 0, m = ents.size(); k < m; ++k)  // the ends of touched edges (joints)
+        if (ents[k].kind == EntityKind::Edge) {
+          const ObjectEdge& oe = face.edges[face.edge_index(ents[k].id)];
+          ents.push_back({EntityKind::Vertex, face.vertices[oe.v0].id});
+          ents.push_back({EntityKind::Vertex, face.vertices[oe.v1].id});
+        }
+      std::sort(ents.begin(), ents.end());
+      ents.erase(std::unique(ents.begin(), ents.end()), ents.end());
+      Vec2 p = v.point.xy();
+      double touch_tol = 1e-7 * diag + 1e-6 * v.radius;
+      for (const ObjectRef& r : ents) {
+        ClosestPoint c = face.closest(r, p);
+        if (std::fabs(c.distance - v.radius) > touch_tol) continue;  // a neighbour's cell, not touched
+        v.defining.push_back(r);
+        bool dup = false;
+        for (const auto& t : v.touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
+        if (!dup) v.touching.push_back({r, Vec3(c.point), c.parameter, 0});
+      }
+    } catch (...) {
 #pragma omp critical(medial_failure)
-    if (!failure) failure = std::current_exception();
-   }
+      if (!failure) failure = std::current_exception();
+    }
   }
   }
   if (failure) std::rethrow_exception(failure);
