@@ -6,3 +6,14 @@ add_executable(bench_medial_2d bench_medial_2d.cpp ../support/test_faces.cpp)
 target_include_directories(bench_medial_2d PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # Boost::headers: the raw benchmark includes Boost.Polygon itself (medmesh_core keeps it private).
 target_link_libraries(bench_medial_2d PRIVATE medmesh_core benchmark::benchmark Boost::headers)
+
+# CGAL's Segment_Delaunay_graph_2 against the Boost.Polygon construction on the same star polygons,
+# to measure the choice of Voronoi backend. Off by default: CGAL headers compile slowly and CI must
+# stay fast (scripts/bench-medial turns it on).
+option(MEDMESH_BUILD_CGAL_BENCH "Build bench_cgal_sdg (CGAL segment Delaunay graph vs Boost.Polygon)" OFF)
+if(MEDMESH_BUILD_CGAL_BENCH)
+  find_package(CGAL REQUIRED)
+  add_executable(bench_cgal_sdg bench_cgal_sdg.cpp ../support/test_faces.cpp)
+  target_include_directories(bench_cgal_sdg PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(bench_cgal_sdg PRIVATE medmesh_core benchmark::benchmark Boost::headers CGAL::CGAL)
+endif()
