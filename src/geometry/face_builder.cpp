@@ -13,6 +13,10 @@ Face build_face(const std::vector<LoopInput>& loops, const std::string& source,
   face.source = source;
   if (loops.empty()) throw InputError(source + ": the face has no loops");
   int next_vertex = 0, next_edge = 0;
+  std::size_t total = 0;
+  for (const LoopInput& in : loops) total += in.points.size();
+  face.vertices.reserve(total);
+  face.edges.reserve(total);  // ObjectEdge is large: no reallocation copies
   for (std::size_t li = 0; li < loops.size(); ++li) {
     const LoopInput& in = loops[li];
     if (!in.bulges.empty() && in.bulges.size() != in.points.size()) {
