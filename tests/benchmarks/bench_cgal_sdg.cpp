@@ -20,6 +20,7 @@
 // FM = Field_with_sqrt_tag. The filtered traits make the predicates exact themselves, so the
 // construction kernel is the plain double Simple_cartesian (as in CGAL's examples), not Epick.
 //
+// n = 1k, 10k, 100k (see the note at the registrations for 1M).
 // Built only with -DMEDMESH_BUILD_CGAL_BENCH=ON (CGAL headers compile slowly); scripts/bench-medial
 // builds and runs it.
 #include <benchmark/benchmark.h>
@@ -147,9 +148,11 @@ void BM_CgalSdg(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_BoostVoronoiRaw)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)
+// No n = 1M: the CGAL construction grows faster than n log n on these polygons (about 20 s at
+// n = 100k on a 2-core 2.1 GHz machine, 35x the time of 10k), so 1M would take far over a minute.
+BENCHMARK(BM_BoostVoronoiRaw)->Arg(1000)->Arg(10000)->Arg(100000)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_CgalSdg)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)
+BENCHMARK(BM_CgalSdg)->Arg(1000)->Arg(10000)->Arg(100000)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
