@@ -271,7 +271,8 @@ void Checker::check_entities() {
 
   Box2 box = face_.bbox();
   diag_ = box.diagonal();
-  if (!std::isfinite(diag_)) fail("the face has non-finite coordinates");
+  // The diagonal overflows for coordinates near the double range (about 1e154 and beyond).
+  if (!std::isfinite(diag_)) fail("the face's coordinates are too large (its size overflows a double)");
   tol_ = options_.touch_tolerance * diag_;
   frame_.origin = (box.lo + box.hi) * 0.5;
 
