@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "geometry/face_validation.hpp"
 #include "medial/medial_axis_2d.hpp"
+#include "support/medial_checks.hpp"
 #include "support/test_faces.hpp"
 #include "toolkit/toolkit.hpp"
 
@@ -30,15 +31,7 @@ std::vector<int> leaves(const MedialObject& mo) {
   return out;
 }
 
-int count_components(const MedialObject& mo) {
-  std::vector<int> parent(mo.vertices.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  std::function<int(int)> find = [&](int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); };
-  for (const auto& e : mo.edges) parent[find(e.v0)] = find(e.v1);
-  std::set<int> roots;
-  for (std::size_t i = 0; i < parent.size(); ++i) roots.insert(find(static_cast<int>(i)));
-  return static_cast<int>(roots.size());
-}
+using medmesh::testing::count_components;
 
 bool has_defining(const std::vector<ObjectRef>& d, ObjectRef r) {
   return std::find(d.begin(), d.end(), r) != d.end();

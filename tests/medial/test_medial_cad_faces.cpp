@@ -9,21 +9,12 @@
 
 #include "io/cad_face.hpp"
 #include "medial/medial_axis_2d.hpp"
+#include "support/medial_checks.hpp"
 #include "toolkit/toolkit.hpp"
 
 using namespace medmesh;
 
-namespace {
-int components(const MedialObject& mo) {
-  std::vector<int> parent(mo.vertices.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  std::function<int(int)> find = [&](int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); };
-  for (const auto& e : mo.edges) parent[find(e.v0)] = find(e.v1);
-  std::set<int> roots;
-  for (std::size_t i = 0; i < parent.size(); ++i) roots.insert(find(static_cast<int>(i)));
-  return static_cast<int>(roots.size());
-}
-}  // namespace
+using medmesh::testing::count_components;
 
 TEST(MedialCadFaces, EveryPlanarFaceOfTheSharedModels) {
   const std::filesystem::path dir = std::filesystem::path(MEDMESH_SHARED_DIR) / "models";
@@ -39,7 +30,7 @@ TEST(MedialCadFaces, EveryPlanarFaceOfTheSharedModels) {
       ASSERT_NO_THROW(mo.validate()) << what;
       ++faces;
       const double diag = face->diagonal();
-      EXPECT_EQ(components(mo), 1) << what;
+      EXPECT_EQ(count_components(mo), 1) << what;
       const int holes = static_cast<int>(face->loops.size()) - 1;
       EXPECT_EQ(static_cast<int>(mo.edges.size()) - static_cast<int>(mo.vertices.size()) + 1, holes) << what;
       for (std::size_t vi = 0; vi < mo.vertices.size(); ++vi) {
