@@ -175,6 +175,8 @@ class EdgeCurve {
   }
 
   const MedialEdge& edge() const { return e_; }
+  /// The 2D face when the radius is exact, else null.
+  const Face* face() const { return exact_ ? mo_.face.get() : nullptr; }
   int index() const { return index_; }
   double length() const { return cum_.back(); }
   std::size_t segments() const { return e_.geometry.size() - 1; }
@@ -405,6 +407,48 @@ RadiusExtreme edge_extreme(const EdgeCurve& c, double sign) {
     const MedialSample &a = me.geometry.front(), &b = me.geometry.back();
     bool first = sign * a.r <= sign * b.r;
     return first ? RadiusExtreme{a.r, a.p, 0.0} : RadiusExtreme{b.r, b.p, c.length()};
+  }
+  if (straight_sites && sign > 0 && c.face() && me.defining.size() == 2 && !me.geometry.empty()) {
+    // The minimum in closed form: along a point-point bisector at the foot of either point, along
+    // a parabola at its apex (where the radius is half the focus-directrix distance), if inside.
+    const Face& face = *c.face();
+    const MedialSample &a = me.geometry.front(), &b = me.geometry.back();
+    RadiusExtreme best = a.r <= b.r ? RadiusExtreme{a.r, a.p, 0.0} : RadiusExtreme{b.r, b.p, c.length()};
+    auto consider = [&](Vec2 p) {
+      // Arc length of p along the stored polyline (it lies on the curve).
+      const auto& g = me.geometry;
+      double s_best = 0, d_best = INFINITY, acc = 0;
+      for (std::size_t i = 1; i < g.size(); ++i) {
+        Vec2 p0 = g[i - 1].p.xy(), p1 = g[i].p.xy();
+        double l = dist(p0, p1);
+        double t = l > 0 ? std::clamp(dot(p - p0, p1 - p0) / (l * l), 0.0, 1.0) : 0.0;
+        double d = dist(p, p0 + (p1 - p0) * t);
+        if (d < d_best) { d_best = d; s_best = acc + t * l; }
+        acc += l;
+      }
+      double r = face.closest(me.defining[0], p).distance;
+      if (r < best.radius) best = {r, Vec3(p), s_best};
+    };
+    ObjectRef d0 = me.defining[0], d1 = me.defining[1];
+    if (me.kind == BisectorKind::Line && d0.kind == EntityKind::Vertex && d1.kind == EntityKind::Vertex) {
+      Vec2 q = face.vertices[face.vertex_index(d0.id)].p, pa = a.p.xy(), pb = b.p.xy();
+      double l2 = norm2(pb - pa);
+      double t = l2 > 0 ? dot(q - pa, pb - pa) / l2 : 0.0;
+      if (t > 0 && t < 1) consider(pa + (pb - pa) * t);
+      return best;
+    }
+    if (me.kind == BisectorKind::Parabola) {
+      ObjectRef fv = d0.kind == EntityKind::Vertex ? d0 : d1, le = d0.kind == EntityKind::Vertex ? d1 : d0;
+      const ObjectEdge& line = face.edges[face.edge_index(le.id)];
+      Vec2 F = face.vertices[face.vertex_index(fv.id)].p, la = face.vertices[line.v0].p;
+      Vec2 u = normalized(face.vertices[line.v1].p - la);
+      double tf = dot(F - la, u), t0 = dot(a.p.xy() - la, u), t1 = dot(b.p.xy() - la, u);
+      if ((tf - t0) * (tf - t1) < 0) {
+        Vec2 foot = la + u * tf;
+        consider((F + foot) * 0.5);
+      }
+      return best;
+    }
   }
   Fine fine = fine_samples(c);
   std::size_t k = 0;

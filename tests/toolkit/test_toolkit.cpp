@@ -801,3 +801,30 @@ TEST(Toolkit, BadIndicesThrowInvalidArgumentNamingTheIndex) {
 
 }  // namespace
 }  // namespace medmesh
+
+// The closed-form minimum of point-point and parabola edges agrees with dense sampling of the exact
+// radius, on many random polygons.
+TEST(Toolkit, ClosedFormMinimumRadiusMatchesDenseSampling) {
+  using namespace medmesh;
+  int checked = 0;
+  for (std::uint32_t seed = 1; seed <= 30; ++seed) {
+    auto face = std::make_shared<const Face>(medmesh::testing::random_face(seed, 2, false));
+    MedialObject mo = compute_medial_axis_2d(face);
+    for (std::size_t i = 0; i < mo.edges.size(); ++i) {
+      const MedialEdge& e = mo.edges[i];
+      bool point_point = e.kind == BisectorKind::Line && e.defining[0].kind == EntityKind::Vertex &&
+                         e.defining[1].kind == EntityKind::Vertex;
+      if (!point_point && e.kind != BisectorKind::Parabola) continue;
+      double len = toolkit::edge_length(mo, static_cast<int>(i));
+      if (len <= 0) continue;
+      double dense = INFINITY;
+      for (const MedialSample& s : toolkit::resample(mo, static_cast<int>(i), len / 2000)) dense = std::min(dense, s.r);
+      toolkit::RadiusExtreme m = toolkit::min_radius(mo, {EntityKind::Edge, static_cast<int>(i)});
+      EXPECT_LE(m.radius, dense + 1e-12) << "seed " << seed << " edge " << i;
+      EXPECT_GE(m.radius, dense - 1e-6 * len) << "seed " << seed << " edge " << i;  // sampling resolution
+      EXPECT_NEAR(face->closest(e.defining[0], m.point.xy()).distance, m.radius, 1e-12) << "seed " << seed;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
