@@ -213,6 +213,7 @@ std::vector<Vec2> ObjectEdge::discretise(const Face& face, double max_step, doub
 // ------------------------------------------------------------------ Face
 
 void Face::normalise() {
+  bbox_valid_ = false;
   vertex_index_.clear();
   edge_index_.clear();
   for (std::size_t i = 0; i < vertices.size(); ++i) vertex_index_[vertices[i].id] = static_cast<int>(i);
@@ -241,7 +242,9 @@ void Face::normalise() {
   for (std::size_t i = 0; i < edges.size(); ++i) {
     if (edges[i].v1 >= 0 && edges[i].v1 < static_cast<int>(vertices.size())) in_edge_[edges[i].v1] = static_cast<int>(i);
     if (edges[i].v0 >= 0 && edges[i].v0 < static_cast<int>(vertices.size())) out_edge_[edges[i].v0] = static_cast<int>(i);
-  }
+  }  // Queries (diagonal, tolerances) ask for the box often; the arcs make it a scan of the boundary.
+  bbox_ = compute_bbox();
+  bbox_valid_ = true;
 }
 
 int Face::vertex_index(int id) const {
@@ -265,7 +268,7 @@ bool Face::has(ObjectRef r) const {
   return false;
 }
 
-Box2 Face::bbox() const {
+Box2 Face::compute_bbox() const {
   Box2 b;
   for (const auto& v : vertices) b.add(v.p);
   for (const auto& e : edges) {

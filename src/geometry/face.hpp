@@ -77,8 +77,9 @@ struct Face {
   std::vector<Loop> loops;     ///< loops[0] is the outer boundary, the rest are holes
   std::string source;          ///< where it came from (file name, "face 3 of part.step"), for messages
 
-  /// Orient loops (outer CCW, holes CW) by reversing edges where needed, and build the id maps.
-  /// Call after filling vertices/edges/loops. \throw InputError for an empty loop.
+  /// Orient loops (outer CCW, holes CW) by reversing edges where needed, build the id maps and
+  /// cache the bounding box. Call after filling (or changing) vertices/edges/loops.
+  /// \throw InputError for an empty loop.
   void normalise();
 
   /// Index in `vertices`/`edges` of the entity with this object id. \throw InvalidArgument if absent.
@@ -86,7 +87,8 @@ struct Face {
   int edge_index(int id) const;
   bool has(ObjectRef r) const;
 
-  Box2 bbox() const;
+  /// Bounding box (cached by normalise(); computed on the fly before it).
+  Box2 bbox() const { return bbox_valid_ ? bbox_ : compute_bbox(); }
   double diagonal() const { return bbox().diagonal(); }
   /// Signed area of one loop (positive for CCW), exact for arcs.
   double loop_area(int loop) const;
@@ -106,6 +108,9 @@ struct Face {
  private:
   std::unordered_map<int, int> vertex_index_, edge_index_;
   std::vector<int> in_edge_, out_edge_;  // per vertex index: the edge ending / starting there
+  Box2 bbox_;
+  bool bbox_valid_ = false;
+  Box2 compute_bbox() const;
 };
 
 /// Shared, immutable face: the medial object keeps one to answer geometric queries.

@@ -123,21 +123,6 @@ Vec3 closest_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c, double w[3]) {
   return a + ab * v + ac * u;
 }
 
-/// The face diagonal, cached per thread for the last face asked: Face::diagonal scans the whole
-/// boundary, and resample runs once per edge on axes of 200k edges. The cached weak_ptr keeps the
-/// control block (and so the address) of the face it names, so a face is never mistaken for
-/// another that reused its address.
-double cached_diagonal(const FacePtr& face) {
-  thread_local std::weak_ptr<const Face> cached;
-  thread_local double diag = 0;
-  std::shared_ptr<const Face> held = cached.lock();
-  if (!held || held.get() != face.get()) {
-    diag = face->diagonal();
-    cached = face;
-  }
-  return diag;
-}
-
 /// Distance from a point to one object entity of a face, resolved once (no id look-up per call).
 /// Gives exactly Face::closest(entity, q).distance.
 class EntityDistance {
@@ -251,7 +236,7 @@ class EdgeCurve {
     auto f = [&](Vec2 q) { return da(q) - db(q); };
     const double f0 = f(q0);
     if (f0 == 0 || !std::isfinite(f0)) return p;
-    if (window_ < 0) window_ = 4 * mo_.tolerance + 1e-12 * cached_diagonal(mo_.face);
+    if (window_ < 0) window_ = 4 * mo_.tolerance + 1e-12 * mo_.face->diagonal();
     const double h = window_;
     if (!(h > 0)) return p;
     auto opposite = [&](double fx) { return fx == 0 || (fx > 0) != (f0 > 0); };
