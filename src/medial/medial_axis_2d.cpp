@@ -337,6 +337,12 @@ bool solve_on_joint_normal(const Face& face, double diag, int vi, const Residual
   return true;
 }
 
+// Whether an object edge is an arc of the circle (c, R), to within tol: several arcs of one
+// circle are one curve for the disc tests below.
+bool arc_on_circle(const ObjectEdge& e, Vec2 c, double R, double tol) {
+  return e.kind == CurveKind::Arc && dist(e.center, c) <= tol && std::fabs(e.radius - R) <= tol;
+}
+
 int find_root(std::vector<int>& parent, int i) {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
@@ -671,10 +677,9 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       if (ea.sweep <= 0) continue;
       for (std::size_t j = i + 1; j < n.cells.size() && !snapped; ++j) {
         const CellInfo& b = ctx.cells[n.cells[j]];
-        if (b.entity.kind != EntityKind::Edge || face.edges[b.edge].kind != CurveKind::Arc) continue;
+        if (b.entity.kind != EntityKind::Edge) continue;
         const ObjectEdge& eb = face.edges[b.edge];
-        if (eb.sweep <= 0 || dist(ea.center, eb.center) > 1e-12 * diag || std::fabs(ea.radius - eb.radius) > 1e-12 * diag)
-          continue;
+        if (eb.sweep <= 0 || !arc_on_circle(eb, ea.center, ea.radius, 1e-12 * diag)) continue;
         auto where = [&](const CellInfo& c) {
           const Site& st = ctx.sites[c.site];
           Vec2 q = c.is_segment ? (st.a + st.b) * 0.5 : c.point;
@@ -685,9 +690,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         bool others_agree = d > 2.5 * chord_angle;
         for (std::size_t k = 0; k < n.cells.size() && others_agree; ++k) {
           const CellInfo& c = ctx.cells[n.cells[k]];
-          bool on_circle = c.entity.kind == EntityKind::Edge && face.edges[c.edge].kind == CurveKind::Arc &&
-                           dist(face.edges[c.edge].center, ea.center) <= 1e-12 * diag &&
-                           std::fabs(face.edges[c.edge].radius - ea.radius) <= 1e-12 * diag;
+          bool on_circle = c.entity.kind == EntityKind::Edge && arc_on_circle(face.edges[c.edge], ea.center, ea.radius, 1e-12 * diag);
           if (!on_circle && std::fabs(face.closest(c.entity, ea.center).distance - ea.radius) > 1e-9 * diag)
             others_agree = false;
         }
@@ -779,9 +782,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
             const CellInfo& c = ctx.cells[nodes[i].cells[k]];
             bool on_circle = c.entity.kind == EntityKind::Vertex
                                  ? std::fabs(dist(c.point, ce.c) - ce.R) <= 1e-12 * diag
-                                 : face.edges[c.edge].kind == CurveKind::Arc &&
-                                       dist(face.edges[c.edge].center, ce.c) <= 1e-12 * diag &&
-                                       std::fabs(face.edges[c.edge].radius - ce.R) <= 1e-12 * diag;
+                                 : arc_on_circle(face.edges[c.edge], ce.c, ce.R, 1e-12 * diag);
             touches = on_circle || std::fabs(face.closest(c.entity, ce.c).distance - ce.R) <= 1e-9 * diag;
           }
           if (touches) unite(i, ce.node);
