@@ -39,13 +39,14 @@
 #include <utility>
 #include <vector>
 
+#include "snapped_segments.hpp"
 #include "support/test_faces.hpp"
 
 namespace {
 
 namespace bp = boost::polygon;
-using ISegment = bp::segment_data<int>;
-using IPoint = bp::point_data<int>;
+using medmesh::bench::IPoint;
+using medmesh::bench::ISegment;
 
 using CK = CGAL::Simple_cartesian<double>;
 using Gt = CGAL::Segment_Delaunay_graph_filtered_traits_without_intersections_2<CK>;
@@ -53,28 +54,7 @@ using SDG2 = CGAL::Segment_Delaunay_graph_2<Gt>;
 
 constexpr std::uint32_t kSeed = 1;  // kSeed of bench_medial_2d.cpp
 
-// The straight edges of a face snapped to the int32 grid as compute_medial_axis_2d does
-// (copied from bench_medial_2d.cpp); pieces that snap to a point are dropped.
-std::vector<ISegment> snapped_segments(const medmesh::Face& face) {
-  medmesh::Box2 box = face.bbox();
-  medmesh::Vec2 centre = (box.lo + box.hi) * 0.5;
-  double half = 0.5 * std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-  const double scale = double(1 << 30) / half;
-  auto snap = [&](medmesh::Vec2 p) {
-    return IPoint(static_cast<int>(std::llround((p.x - centre.x) * scale)),
-                  static_cast<int>(std::llround((p.y - centre.y) * scale)));
-  };
-  std::vector<ISegment> segs;
-  segs.reserve(face.edges.size());
-  for (const medmesh::Loop& loop : face.loops) {
-    for (int ei : loop.edges) {
-      const medmesh::ObjectEdge& e = face.edges[ei];
-      IPoint a = snap(face.vertices[e.v0].p), b = snap(face.vertices[e.v1].p);
-      if (a != b) segs.emplace_back(a, b);
-    }
-  }
-  return segs;
-}
+using medmesh::bench::snapped_segments;
 
 std::vector<ISegment> star_segments(int n) {
   return snapped_segments(medmesh::testing::star_polygon(n, kSeed));

@@ -35,6 +35,7 @@
 #include "geometry/face_validation.hpp"
 #include "io/face_json.hpp"
 #include "medial/medial_axis_2d.hpp"
+#include "snapped_segments.hpp"
 #include "support/test_faces.hpp"
 
 namespace {
@@ -42,8 +43,8 @@ namespace {
 using medmesh::Face;
 using medmesh::FacePtr;
 namespace bp = boost::polygon;
-using ISegment = bp::segment_data<int>;
-using IPoint = bp::point_data<int>;
+using medmesh::bench::IPoint;
+using medmesh::bench::ISegment;
 
 constexpr std::uint32_t kSeed = 1;
 
@@ -83,29 +84,7 @@ FacePtr make_star(int n) {
   return face;
 }
 
-// The straight edges of a face snapped to the int32 grid as compute_medial_axis_2d does
-// (src/medial/medial_axis_2d.cpp): centre of the bounding box at 0, half the larger extent at
-// 2^30, rounding to nearest; pieces that snap to a point are dropped.
-std::vector<ISegment> snapped_segments(const Face& face) {
-  medmesh::Box2 box = face.bbox();
-  medmesh::Vec2 centre = (box.lo + box.hi) * 0.5;
-  double half = 0.5 * std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-  const double scale = double(1 << 30) / half;
-  auto snap = [&](medmesh::Vec2 p) {
-    return IPoint(static_cast<int>(std::llround((p.x - centre.x) * scale)),
-                  static_cast<int>(std::llround((p.y - centre.y) * scale)));
-  };
-  std::vector<ISegment> segs;
-  segs.reserve(face.edges.size());
-  for (const medmesh::Loop& loop : face.loops) {
-    for (int ei : loop.edges) {
-      const medmesh::ObjectEdge& e = face.edges[ei];
-      IPoint a = snap(face.vertices[e.v0].p), b = snap(face.vertices[e.v1].p);
-      if (a != b) segs.emplace_back(a, b);
-    }
-  }
-  return segs;
-}
+using medmesh::bench::snapped_segments;
 
 // ------------------------------------------------------------------ the two measurements
 
