@@ -4,6 +4,7 @@
 // the current model, import the file with OpenCASCADE and leave the imported model loaded, so
 // that callers may query it further with the Gmsh API.
 #include "io/cad_face.hpp"
+#include "io/input_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -119,18 +120,12 @@ void ensure_gmsh() {
 // Checks the file itself before OpenCASCADE sees it: missing, a directory, unreadable, or
 // obviously not the format its extension claims.
 void check_file(const std::string& path) {
-  namespace fs = std::filesystem;
   if (!is_cad_file(path)) {
     std::string ext = extension(path);
     throw InputError(path + ": unknown CAD file extension " + (ext.empty() ? std::string("(none)") : "\"" + ext + "\"") +
                      " (expected .step, .stp, .brep, .brp, .igs or .iges)");
   }
-  std::error_code ec;
-  fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw InputError(path + ": no such file");
-  if (fs::is_directory(st)) throw InputError(path + ": cannot read: is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file for reading");
+  std::ifstream in = open_input_file(path);
   std::string head(4096, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));

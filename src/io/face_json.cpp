@@ -1,4 +1,5 @@
 #include "io/face_json.hpp"
+#include "io/input_file.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -145,13 +146,7 @@ Face parse_face_json(const std::string& text, const std::string& source, std::ve
 }
 
 Face read_face_json(const std::string& path, std::vector<std::string>* warnings) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw InputError(path + ": no such file");
-  if (fs::is_directory(st)) throw InputError(path + ": cannot read: is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file for reading");
+  std::ifstream in = open_input_file(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(path + ": read error");
   return parse_face_json(text, path, warnings);
