@@ -7,7 +7,9 @@ file(GLOB MEDMESH_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/medial/test_*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/test_*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/subdivide/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/meshing/test_*.cpp)
 add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp)
 target_include_directories(medmesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_tests PRIVATE medmesh_meshing GTest::gtest_main)
