@@ -43,7 +43,12 @@ target_link_libraries(medmesh_core PUBLIC nlohmann_json::nlohmann_json
 target_include_directories(medmesh_core PRIVATE ${GMSH_INCLUDE_DIR})
 
 # ---------------------------------------------------------------- applications (subdivide/)
-add_library(medmesh_subdivide subdivide/subdivide.cpp)
+add_library(medmesh_subdivide
+  subdivide/subdivide.cpp
+  subdivide/kernels_2d.cpp
+  subdivide/medial_subdivision_2d.cpp
+  subdivide/kernels_io.cpp
+)
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
 
@@ -57,6 +62,7 @@ add_executable(medmesh
   src/cli/main.cpp
   src/cli/cmd_medial.cpp
   src/cli/cmd_inspect.cpp
+  src/cli/cmd_subdivide.cpp
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11)
 

@@ -37,15 +37,6 @@ struct MedialArgs {
   CLI::Option* face_opt = nullptr;
 };
 
-// The folder of an output path must exist before anything is computed or written.
-void check_output_folder(const std::string& path) {
-  namespace fs = std::filesystem;
-  fs::path folder = fs::path(path).parent_path();
-  std::error_code ec;
-  if (!folder.empty() && !fs::is_directory(folder, ec))
-    throw InputError("cannot write " + path + ": folder " + folder.string() + " does not exist");
-}
-
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 void run_medial(const MedialArgs& a) {

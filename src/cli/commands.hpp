@@ -19,8 +19,18 @@ void register_medial(CLI::App& app);
 /// Adds `medmesh inspect FACE ...` to `app` (cmd_inspect.cpp).
 void register_inspect(CLI::App& app);
 
+/// Adds `medmesh subdivide FACE ...` to `app` (cmd_subdivide.cpp).
+void register_subdivide(CLI::App& app);
+/// Adds `medmesh quad FACE ...` to `app` (cmd_quad.cpp).
+void register_quad(CLI::App& app);
+
 /// Prints "medmesh: warning: <message>" on stderr (one line).
 void print_warning(const std::string& message);
+/// Prints "medmesh: <message>" on stderr (one line): progress of a long step.
+void print_progress(const std::string& message);
+/// The folder of an output path must exist before anything is computed or written.
+/// \throw InputError naming the path otherwise.
+void check_output_folder(const std::string& path);
 
 /// Reads the input face: a JSON face file, or planar face `face_tag` of a CAD file.
 /// Reading warnings are printed unless `quiet`.

@@ -37,6 +37,16 @@ void print_line(const std::string& prefix, const std::string& message) {
 
 void print_warning(const std::string& message) { print_line("warning: ", message); }
 
+void print_progress(const std::string& message) { print_line("", message); }
+
+void check_output_folder(const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path folder = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!folder.empty() && !fs::is_directory(folder, ec))
+    throw InputError("cannot write " + path + ": folder " + folder.string() + " does not exist");
+}
+
 FacePtr load_face(const std::string& path, std::optional<int> face_tag, bool quiet) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -115,6 +125,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   cli::register_medial(app);
   cli::register_inspect(app);
+  cli::register_subdivide(app);
 
   auto error = [](int code, const std::string& prefix, const std::string& message) {
     cli::print_line(prefix, message);
