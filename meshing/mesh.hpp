@@ -1,7 +1,7 @@
 // The mesh data structure shared by the 2D and 3D meshers and by every writer.
 //
 // Linear elements only. Node ordering of every cell type is Gmsh's (which equals VTK's for the
-// linear types used here): quads counter-clockwise seen from +z in 2D; hexes bottom face then
+// linear types used here except the prism, whose VTK wedge order is 0 2 1 3 5 4): quads counter-clockwise seen from +z in 2D; hexes bottom face then
 // top face; prisms bottom triangle then top; pyramids base quad then apex; tets as in Gmsh.
 // Cells carry the kernel they belong to (the physical group of the volume/surface); boundary
 // facets (line segments in 2D, triangles/quads in 3D) carry the object (CAD) entity they lie on.

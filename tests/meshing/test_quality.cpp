@@ -241,6 +241,27 @@ TEST(MeshQuality, Mixed3DMesh) {
   EXPECT_EQ(r.boundary_nodes, 12u);
 }
 
+TEST(MeshQuality, TwoHexesShareOneFace) {
+  Mesh m;
+  m.dimension = 3;
+  for (int k = 0; k <= 1; ++k)
+    for (int j = 0; j <= 1; ++j)
+      for (int i = 0; i <= 2; ++i) m.add_node({double(i), double(j), double(k)});
+  auto id = [](int i, int j, int k) { return k * 6 + j * 3 + i; };
+  for (int i = 0; i < 2; ++i) {
+    const std::array<int, 8> h{id(i, 0, 0), id(i + 1, 0, 0), id(i + 1, 1, 0), id(i, 1, 0),
+                               id(i, 0, 1), id(i + 1, 0, 1), id(i + 1, 1, 1), id(i, 1, 1)};
+    m.add_cell(CellType::Hex8, h, 0);
+  }
+  const ConformityReport c = check_conformity(m);
+  EXPECT_EQ(c.num_facets, 11u);
+  EXPECT_EQ(c.boundary_facets, 10u);
+  EXPECT_TRUE(c.conforming());
+  const QualityReport r = quality_report(m);
+  EXPECT_NEAR(r.min_scaled_jacobian, 1.0, kEps);
+  EXPECT_EQ(r.boundary_nodes, 12u);
+}
+
 TEST(MeshQuality, HistogramBinsAndInvertedCount) {
   Mesh m;
   m.dimension = 2;

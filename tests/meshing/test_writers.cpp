@@ -175,7 +175,7 @@ for name, ids in m.point_sets.items():
 print(json.dumps(out))
 )PY";
 
-// Gmsh's view: load errors, physical groups with their element counts, element counts by Gmsh
+// Gmsh's view: load errors and warnings, physical groups with their element counts, element counts by Gmsh
 // type, elements in entities without a physical group, number of nodes.
 const char* kGmsh = R"PY(
 import json, sys
@@ -185,7 +185,8 @@ gmsh.option.setNumber("General.Terminal", 0)
 gmsh.logger.start()
 gmsh.open(sys.argv[1])
 log = gmsh.logger.get()
-out = {"errors": [l for l in log if l.startswith("Error")], "groups": {}, "types": {},
+out = {"errors": [l for l in log if l.startswith("Error") or l.startswith("Warning")],
+       "groups": {}, "types": {},
        "elements": 0, "orphans": 0}
 for dim, tag in gmsh.model.getPhysicalGroups():
     n = 0
