@@ -164,7 +164,8 @@ const char* kMeshio = R"PY(
 import json, sys
 import meshio
 m = meshio.read(sys.argv[1])
-out = {"points": int(len(m.points)), "cells": {}, "connectivity": {}, "cell_data": {}, "point_sets": {}}
+out = {"points": int(len(m.points)), "coords": m.points.tolist(), "cells": {}, "connectivity": {},
+       "cell_data": {}, "point_sets": {}}
 for b in m.cells:
     out["cells"][b.type] = out["cells"].get(b.type, 0) + int(len(b.data))
     out["connectivity"].setdefault(b.type, []).extend(b.data.tolist())
@@ -209,7 +210,8 @@ gmsh.finalize()
 print(json.dumps(out))
 )PY";
 
-// Reads the .inp directly: the node sets of the element-face surfaces (Abaqus face numbering from
+// Reads the .inp directly: the element sets given on *ELEMENT (0-based cell ids), the node sets
+// of the element-face surfaces (Abaqus face numbering from
 // the Abaqus manual, 0-based node ids) and the largest number of entries on a data line.
 const char* kInpSurfaces = R"PY(
 import json, sys
@@ -217,7 +219,7 @@ hexf = [[1, 2, 3, 4], [5, 8, 7, 6], [1, 5, 6, 2], [2, 6, 7, 3], [3, 7, 8, 4], [4
 faces = {"C3D8": hexf, "C3D8R": hexf,
          "C3D6": [[1, 2, 3], [4, 6, 5], [1, 4, 5, 2], [2, 5, 6, 3], [3, 6, 4, 1]],
          "C3D4": [[1, 2, 3], [1, 4, 2], [2, 4, 3], [3, 4, 1]]}
-elements, surfaces, mode, widest, keywords = {}, {}, None, 0, []
+elements, surfaces, elsets, mode, widest, keywords = {}, {}, {}, None, 0, []
 for raw in open(sys.argv[1]):
     line = raw.strip()
     if not line or line.startswith("**"):
@@ -229,7 +231,7 @@ for raw in open(sys.argv[1]):
         keywords.append(key)
         mode = None
         if key == "ELEMENT":
-            mode = ("E", params["TYPE"])
+            mode = ("E", params["TYPE"], params.get("ELSET"))
         elif key == "SURFACE":
             assert params["TYPE"] == "ELEMENT"
             mode = ("S", params["NAME"])
@@ -243,12 +245,15 @@ for raw in open(sys.argv[1]):
     if mode and mode[0] == "E":
         v = [int(x) for x in line.split(",")]
         elements[v[0]] = (mode[1], v[1:])
+        if mode[2]:
+            elsets.setdefault(mode[2], []).append(v[0] - 1)
     elif mode and mode[0] == "S":
         el, label = [x.strip() for x in line.split(",")]
         t, nodes = elements[int(el)]
         f = faces[t][int(label[1:]) - 1]
         surfaces[mode[1]].append(sorted(set(nodes[i - 1] - 1 for i in f)))
-print(json.dumps({"surfaces": surfaces, "widest": widest, "keywords": sorted(set(keywords))}))
+print(json.dumps({"surfaces": surfaces, "elsets": {k: sorted(v) for k, v in elsets.items()},
+                  "widest": widest, "keywords": sorted(set(keywords))}))
 )PY";
 
 std::vector<std::vector<int>> facet_node_sets(const Mesh& m, int entity) {
@@ -269,6 +274,26 @@ std::vector<int> facet_nodes_of(const Mesh& m, int entity) {
   std::sort(s.begin(), s.end());
   s.erase(std::unique(s.begin(), s.end()), s.end());
   return s;
+}
+
+// The coordinates read back are the written doubles exactly (shortest round-trip text).
+void expect_coords(const json& r, const Mesh& m) {
+  ASSERT_EQ(r["coords"].size(), m.nodes.size());
+  for (std::size_t v = 0; v < m.nodes.size(); ++v) {
+    const auto& p = r["coords"][v];
+    EXPECT_EQ(p[0].get<double>(), m.nodes[v].x) << v;
+    EXPECT_EQ(p[1].get<double>(), m.nodes[v].y) << v;
+    if (p.size() > 2) {
+      EXPECT_EQ(p[2].get<double>(), m.nodes[v].z) << v;
+    }
+  }
+}
+
+void expect_kernel_elsets(const json& s, const Mesh& m) {
+  std::map<std::string, std::vector<int>> expected;
+  for (std::size_t c = 0; c < m.num_cells(); ++c)
+    expected["KERNEL_" + std::to_string(m.cell_kernel[c])].push_back(static_cast<int>(c));
+  EXPECT_EQ(s["elsets"].get<decltype(expected)>(), expected);
 }
 
 void expect_gmsh_2d(const json& g) {
@@ -356,6 +381,7 @@ TEST_F(MeshWriters, MshMixed3DLoadsInGmsh) {
     EXPECT_EQ(r["cells"]["wedge"], 1);
     EXPECT_EQ(r["cells"]["pyramid"], 1);
     EXPECT_EQ(r["cells"]["tetra"], 1);
+    expect_coords(r, m);
   }
 }
 
@@ -389,6 +415,7 @@ TEST_F(MeshWriters, VtuMixed3DWedgeOrderAndQuality) {
   // meshio turns VTK's wedge back into Gmsh's prism order: the round trip gives our nodes back.
   EXPECT_EQ(r["connectivity"]["wedge"][0], json::array({1, 5, 8, 2, 6, 9}));
   EXPECT_EQ(r["connectivity"]["pyramid"][0], json::array({4, 5, 6, 7, 10}));
+  expect_coords(r, m);
   const QualityReport q = quality_report(m);
   const auto sj = r["cell_data"]["scaled_jacobian"].get<std::vector<double>>();
   ASSERT_EQ(sj.size(), 4u);
@@ -413,9 +440,11 @@ TEST_F(MeshWriters, InpTwoKernelGrid) {
     ASSERT_TRUE(r["point_sets"].contains(name)) << name;
     EXPECT_EQ(r["point_sets"][name].get<std::vector<int>>(), facet_nodes_of(m, e)) << name;
   }
+  expect_coords(r, m);
   const json s = run_python(kInpSurfaces, p);
   EXPECT_LE(s["widest"].get<int>(), 16);
   EXPECT_TRUE(s["surfaces"].empty());
+  expect_kernel_elsets(s, m);
 }
 
 TEST_F(MeshWriters, InpMixed3DSetsAndSurfaces) {
@@ -432,8 +461,10 @@ TEST_F(MeshWriters, InpMixed3DSetsAndSurfaces) {
   EXPECT_EQ(r["cells"]["hexahedron"], 2);  // the hex and the collapsed-brick pyramid
   EXPECT_EQ(r["cells"]["wedge"], 1);
   EXPECT_EQ(r["cells"]["tetra"], 1);
+  expect_coords(r, m);
   const json s = run_python(kInpSurfaces, p);
   EXPECT_LE(s["widest"].get<int>(), 16);
+  expect_kernel_elsets(s, m);
   for (int e : {0, 1, 2}) {
     const std::string name = "FACE_" + std::to_string(e);
     EXPECT_EQ(r["point_sets"][name].get<std::vector<int>>(), facet_nodes_of(m, e)) << name;
