@@ -192,8 +192,8 @@ QualityReport quality_report(const Mesh& m) {
     r.scaled_jacobian[c] = q;
     sum += q;
     mn = std::min(mn, q);
-    if (q <= 0) ++r.non_positive;
-    const double b = std::floor((q - r.histogram.lo) / width);
+    if (!(q > 0)) ++r.non_positive;  // NaN (non-finite coordinates) counts as invalid too
+    const double b = std::isnan(q) ? 0.0 : std::floor((q - r.histogram.lo) / width);
     const auto bin = static_cast<std::size_t>(std::clamp(b, 0.0, static_cast<double>(nbins - 1)));
     ++r.histogram.counts[bin];
   }

@@ -78,7 +78,7 @@ struct QualityReport {
   double min_scaled_jacobian = 0;           ///< 0 for an empty mesh
   double mean_scaled_jacobian = 0;
   QualityHistogram histogram;               ///< 10 bins over [-1, 1]
-  std::size_t non_positive = 0;             ///< cells with scaled Jacobian <= 0
+  std::size_t non_positive = 0;             ///< cells with scaled Jacobian <= 0 (or NaN)
   std::size_t boundary_nodes = 0;           ///< nodes on an edge (2D) / face (3D) used by one cell
   /// 2D only: interior nodes (used by a cell, not on the boundary) whose number of incident cells
   /// is not 4 (the irregular vertices of a quad mesh). Empty for 3D meshes.
