@@ -97,6 +97,7 @@ class Subdivider {
   End attach(Vec2 p) const;
   void collect_cuts();
   void add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point = nullptr);
+  bool meets_boundary_well(const End& e, Vec2 toward) const;
   bool add_chain_cut(int chain, double S, const std::string& reason);
   void avoid_crossings();
 
@@ -110,7 +111,7 @@ class Subdivider {
   // repairs
   bool repair_hole(const Subdivision2D& sd, const std::vector<CurveUse>& cycle);
   bool repair_repeated(const Subdivision2D& sd, const std::vector<CurveUse>& cycle);
-  bool repair_reflex(const Subdivision2D& sd, int node);
+  bool repair_reflex(const Subdivision2D& sd, int node, Vec2 dout, Vec2 dback);
   bool insert_core(const Subdivision2D& sd, const std::vector<CurveUse>& cycle, const std::vector<double>& angles);
   std::vector<double> node_angles(const Subdivision2D& sd, const std::vector<CurveUse>& cycle) const;
   std::vector<int> choose_corners(const std::vector<double>& angles_deg, double max_angle) const;
@@ -244,7 +245,46 @@ void Subdivider::add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2
   if (medial_point) { c.medial_point = *medial_point; c.has_medial_point = true; }
   if (dist(c.a.p, c.b.p) <= 1e-6 * diag_) return;
   if (c.a.vertex >= 0 && c.a.vertex == c.b.vertex) return;
+  // A cut meeting the boundary at a grazing angle leaves a sliver between them: refuse it.
+  if (!meets_boundary_well(c.a, c.b.p) || !meets_boundary_well(c.b, c.a.p)) return;
+  // A cut running next to an existing one (both ends close) would leave a sliver between them.
+  const double len = dist(c.a.p, c.b.p);
+  for (const Cut& o : cuts_) {
+    if (o.reason == "core") continue;
+    double lo = std::min(len, dist(o.a.p, o.b.p));
+    double d1 = dist(c.a.p, o.a.p) + dist(c.b.p, o.b.p), d2 = dist(c.a.p, o.b.p) + dist(c.b.p, o.a.p);
+    if (std::min(d1, d2) < opt_.sliver_ratio * lo) return;
+  }
   cuts_.push_back(std::move(c));
+}
+
+bool Subdivider::meets_boundary_well(const End& e, Vec2 toward) const {
+  const double min_angle = opt_.min_cut_angle * kPi / 180.0;
+  Vec2 d = normalized(toward - e.p);
+  auto angle_ccw = [](Vec2 from, Vec2 to) {
+    double a = std::atan2(cross(from, to), dot(from, to));
+    return a < 0 ? a + 2 * kPi : a;
+  };
+  if (e.edge >= 0) {
+    Vec2 t = F_.edges[e.edge].tangent_at(F_, e.t);
+    double a = angle_ccw(t, d);  // interior is on the left: a in (0, pi)
+    return a >= min_angle && a <= kPi - min_angle;
+  }
+  if (e.vertex >= 0) {
+    const Face& F = F_;
+    int vid = F.vertices[e.vertex].id;
+    auto inc = F.edges_at_vertex(vid);
+    Vec2 tout, tin;
+    for (int eid : inc) {
+      const ObjectEdge& oe = F.edges[F.edge_index(eid)];
+      if (oe.v0 == e.vertex) tout = oe.tangent_at(F, 0.0);
+      if (oe.v1 == e.vertex) tin = oe.tangent_at(F, 1.0);
+    }
+    double sector = angle_ccw(tout, -tin);  // the interior angle
+    double a = angle_ccw(tout, d);
+    return a >= min_angle && a <= sector - min_angle;
+  }
+  return true;
 }
 
 bool Subdivider::add_chain_cut(int chain, double S, const std::string& reason) {
@@ -877,21 +917,52 @@ bool Subdivider::repair_repeated(const Subdivision2D& sd, const std::vector<Curv
   return false;
 }
 
-bool Subdivider::repair_reflex(const Subdivision2D& sd, int node) {
+bool Subdivider::repair_reflex(const Subdivision2D& sd, int node, Vec2 dout, Vec2 dback) {
+  // A reflex corner left inside a kernel: cut from it along the medial edge it defines whose
+  // spoke best bisects the kernel's angle there.
   int ov = sd.nodes[node].object_vertex;
   if (ov < 0) return false;
-  int best = -1;
-  double best_len = -1;
+  const Vec2 R = sd.nodes[node].p;
+  const double sector = std::atan2(cross(dout, dback), dot(dout, dback)) + (cross(dout, dback) < 0 ? 2 * kPi : 0);
+  double best_score = INFINITY;
+  int best_chain = -1;
+  double best_S = 0;
   for (const MedialRef& m : mo_.medial_of({EntityKind::Vertex, ov})) {
     if (m.kind != EntityKind::Edge || !mo_.edges[m.id].primary || edge_chain_[m.id].first < 0) continue;
-    double l = toolkit::edge_length(mo_, m.id);
-    if (l > best_len) { best_len = l; best = m.id; }
+    double len = toolkit::edge_length(mo_, m.id);
+    if (!(len > 1e-6 * diag_)) continue;
+    auto [ci, S0] = edge_chain_[m.id];
+    for (double f : {0.5, 0.25, 0.75}) {
+      double s = f * len;
+      Vec2 P = toolkit::point_at_length(mo_, m.id, s).p.xy();
+      Vec2 d = normalized(P - R);
+      double a = std::atan2(cross(dout, d), dot(dout, d));
+      if (a < 0) a += 2 * kPi;
+      if (!(a > 0.15 * sector && a < 0.85 * sector)) continue;  // inside this kernel's angle
+      double score = std::abs(a - 0.5 * sector);
+      if (score < best_score) {
+        best_score = score;
+        best_chain = ci;
+        best_S = S0 + (edge_fwd_[m.id] ? s : len - s);
+      }
+    }
   }
-  if (best < 0 || !(best_len > 1e-6 * diag_)) return false;
-  auto [ci, S0] = edge_chain_[best];
-  bool ok = add_chain_cut(ci, S0 + 0.5 * best_len, "reflex");
-  if (ok) ++stats_->repair_cuts;
-  return ok;
+  if (best_chain < 0) return false;
+  std::size_t before = cuts_.size();
+  if (!add_chain_cut(best_chain, best_S, "reflex")) return false;
+  // A repeat of an existing cut would loop: refuse it here.
+  const Cut& c = cuts_.back();
+  for (std::size_t i = 0; i < before; ++i) {
+    const Cut& o = cuts_[i];
+    auto same = [&](const End& x, const End& y) { return dist(x.p, y.p) <= 1e-7 * diag_; };
+    if ((same(o.a, c.a) && same(o.b, c.b)) || (same(o.a, c.b) && same(o.b, c.a))) {
+      cuts_.pop_back();
+      chain_cut_S_[best_chain].pop_back();
+      return false;
+    }
+  }
+  ++stats_->repair_cuts;
+  return true;
 }
 
 namespace {
@@ -1094,7 +1165,11 @@ Subdivision2D Subdivider::run() {
     for (std::size_t i = 0; i < cycles.size(); ++i) {
       angles[i] = node_angles(sd, cycles[i]);
       for (std::size_t k = 0; k < cycles[i].size(); ++k)
-        if (angles[i][k] > 200.0) { bool ok = repair_reflex(sd, sd.use_start(cycles[i][k])); changed |= ok; if (std::getenv("MEDMESH_DEBUG_SVG")) { int nd = sd.use_start(cycles[i][k]); fprintf(stderr, "  reflex node %d ov %d oe %d angle %g at (%g %g) ok %d cuts %zu\n", nd, sd.nodes[nd].object_vertex, sd.nodes[nd].object_edge, angles[i][k], sd.nodes[nd].p.x, sd.nodes[nd].p.y, ok, cuts_.size()); } }
+        if (angles[i][k] > opt_.max_reflex_angle) {
+          const CurveUse& u = cycles[i][k];
+          const CurveUse& prev = cycles[i][(k + cycles[i].size() - 1) % cycles[i].size()];
+          changed |= repair_reflex(sd, sd.use_start(u), use_dir_start(sd, u), -use_dir_end(sd, prev));
+        }
     }
     if (changed) { if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "round %d: reflex\n", round); continue; }
     std::vector<std::vector<int>> corners(cycles.size());

@@ -45,6 +45,14 @@ struct MedialSubdivision2DOptions {
   /// Reflex corners with an interior angle (degrees) at least this get two cuts, along the normals
   /// of their two edges; milder ones get one cut between the normals. Default 250.
   double two_cut_reflex_angle = 250.0;
+  /// A reflex corner whose angle (degrees) inside a kernel exceeds this gets a repair cut. Default 220
+  /// (milder ones stay on a side: its quads share the angle).
+  double max_reflex_angle = 220.0;
+  /// Cuts meeting the boundary at less than this angle (degrees) are refused. Default 25.
+  double min_cut_angle = 25.0;
+  /// A cut whose ends are together closer to an existing cut's ends than this fraction of the
+  /// shorter one's length is refused (it would leave a sliver). Default 0.4.
+  double sliver_ratio = 0.4;
   /// Interior angles (degrees) at or above this are never logical corners. Default 160.
   double max_corner_angle = 160.0;
   /// Rounds of region repair (extra cuts, cores) before giving up. Default 8.
