@@ -36,3 +36,11 @@ endif()
 if(MEDMESH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# The metric code of the quad benchmark against Gmsh (tests/benchmarks/quad_vs_gmsh.py), checked on
+# hand-made meshes with Debian's /usr/bin/python3 (meshio, numpy, gmsh).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME quad_benchmark_metrics
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/test_quad_metrics.py)
+  set_tests_properties(quad_benchmark_metrics PROPERTIES TIMEOUT 120)
+endif()
