@@ -61,6 +61,10 @@ add_library(medmesh_meshing
   meshing/write_msh.cpp
   meshing/write_vtu.cpp
   meshing/write_inp.cpp
+  meshing/interval_assignment.cpp
+  meshing/quad_mesher_2d.cpp
+  meshing/size_field.cpp
+  meshing/mesh_svg.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide)
@@ -71,6 +75,7 @@ add_executable(medmesh
   src/cli/cmd_medial.cpp
   src/cli/cmd_inspect.cpp
   src/cli/cmd_subdivide.cpp
+  src/cli/cmd_quad.cpp
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11)
 

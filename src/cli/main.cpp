@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
   cli::register_medial(app);
   cli::register_inspect(app);
   cli::register_subdivide(app);
+  cli::register_quad(app);
 
   auto error = [](int code, const std::string& prefix, const std::string& message) {
     cli::print_line(prefix, message);

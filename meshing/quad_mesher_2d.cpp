@@ -1,0 +1,331 @@
+// All-quad meshing of kernels. See quad_mesher_2d.hpp.
+#include "meshing/quad_mesher_2d.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "core/errors.hpp"
+#include "meshing/interval_assignment.hpp"
+#include "meshing/quality.hpp"
+
+namespace medmesh::meshing {
+
+using subdivide::CurveRole;
+using subdivide::CurveUse;
+using subdivide::Kernel;
+using subdivide::KernelCurve;
+using subdivide::Subdivision2D;
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
+
+double quad_sj(const Mesh& m, const std::array<int, 4>& q) {
+  std::array<Vec3, 4> p{m.nodes[q[0]], m.nodes[q[1]], m.nodes[q[2]], m.nodes[q[3]]};
+  return quad_scaled_jacobian(std::span<const Vec3, 4>(p));
+}
+
+/// Builds the mesh: curve nodes, kernel interiors, quads.
+class QuadBuilder {
+ public:
+  QuadBuilder(const Subdivision2D& sd, const QuadMeshOptions& opt) : sd_(sd), F_(*sd.face), opt_(opt) {}
+
+  Mesh run(QuadMeshStats& st);
+
+ private:
+  const Subdivision2D& sd_;
+  const Face& F_;
+  QuadMeshOptions opt_;
+  Mesh mesh_;
+  std::vector<int> graph_node_;                 // subdivision node -> mesh node
+  std::vector<std::vector<int>> curve_nodes_;   // per curve, mesh nodes from node0 to node1
+  std::vector<char> fixed_;                      // mesh node on the face boundary
+  std::vector<std::array<int, 4>> quads_;
+  std::vector<int> quad_kernel_;
+
+  double curve_target(const KernelCurve& c) const;
+  void make_curve_nodes(const std::vector<int>& intervals);
+  std::vector<int> use_nodes(const CurveUse& u) const;
+  std::vector<int> side_nodes(const Kernel& k, int side) const;
+  int add_node(Vec2 p, bool fixed) {
+    fixed_.push_back(fixed ? 1 : 0);
+    return mesh_.add_node(Vec3(p));
+  }
+  void tfi(const std::array<std::vector<int>, 4>& sides, int kernel);
+  void midpoint(const Kernel& k, int kernel, const std::vector<int>& kj);
+  void smooth(QuadMeshStats& st);
+};
+
+double QuadBuilder::curve_target(const KernelCurve& c) const {
+  if (!opt_.size_at) return std::max(c.length / opt_.size, 1e-6);
+  // Integrate 1 / h along the curve.
+  const int n = 16;
+  double t = 0;
+  for (int i = 0; i < n; ++i) {
+    Vec2 p = c.point_at(F_, (i + 0.5) / n);
+    double h = std::min(opt_.size, std::max(opt_.size_at(p), 1e-3 * opt_.size));
+    t += c.length / n / h;
+  }
+  return std::max(t, 1e-6);
+}
+
+void QuadBuilder::make_curve_nodes(const std::vector<int>& intervals) {
+  graph_node_.assign(sd_.nodes.size(), -1);
+  for (std::size_t i = 0; i < sd_.nodes.size(); ++i) {
+    bool on_boundary = sd_.nodes[i].object_vertex >= 0 || sd_.nodes[i].object_edge >= 0;
+    graph_node_[i] = add_node(sd_.nodes[i].p, on_boundary);
+  }
+  curve_nodes_.assign(sd_.curves.size(), {});
+  for (std::size_t c = 0; c < sd_.curves.size(); ++c) {
+    const KernelCurve& cu = sd_.curves[c];
+    const int n = intervals[c];
+    auto& ids = curve_nodes_[c];
+    ids.push_back(graph_node_[cu.node0]);
+    // Uniform in arc length: exact on lines and arcs (t is proportional to length there).
+    for (int i = 1; i < n; ++i) ids.push_back(add_node(cu.point_at(F_, double(i) / n), cu.role == CurveRole::Boundary));
+    ids.push_back(graph_node_[cu.node1]);
+    if (cu.role == CurveRole::Boundary) {
+      for (int i = 0; i < n; ++i) {
+        std::array<int, 2> e{ids[i], ids[i + 1]};
+        mesh_.add_facet(CellType::Line2, e, cu.object_edge);
+      }
+    }
+  }
+}
+
+std::vector<int> QuadBuilder::use_nodes(const CurveUse& u) const {
+  std::vector<int> ids = curve_nodes_[u.curve];
+  if (u.reversed) std::reverse(ids.begin(), ids.end());
+  return ids;
+}
+
+std::vector<int> QuadBuilder::side_nodes(const Kernel& k, int side) const {
+  std::vector<int> out;
+  for (const CurveUse& u : k.side(side)) {
+    auto ids = use_nodes(u);
+    out.insert(out.end(), out.empty() ? ids.begin() : ids.begin() + 1, ids.end());
+  }
+  return out;
+}
+
+// Normalised cumulative chord length along a node list.
+std::vector<double> params(const Mesh& m, const std::vector<int>& ids) {
+  std::vector<double> s(ids.size(), 0.0);
+  for (std::size_t i = 1; i < ids.size(); ++i) s[i] = s[i - 1] + norm(m.nodes[ids[i]] - m.nodes[ids[i - 1]]);
+  double total = s.back();
+  for (double& x : s) x = total > 0 ? x / total : 0.0;
+  if (total <= 0)
+    for (std::size_t i = 0; i < s.size(); ++i) s[i] = double(i) / std::max<std::size_t>(1, s.size() - 1);
+  return s;
+}
+
+void QuadBuilder::tfi(const std::array<std::vector<int>, 4>& S, int kernel) {
+  // Sides counter-clockwise, each from its first corner: S0 bottom (i), S1 right (j), S2 top
+  // (reversed i), S3 left (reversed j).
+  const int n = static_cast<int>(S[0].size()) - 1, m = static_cast<int>(S[1].size()) - 1;
+  if (n < 1 || m < 1 || static_cast<int>(S[2].size()) - 1 != n || static_cast<int>(S[3].size()) - 1 != m)
+    throw InternalError("quad mesher: kernel " + std::to_string(kernel) + ": opposite sides have different intervals");
+  std::vector<int> B = S[0], R = S[1], T(S[2].rbegin(), S[2].rend()), L(S[3].rbegin(), S[3].rend());
+  auto ub = params(mesh_, B), ut = params(mesh_, T), vl = params(mesh_, L), vr = params(mesh_, R);
+  auto P = [&](int id) { return mesh_.nodes[id].xy(); };
+  Vec2 p00 = P(B[0]), p10 = P(B[n]), p11 = P(T[n]), p01 = P(T[0]);
+  std::vector<int> grid((n + 1) * (m + 1), -1);
+  auto at = [&](int i, int j) -> int& { return grid[j * (n + 1) + i]; };
+  for (int i = 0; i <= n; ++i) { at(i, 0) = B[i]; at(i, m) = T[i]; }
+  for (int j = 0; j <= m; ++j) { at(0, j) = L[j]; at(n, j) = R[j]; }
+  for (int j = 1; j < m; ++j)
+    for (int i = 1; i < n; ++i) {
+      double den = 1 - (ut[i] - ub[i]) * (vr[j] - vl[j]);
+      double u = (ub[i] + (ut[i] - ub[i]) * vl[j]) / den;
+      double v = vl[j] + (vr[j] - vl[j]) * u;
+      Vec2 p = (1 - v) * P(B[i]) + v * P(T[i]) + (1 - u) * P(L[j]) + u * P(R[j]) -
+               ((1 - u) * (1 - v) * p00 + u * (1 - v) * p10 + u * v * p11 + (1 - u) * v * p01);
+      at(i, j) = add_node(p, false);
+    }
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) {
+      quads_.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+      quad_kernel_.push_back(kernel);
+    }
+}
+
+void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& kj) {
+  // Tam & Armstrong's midpoint subdivision: side j is split after k_{j-1} intervals; straight
+  // lines of k_j intervals join the split points to a centre; each corner's quad region is
+  // then mapped by TFI.
+  const int ns = k.num_sides();
+  std::vector<std::vector<int>> sides(ns);
+  std::vector<int> split(ns);
+  Vec2 centre{0, 0};
+  for (int j = 0; j < ns; ++j) {
+    sides[j] = side_nodes(k, j);
+    int f = kj[(j + ns - 1) % ns];
+    if (f < 1 || f >= static_cast<int>(sides[j].size()) - 1)
+      throw InternalError("quad mesher: kernel " + std::to_string(kernel) + ": bad midpoint split");
+    split[j] = f;
+    centre += mesh_.nodes[sides[j][f]].xy();
+  }
+  centre = centre / ns;
+  centre = 0.5 * centre + 0.5 * k.centre;
+  const int c = add_node(centre, false);
+  std::vector<std::vector<int>> line(ns);  // line j from split point of side j to the centre
+  for (int j = 0; j < ns; ++j) {
+    int s = sides[j][split[j]];
+    Vec2 a = mesh_.nodes[s].xy();
+    line[j].push_back(s);
+    for (int i = 1; i < kj[j]; ++i) line[j].push_back(add_node(a + (centre - a) * (double(i) / kj[j]), false));
+    line[j].push_back(c);
+  }
+  for (int j = 0; j < ns; ++j) {
+    int jp = (j + ns - 1) % ns;
+    std::array<std::vector<int>, 4> q;
+    q[0].assign(sides[j].begin(), sides[j].begin() + split[j] + 1);            // corner j -> split j
+    q[1] = line[j];                                                             // split j -> centre
+    q[2].assign(line[jp].rbegin(), line[jp].rend());                            // centre -> split j-1
+    q[3].assign(sides[jp].begin() + split[jp], sides[jp].end());                // split j-1 -> corner j
+    tfi(q, kernel);
+  }
+}
+
+void QuadBuilder::smooth(QuadMeshStats& st) {
+  const int nn = static_cast<int>(mesh_.nodes.size());
+  std::vector<std::vector<int>> node_quads(nn), nbrs(nn);
+  for (int q = 0; q < static_cast<int>(quads_.size()); ++q)
+    for (int a = 0; a < 4; ++a) {
+      int v = quads_[q][a];
+      node_quads[v].push_back(q);
+      for (int b : {quads_[q][(a + 1) % 4], quads_[q][(a + 3) % 4]})
+        if (std::find(nbrs[v].begin(), nbrs[v].end(), b) == nbrs[v].end()) nbrs[v].push_back(b);
+    }
+  auto local_min = [&](int v) {
+    double mn = INFINITY;
+    for (int q : node_quads[v]) mn = std::min(mn, quad_sj(mesh_, quads_[q]));
+    return mn;
+  };
+  auto try_move = [&](int v, Vec3 p, double before) {
+    Vec3 old = mesh_.nodes[v];
+    mesh_.nodes[v] = p;
+    double after = local_min(v);
+    if (after > 0 && after >= before) return after;
+    mesh_.nodes[v] = old;
+    return -1.0;
+  };
+  // Guarded Laplacian: a move is kept only if the worst element around the node does not get worse.
+  for (int sweep = 0; sweep < opt_.smoothing_sweeps; ++sweep) {
+    double moved = 0;
+    for (int v = 0; v < nn; ++v) {
+      if (fixed_[v] || nbrs[v].empty()) continue;
+      Vec3 avg{0, 0, 0};
+      for (int b : nbrs[v]) avg = avg + mesh_.nodes[b];
+      avg = avg / static_cast<double>(nbrs[v].size());
+      double before = local_min(v);
+      Vec3 old = mesh_.nodes[v];
+      for (double f : {1.0, 0.5, 0.25})
+        if (try_move(v, old + (avg - old) * f, before) >= 0) {
+          moved += norm(mesh_.nodes[v] - old);
+          break;
+        }
+    }
+    if (moved <= 1e-9 * opt_.size) break;
+  }
+  // Local optimisation of the worst elements: pattern search on the smallest scaled Jacobian.
+  for (int sweep = 0; sweep < opt_.optimise_sweeps; ++sweep) {
+    bool improved = false;
+    for (int v = 0; v < nn; ++v) {
+      if (fixed_[v] || node_quads[v].empty()) continue;
+      double before = local_min(v);
+      if (before >= opt_.optimise_below) continue;
+      double h = 0;
+      for (int b : nbrs[v]) h += norm(mesh_.nodes[b] - mesh_.nodes[v]);
+      h /= nbrs[v].size();
+      for (double step = 0.2 * h; step > 0.005 * h; step *= 0.5) {
+        bool found = true;
+        while (found) {
+          found = false;
+          Vec3 old = mesh_.nodes[v];
+          for (int d = 0; d < 8; ++d) {
+            double a = d * 3.14159265358979323846 / 4;
+            double r = try_move(v, old + Vec3(std::cos(a), std::sin(a), 0) * step, before + 1e-9);
+            if (r >= 0) {
+              before = r;
+              found = improved = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  (void)st;
+}
+
+Mesh QuadBuilder::run(QuadMeshStats& st) {
+  mesh_.dimension = 2;
+  auto t0 = clock_type::now();
+  // Interval assignment over all curves.
+  IntervalProblem prob;
+  prob.target.resize(sd_.curves.size());
+  for (std::size_t c = 0; c < sd_.curves.size(); ++c) prob.target[c] = curve_target(sd_.curves[c]);
+  for (const Kernel& k : sd_.kernels) {
+    IntervalKernel ik;
+    ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
+    for (int j = 0; j < k.num_sides(); ++j) {
+      std::vector<int> cs;
+      for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
+      ik.sides.push_back(std::move(cs));
+    }
+    prob.kernels.push_back(std::move(ik));
+  }
+  IntervalSolution sol = assign_intervals(prob);
+  st.interval_cost = sol.cost;
+  st.interval_optimal = sol.optimal;
+  st.seconds_intervals = seconds_since(t0);
+
+  auto t1 = clock_type::now();
+  make_curve_nodes(sol.intervals);
+  for (int k = 0; k < static_cast<int>(sd_.kernels.size()); ++k) {
+    const Kernel& K = sd_.kernels[k];
+    if (K.num_sides() == 4) {
+      std::array<std::vector<int>, 4> s{side_nodes(K, 0), side_nodes(K, 1), side_nodes(K, 2), side_nodes(K, 3)};
+      tfi(s, k);
+      ++st.kernels_mapped;
+    } else {
+      std::vector<int> kj = k < static_cast<int>(sol.midpoint_k.size()) ? sol.midpoint_k[k] : std::vector<int>{};
+      if (kj.empty()) {
+        std::vector<int> N;
+        for (int j = 0; j < K.num_sides(); ++j) N.push_back(static_cast<int>(side_nodes(K, j).size()) - 1);
+        kj = midpoint_split(N);
+      }
+      if (kj.empty()) throw InternalError("quad mesher: kernel " + std::to_string(k) + ": no midpoint split");
+      midpoint(K, k, kj);
+      ++st.kernels_midpoint;
+    }
+  }
+  st.seconds_kernels = seconds_since(t1);
+  auto t2 = clock_type::now();
+  smooth(st);
+  st.seconds_smoothing = seconds_since(t2);
+  for (std::size_t q = 0; q < quads_.size(); ++q) mesh_.add_cell(CellType::Quad4, quads_[q], quad_kernel_[q]);
+  for (std::size_t k = 0; k < sd_.kernels.size(); ++k)
+    mesh_.kernel_names.push_back("kernel_" + std::to_string(k) + (sd_.kernels[k].num_sides() == 4 ? "_mapped" : "_midpoint"));
+  return std::move(mesh_);
+}
+
+}  // namespace
+
+Mesh mesh_quads(const Subdivision2D& sd, const QuadMeshOptions& options, QuadMeshStats* stats) {
+  if (!(options.size > 0) || !std::isfinite(options.size))
+    throw InvalidArgument("mesh_quads: the element size must be a positive number");
+  QuadMeshStats own;
+  QuadBuilder b(sd, options);
+  return b.run(stats ? *stats : own);
+}
+
+double estimate_quads(double area, double size) { return area / (size * size); }
+
+}  // namespace medmesh::meshing

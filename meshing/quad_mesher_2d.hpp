@@ -1,0 +1,45 @@
+// All-quad meshing of a face from its kernel subdivision: interval assignment over the kernels'
+// curves, transfinite interpolation of 4-sided kernels, midpoint subdivision of 3-, 5- and
+// 6-sided ones (Tam & Armstrong 1993), assembly into one conformal mesh (kernels share the
+// nodes of their common cuts by construction) and smoothing that never worsens the worst
+// element it touches and keeps boundary nodes on the boundary.
+#pragma once
+#include <functional>
+
+#include "meshing/mesh.hpp"
+#include "subdivide/kernels_2d.hpp"
+
+namespace medmesh::meshing {
+
+struct QuadMeshOptions {
+  /// Target element size (edge length). \pre > 0.
+  double size = 1.0;
+  /// Optional local size (e.g. from the medial radius, --grading); the target is
+  /// min(size, size_at(p)) along each curve. Empty: uniform size.
+  std::function<double(Vec2)> size_at;
+  /// Sweeps of guarded Laplacian smoothing. Default 40.
+  int smoothing_sweeps = 40;
+  /// Sweeps of local optimisation of the worst elements (maximises the smallest scaled Jacobian
+  /// around each node whose elements are below `optimise_below`). Default 30.
+  int optimise_sweeps = 30;
+  double optimise_below = 0.7;
+};
+
+struct QuadMeshStats {
+  int kernels_mapped = 0, kernels_midpoint = 0;
+  double interval_cost = 0;
+  bool interval_optimal = true;
+  double seconds_intervals = 0, seconds_kernels = 0, seconds_smoothing = 0;
+};
+
+/// Meshes every kernel of `sd` with quads. Cells carry their kernel index; boundary line facets
+/// carry the object edge id. Nodes on arcs lie exactly on the circle.
+/// \throw InvalidArgument for a size <= 0. \throw InternalError if a kernel cannot be meshed.
+Mesh mesh_quads(const subdivide::Subdivision2D& sd, const QuadMeshOptions& options = {},
+                QuadMeshStats* stats = nullptr);
+
+/// Estimated number of quads for a face of area `area` at element size `size` (for the
+/// too-many-elements guard).
+double estimate_quads(double area, double size);
+
+}  // namespace medmesh::meshing
