@@ -281,6 +281,26 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
     }
     prob.kernels.push_back(std::move(ik));
   }
+  // Arcs: enough intervals that the chords lose at most arc_area_budget of the face's area in all
+  // (shared out by arc length), and no interval spans more than 30 degrees.
+  {
+    double arc_len = 0;
+    for (const KernelCurve& c : sd_.curves)
+      if (c.role == CurveRole::Boundary && F_.edges[c.edge_index].kind == CurveKind::Arc) arc_len += c.length;
+    const double A = std::abs(F_.area());
+    prob.min_intervals.assign(sd_.curves.size(), 1);
+    for (std::size_t i = 0; i < sd_.curves.size(); ++i) {
+      const KernelCurve& c = sd_.curves[i];
+      if (c.role != CurveRole::Boundary || F_.edges[c.edge_index].kind != CurveKind::Arc) continue;
+      const ObjectEdge& e = F_.edges[c.edge_index];
+      const double theta = std::abs(e.sweep * (c.t1 - c.t0)), R = e.radius;
+      const double budget = opt_.arc_area_budget * A * c.length / arc_len;
+      int n = std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0))));
+      while (n < 100000 && 0.5 * R * R * (theta - n * std::sin(theta / n)) > budget) ++n;
+      prob.min_intervals[i] = n;
+      prob.target[i] = std::max(prob.target[i], static_cast<double>(n));
+    }
+  }
   IntervalSolution sol = assign_intervals(prob);
   st.interval_cost = sol.cost;
   st.interval_optimal = sol.optimal;

@@ -22,7 +22,10 @@ struct QuadMeshOptions {
   /// Sweeps of local optimisation of the worst elements (maximises the smallest scaled Jacobian
   /// around each node whose elements are below `optimise_below`). Default 30.
   int optimise_sweeps = 30;
-  double optimise_below = 0.7;
+  double optimise_below = 0.95;
+  /// Largest fraction of the face's area that the chords of its arcs may cut off or add, in all
+  /// (arcs get at least the intervals this needs). Default 0.004.
+  double arc_area_budget = 0.004;
 };
 
 struct QuadMeshStats {

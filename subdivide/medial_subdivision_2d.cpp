@@ -114,7 +114,8 @@ class Subdivider {
   bool repair_reflex(const Subdivision2D& sd, int node, Vec2 dout, Vec2 dback);
   bool insert_core(const Subdivision2D& sd, const std::vector<CurveUse>& cycle, const std::vector<double>& angles);
   std::vector<double> node_angles(const Subdivision2D& sd, const std::vector<CurveUse>& cycle) const;
-  std::vector<int> choose_corners(const std::vector<double>& angles_deg, double max_angle) const;
+  std::vector<int> choose_corners(const std::vector<double>& angles_deg, const std::vector<double>& lengths,
+                                  double max_angle) const;
 };
 
 // ------------------------------------------------------------------ chains
@@ -395,7 +396,11 @@ void Subdivider::collect_cuts() {
         end_info(begin, v, e);
         const MedialVertex& mv = mo_.vertices[v];
         if (full_degree(v) >= 3) {  // branch cut one radius along the chain
+          // One radius along the chain; on a chain shorter than that towards another branch
+          // vertex, its middle (so that two branch vertices never share one kernel).
           double off = opt_.branch_offset * mv.radius;
+          int other = begin ? c.v_end : c.v_begin;
+          if (off >= c.length && full_degree(other) >= 3) off = 0.5 * c.length;
           double S = begin ? off : c.length - off;
           bool suppressed = false;
           for (const auto& r : cand)
@@ -721,9 +726,9 @@ Vec2 Subdivider::use_dir_start(const Subdivision2D& sd, const CurveUse& u) const
   }
   const ObjectEdge& e = F_.edges[c.edge_index];
   Vec2 t = e.tangent_at(F_, u.reversed ? c.t1 : c.t0);
-  if (e.kind == CurveKind::Polyline) {
+  if (e.kind == CurveKind::Polyline) {  // already in the use's direction
     double f = u.reversed ? 1 - 1e-3 : 1e-3;
-    t = c.point_at(F_, f) - c.point_at(F_, u.reversed ? 1 : 0);
+    return normalized(c.point_at(F_, f) - c.point_at(F_, u.reversed ? 1 : 0));
   }
   return normalized(u.reversed ? -t : t);
 }
@@ -811,9 +816,42 @@ std::vector<double> Subdivider::node_angles(const Subdivision2D& sd, const std::
   return ang;
 }
 
-std::vector<int> Subdivider::choose_corners(const std::vector<double>& angles, double max_angle) const {
-  // Logical corners: minimise the deviation of corners from the scheme's ideal angle and of the
-  // other nodes from a straight angle; 4 sides (mapped) are preferred slightly.
+namespace {
+// Real-valued midpoint-subdivision line lengths k_j for side lengths L_j (N_j = k_{j-1} + k_{j+1}),
+// or an empty vector when the system is singular in a way that has no solution.
+std::vector<double> midpoint_lengths(const std::vector<double>& L) {
+  const int n = static_cast<int>(L.size());
+  std::vector<double> k(n, 0.0);
+  if (n % 2 == 0) {  // two independent triangle-like systems (n = 4: k's only need L0 = L2 ...)
+    if (n == 4) {
+      double a = 0.5 * (L[0] + L[2]) / 2, b = 0.5 * (L[1] + L[3]) / 2;
+      return {b, a, b, a};
+    }
+    for (int par = 0; par < 2; ++par) {  // sides of parity 1 - par determine k's of parity par
+      int s0 = 1 - par, s1 = s0 + 2, s2 = (s0 + 4) % 6;
+      // k_{s0-1}, k_{s0+1}, k_{s0+3}: N_s0 = k_{s0-1} + k_{s0+1}, N_s1 = k_{s0+1} + k_{s0+3}, N_s2 = k_{s0+3} + k_{s0-1}
+      int a = (s0 + 5) % 6, b = (s0 + 1) % 6, c = (s0 + 3) % 6;
+      k[b] = 0.5 * (L[s0] + L[s1] - L[s2]);
+      k[c] = 0.5 * (L[s1] + L[s2] - L[s0]);
+      k[a] = 0.5 * (L[s2] + L[s0] - L[s1]);
+    }
+    return k;
+  }
+  // Odd n: alternating sums, k_j = 1/2 * sum_i (-1)^i L_{j+1+2i} over i = 0..n-1.
+  for (int j = 0; j < n; ++j) {
+    double acc = 0;
+    for (int i = 0; i < n; ++i) acc += (i % 2 ? -1.0 : 1.0) * L[(j + 1 + 2 * i) % n];
+    k[j] = 0.5 * acc;
+  }
+  return k;
+}
+}  // namespace
+
+std::vector<int> Subdivider::choose_corners(const std::vector<double>& angles, const std::vector<double>& lengths,
+                                            double max_angle) const {
+  // Logical corners: the choice whose quads would have the best angles (see the costs below),
+  // with side lengths that the scheme can follow (opposite sides alike for TFI, positive
+  // centre lines for midpoint subdivision).
   const int m = static_cast<int>(angles.size());
   std::vector<int> cand;
   for (int i = 0; i < m; ++i)
@@ -824,22 +862,40 @@ std::vector<int> Subdivider::choose_corners(const std::vector<double>& angles, d
     cand.resize(14);
     std::sort(cand.begin(), cand.end());
   }
-  auto sq = [](double x) { return x * x; };
+  // Cost of a choice, in scaled-Jacobian terms: a corner of angle a gives its quad an angle a
+  // (cost 1 - sin a); a node left on a side is shared by two quads (cost 1 - sin(a / 2)).
+  // Midpoint subdivision adds an irregular centre and is penalised slightly.
+  const double deg = kPi / 180.0;
+  auto corner_cost = [&](double a) { return 1.0 - std::sin(std::min(a, 179.0) * deg); };
+  auto flat_cost = [&](double a) { return 1.0 - std::sin(0.5 * std::min(a, 359.0) * deg); };
   double flat_cost_all = 0;
-  for (int i = 0; i < m; ++i) flat_cost_all += sq((angles[i] - 180.0) / 90.0);
+  for (int i = 0; i < m; ++i) flat_cost_all += flat_cost(angles[i]);
   double best = INFINITY;
   std::vector<int> best_set;
   const int nc = static_cast<int>(cand.size());
   for (int n = 3; n <= std::min(6, nc); ++n) {
-    double ideal = 180.0 * (n - 2) / n;
-    double pen = n == 4 ? 0.0 : 0.15;
+    double pen = n == 4 ? 0.0 : 0.1;
     std::vector<int> idx(n);
     std::iota(idx.begin(), idx.end(), 0);
     while (true) {
       double cost = flat_cost_all + pen;
       for (int i : idx) {
         double a = angles[cand[i]];
-        cost += sq((a - ideal) / 90.0) - sq((a - 180.0) / 90.0);
+        cost += corner_cost(a) - flat_cost(a);
+      }
+      std::vector<double> L(n, 0.0);
+      for (int j = 0; j < n; ++j)
+        for (int u = cand[idx[j]]; u != cand[idx[(j + 1) % n]]; u = (u + 1) % m) L[j] += lengths[u];
+      double P = 0;
+      for (double x : L) P += x;
+      if (n == 4) {
+        auto ratio = [](double x, double y) { return std::max(x, y) / std::max(1e-300, std::min(x, y)); };
+        cost += 0.15 * (std::log(ratio(L[0], L[2])) + std::log(ratio(L[1], L[3])));
+      } else {
+        auto k = midpoint_lengths(L);
+        double kmin = *std::min_element(k.begin(), k.end());
+        double rho = kmin / (P / (2.0 * n));  // 1 for a regular polygon
+        if (rho < 0.35) cost += 3.0 * (0.35 - rho);
       }
       if (cost < best) {
         best = cost;
@@ -1096,14 +1152,15 @@ bool Subdivider::insert_core(const Subdivision2D& sd, const std::vector<CurveUse
     double area = 0;
     for (int i = 0; i < 4; ++i) {
       area += cross(q[i], q[(i + 1) % 4]);
-      if (!inside(q[i]) || hits_boundary(q[i], q[(i + 1) % 4])) ok = false;
-      if (cross(q[(i + 1) % 4] - q[i], q[(i + 3) % 4] - q[i]) <= 0) ok = false;  // convex, ccw
+      if (!inside(q[i]) || hits_boundary(q[i], q[(i + 1) % 4])) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "A%d ", i); }
+      if (cross(q[(i + 1) % 4] - q[i], q[(i + 3) % 4] - q[i]) <= 0) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "B%d ", i); }
       // spokes: from a point near the split point (the end itself touches the boundary)
-      Vec2 a = splits[i].p + (q[i] - splits[i].p) * 1e-6;
-      if (hits_boundary(a, q[i])) ok = false;
+      Vec2 a = splits[i].p + (q[i] - splits[i].p) * 0.02;  // past the sagitta of the sampled arcs
+      if (hits_boundary(a, q[i])) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "C%d ", i); }
       for (int j = 0; j < 4; ++j)
-        if (segments_cross(splits[i].p, q[i], q[j], q[(j + 1) % 4], 1e-12 * diag_ * diag_)) ok = false;
+        if (segments_cross(splits[i].p, q[i], q[j], q[(j + 1) % 4], 1e-12 * diag_ * diag_)) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "D%d%d ", i, j); }
     }
+    if (std::getenv("MEDMESH_DEBUG_SVG")) { fprintf(stderr, "core scale %g ok %d area %g\n", scale, ok, area); for (int i = 0; i < 4; ++i) fprintf(stderr, "  p (%g %g) in (%g %g) q (%g %g) inside %d\n", splits[i].p.x, splits[i].p.y, splits[i].inward.x, splits[i].inward.y, q[i].x, q[i].y, inside(q[i])); }
     if (!ok || area <= 0) continue;
     const int free_base = static_cast<int>(sd.nodes.size()) - free_at_build_;
     int f0 = static_cast<int>(free_nodes_.size());
@@ -1136,13 +1193,28 @@ bool Subdivider::insert_core(const Subdivision2D& sd, const std::vector<CurveUse
 
 // ------------------------------------------------------------------ driver
 
+std::vector<double> use_lengths(const Subdivision2D& sd, const std::vector<CurveUse>& cycle) {
+  std::vector<double> l;
+  for (const CurveUse& u : cycle) l.push_back(sd.curves[u.curve].length);
+  return l;
+}
+
 Subdivision2D Subdivider::run() {
   collect_cuts();
   for (int round = 0; round <= opt_.max_repair_rounds; ++round) {
     avoid_crossings();
     Subdivision2D sd = build_graph();
     free_at_build_ = static_cast<int>(free_nodes_.size());
-    auto cycles = trace(sd);
+    std::vector<std::vector<CurveUse>> cycles;
+    try {
+      cycles = trace(sd);
+    } catch (...) {
+      if (const char* dbg = std::getenv("MEDMESH_DEBUG_SVG")) {
+        std::ofstream(dbg) << kernels_to_svg(sd);
+        for (auto& c : sd.curves) if (c.role == CurveRole::Cut) fprintf(stderr, "cut %s %d-%d (%g,%g)-(%g,%g) n=%zu\n", c.reason.c_str(), c.node0, c.node1, c.polyline.front().x, c.polyline.front().y, c.polyline.back().x, c.polyline.back().y, c.polyline.size());
+      }
+      throw;
+    }
     std::vector<double> areas;
     for (const auto& cyc : cycles) {
       double a = 0;
@@ -1174,14 +1246,14 @@ Subdivision2D Subdivider::run() {
     if (changed) { if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "round %d: reflex\n", round); continue; }
     std::vector<std::vector<int>> corners(cycles.size());
     for (std::size_t i = 0; i < cycles.size(); ++i) {
-      corners[i] = choose_corners(angles[i], opt_.max_corner_angle);
+      corners[i] = choose_corners(angles[i], use_lengths(sd, cycles[i]), opt_.max_corner_angle);
       if (corners[i].empty()) {
         if (insert_core(sd, cycles[i], angles[i])) {
           changed = true;
           continue;
         }
         // No core fits (a thin sliver): use its sharpest nodes as corners.
-        corners[i] = choose_corners(angles[i], 360.0);
+        corners[i] = choose_corners(angles[i], use_lengths(sd, cycles[i]), 360.0);
         if (corners[i].empty()) {
           if (const char* dbg = std::getenv("MEDMESH_DEBUG_SVG")) {  // TEMP
             for (std::size_t q = 0; q < cycles.size(); ++q) {
