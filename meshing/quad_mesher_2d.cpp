@@ -210,7 +210,8 @@ void QuadBuilder::smooth(QuadMeshStats& st) {
     Vec3 old = mesh_.nodes[v];
     mesh_.nodes[v] = p;
     double after = local_min(v);
-    if (after > 0 && after >= before) return after;
+    // Never invert a valid neighbourhood; an inverted one may improve step by step (untangling).
+    if (before > 0 ? (after > 0 && after >= before) : after > before) return after;
     mesh_.nodes[v] = old;
     return -1.0;
   };

@@ -5,9 +5,6 @@
 #include <cmath>
 #include <map>
 #include <numeric>
-#include <fstream>
-#include <cstdlib>
-#include "subdivide/kernels_io.hpp"
 
 #include "core/errors.hpp"
 #include "toolkit/toolkit.hpp"
@@ -243,7 +240,7 @@ void Subdivider::add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2
   c.a = attach(pa);
   c.b = attach(pb);
   c.reason = reason;
-  if (medial_point) { c.medial_point = *medial_point; c.has_medial_point = true; }
+  if (medial_point) { c.medial_point = *medial_point; c.has_medial_point = true; if (opt_.spokes) c.via = {*medial_point}; }
   if (dist(c.a.p, c.b.p) <= 1e-6 * diag_) return;
   if (c.a.vertex >= 0 && c.a.vertex == c.b.vertex) return;
   // A cut meeting the boundary at a grazing angle leaves a sliver between them: refuse it.
@@ -1152,15 +1149,14 @@ bool Subdivider::insert_core(const Subdivision2D& sd, const std::vector<CurveUse
     double area = 0;
     for (int i = 0; i < 4; ++i) {
       area += cross(q[i], q[(i + 1) % 4]);
-      if (!inside(q[i]) || hits_boundary(q[i], q[(i + 1) % 4])) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "A%d ", i); }
-      if (cross(q[(i + 1) % 4] - q[i], q[(i + 3) % 4] - q[i]) <= 0) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "B%d ", i); }
+      if (!inside(q[i]) || hits_boundary(q[i], q[(i + 1) % 4])) ok = false;
+      if (cross(q[(i + 1) % 4] - q[i], q[(i + 3) % 4] - q[i]) <= 0) ok = false;
       // spokes: from a point near the split point (the end itself touches the boundary)
       Vec2 a = splits[i].p + (q[i] - splits[i].p) * 0.02;  // past the sagitta of the sampled arcs
-      if (hits_boundary(a, q[i])) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "C%d ", i); }
+      if (hits_boundary(a, q[i])) ok = false;
       for (int j = 0; j < 4; ++j)
-        if (segments_cross(splits[i].p, q[i], q[j], q[(j + 1) % 4], 1e-12 * diag_ * diag_)) { ok = false; if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "D%d%d ", i, j); }
+        if (segments_cross(splits[i].p, q[i], q[j], q[(j + 1) % 4], 1e-12 * diag_ * diag_)) ok = false;
     }
-    if (std::getenv("MEDMESH_DEBUG_SVG")) { fprintf(stderr, "core scale %g ok %d area %g\n", scale, ok, area); for (int i = 0; i < 4; ++i) fprintf(stderr, "  p (%g %g) in (%g %g) q (%g %g) inside %d\n", splits[i].p.x, splits[i].p.y, splits[i].inward.x, splits[i].inward.y, q[i].x, q[i].y, inside(q[i])); }
     if (!ok || area <= 0) continue;
     const int free_base = static_cast<int>(sd.nodes.size()) - free_at_build_;
     int f0 = static_cast<int>(free_nodes_.size());
@@ -1205,16 +1201,7 @@ Subdivision2D Subdivider::run() {
     avoid_crossings();
     Subdivision2D sd = build_graph();
     free_at_build_ = static_cast<int>(free_nodes_.size());
-    std::vector<std::vector<CurveUse>> cycles;
-    try {
-      cycles = trace(sd);
-    } catch (...) {
-      if (const char* dbg = std::getenv("MEDMESH_DEBUG_SVG")) {
-        std::ofstream(dbg) << kernels_to_svg(sd);
-        for (auto& c : sd.curves) if (c.role == CurveRole::Cut) fprintf(stderr, "cut %s %d-%d (%g,%g)-(%g,%g) n=%zu\n", c.reason.c_str(), c.node0, c.node1, c.polyline.front().x, c.polyline.front().y, c.polyline.back().x, c.polyline.back().y, c.polyline.size());
-      }
-      throw;
-    }
+    auto cycles = trace(sd);
     std::vector<double> areas;
     for (const auto& cyc : cycles) {
       double a = 0;
@@ -1232,7 +1219,7 @@ Subdivision2D Subdivider::run() {
       for (const auto& u : cycles[i]) repeated |= ++count[u.curve] > 1;
       if (repeated) changed |= repair_repeated(sd, cycles[i]);
     }
-    if (changed) { if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "round %d: hole/repeated\n", round); continue; }
+    if (changed) continue;
     std::vector<std::vector<double>> angles(cycles.size());
     for (std::size_t i = 0; i < cycles.size(); ++i) {
       angles[i] = node_angles(sd, cycles[i]);
@@ -1243,7 +1230,7 @@ Subdivision2D Subdivider::run() {
           changed |= repair_reflex(sd, sd.use_start(u), use_dir_start(sd, u), -use_dir_end(sd, prev));
         }
     }
-    if (changed) { if (std::getenv("MEDMESH_DEBUG_SVG")) fprintf(stderr, "round %d: reflex\n", round); continue; }
+    if (changed) continue;
     std::vector<std::vector<int>> corners(cycles.size());
     for (std::size_t i = 0; i < cycles.size(); ++i) {
       corners[i] = choose_corners(angles[i], use_lengths(sd, cycles[i]), opt_.max_corner_angle);
@@ -1254,19 +1241,9 @@ Subdivision2D Subdivider::run() {
         }
         // No core fits (a thin sliver): use its sharpest nodes as corners.
         corners[i] = choose_corners(angles[i], use_lengths(sd, cycles[i]), 360.0);
-        if (corners[i].empty()) {
-          if (const char* dbg = std::getenv("MEDMESH_DEBUG_SVG")) {  // TEMP
-            for (std::size_t q = 0; q < cycles.size(); ++q) {
-              Kernel k; k.boundary = cycles[q]; k.area = areas[q];
-              k.centre = polygon_centroid(cycle_polygon(sd, cycles[q]));
-              sd.kernels.push_back(k);
-            }
-            std::ofstream(dbg) << kernels_to_svg(sd);
-            for (auto& u : cycles[i]) { auto& c = sd.curves[u.curve]; fprintf(stderr, "use curve %d rev %d role %d reason %s n0 %d (%g %g) n1 %d (%g %g) len %g\n", u.curve, u.reversed, (int)c.role, c.reason.c_str(), c.node0, sd.nodes[c.node0].p.x, sd.nodes[c.node0].p.y, c.node1, sd.nodes[c.node1].p.x, sd.nodes[c.node1].p.y, c.length); }
-          }
+        if (corners[i].empty())
           throw InternalError("subdivision of " + F_.source + ": region " + std::to_string(i) +
                               " has fewer than 3 nodes and no core fits inside it");
-        }
       }
     }
     if (changed) continue;

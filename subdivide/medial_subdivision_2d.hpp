@@ -53,6 +53,9 @@ struct MedialSubdivision2DOptions {
   /// A cut whose ends are together closer to an existing cut's ends than this fraction of the
   /// shorter one's length is refused (it would leave a sliver). Default 0.4.
   double sliver_ratio = 0.4;
+  /// Cuts run along the two spokes of the disc (from its centre to the touching points, each
+  /// normal to its boundary entity) instead of the straight chord. Default false.
+  bool spokes = false;
   /// Interior angles (degrees) at or above this are never logical corners. Default 160.
   double max_corner_angle = 160.0;
   /// Rounds of region repair (extra cuts, cores) before giving up. Default 8.

@@ -1,0 +1,154 @@
+// All-quad meshing of faces from their kernels: exact cases and invariants on sample and random
+// faces (conformal, all quads, area, boundary nodes on the boundary, no inverted quad, quality).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "core/errors.hpp"
+#include "io/face_json.hpp"
+#include "medial/medial_axis_2d.hpp"
+#include "meshing/quad_mesher_2d.hpp"
+#include "meshing/quality.hpp"
+#include "subdivide/medial_subdivision_2d.hpp"
+#include "support/test_faces.hpp"
+
+using namespace medmesh;
+using namespace medmesh::meshing;
+namespace tf = medmesh::testing;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Mesh mesh_face(const FacePtr& f, double size) {
+  MedialObject mo = compute_medial_axis_2d(f);
+  auto sd = subdivide::subdivide_face(mo);
+  QuadMeshOptions o;
+  o.size = size;
+  return mesh_quads(sd, o);
+}
+
+double default_size(const Face& f) { return std::sqrt(std::abs(f.area()) / 600.0); }
+
+bool has_arcs(const Face& f) {
+  return std::any_of(f.edges.begin(), f.edges.end(), [](const ObjectEdge& e) { return e.kind == CurveKind::Arc; });
+}
+
+// The smallest convex corner of the face (degrees), which bounds any quad there.
+double sharpest_corner(const Face& f) {
+  double a = 180;
+  for (const auto& v : f.vertices) a = std::min(a, f.interior_angle(v.id) * 180 / kPi);
+  return a;
+}
+
+void check_mesh(const Mesh& m, const Face& f, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_GT(m.num_cells(), 0u);
+  for (auto t : m.cell_types) ASSERT_EQ(t, CellType::Quad4);
+  // Conformal: every edge used by one or two quads; the edges used once are exactly the boundary
+  // facets, which lie on the face boundary (arcs: on the circle).
+  std::map<std::pair<int, int>, int> uses;
+  for (std::size_t c = 0; c < m.num_cells(); ++c) {
+    auto q = m.cell(c);
+    for (int i = 0; i < 4; ++i) {
+      int a = q[i], b = q[(i + 1) % 4];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  std::set<std::pair<int, int>> facets;
+  for (std::size_t k = 0; k < m.num_facets(); ++k) {
+    auto e = m.facet(k);
+    facets.insert({std::min(e[0], e[1]), std::max(e[0], e[1])});
+  }
+  int once = 0;
+  for (auto& [e, n] : uses) {
+    EXPECT_LE(n, 2);
+    if (n == 1) {
+      ++once;
+      EXPECT_TRUE(facets.count(e)) << "a free edge that is not on the boundary";
+    }
+  }
+  EXPECT_EQ(once, static_cast<int>(facets.size()));
+  const double diag = f.diagonal();
+  for (std::size_t k = 0; k < m.num_facets(); ++k) {
+    const ObjectEdge& oe = f.edges[f.edge_index(m.facet_entity[k])];
+    for (int id : m.facet(k)) {
+      Vec2 p = m.nodes[id].xy();
+      EXPECT_LE(oe.closest(f, p).distance, 1e-9 * diag);
+      if (oe.kind == CurveKind::Arc) EXPECT_NEAR(dist(p, oe.center), oe.radius, 1e-12 * std::max(1.0, oe.radius));
+    }
+  }
+  // Area.
+  double area = 0;
+  for (std::size_t c = 0; c < m.num_cells(); ++c) {
+    auto q = m.cell(c);
+    for (int i = 0; i < 4; ++i) area += 0.5 * cross(m.nodes[q[i]].xy(), m.nodes[q[(i + 1) % 4]].xy());
+  }
+  const double A = f.area();
+  EXPECT_NEAR(area, A, (has_arcs(f) ? 5e-3 : 1e-9) * A);
+  // Quality: nothing inverted; the goal of min scaled Jacobian 0.3 (0.9 sin a at a corner a < 20 deg).
+  QualityReport r = quality_report(m);
+  EXPECT_EQ(r.non_positive, 0u);
+  double a = sharpest_corner(f);
+  double goal = a < 20 ? 0.9 * std::sin(a * kPi / 180) : 0.3;
+  EXPECT_GE(r.min_scaled_jacobian, goal);
+}
+
+}  // namespace
+
+TEST(MeshQuads, RectangleIsAStructuredGrid) {
+  auto f = std::make_shared<const Face>(tf::rectangle(6, 1));
+  Mesh m = mesh_face(f, 0.25);
+  check_mesh(m, *f, "rectangle");
+  EXPECT_EQ(m.num_cells(), 24u * 4u);
+  QualityReport r = quality_report(m);
+  EXPECT_NEAR(r.min_scaled_jacobian, 1.0, 1e-12);
+  EXPECT_EQ(r.irregular_interior_nodes.value_or(-1), 0u);
+}
+
+TEST(MeshQuads, ExactShapes) {
+  std::vector<std::pair<std::string, Face>> faces = {
+      {"L", tf::l_shape(2, 1)},          {"slot", tf::slot(4, 1)},
+      {"disc", tf::disc(1, 4)},          {"annulus", tf::annulus(1, 1.5, 4)},
+      {"plate", tf::rectangle_with_holes(10, 3, 3, 1)}};
+  for (auto& [name, face] : faces) {
+    auto f = std::make_shared<const Face>(face);
+    check_mesh(mesh_face(f, default_size(*f)), *f, name);
+  }
+}
+
+TEST(MeshQuads, SampleFaces) {
+  for (const char* name : {"bracket", "plate_holes", "slot"}) {
+    auto f = std::make_shared<const Face>(read_face_json(std::string(MEDMESH_SOURCE_DIR) + "/samples/" + name + ".json"));
+    check_mesh(mesh_face(f, default_size(*f)), *f, name);
+  }
+}
+
+TEST(MeshQuads, RandomFacesWithHolesAndArcs) {
+  for (std::uint32_t seed = 1; seed <= 30; ++seed)
+    for (bool arcs : {false, true}) {
+      auto f = std::make_shared<const Face>(tf::random_face(seed, 3, arcs));
+      std::string what = "seed " + std::to_string(seed) + (arcs ? " arcs" : "");
+      Mesh m;
+      try {
+        m = mesh_face(f, default_size(*f));
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << what << ": " << e.what();
+        continue;
+      }
+      check_mesh(m, *f, what);
+    }
+}
+
+TEST(MeshQuads, RejectsANonPositiveSize) {
+  auto f = std::make_shared<const Face>(tf::rectangle(1, 1));
+  MedialObject mo = compute_medial_axis_2d(f);
+  auto sd = subdivide::subdivide_face(mo);
+  QuadMeshOptions o;
+  o.size = 0;
+  EXPECT_THROW(mesh_quads(sd, o), InvalidArgument);
+}
