@@ -48,7 +48,7 @@ target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
 
 # ---------------------------------------------------------------- meshers and writers (meshing/)
-add_library(medmesh_meshing meshing/mesh.cpp)
+add_library(medmesh_meshing meshing/mesh.cpp meshing/interval_assignment.cpp)
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide)
 

@@ -12,6 +12,15 @@
 //    N_j = k_{j-1} + k_{j+1} (indices mod n). For n = 3 and 5 this means an even total and
 //    each k_j >= 1 (for n = 3: each side at most the sum of the others minus 2); for n = 6 the
 //    odd and even sides form two such triangle systems.
+//
+// Method (interval_assignment.cpp): mapped sides made of one curve each are merged by union-find
+// (their curves get one value); the remaining constraints are linear rows with small integer
+// coefficients over the merged curves ("classes") and the midpoint k_j. The objective is separable
+// and convex; restricted to integers it is the piecewise-linear interpolation at the integers next
+// to the targets, which the LP represents exactly by bounded segment variables. Every connected
+// component of the constraint graph is solved by branch and bound on a bounded dual simplex (dense
+// tableau, sparse pivots, warm started at every node), so the result is the integer optimum unless
+// the branching budget runs out; then the best solution found is returned with a lower bound.
 #pragma once
 #include <vector>
 
@@ -36,26 +45,48 @@ struct IntervalProblem {
 };
 
 struct IntervalOptions {
-  /// Stop branching after this many nodes and return the best solution found (always feasible).
+  /// Stop branching after this many nodes (over all components) and return the best solution
+  /// found (always feasible). If no solution was found by then, the search goes on depth first
+  /// without a budget until it finds one or proves there is none (the search box is finite).
   int max_branch_nodes = 200000;
+  /// Largest number of intervals of a curve and of a midpoint k_j: the search box (the LP needs
+  /// finite bounds). Default 100000; solutions beyond it are not considered.
+  int max_intervals = 100000;
 };
 
 struct IntervalSolution {
   std::vector<int> intervals;  ///< per curve, >= its minimum
   /// Objective: sum over curves of |intervals - target| / target.
   double cost = 0;
-  /// For midpoint kernels, k_j per side (empty vector for mapped kernels).
+  /// For midpoint kernels, k_j per side (empty vector for mapped kernels), from midpoint_split.
   std::vector<std::vector<int>> midpoint_k;
+  /// True if the cost is proven minimal (the branching budget was not exhausted).
+  bool optimal = true;
+  /// A proven lower bound of the minimum cost (equals cost, up to 1e-9, when optimal).
+  double lower_bound = 0;
+  /// Branch-and-bound nodes solved (LP relaxations), over all components.
+  int branch_nodes = 0;
 };
 
 /// Solves the interval assignment exactly (minimum cost among feasible integer assignments, or
-/// the best one found within the branching budget).
-/// \throw InvalidArgument if a curve index is out of range or a target is not positive.
+/// the best one found within the branching budget). The result is checked against every
+/// constraint in integer arithmetic before it is returned.
+/// \pre target.size() = number of curves; min_intervals and fixed empty or of that size;
+///   min_intervals >= 1; fixed -1 or in [min, max_intervals]; a mapped kernel has 4 sides, a
+///   midpoint kernel 3..6; no side is empty. A curve may appear in any number of kernels and
+///   several times in one kernel.
+/// \throw InvalidArgument if a precondition is violated (curve index out of range, a target not
+///   positive and finite, a bad side count).
 /// \throw InputError if the constraints have no integer solution at all (e.g. a mapped kernel whose
 ///   opposite sides share no free curve and are fixed unequal); the message names the kernel.
+/// \throw InternalError if the checked result violates a constraint (a bug).
 IntervalSolution assign_intervals(const IntervalProblem& problem, const IntervalOptions& options = {});
 
 /// The k_j of a midpoint kernel with side totals N (n = 3..6), or an empty vector if none exist.
+/// The k_j are unique for n = 3, 5 and 6 (the circulant system N_j = k_{j-1} + k_{j+1} is singular
+/// only for n = 4); for n = 4 it returns the most balanced pair on each axis (|k_1 - k_3| <= 1,
+/// |k_0 - k_2| <= 1, the larger one first).
+/// \throw InvalidArgument if side_totals.size() is not in 3..6.
 std::vector<int> midpoint_split(const std::vector<int>& side_totals);
 
 }  // namespace medmesh::meshing
