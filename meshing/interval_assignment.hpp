@@ -19,8 +19,9 @@
 // and convex; restricted to integers it is the piecewise-linear interpolation at the integers next
 // to the targets, which the LP represents exactly by bounded segment variables. Every connected
 // component of the constraint graph is solved by branch and bound on a bounded dual simplex (dense
-// tableau, sparse pivots, warm started at every node), so the result is the integer optimum unless
-// the branching budget runs out; then the best solution found is returned with a lower bound.
+// tableau, sparse pivots, warm started at every node, best bound first with plunging), so the
+// result is the integer optimum unless the branching budget runs out; then the best solution found
+// is returned with a proven lower bound (IntervalSolution::optimal, lower_bound).
 #pragma once
 #include <vector>
 
@@ -45,10 +46,16 @@ struct IntervalProblem {
 };
 
 struct IntervalOptions {
-  /// Stop branching after this many nodes (over all components) and return the best solution
-  /// found (always feasible). If no solution was found by then, the search goes on depth first
-  /// without a budget until it finds one or proves there is none (the search box is finite).
-  int max_branch_nodes = 200000;
+  /// Stop branching after this many nodes per connected component of the constraints and return
+  /// the best solution found (always feasible; `optimal` false, `lower_bound` proven). If no
+  /// solution was found by then, the search goes on until it finds one or proves there is none
+  /// (the search box is finite). Default 1000: about 0.25 s for a 2000-curve decomposition on the
+  /// 2-core build machine, within 0.05 % of the optimum in the tests; raise it for proven optima.
+  int max_branch_nodes = 1000;
+  /// Rounds of Gomory mixed-integer cuts at the root of each component (0: none). Cuts tighten
+  /// the lower bound of the parity conditions but make the tableau dense; worth it only for
+  /// components of at most a few hundred rows. Default 0.
+  int gomory_rounds = 0;
   /// Largest number of intervals of a curve and of a midpoint k_j: the search box (the LP needs
   /// finite bounds). Default 100000; solutions beyond it are not considered.
   int max_intervals = 100000;

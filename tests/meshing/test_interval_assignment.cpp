@@ -371,6 +371,11 @@ TEST(IntervalAssignment, RandomSmallAgainstBruteForce) {
     const auto s = assign_intervals(g.p);
     expect_valid(g.p, s);
     EXPECT_TRUE(s.optimal);
+    IntervalOptions with_cuts;
+    with_cuts.gomory_rounds = 5;
+    const auto sc = assign_intervals(g.p, with_cuts);
+    expect_valid(g.p, sc);
+    EXPECT_NEAR(sc.cost, s.cost, 1e-9) << "seed " << seed;
     // The brute-force box contains a solution at least as good as the solver's only if the
     // solver's is in the box; the solver can never be worse than the box's best.
     EXPECT_LE(s.cost, brute + 1e-9) << "seed " << seed;
@@ -394,9 +399,35 @@ TEST(IntervalAssignment, LargeDecompositionIsFast) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("[ timing   ] %d curves, %d kernels: %.3f s, %d nodes, cost %.4f, optimal %d\n", nc, nk, secs,
               s.branch_nodes, s.cost, s.optimal ? 1 : 0);
+  std::printf("[ timing   ] lower bound %.4f, proven gap %.3g %%\n", s.lower_bound,
+              100 * (s.cost - s.lower_bound) / s.cost);
   expect_valid(p, s);
   EXPECT_LT(secs, 2.0);
   EXPECT_LE(s.lower_bound, s.cost + 1e-9);
+  EXPECT_LT(s.cost - s.lower_bound, 1e-3 * s.cost);  // the documented gap
+}
+
+TEST(IntervalAssignment, MediumDecompositionsProvenOptimal) {
+  // Optimality is proven by the complete search; with and without cuts the optimum must agree,
+  // and the default budget must come within its proven bound of it.
+  for (unsigned seed : {7u, 8u, 9u, 10u}) {
+    Generator g(seed, 1.0, 12.0);
+    g.build(8, 3, 0.2, 0.5);
+    IntervalOptions full;
+    full.max_branch_nodes = 1000000;
+    const auto a = assign_intervals(g.p, full);
+    expect_valid(g.p, a);
+    EXPECT_TRUE(a.optimal);
+    full.gomory_rounds = 10;
+    const auto b = assign_intervals(g.p, full);
+    expect_valid(g.p, b);
+    EXPECT_TRUE(b.optimal);
+    EXPECT_NEAR(a.cost, b.cost, 1e-9) << "seed " << seed;
+    const auto c = assign_intervals(g.p);
+    expect_valid(g.p, c);
+    EXPECT_GE(c.cost, a.cost - 1e-9);
+    EXPECT_LE(c.lower_bound, a.cost + 1e-9);
+  }
 }
 
 TEST(IntervalAssignment, InfeasibleThrowsInputError) {
