@@ -412,7 +412,7 @@ TEST(IntervalAssignment, MediumDecompositionsProvenOptimal) {
   // and the default budget must come within its proven bound of it.
   for (unsigned seed : {7u, 8u, 9u, 10u}) {
     Generator g(seed, 1.0, 12.0);
-    g.build(8, 3, 0.2, 0.5);
+    g.build(20, 3, 0.2, 0.5);
     IntervalOptions full;
     full.max_branch_nodes = 1000000;
     const auto a = assign_intervals(g.p, full);
@@ -427,6 +427,30 @@ TEST(IntervalAssignment, MediumDecompositionsProvenOptimal) {
     expect_valid(g.p, c);
     EXPECT_GE(c.cost, a.cost - 1e-9);
     EXPECT_LE(c.lower_bound, a.cost + 1e-9);
+  }
+}
+
+TEST(IntervalAssignment, TinyBudgetStillFeasible) {
+  // The budget ends the optimisation, never the search for a first solution.
+  Generator g(4242, 1.0, 20.0);
+  g.build(60, 4, 0.15, 0.6);
+  g.p.fixed.assign(g.p.target.size(), -1);
+  g.p.min_intervals.assign(g.p.target.size(), 1);
+  for (std::size_t i = 0; i < g.p.target.size(); i += 37) g.p.min_intervals[i] = 3;
+  for (std::size_t i = 5; i < g.p.target.size(); i += 101) g.p.fixed[i] = 2 * static_cast<int>(i % 5) + 4;
+  for (int budget : {0, 1, 10}) {
+    IntervalOptions o;
+    o.max_branch_nodes = budget;
+    try {
+      const auto s = assign_intervals(g.p, o);
+      expect_valid(g.p, s);
+      EXPECT_LE(s.lower_bound, s.cost + 1e-9);
+    } catch (const medmesh::InputError& e) {
+      // Only acceptable if the complete search also finds nothing.
+      IntervalOptions full;
+      full.max_branch_nodes = 1000000;
+      EXPECT_THROW(assign_intervals(g.p, full), medmesh::InputError) << e.what();
+    }
   }
 }
 
