@@ -48,6 +48,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -432,7 +433,9 @@ class ComponentSolver {
       for (int k : row.kvars) a[static_cast<std::size_t>(r) * n + kcol0_ + local_k.at(k)] -= 1;
       rhs[r] = b;
     }
-    lp_ = std::make_unique<DualSimplex>(m, n, a, rhs, cost, lb, ub);
+    fresh_ = [m, n, a = std::move(a), rhs = std::move(rhs), cost = std::move(cost), lb = std::move(lb),
+              ub = std::move(ub)] { return std::make_unique<DualSimplex>(m, n, a, rhs, cost, lb, ub); };
+    lp_ = fresh_();
   }
 
   BnbResult run(int& budget, int& nodes_total) {
@@ -466,8 +469,11 @@ class ComponentSolver {
     double open_bound = std::numeric_limits<double>::infinity();  // bound of unexplored nodes
     std::vector<int> ivals(problem_.target.size(), 0);
     int nodes_total_here = 0;
+    bool retry_next = false;  // `next` is a node solved again on a fresh tableau
     while (next || !open.empty()) {
       Node node;
+      const bool again = retry_next;
+      retry_next = false;
       if (next) {
         node = std::move(*next);
         next.reset();
@@ -487,6 +493,12 @@ class ComponentSolver {
       ++nodes_total;
       apply(node.lo, node.hi);
       int st = lp_->solve();
+      if (st == -1) {
+        // The tableau is never refactorised: on trouble start again from the exact data.
+        lp_ = fresh_();
+        apply(node.lo, node.hi);
+        st = lp_->solve();
+      }
       if (st == -1) throw InternalError("interval assignment: the LP did not converge");
       if (st == 0) continue;
       double z = base_cost_ + lp_->objective();
@@ -543,7 +555,14 @@ class ComponentSolver {
         }
         // An integral LP point satisfies every row with integer k >= 1, so the exact check
         // cannot fail there unless the LP went numerically wrong.
-        if (br < 0) throw InternalError("interval assignment: LP and exact check disagree");
+        if (br < 0) {
+          if (again) throw InternalError("interval assignment: LP and exact check disagree");
+          // Rounding noise of the tableau: solve this node again from the exact data.
+          lp_ = fresh_();
+          retry_next = true;
+          next = std::move(node);
+          continue;
+        }
       }
       Node down = node, upn = node;
       down.hi[br] = static_cast<int>(std::floor(brv));
@@ -632,6 +651,7 @@ class ComponentSolver {
   int kcol0_ = 0;
   double base_cost_ = 0;
   std::unique_ptr<DualSimplex> lp_;
+  std::function<std::unique_ptr<DualSimplex>()> fresh_;
 };
 
 }  // namespace
