@@ -31,7 +31,7 @@
 // k. Optional Gomory mixed-integer cuts at the root (IntervalOptions::gomory_rounds) tighten the
 // bound of the parity conditions. The budget (max_branch_nodes per component) bounds the work;
 // when it runs out the best solution is returned with the smallest bound of the open nodes, so
-// the gap cost - lower_bound is proven (within 0.05 % on the 2000-curve test decomposition).
+// the gap cost - lower_bound is proven (0.05-0.15 % on random 2000-curve decompositions).
 //
 // Never gives up. All variables live in the finite box [min, max_intervals], every branching
 // splits the box of one integer variable into two strictly smaller ones, so the tree is finite

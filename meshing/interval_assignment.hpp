@@ -49,8 +49,9 @@ struct IntervalOptions {
   /// Stop branching after this many nodes per connected component of the constraints and return
   /// the best solution found (always feasible; `optimal` false, `lower_bound` proven). If no
   /// solution was found by then, the search goes on until it finds one or proves there is none
-  /// (the search box is finite). Default 1000: about 0.25 s for a 2000-curve decomposition on the
-  /// 2-core build machine, within 0.05 % of the optimum in the tests; raise it for proven optima.
+  /// (the search box is finite). Default 1000: 0.1-0.3 s for a 2000-curve decomposition on the
+  /// 2-core build machine, proven within 0.15 % of the optimum on the random test decompositions
+  /// (the parity conditions are what is left open); raise it for proven optima.
   int max_branch_nodes = 1000;
   /// Rounds of Gomory mixed-integer cuts at the root of each component (0: none). Cuts tighten
   /// the lower bound of the parity conditions but make the tableau dense; worth it only for
