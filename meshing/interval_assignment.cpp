@@ -874,7 +874,7 @@ IntervalSolution assign_intervals(const IntervalProblem& problem, const Interval
     if (!res.found) {
       std::string msg = kernel_name(comp.kernels.front()) + ": the interval conditions of this kernel";
       if (comp.kernels.size() > 1) msg += " and the " + std::to_string(comp.kernels.size() - 1) + " kernels it is linked to";
-      throw InputError(msg + " have no integer solution");
+      throw IntervalInfeasible(msg + " have no integer solution", comp.kernels);
     }
     for (std::size_t i = 0; i < comp.classes.size(); ++i) class_value[comp.classes[i]] = res.value[i];
     sol.optimal = sol.optimal && res.optimal;

@@ -46,6 +46,9 @@ class QuadBuilder {
   std::vector<char> fixed_;                      // mesh node on the face boundary
   std::vector<std::array<int, 4>> quads_;
   std::vector<int> quad_kernel_;
+  std::vector<Kernel> kernels_;                 // the kernels with their (possibly relaxed) corners
+
+  bool add_corner(int kernel);
 
   double curve_target(const KernelCurve& c) const;
   void make_curve_nodes(const std::vector<int>& intervals);
@@ -59,6 +62,28 @@ class QuadBuilder {
   void midpoint(const Kernel& k, int kernel, const std::vector<int>& kj);
   void smooth(QuadMeshStats& st);
 };
+
+bool QuadBuilder::add_corner(int k) {
+  // The non-corner node of a 4- or 5-sided kernel with the smallest interior angle becomes a corner.
+  Kernel& K = kernels_[k];
+  if (K.num_sides() >= 6) return false;
+  const int n = static_cast<int>(K.boundary.size());
+  int best = -1;
+  double best_angle = 150.0;  // a flatter corner would give its quad an angle near 180
+  for (int i = 0; i < n; ++i) {
+    if (std::find(K.corners.begin(), K.corners.end(), i) != K.corners.end()) continue;
+    auto in = sd_.use_polyline(K.boundary[(i + n - 1) % n], 2), out = sd_.use_polyline(K.boundary[i], 2);
+    Vec2 d_out = normalized(out[1] - out[0]), d_back = normalized(in[in.size() - 2] - in.back());
+    double a = std::atan2(cross(d_out, d_back), dot(d_out, d_back)) * 180.0 / M_PI;
+    if (a <= 0) a += 360.0;
+    if (a < best_angle) { best_angle = a; best = i; }
+  }
+  if (best < 0) return false;
+  K.corners.push_back(best);
+  std::sort(K.corners.begin(), K.corners.end());
+  K.scheme = subdivide::KernelSchemeHint::Midpoint;
+  return true;
+}
 
 double QuadBuilder::curve_target(const KernelCurve& c) const {
   if (!opt_.size_at) return std::max(c.length / opt_.size, 1e-6);
@@ -268,20 +293,14 @@ void QuadBuilder::smooth(QuadMeshStats& st) {
 Mesh QuadBuilder::run(QuadMeshStats& st) {
   mesh_.dimension = 2;
   auto t0 = clock_type::now();
-  // Interval assignment over all curves.
+  kernels_ = sd_.kernels;
+  // Interval assignment over all curves. A kernel set with no integer solution (say a mapped
+  // kernel whose side of two curves is forced equal to its opposite single curve) is relaxed:
+  // a mapped kernel of that set takes its best remaining node as a fifth corner (midpoint
+  // subdivision), and the assignment is solved again.
   IntervalProblem prob;
   prob.target.resize(sd_.curves.size());
   for (std::size_t c = 0; c < sd_.curves.size(); ++c) prob.target[c] = curve_target(sd_.curves[c]);
-  for (const Kernel& k : sd_.kernels) {
-    IntervalKernel ik;
-    ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
-    for (int j = 0; j < k.num_sides(); ++j) {
-      std::vector<int> cs;
-      for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
-      ik.sides.push_back(std::move(cs));
-    }
-    prob.kernels.push_back(std::move(ik));
-  }
   // Arcs: enough intervals that the chords lose at most arc_area_budget of the face's area in all
   // (shared out by arc length), and no interval spans more than 30 degrees.
   {
@@ -302,15 +321,48 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       prob.target[i] = std::max(prob.target[i], static_cast<double>(n));
     }
   }
-  IntervalSolution sol = assign_intervals(prob);
+  IntervalSolution sol;
+  for (int attempt = 0;; ++attempt) {
+    prob.kernels.clear();
+    for (const Kernel& k : kernels_) {
+      IntervalKernel ik;
+      ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
+      for (int j = 0; j < k.num_sides(); ++j) {
+        std::vector<int> cs;
+        for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
+        ik.sides.push_back(std::move(cs));
+      }
+      prob.kernels.push_back(std::move(ik));
+    }
+    try {
+      sol = assign_intervals(prob);
+      break;
+    } catch (const IntervalInfeasible& e) {
+      // The kernels named, then those linked to them through shared curves, nearest first.
+      bool relaxed = false;
+      std::vector<char> seen(kernels_.size(), 0);
+      std::vector<int> queue(e.kernels.begin(), e.kernels.end());
+      for (int k : queue) seen[k] = 1;
+      for (std::size_t qi = 0; qi < queue.size() && !relaxed; ++qi) {
+        int k = queue[qi];
+        relaxed = add_corner(k);
+        for (const CurveUse& u : kernels_[k].boundary)
+          for (int nb : sd_.curves[u.curve].kernels)
+            if (nb >= 0 && !seen[nb]) { seen[nb] = 1; queue.push_back(nb); }
+      }
+      if (!relaxed || attempt > static_cast<int>(kernels_.size()))
+        throw InternalError(std::string("quad mesher: ") + e.what() + ", and no kernel of it can take another corner");
+      ++st.relaxed_kernels;
+    }
+  }
   st.interval_cost = sol.cost;
   st.interval_optimal = sol.optimal;
   st.seconds_intervals = seconds_since(t0);
 
   auto t1 = clock_type::now();
   make_curve_nodes(sol.intervals);
-  for (int k = 0; k < static_cast<int>(sd_.kernels.size()); ++k) {
-    const Kernel& K = sd_.kernels[k];
+  for (int k = 0; k < static_cast<int>(kernels_.size()); ++k) {
+    const Kernel& K = kernels_[k];
     if (K.num_sides() == 4) {
       std::array<std::vector<int>, 4> s{side_nodes(K, 0), side_nodes(K, 1), side_nodes(K, 2), side_nodes(K, 3)};
       tfi(s, k);
@@ -332,8 +384,8 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
   smooth(st);
   st.seconds_smoothing = seconds_since(t2);
   for (std::size_t q = 0; q < quads_.size(); ++q) mesh_.add_cell(CellType::Quad4, quads_[q], quad_kernel_[q]);
-  for (std::size_t k = 0; k < sd_.kernels.size(); ++k)
-    mesh_.kernel_names.push_back("kernel_" + std::to_string(k) + (sd_.kernels[k].num_sides() == 4 ? "_mapped" : "_midpoint"));
+  for (std::size_t k = 0; k < kernels_.size(); ++k)
+    mesh_.kernel_names.push_back("kernel_" + std::to_string(k) + (kernels_[k].num_sides() == 4 ? "_mapped" : "_midpoint"));
   return std::move(mesh_);
 }
 

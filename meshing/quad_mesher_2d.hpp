@@ -30,6 +30,7 @@ struct QuadMeshOptions {
 
 struct QuadMeshStats {
   int kernels_mapped = 0, kernels_midpoint = 0;
+  int relaxed_kernels = 0;  ///< kernels given an extra corner to make the intervals feasible
   double interval_cost = 0;
   bool interval_optimal = true;
   double seconds_intervals = 0, seconds_kernels = 0, seconds_smoothing = 0;

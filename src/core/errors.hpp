@@ -3,6 +3,7 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace medmesh {
 
@@ -15,6 +16,14 @@ struct Error : std::runtime_error {
 /// problem and where it is (file, loop, point index, tag), on one line.
 struct InputError : Error {
   using Error::Error;
+};
+
+/// Interval assignment found no integer solution for a set of linked kernels
+/// (meshing/interval_assignment.hpp); `kernels` lists them, so a mesher can relax their schemes.
+struct IntervalInfeasible : InputError {
+  IntervalInfeasible(const std::string& message, std::vector<int> kernels_)
+      : InputError(message), kernels(std::move(kernels_)) {}
+  std::vector<int> kernels;
 };
 
 /// The command was called wrongly (bad option value, missing argument).

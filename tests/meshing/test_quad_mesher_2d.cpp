@@ -79,7 +79,9 @@ void check_mesh(const Mesh& m, const Face& f, const std::string& what) {
     for (int id : m.facet(k)) {
       Vec2 p = m.nodes[id].xy();
       EXPECT_LE(oe.closest(f, p).distance, 1e-9 * diag);
-      if (oe.kind == CurveKind::Arc) EXPECT_NEAR(dist(p, oe.center), oe.radius, 1e-12 * std::max(1.0, oe.radius));
+      if (oe.kind == CurveKind::Arc) {
+        EXPECT_NEAR(dist(p, oe.center), oe.radius, 1e-12 * std::max(1.0, oe.radius));
+      }
     }
   }
   // Area.
