@@ -313,11 +313,18 @@ struct ClassInfo {
   std::vector<double> targets;
   int lo = 1;
   int fixed = -1;
+  bool stretch = false;  // IntervalObjective::Stretch
 };
+
+/// The stretch of a curve meshed with x intervals instead of t: x / t - 1 when refined, t / x - 1
+/// when coarsened. Symmetric in the ratio, so a short curve and a long one forced equal meet
+/// near the geometric mean of their targets (a relative |x - t| / t would sacrifice the long one).
+double stretch(double x, double t) { return x >= t ? x / t - 1 : t / x - 1; }
+double deviation(bool use_stretch, double x, double t) { return use_stretch ? stretch(x, t) : std::abs(x - t) / t; }
 
 double class_cost(const ClassInfo& c, long long x) {
   double f = 0;
-  for (double t : c.targets) f += std::abs(static_cast<double>(x) - t) / t;
+  for (double t : c.targets) f += deviation(c.stretch, static_cast<double>(x), t);
   return f;
 }
 
@@ -397,9 +404,15 @@ class ComponentSolver {
       }
       base_[i] = c.lo;
       std::vector<long long> bp{c.lo, cap};
-      for (double t : c.targets)
+      // Breakpoints at the integers next to each target and, below it where the stretch is
+      // curved, at halvings of the target (a convex piecewise-linear model of the cost).
+      for (double t : c.targets) {
         for (double v : {std::floor(t), std::ceil(t)})
           if (v > c.lo && v < cap) bp.push_back(static_cast<long long>(v));
+        if (!c.stretch) continue;  // |x - t| / t is linear away from t
+        for (double v = std::floor(t / 1.5); v > c.lo; v = std::floor(v / 1.5))
+          if (v < cap) bp.push_back(static_cast<long long>(v));
+      }
       std::sort(bp.begin(), bp.end());
       bp.erase(std::unique(bp.begin(), bp.end()), bp.end());
       for (std::size_t s = 0; s + 1 < bp.size(); ++s) {
@@ -767,7 +780,7 @@ IntervalSolution assign_intervals(const IntervalProblem& problem, const Interval
     const int r = uf.find(i);
     if (root_class[r] < 0) {
       root_class[r] = static_cast<int>(info.size());
-      info.push_back({{}, lo_of[r], fixed_of[r]});
+      info.push_back({{}, lo_of[r], fixed_of[r], options.objective == IntervalObjective::Stretch});
     }
     curve_class[i] = root_class[r];
     info[curve_class[i]].targets.push_back(problem.target[i]);
@@ -890,7 +903,7 @@ IntervalSolution assign_intervals(const IntervalProblem& problem, const Interval
     const int v = sol.intervals[i];
     if (v < lo || v > cap || (!problem.fixed.empty() && problem.fixed[i] >= 0 && problem.fixed[i] != v))
       throw InternalError("interval assignment: curve " + std::to_string(i) + " violates its bounds");
-    sol.cost += std::abs(v - problem.target[i]) / problem.target[i];
+    sol.cost += deviation(options.objective == IntervalObjective::Stretch, v, problem.target[i]);
   }
   sol.midpoint_k.resize(nk);
   for (int k = 0; k < nk; ++k) {

@@ -45,7 +45,19 @@ struct IntervalProblem {
   std::vector<IntervalKernel> kernels;
 };
 
+/// How a curve's deviation from its target is charged.
+enum class IntervalObjective {
+  Relative,  ///< |n - t| / t: exact piecewise-linear model, proven optima (the default)
+  /// Stretch: n / t - 1 when refined, t / n - 1 when coarsened. Symmetric in the ratio, so a short
+  /// and a long curve forced equal meet near the geometric mean of their targets instead of at
+  /// the short one's. Modelled piecewise-linearly at the integers next to each target and at
+  /// factors of 1.5 away from it (so "optimal" is with respect to that model). Used by the quad
+  /// mesher.
+  Stretch,
+};
+
 struct IntervalOptions {
+  IntervalObjective objective = IntervalObjective::Relative;
   /// Stop branching after this many nodes per connected component of the constraints and return
   /// the best solution found (always feasible; `optimal` false, `lower_bound` proven). If no
   /// solution was found by then, the search goes on until it finds one or proves there is none
@@ -64,7 +76,7 @@ struct IntervalOptions {
 
 struct IntervalSolution {
   std::vector<int> intervals;  ///< per curve, >= its minimum
-  /// Objective: sum over curves of |intervals - target| / target.
+  /// Objective: sum over curves of the deviation (IntervalOptions::objective) from the target.
   double cost = 0;
   /// For midpoint kernels, k_j per side (empty vector for mapped kernels), from midpoint_split.
   std::vector<std::vector<int>> midpoint_k;

@@ -335,7 +335,9 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       prob.kernels.push_back(std::move(ik));
     }
     try {
-      sol = assign_intervals(prob);
+      IntervalOptions io;
+      io.objective = IntervalObjective::Stretch;
+      sol = assign_intervals(prob, io);
       break;
     } catch (const IntervalInfeasible& e) {
       // The kernels named, then those linked to them through shared curves, nearest first.
