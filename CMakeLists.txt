@@ -38,9 +38,21 @@ add_library(medmesh_core
   src/toolkit/inspect.cpp
 )
 target_include_directories(medmesh_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(medmesh_core PUBLIC nlohmann_json::nlohmann_json
-                                   PRIVATE Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX ${GMSH_LIBRARY})
-target_include_directories(medmesh_core PRIVATE ${GMSH_INCLUDE_DIR})
+target_link_libraries(medmesh_core PUBLIC nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+                                   PRIVATE Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX)
+# Position independent (the CAD module below links it); no semantic interposition, so that
+# calls inside the library are still inlined as in an executable.
+set_target_properties(medmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(medmesh_core PRIVATE -fno-semantic-interposition)
+target_compile_definitions(medmesh_core PRIVATE MEDMESH_CAD_MODULE="$<TARGET_FILE:medmesh_cad>")
+
+# The Gmsh (OpenCASCADE) CAD reader: a module loaded by src/io/cad_face.cpp on the first CAD file,
+# so that programs reading JSON faces do not load Gmsh's ~90 shared libraries at start-up.
+add_library(medmesh_cad MODULE src/io/cad_face_gmsh.cpp)
+target_link_libraries(medmesh_cad PRIVATE medmesh_core Eigen3::Eigen ${GMSH_LIBRARY})
+target_include_directories(medmesh_cad PRIVATE ${GMSH_INCLUDE_DIR})
+target_link_options(medmesh_cad PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(medmesh_cad PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ---------------------------------------------------------------- applications (subdivide/)
 add_library(medmesh_subdivide subdivide/subdivide.cpp)
@@ -59,6 +71,7 @@ add_executable(medmesh
   src/cli/cmd_inspect.cpp
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11)
+add_dependencies(medmesh medmesh_cad)  # loaded at run time for CAD files
 
 if(MEDMESH_BUILD_TESTS)
   enable_testing()

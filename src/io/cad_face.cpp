@@ -1,560 +1,88 @@
-// Planar faces of CAD files through the Gmsh SDK (the only file that includes gmsh.h for reading).
+// Planar faces of CAD files: the extension test here, the reading in the Gmsh module medmesh_cad
+// (cad_face_gmsh.cpp), loaded with dlopen on the first call. Linking Gmsh into every program
+// would load OpenCASCADE, FLTK and about 90 shared libraries at each start, also for JSON faces.
 //
-// Gmsh is a process-wide singleton. These functions initialise it when needed (silently), clear
-// the current model, import the file with OpenCASCADE and leave the imported model loaded, so
-// that callers may query it further with the Gmsh API.
+// The module is looked for next to the running executable (libmedmesh_cad.so), then at the path
+// where the build put it (MEDMESH_CAD_MODULE).
 #include "io/cad_face.hpp"
-#include "io/input_file.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include <dlfcn.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <map>
-#include <mutex>
-#include <numbers>
-#include <optional>
-#include <sstream>
+#include <iterator>
 #include <string>
-#include <unordered_map>
-#include <vector>
-
-#include <gmsh.h>
+#include <system_error>
 
 #include "core/errors.hpp"
-#include "geometry/face_validation.hpp"
+#include "io/cad_backend.hpp"
+
+#ifndef MEDMESH_CAD_MODULE
+#define MEDMESH_CAD_MODULE "libmedmesh_cad.so"
+#endif
 
 namespace medmesh {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
-
-std::mutex& gmsh_mutex() {
-  static std::mutex m;
-  return m;
-}
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
-}
-
-std::string extension(const std::string& path) { return lower(std::filesystem::path(path).extension().string()); }
-
-// OpenCASCADE's readers print straight to the terminal (syntax errors of a STEP file, version
-// notes of a BREP file), whatever Gmsh's own verbosity. Their output goes to /dev/null while a
-// file is imported.
-class QuietTerminal {
- public:
-  QuietTerminal() {
-    std::cout.flush();
-    std::cerr.flush();
-    std::fflush(stdout);
-    std::fflush(stderr);
-    int null = ::open("/dev/null", O_WRONLY);
-    if (null < 0) return;
-    out_ = ::dup(1);
-    err_ = ::dup(2);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::close(null);
-  }
-  ~QuietTerminal() {
-    std::cout.flush();
-    std::cerr.flush();
-    std::fflush(stdout);
-    std::fflush(stderr);
-    if (out_ >= 0) {
-      ::dup2(out_, 1);
-      ::close(out_);
-    }
-    if (err_ >= 0) {
-      ::dup2(err_, 2);
-      ::close(err_);
-    }
-  }
-  QuietTerminal(const QuietTerminal&) = delete;
-  QuietTerminal& operator=(const QuietTerminal&) = delete;
-
- private:
-  int out_ = -1, err_ = -1;
+struct LoadedBackend {
+  const detail::CadBackend* backend = nullptr;
+  std::string error;  // why it could not be loaded
 };
 
-// Gmsh 4.8 has no gmsh::isInitialized; initialize() on an initialised Gmsh only warns, and the
-// warning is not printed with General.Terminal = 0 (options can be set before initialising).
-void ensure_gmsh() {
-  gmsh::option::setNumber("General.Terminal", 0);
-  gmsh::initialize(0, nullptr, false);
-  gmsh::option::setNumber("General.Terminal", 0);
-  gmsh::option::setNumber("General.Verbosity", 0);
-}
-
-[[noreturn]] void rethrow_as_input_error(const std::string& path, const std::string& doing) {
-  try {
-    throw;
-  } catch (const Error&) {
-    throw;
-  } catch (const std::string& e) {
-    throw InputError(path + ": " + doing + " (" + one_line(e) + ")");
-  } catch (const std::exception& e) {
-    throw InputError(path + ": " + doing + " (" + one_line(e.what()) + ")");
-  } catch (...) {
-    throw InputError(path + ": " + doing);
-  }
-}
-
-// Checks the file itself before OpenCASCADE sees it: missing, a directory, unreadable, or
-// obviously not the format its extension claims.
-void check_file(const std::string& path) {
-  if (!is_cad_file(path)) {
-    std::string ext = extension(path);
-    throw InputError(path + ": unknown CAD file extension " + (ext.empty() ? std::string("(none)") : "\"" + ext + "\"") +
-                     " (expected .step, .stp, .brep, .brp, .igs or .iges)");
-  }
-  std::ifstream in = open_input_file(path);
-  std::string head(4096, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  if (head.empty()) throw InputError(path + ": the file is empty");
-  std::string ext = extension(path);
-  if ((ext == ".step" || ext == ".stp") && head.find("ISO-10303-21") == std::string::npos)
-    throw InputError(path + ": not a STEP file (no ISO-10303-21 header)");
-  if ((ext == ".brep" || ext == ".brp") && head.find("CASCADE Topology") == std::string::npos)
-    throw InputError(path + ": not an OpenCASCADE BREP file (no \"CASCADE Topology\" header)");
-}
-
-void import_file(const std::string& path) {
-  check_file(path);
-  try {
-    ensure_gmsh();
-    gmsh::clear();
-    gmsh::vectorpair out;
-    {
-      QuietTerminal quiet;
-      gmsh::model::occ::importShapes(path, out, false);
-      gmsh::model::occ::synchronize();
+LoadedBackend load_backend() {
+  namespace fs = std::filesystem;
+  const fs::path built = MEDMESH_CAD_MODULE;
+  std::vector<std::string> candidates;
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back((exe.parent_path() / built.filename()).string());
+  candidates.push_back(built.string());
+  LoadedBackend out;
+  for (const std::string& path : candidates) {
+    if (!fs::exists(path, ec)) continue;
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = ::dlerror();
+      out.error = why ? why : path;
+      continue;
     }
-  } catch (...) {
-    rethrow_as_input_error(path, "cannot read the CAD file");
+    using Entry = const detail::CadBackend* (*)();
+    auto entry = reinterpret_cast<Entry>(::dlsym(handle, detail::kCadBackendSymbol));
+    if (!entry) {
+      out.error = path + " has no " + detail::kCadBackendSymbol;
+      continue;
+    }
+    out.backend = entry();
+    return out;
   }
-  gmsh::vectorpair all;
-  gmsh::model::getEntities(all);
-  if (all.empty()) throw InputError(path + ": no shapes could be read from the file");
-}
-
-std::vector<int> surface_tags() {
-  gmsh::vectorpair s;
-  gmsh::model::getEntities(s, 2);
-  std::vector<int> tags;
-  for (const auto& dt : s) tags.push_back(dt.second);
-  std::sort(tags.begin(), tags.end());
-  return tags;
-}
-
-Vec3 value3(int dim, int tag, const std::vector<double>& param) {
-  std::vector<double> xyz;
-  gmsh::model::getValue(dim, tag, param, xyz);
-  return {xyz.at(0), xyz.at(1), xyz.at(2)};
-}
-
-std::vector<Vec3> values3(int dim, int tag, const std::vector<double>& params) {
-  std::vector<double> xyz;
-  gmsh::model::getValue(dim, tag, params, xyz);
-  std::vector<Vec3> out(xyz.size() / 3);
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+  if (out.error.empty()) out.error = "not found (looked for " + built.filename().string() + " next to the program and at " + built.string() + ")";
   return out;
 }
 
-struct PlaneFrame {
-  Vec3 origin, u, v, n;
-  Vec2 to2d(Vec3 p) const {
-    Vec3 d = p - origin;
-    return {dot(d, u), dot(d, v)};
-  }
-  Vec2 dir2d(Vec3 d) const { return {dot(d, u), dot(d, v)}; }
-};
-
-double surface_diagonal(int tag) {
-  double x0, y0, z0, x1, y1, z1;
-  gmsh::model::getBoundingBox(2, tag, x0, y0, z0, x1, y1, z1);
-  return dist(Vec3{x0, y0, z0}, Vec3{x1, y1, z1});
-}
-
-// The plane of a surface, if it is one: an OpenCASCADE plane, or any surface whose samples lie
-// within `tolerance` (relative to its diagonal) of their best-fit plane. `type` gets Gmsh's type.
-std::optional<PlaneFrame> plane_of(int tag, double tolerance, std::string* type) {
-  std::string t;
-  gmsh::model::getType(2, tag, t);
-  if (type) *type = t;
-  std::vector<double> lo, hi;
-  gmsh::model::getParametrizationBounds(2, tag, lo, hi);
-  if (lo.size() < 2 || hi.size() < 2) return std::nullopt;
-  PlaneFrame f;
-  if (t == "Plane") {
-    std::vector<double> d;
-    gmsh::model::getDerivative(2, tag, {0, 0}, d);
-    Vec3 du{d.at(0), d.at(1), d.at(2)}, dv{d.at(3), d.at(4), d.at(5)};
-    f.origin = value3(2, tag, {0, 0});
-    f.u = normalized(du);
-    f.n = normalized(cross(du, dv));
-    f.v = cross(f.n, f.u);
-    if (norm(f.u) > 0.5 && norm(f.n) > 0.5) return f;
-  }
-  // Sample the surface on a grid of its parameters and fit a plane.
-  const int k = 9;
-  std::vector<double> params;
-  for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j) {
-      params.push_back(lo[0] + (hi[0] - lo[0]) * i / (k - 1));
-      params.push_back(lo[1] + (hi[1] - lo[1]) * j / (k - 1));
-    }
-  std::vector<Vec3> pts = values3(2, tag, params);
-  if (pts.size() < 3) return std::nullopt;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const Vec3& p : pts) c += Eigen::Vector3d(p.x, p.y, p.z);
-  c /= static_cast<double>(pts.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : pts) {
-    Eigen::Vector3d d = Eigen::Vector3d(p.x, p.y, p.z) - c;
-    cov += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  Eigen::Vector3d n = eig.eigenvectors().col(0), u = eig.eigenvectors().col(2);
-  double diag = std::max(surface_diagonal(tag), 1e-300);
-  double worst = 0;
-  for (const Vec3& p : pts) worst = std::max(worst, std::fabs((Eigen::Vector3d(p.x, p.y, p.z) - c).dot(n)));
-  if (!(worst <= tolerance * diag)) return std::nullopt;
-  f.origin = {c.x(), c.y(), c.z()};
-  f.n = normalized(Vec3{n.x(), n.y(), n.z()});
-  std::vector<double> nn;
-  gmsh::model::getNormal(tag, {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])}, nn);
-  if (nn.size() >= 3 && dot(f.n, Vec3{nn[0], nn[1], nn[2]}) < 0) f.n = -f.n;
-  f.u = normalized(Vec3{u.x(), u.y(), u.z()});
-  f.v = cross(f.n, f.u);
-  return f;
-}
-
-// Centre and radius of the circle through three points (nullopt if they are collinear).
-std::optional<std::pair<Vec2, double>> circle_through(Vec2 a, Vec2 b, Vec2 c) {
-  Vec2 ab = b - a, ac = c - a;
-  double d = 2 * cross(ab, ac);
-  if (d == 0) return std::nullopt;
-  Vec2 o = a + Vec2{ac.y * norm2(ab) - ab.y * norm2(ac), ab.x * norm2(ac) - ac.x * norm2(ab)} / d;
-  double r = (dist(o, a) + dist(o, b) + dist(o, c)) / 3;
-  return std::make_pair(o, r);
-}
-
-struct OrientedCurve {
-  int tag = 0;
-  bool forward = true;  // loop order follows the curve's parametrisation
-  int start = 0, end = 0;  // point tags in loop order
-};
-
-// Splits the boundary curves of a face into closed loops by chaining shared end points
-// (following Gmsh's order and orientation where it chains, reversing curves where needed).
-std::vector<std::vector<OrientedCurve>> chain_loops(const std::vector<OrientedCurve>& curves, const std::string& where) {
-  std::unordered_map<int, std::vector<int>> at_point;
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    at_point[curves[i].start].push_back(static_cast<int>(i));
-    if (curves[i].end != curves[i].start) at_point[curves[i].end].push_back(static_cast<int>(i));
-  }
-  std::vector<char> used(curves.size(), 0);
-  std::vector<std::vector<OrientedCurve>> loops;
-  for (std::size_t first = 0; first < curves.size(); ++first) {
-    if (used[first]) continue;
-    used[first] = 1;
-    std::vector<OrientedCurve> loop{curves[first]};
-    std::size_t last = first;
-    while (loop.back().end != loop.front().start) {
-      int here = loop.back().end;
-      int pick = -1;
-      if (last + 1 < curves.size() && !used[last + 1] &&
-          (curves[last + 1].start == here || curves[last + 1].end == here))
-        pick = static_cast<int>(last + 1);
-      if (pick < 0) {
-        auto it = at_point.find(here);
-        if (it != at_point.end())
-          for (int c : it->second)
-            if (!used[c]) {
-              pick = c;
-              break;
-            }
-      }
-      if (pick < 0) throw InputError(where + " has an open boundary at point " + std::to_string(here));
-      used[pick] = 1;
-      OrientedCurve c = curves[pick];
-      if (c.start != here) {
-        std::swap(c.start, c.end);
-        c.forward = !c.forward;
-      }
-      loop.push_back(c);
-      last = static_cast<std::size_t>(pick);
-    }
-    loops.push_back(std::move(loop));
-  }
-  return loops;
-}
-
-// Points of a curve between parameters t0 < t1, no two consecutive farther apart than `step`.
-void sample_curve(int tag, double t0, double t1, double step, const PlaneFrame& frame, std::vector<double>& ts,
-                  std::vector<Vec2>& pts) {
-  auto eval = [&](const std::vector<double>& params) {
-    std::vector<Vec3> p = values3(1, tag, params);
-    std::vector<Vec2> q(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) q[i] = frame.to2d(p[i]);
-    return q;
-  };
-  const std::size_t cap = 2000000;
-  int n = 32;
-  ts.clear();
-  for (int i = 0; i <= n; ++i) ts.push_back(t0 + (t1 - t0) * i / n);
-  pts = eval(ts);
-  double length = 0;
-  for (std::size_t i = 1; i < pts.size(); ++i) length += dist(pts[i - 1], pts[i]);
-  if (step > 0 && std::isfinite(length)) {
-    double want = std::ceil(1.25 * length / step);
-    n = static_cast<int>(std::clamp(want, 8.0, 1e6));
-    ts.clear();
-    for (int i = 0; i <= n; ++i) ts.push_back(t0 + (t1 - t0) * i / n);
-    pts = eval(ts);
-    for (int pass = 0; pass < 30; ++pass) {
-      std::vector<double> more;
-      std::vector<double> merged;
-      bool refined = false;
-      for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
-        merged.push_back(ts[i]);
-        double d = dist(pts[i], pts[i + 1]);
-        if (d > step && ts.size() < cap) {
-          int k = static_cast<int>(std::ceil(d / step)) + 1;
-          for (int j = 1; j < k; ++j) merged.push_back(ts[i] + (ts[i + 1] - ts[i]) * j / k);
-          refined = true;
-        }
-      }
-      merged.push_back(ts.back());
-      if (!refined) break;
-      ts = std::move(merged);
-      pts = eval(ts);
-    }
-  }
-}
-
-std::string face_place(const std::string& path, int tag) { return path + " face " + std::to_string(tag); }
-
-Face build_cad_face(const std::string& path, int face_tag, const CadFaceOptions& options, std::vector<double>* frame_out) {
-  std::vector<int> tags = surface_tags();
-  if (!std::binary_search(tags.begin(), tags.end(), face_tag)) {
-    std::ostringstream m;
-    m << path << ": no face with tag " << face_tag;
-    if (tags.empty())
-      m << " (the file has no faces)";
-    else if (tags.front() == 1 && tags.back() == static_cast<int>(tags.size()))
-      m << " (faces are 1.." << tags.back() << ")";
-    else
-      m << " (face tags are " << tags.front() << ".." << tags.back() << ", " << tags.size() << " faces)";
-    throw InputError(m.str());
-  }
-  std::string type;
-  std::optional<PlaneFrame> plane = plane_of(face_tag, options.planarity_tolerance, &type);
-  if (!plane) throw InputError(path + ": face " + std::to_string(face_tag) + " is not planar (type " + type + ")");
-  const PlaneFrame& frame = *plane;
-  const std::string where = face_place(path, face_tag);
-
-  // Boundary curves with their end points, oriented as Gmsh gives them.
-  gmsh::vectorpair boundary;
-  gmsh::model::getBoundary({{2, face_tag}}, boundary, false, true, false);
-  if (boundary.empty()) throw InputError(where + " has no boundary curves");
-  std::vector<OrientedCurve> curves;
-  std::map<int, int> seen;
-  for (const auto& dt : boundary) {
-    OrientedCurve c;
-    c.tag = std::abs(dt.second);
-    c.forward = dt.second > 0;
-    if (seen[c.tag]++)
-      throw InputError(where + " uses curve " + std::to_string(c.tag) + " twice (a slit or seam)");
-    gmsh::vectorpair ends;
-    gmsh::model::getBoundary({{1, c.tag}}, ends, false, false, false);
-    if (ends.empty()) throw InputError(where + ": curve " + std::to_string(c.tag) + " has no end points");
-    int a = std::abs(ends.front().second), b = std::abs(ends.back().second);
-    if (a != b) {  // make `a` the point at the start of the parametrisation
-      std::vector<double> lo, hi;
-      gmsh::model::getParametrizationBounds(1, c.tag, lo, hi);
-      Vec3 s = value3(1, c.tag, {lo.at(0)});
-      if (dist(s, value3(0, b, {})) < dist(s, value3(0, a, {}))) std::swap(a, b);
-    }
-    c.start = c.forward ? a : b;
-    c.end = c.forward ? b : a;
-    curves.push_back(c);
-  }
-  std::vector<std::vector<OrientedCurve>> loops = chain_loops(curves, where);
-
-  // The face diagonal in the plane (from samples of the curves: a lower bound of the final
-  // face's, so the polyline spacing is within options.polyline_step of the face diagonal).
-  Box2 box;
-  for (const OrientedCurve& c : curves) {
-    std::vector<double> lo, hi;
-    gmsh::model::getParametrizationBounds(1, c.tag, lo, hi);
-    std::vector<double> ts;
-    for (int i = 0; i <= 64; ++i) ts.push_back(lo.at(0) + (hi.at(0) - lo.at(0)) * i / 64);
-    for (const Vec3& p : values3(1, c.tag, ts)) box.add(frame.to2d(p));
-  }
-  const double diag = box.diagonal();
-  const double step = options.polyline_step * diag;
-
-  Face face;
-  face.source = where;
-  std::unordered_map<int, int> vertex_of;
-  auto vertex = [&](int ptag) {
-    auto it = vertex_of.find(ptag);
-    if (it != vertex_of.end()) return it->second;
-    int idx = static_cast<int>(face.vertices.size());
-    face.vertices.push_back({ptag, frame.to2d(value3(0, ptag, {}))});
-    vertex_of[ptag] = idx;
-    return idx;
-  };
-
-  for (const auto& loop_curves : loops) {
-    Loop loop;
-    for (const OrientedCurve& c : loop_curves) {
-      ObjectEdge e;
-      e.id = c.tag;
-      e.v0 = vertex(c.start);
-      e.v1 = vertex(c.end);
-      std::string ctype;
-      gmsh::model::getType(1, c.tag, ctype);
-      e.curve_name = lower(ctype);
-      std::vector<double> lo, hi;
-      gmsh::model::getParametrizationBounds(1, c.tag, lo, hi);
-      const double t0 = lo.at(0), t1 = hi.at(0);
-      e.param0 = c.forward ? t0 : t1;
-      e.param1 = c.forward ? t1 : t0;
-      const bool closed = c.start == c.end;
-      const Vec2 p0 = face.vertices[e.v0].p, p1 = face.vertices[e.v1].p;
-
-      bool done = false;
-      if (ctype == "Line" && !closed) {
-        e.kind = CurveKind::Line;
-        done = true;
-      } else if (ctype == "Circle" || ctype == "Ellipse") {
-        // Circles (and ellipses with equal axes) stay exact arcs; their parameter is the angle.
-        std::vector<double> ts;
-        const int k = 8;
-        for (int i = 0; i < k; ++i) ts.push_back(t0 + (t1 - t0) * i / (closed ? k : k - 1));
-        std::vector<Vec3> p3 = values3(1, c.tag, ts);
-        std::vector<Vec2> p(p3.size());
-        for (std::size_t i = 0; i < p3.size(); ++i) p[i] = frame.to2d(p3[i]);
-        auto circ = circle_through(p[0], p[k / 3], p[(2 * k) / 3]);
-        bool round = circ.has_value() && circ->second > 0;
-        if (round)
-          for (const Vec2& q : p) round = round && std::fabs(dist(q, circ->first) - circ->second) <= 1e-9 * diag;
-        if (round) {
-          Vec2 center = circ->first;
-          double r = circ->second;
-          std::vector<double> d;
-          gmsh::model::getDerivative(1, c.tag, {t0}, d);
-          Vec2 tangent = frame.dir2d(Vec3{d.at(0), d.at(1), d.at(2)});
-          bool ccw = cross(p[0] - center, tangent) > 0;
-          double natural = (ccw ? 1.0 : -1.0) * (t1 - t0);
-          double sweep = c.forward ? natural : -natural;
-          e.kind = CurveKind::Arc;
-          e.center = center;
-          e.radius = r;
-          e.angle0 = std::atan2(p0.y - center.y, p0.x - center.x);
-          if (closed) {
-            e.sweep = sweep > 0 ? 2 * kPi : -2 * kPi;
-          } else {
-            // End exactly on the far vertex when it agrees with the parameter range.
-            double a1 = std::atan2(p1.y - center.y, p1.x - center.x);
-            double off = sweep >= 0 ? a1 - e.angle0 : e.angle0 - a1;
-            off = std::fmod(off, 2 * kPi);
-            if (off < 0) off += 2 * kPi;
-            e.sweep = std::fabs(off - std::fabs(sweep)) <= 1e-6 ? (sweep >= 0 ? off : -off) : sweep;
-          }
-          done = true;
-        }
-      }
-      if (!done) {
-        e.kind = CurveKind::Polyline;
-        std::vector<double> ts;
-        std::vector<Vec2> pts;
-        sample_curve(c.tag, t0, t1, step, frame, ts, pts);
-        if (!c.forward) {
-          std::reverse(ts.begin(), ts.end());
-          std::reverse(pts.begin(), pts.end());
-        }
-        pts.front() = p0;
-        pts.back() = p1;
-        e.polyline = std::move(pts);
-        e.polyline_params = std::move(ts);
-      }
-      loop.edges.push_back(static_cast<int>(face.edges.size()));
-      face.edges.push_back(std::move(e));
-    }
-    face.loops.push_back(std::move(loop));
-  }
-
-  // The outer loop is the one enclosing the largest area.
-  std::size_t outer = 0;
-  double best = -1;
-  for (std::size_t i = 0; i < face.loops.size(); ++i) {
-    double a = std::fabs(face.loop_area(static_cast<int>(i)));
-    if (a > best) {
-      best = a;
-      outer = i;
-    }
-  }
-  std::swap(face.loops[0], face.loops[outer]);
-  face.normalise();
-  validate_face(face);
-  if (frame_out)
-    *frame_out = {frame.origin.x, frame.origin.y, frame.origin.z, frame.u.x, frame.u.y,
-                  frame.u.z,      frame.v.x,      frame.v.y,      frame.v.z};
-  return face;
+const detail::CadBackend& backend() {
+  static const LoadedBackend loaded = load_backend();  // once, thread-safe
+  if (!loaded.backend) throw InternalError("cannot load the CAD reader module (Gmsh): " + loaded.error);
+  return *loaded.backend;
 }
 
 }  // namespace
 
 bool is_cad_file(const std::string& path) {
   static const char* const known[] = {".step", ".stp", ".brep", ".brp", ".igs", ".iges"};
-  std::string ext = extension(path);
+  std::string ext = lower(std::filesystem::path(path).extension().string());
   return std::find(std::begin(known), std::end(known), ext) != std::end(known);
 }
 
 Face read_cad_face(const std::string& path, int face_tag, const CadFaceOptions& options, std::vector<double>* frame) {
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
-  import_file(path);
-  try {
-    return build_cad_face(path, face_tag, options, frame);
-  } catch (...) {
-    rethrow_as_input_error(path, "cannot read face " + std::to_string(face_tag));
-  }
+  return backend().read_cad_face(path, face_tag, options, frame);
 }
 
-std::vector<int> planar_face_tags(const std::string& path) {
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
-  import_file(path);
-  std::vector<int> out;
-  try {
-    const CadFaceOptions defaults;
-    for (int tag : surface_tags())
-      if (plane_of(tag, defaults.planarity_tolerance, nullptr)) out.push_back(tag);
-  } catch (...) {
-    rethrow_as_input_error(path, "cannot inspect the faces");
-  }
-  return out;
-}
+std::vector<int> planar_face_tags(const std::string& path) { return backend().planar_face_tags(path); }
 
 }  // namespace medmesh

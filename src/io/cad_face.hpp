@@ -1,5 +1,5 @@
 // Planar faces of CAD files (STEP, BREP, IGES) through the Gmsh SDK and OpenCASCADE.
-// The Gmsh backend lives in cad_face.cpp only.
+// The Gmsh backend lives in cad_face_gmsh.cpp only (the module medmesh_cad, loaded on first use).
 #pragma once
 #include <string>
 #include <vector>
