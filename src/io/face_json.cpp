@@ -1,8 +1,11 @@
 #include "io/face_json.hpp"
 #include "io/input_file.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -73,9 +76,153 @@ std::string where(const std::string& source, std::size_t loop, std::size_t point
   return where(source, loop) + " point " + std::to_string(point);
 }
 
+// ------------------------------------------------------------------ fast path
+// A strict reader for the usual layout {"loops": [{"points": [[x, y], ...], "bulges": [...]}, ...]}
+// (any whitespace, the two loop keys in either order, at most once each). It gives up (nullopt) on
+// anything else: other keys, escapes, null, empty arrays, numbers it does not take exactly as
+// nlohmann does. The nlohmann reader below then parses the text again and reports every error
+// with its usual message, so the fast path changes no message and accepts nothing new. Numbers
+// get the values nlohmann gives them: integers through a 64-bit integer (so "-0" is 0), others by
+// correctly rounded conversion (std::from_chars, as strtod); out of range gives up.
+class FastFaceReader {
+ public:
+  explicit FastFaceReader(const std::string& text) : p_(text.data()), end_(text.data() + text.size()) {}
+
+  std::optional<std::vector<LoopInput>> read() {
+    std::vector<LoopInput> loops;
+    ws();
+    if (!eat('{') || !key("loops") || !eat('[')) return std::nullopt;
+    do {
+      LoopInput in;
+      if (!loop(in)) return std::nullopt;
+      loops.push_back(std::move(in));
+    } while (eat(','));
+    if (!eat(']') || !eat('}')) return std::nullopt;
+    if (p_ != end_) return std::nullopt;
+    return loops;
+  }
+
+ private:
+  const char* p_;
+  const char* end_;
+
+  void ws() {
+    while (p_ != end_ && (*p_ == ' ' || *p_ == '\n' || *p_ == '\r' || *p_ == '\t')) ++p_;
+  }
+  // The character c (after whitespace), then whitespace.
+  bool eat(char c) {
+    ws();
+    if (p_ == end_ || *p_ != c) return false;
+    ++p_;
+    ws();
+    return true;
+  }
+  // "name" followed by ':' (plain ASCII key, no escapes).
+  bool key(const char* name) {
+    ws();
+    const std::size_t n = std::char_traits<char>::length(name);
+    if (static_cast<std::size_t>(end_ - p_) < n + 2 || p_[0] != '"' || p_[n + 1] != '"') return false;
+    if (std::char_traits<char>::compare(p_ + 1, name, n) != 0) return false;
+    p_ += n + 2;
+    return eat(':');
+  }
+  bool peek_key(const char* name) const {
+    const std::size_t n = std::char_traits<char>::length(name);
+    return static_cast<std::size_t>(end_ - p_) >= n + 2 && p_[0] == '"' && p_[n + 1] == '"' &&
+           std::char_traits<char>::compare(p_ + 1, name, n) == 0;
+  }
+  static bool digit(char c) { return c >= '0' && c <= '9'; }
+  // A JSON number, converted as nlohmann converts it.
+  bool number(double& out) {
+    const char* s = p_;
+    const char* q = p_;
+    bool neg = false;
+    if (q != end_ && *q == '-') {
+      neg = true;
+      ++q;
+    }
+    if (q == end_ || !digit(*q)) return false;
+    const char* int_begin = q;
+    if (*q == '0') {
+      ++q;
+    } else {
+      while (q != end_ && digit(*q)) ++q;
+    }
+    const char* int_end = q;
+    bool is_float = false;
+    if (q != end_ && *q == '.') {
+      ++q;
+      if (q == end_ || !digit(*q)) return false;
+      while (q != end_ && digit(*q)) ++q;
+      is_float = true;
+    }
+    if (q != end_ && (*q == 'e' || *q == 'E')) {
+      ++q;
+      if (q != end_ && (*q == '+' || *q == '-')) ++q;
+      if (q == end_ || !digit(*q)) return false;
+      while (q != end_ && digit(*q)) ++q;
+      is_float = true;
+    }
+    if (!is_float) {
+      if (int_end - int_begin > 18) return false;  // beyond what surely fits: leave it to nlohmann
+      std::int64_t v = 0;
+      for (const char* c = int_begin; c != int_end; ++c) v = v * 10 + (*c - '0');
+      out = static_cast<double>(neg ? -v : v);
+    } else {
+      auto [ptr, ec] = std::from_chars(s, q, out);
+      if (ec != std::errc() || ptr != q || !std::isfinite(out)) return false;
+    }
+    p_ = q;
+    ws();
+    return true;
+  }
+  bool points(LoopInput& in) {
+    if (!eat('[')) return false;
+    do {
+      Vec2 v;
+      if (!eat('[') || !number(v.x) || !eat(',') || !number(v.y) || !eat(']')) return false;
+      in.points.push_back(v);
+    } while (eat(','));
+    return eat(']');
+  }
+  bool bulges(LoopInput& in) {
+    if (!eat('[')) return false;
+    do {
+      double b;
+      if (!number(b)) return false;
+      in.bulges.push_back(b);
+    } while (eat(','));
+    return eat(']');
+  }
+  bool loop(LoopInput& in) {
+    if (!eat('{')) return false;
+    bool have_points = false, have_bulges = false;
+    do {
+      if (peek_key("points") && !have_points) {
+        if (!key("points") || !points(in)) return false;
+        have_points = true;
+      } else if (peek_key("bulges") && !have_bulges) {
+        if (!key("bulges") || !bulges(in)) return false;
+        have_bulges = true;
+      } else {
+        return false;
+      }
+    } while (eat(','));
+    if (!eat('}') || !have_points) return false;
+    // The checks of the nlohmann path below, whose messages it gives.
+    if (have_bulges && in.bulges.size() != in.points.size()) return false;
+    return true;
+  }
+};
+
 }  // namespace
 
 Face parse_face_json(const std::string& text, const std::string& source, std::vector<std::string>* warnings) {
+  if (std::optional<std::vector<LoopInput>> loops = FastFaceReader(text).read()) {
+    Face face = build_face(*loops, source, warnings);
+    validate_face(face);
+    return face;
+  }
   json doc;
   try {
     doc = json::parse(text);
@@ -147,7 +294,20 @@ Face parse_face_json(const std::string& text, const std::string& source, std::ve
 
 Face read_face_json(const std::string& path, std::vector<std::string>* warnings) {
   std::ifstream in = open_input_file(path);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0 && in) {  // a regular file: one read
+    text.resize(static_cast<std::size_t>(size));
+    in.read(text.data(), size);
+    text.resize(static_cast<std::size_t>(in.gcount()));
+    if (in.gcount() == size) in.peek();  // grown meanwhile: read the rest below
+    if (!in.eof() && !in.bad()) text.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  } else {
+    in.clear();
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw InputError(path + ": read error");
   return parse_face_json(text, path, warnings);
 }

@@ -151,6 +151,31 @@ TEST(FaceJson, WrittenFaceReadsBackTheSame) {
   EXPECT_EQ(g.edges.size(), f.edges.size());
 }
 
+// The usual layout is read by a strict fast reader, anything else by the general one (an extra
+// key forces it): both give the same face, bit for bit, on numbers of every JSON form.
+TEST(FaceJson, FastAndGeneralReadersAgree) {
+  const std::string loops = R"("loops": [
+      {"bulges": [0, 0.5, -0, 1e-3], "points": [[-0, 0], [6.25, -0.0], [6, 2E0], [0.1, 2.000000000000000000001]]},
+      {"points": [[2.5, 1], [3, 1], [3, 1.5e0], [275e-2, 1.75E+0]]}])";
+  for (const std::string& text : {"{" + loops + "}", "{\n\t" + loops + "  }\r\n"}) {
+    std::vector<std::string> wf, wg;
+    Face f = parse_face_json(text, "f.json", &wf);
+    Face g = parse_face_json("{\"name\": \"x\", " + loops + "}", "f.json", &wg);
+    ASSERT_EQ(f.vertices.size(), g.vertices.size());
+    for (std::size_t i = 0; i < f.vertices.size(); ++i) {
+      EXPECT_EQ(f.vertices[i].p.x, g.vertices[i].p.x);
+      EXPECT_EQ(f.vertices[i].p.y, g.vertices[i].p.y);
+      EXPECT_EQ(std::signbit(f.vertices[i].p.x), std::signbit(g.vertices[i].p.x));
+    }
+    ASSERT_EQ(f.edges.size(), g.edges.size());
+    for (std::size_t i = 0; i < f.edges.size(); ++i) {
+      EXPECT_EQ(f.edges[i].kind, g.edges[i].kind);
+      EXPECT_EQ(f.edges[i].sweep, g.edges[i].sweep);
+    }
+    EXPECT_EQ(wf, wg);
+  }
+}
+
 // ------------------------------------------------------------------ bad input
 
 TEST(FaceJson, MalformedJsonIsRejected) {
