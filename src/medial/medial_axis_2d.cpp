@@ -649,95 +649,112 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   const double chord_sag = 1.0 - std::cos(0.5 * chord_angle);  // relative to an arc's radius
   // How exact a node's position is, to choose the survivor when nodes merge.
   std::vector<int> priority(nodes.size(), 0);  // 3 object vertex, 2 arc centre, 1 refined, 0 estimate
-  for (std::size_t ni = 0; ni < nodes.size(); ++ni) {
-    if (find_root(parent, static_cast<int>(ni)) != static_cast<int>(ni)) continue;
-    Node& n = nodes[ni];
-    // A node on an object vertex (a convex corner, r = 0): exactly there.
-    bool on_vertex = false;
-    for (int ci : n.cells) {
-      const CellInfo& c = ctx.cells[ci];
-      if (!c.is_segment && c.entity.kind == EntityKind::Vertex && dist(c.point, n.p) <= 1e-8 * diag) {
-        n.p = c.point;
-        n.r = 0;
-        on_vertex = true;
-        break;
-      }
-    }
-    if (on_vertex) {
-      priority[ni] = 3;
-      continue;
-    }
-    // A disc touching one circle (one or several arcs of it) at two far apart places touches
-    // the whole circle: its centre.
-    bool snapped = false;
-    for (std::size_t i = 0; i < n.cells.size() && !snapped; ++i) {
-      const CellInfo& a = ctx.cells[n.cells[i]];
-      if (a.entity.kind != EntityKind::Edge || face.edges[a.edge].kind != CurveKind::Arc) continue;
-      const ObjectEdge& ea = face.edges[a.edge];
-      if (ea.sweep <= 0) continue;
-      for (std::size_t j = i + 1; j < n.cells.size() && !snapped; ++j) {
-        const CellInfo& b = ctx.cells[n.cells[j]];
-        if (b.entity.kind != EntityKind::Edge) continue;
-        const ObjectEdge& eb = face.edges[b.edge];
-        if (eb.sweep <= 0 || !arc_on_circle(eb, ea.center, ea.radius, 1e-12 * diag)) continue;
-        auto where = [&](const CellInfo& c) {
-          const Site& st = ctx.sites[c.site];
-          Vec2 q = c.is_segment ? (st.a + st.b) * 0.5 : c.point;
-          return std::atan2(q.y - ea.center.y, q.x - ea.center.x);
-        };
-        double d = std::fabs(std::remainder(where(a) - where(b), 2 * M_PI));
-        // The centre is the node only if every other entity it touches is at distance R there.
-        bool others_agree = d > 2.5 * chord_angle;
-        for (std::size_t k = 0; k < n.cells.size() && others_agree; ++k) {
-          const CellInfo& c = ctx.cells[n.cells[k]];
-          bool on_circle = c.entity.kind == EntityKind::Edge && arc_on_circle(face.edges[c.edge], ea.center, ea.radius, 1e-12 * diag);
-          if (!on_circle && std::fabs(face.closest(c.entity, ea.center).distance - ea.radius) > 1e-9 * diag)
-            others_agree = false;
-        }
-        if (others_agree) {
-          n.p = ea.center;
-          n.r = ea.radius;
-          n.arc_centre = true;
-          snapped = true;
+  // The group representatives, found before the parallel loop (find_root compresses paths: it writes).
+  std::vector<char> is_root(nodes.size());
+  for (std::size_t ni = 0; ni < nodes.size(); ++ni) is_root[ni] = find_root(parent, static_cast<int>(ni)) == static_cast<int>(ni);
+  // Each node independently (in parallel): it reads the face, the cells and its own cell list, and
+  // writes only its own position, radius, flag and priority.
+  std::exception_ptr refine_failure;
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
+    const std::size_t ni = static_cast<std::size_t>(nl);
+    if (!is_root[ni]) continue;
+    try {
+      Node& n = nodes[ni];
+      // A node on an object vertex (a convex corner, r = 0): exactly there.
+      bool on_vertex = false;
+      for (int ci : n.cells) {
+        const CellInfo& c = ctx.cells[ci];
+        if (!c.is_segment && c.entity.kind == EntityKind::Vertex && dist(c.point, n.p) <= 1e-8 * diag) {
+          n.p = c.point;
+          n.r = 0;
+          on_vertex = true;
+          break;
         }
       }
-    }
-    if (snapped) {
-      priority[ni] = 2;
-      continue;
-    }
-    std::vector<Residual> res;
-    for (int ci : n.cells) {
-      Residual r = residual_of(ctx, ctx.cells[ci]);
-      bool dup = false;
-      for (const auto& o : res) dup = dup || o.entity == r.entity;
-      if (!dup) res.push_back(r);
-    }
-    Vec2 p = n.p;
-    double r = 0;
-    if (!res.empty()) {
-      // Start from the Boost estimate; accept the refined disc if it stays close.
-      double r_sum = 0;
-      for (const auto& s : res) r_sum += signed_dist(s, p, face);
-      Vec2 q = p;
-      double rq = r_sum / res.size();
-      bool ok = solve_tangent_disc(res, face, q, rq, 1e-12 * diag);
-      double moved = dist(q, p);
-      // Chords move the Voronoi estimate by up to about r * chord angle near smooth joints.
-      double allowed = 1e-6 * diag + (4 * chord_sag + 2 * chord_angle) * std::fabs(rq);
-      if ((ok || moved < allowed) && moved <= allowed && rq >= -tol) {
-        p = q;
-        r = std::max(rq, 0.0);
-        priority[ni] = 1;
-      } else {  // keep the Voronoi estimate; radius = distance to the nearest of its entities
-        r = INFINITY;
-        for (const auto& s : res) r = std::min(r, face.closest(s.entity, p).distance);
+      if (on_vertex) {
+        priority[ni] = 3;
+        continue;
       }
+      // A disc touching one circle (one or several arcs of it) at two far apart places touches
+      // the whole circle: its centre.
+      bool snapped = false;
+      for (std::size_t i = 0; i < n.cells.size() && !snapped; ++i) {
+        const CellInfo& a = ctx.cells[n.cells[i]];
+        if (a.entity.kind != EntityKind::Edge || face.edges[a.edge].kind != CurveKind::Arc) continue;
+        const ObjectEdge& ea = face.edges[a.edge];
+        if (ea.sweep <= 0) continue;
+        for (std::size_t j = i + 1; j < n.cells.size() && !snapped; ++j) {
+          const CellInfo& b = ctx.cells[n.cells[j]];
+          if (b.entity.kind != EntityKind::Edge) continue;
+          const ObjectEdge& eb = face.edges[b.edge];
+          if (eb.sweep <= 0 || !arc_on_circle(eb, ea.center, ea.radius, 1e-12 * diag)) continue;
+          auto where = [&](const CellInfo& c) {
+            const Site& st = ctx.sites[c.site];
+            Vec2 q = c.is_segment ? (st.a + st.b) * 0.5 : c.point;
+            return std::atan2(q.y - ea.center.y, q.x - ea.center.x);
+          };
+          double d = std::fabs(std::remainder(where(a) - where(b), 2 * M_PI));
+          // The centre is the node only if every other entity it touches is at distance R there.
+          bool others_agree = d > 2.5 * chord_angle;
+          for (std::size_t k = 0; k < n.cells.size() && others_agree; ++k) {
+            const CellInfo& c = ctx.cells[n.cells[k]];
+            bool on_circle = c.entity.kind == EntityKind::Edge && arc_on_circle(face.edges[c.edge], ea.center, ea.radius, 1e-12 * diag);
+            if (!on_circle && std::fabs(face.closest(c.entity, ea.center).distance - ea.radius) > 1e-9 * diag)
+              others_agree = false;
+          }
+          if (others_agree) {
+            n.p = ea.center;
+            n.r = ea.radius;
+            n.arc_centre = true;
+            snapped = true;
+          }
+        }
+      }
+      if (snapped) {
+        priority[ni] = 2;
+        continue;
+      }
+      std::vector<Residual> res;
+      for (int ci : n.cells) {
+        Residual r = residual_of(ctx, ctx.cells[ci]);
+        bool dup = false;
+        for (const auto& o : res) dup = dup || o.entity == r.entity;
+        if (!dup) res.push_back(r);
+      }
+      Vec2 p = n.p;
+      double r = 0;
+      if (!res.empty()) {
+        // Start from the Boost estimate; accept the refined disc if it stays close.
+        double r_sum = 0;
+        for (const auto& s : res) r_sum += signed_dist(s, p, face);
+        Vec2 q = p;
+        double rq = r_sum / res.size();
+        bool ok = solve_tangent_disc(res, face, q, rq, 1e-12 * diag);
+        double moved = dist(q, p);
+        // Chords move the Voronoi estimate by up to about r * chord angle near smooth joints.
+        double allowed = 1e-6 * diag + (4 * chord_sag + 2 * chord_angle) * std::fabs(rq);
+        if ((ok || moved < allowed) && moved <= allowed && rq >= -tol) {
+          p = q;
+          r = std::max(rq, 0.0);
+          priority[ni] = 1;
+        } else {  // keep the Voronoi estimate; radius = distance to the nearest of its entities
+          r = INFINITY;
+          for (const auto& s : res) r = std::min(r, face.closest(s.entity, p).distance);
+        }
+      }
+      n.p = p;
+      n.r = r;
+      if (options.progress && (ni & 0xFFFF) == 0) {
+  #pragma omp critical(medial_progress)
+        progress("refine", 0.5 * double(ni) / double(nodes.size()));
+      }
+    } catch (...) {
+#pragma omp critical(medial_failure)
+      if (!refine_failure) refine_failure = std::current_exception();
     }
-    n.p = p;
-    n.r = r;
-    if (options.progress && (ni & 0xFFFF) == 0) progress("refine", 0.5 * double(ni) / double(nodes.size()));
   }
+  if (refine_failure) std::rethrow_exception(refine_failure);
 
   // ---------------------------------------------------------------- 6. merge coincident nodes
   const double merge_tol = 1e-9 * diag;
