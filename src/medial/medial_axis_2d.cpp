@@ -10,6 +10,7 @@
 #include <exception>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -496,7 +497,10 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // ---------------------------------------------------------------- 2. Voronoi diagram
   t0 = Clock::now();
   progress("voronoi", 0);
-  VD vd;
+  // Freed as soon as the pieces are extracted (below): the medial object built afterwards then
+  // reuses its memory instead of touching new pages.
+  std::optional<VD> vd_storage(std::in_place);
+  VD& vd = *vd_storage;
   try {
     boost::polygon::construct_voronoi(isegs.begin(), isegs.end(), &vd);
   } catch (const std::exception& ex) {
@@ -621,6 +625,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     pc.e1 = std::max(a.entity, b.entity);
     pieces.push_back(pc);
   }
+  vd_storage.reset();  // nothing below reads the diagram
+  node_of_vertex = std::vector<int>();
   st.seconds_extract = seconds_since(t0);
 
   // ---------------------------------------------------------------- 4. node groups
