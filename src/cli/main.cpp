@@ -2,9 +2,12 @@
 // exits. Exit codes: 0 ok, 1 internal failure, 2 usage, 3 bad input; an error is one line on
 // stderr, "medmesh: error: <message>" (or "medmesh: internal error: <message>").
 #include <CLI/CLI.hpp>
+#include <malloc.h>
+
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -107,6 +110,12 @@ std::function<void(const std::string&, double)> progress_printer(bool quiet) {
 
 int main(int argc, char** argv) {
   using namespace medmesh;
+  // A run allocates a few hundred MB in steps (the Voronoi diagram, then the medial object) and
+  // exits. glibc's defaults give large blocks their own mappings and return freed memory to the
+  // system, so every step touches fresh pages (page faults: 85k of them at 100k segments). Kept
+  // in the heap, freed memory is reused instead (59k faults; same peak).
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   CLI::App app{"medmesh: medial objects of planar faces, and the reports and meshes built on them", "medmesh"};
   app.set_version_flag("--version", std::string("medmesh 0.1.0 (layers: core, ") +
                                         std::string(subdivide::layer_name()) + ", " +
