@@ -70,7 +70,7 @@ add_executable(medmesh
   src/cli/cmd_medial.cpp
   src/cli/cmd_inspect.cpp
 )
-target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11)
+target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11 OpenMP::OpenMP_CXX)
 add_dependencies(medmesh medmesh_cad)  # loaded at run time for CAD files
 
 if(MEDMESH_BUILD_TESTS)

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -74,14 +75,24 @@ void run_medial(const MedialArgs& a) {
 
   // Radius range: the minimum over primary edges (flaps run to 0 at convex corners; all edges if
   // there is no primary edge), the maximum over all edges.
+  // In parallel (min and max do not depend on the order); no exception leaves the parallel loop.
   std::size_t primary = 0;
   for (const MedialEdge& e : mo.edges) primary += e.primary ? 1 : 0;
   double rmin = INFINITY, rmax = -INFINITY;
-  for (std::size_t i = 0; i < mo.edges.size(); ++i) {
-    const MedialRef ref{EntityKind::Edge, static_cast<int>(i)};
-    if (primary == 0 || mo.edges[i].primary) rmin = std::min(rmin, toolkit::min_radius(mo, ref).radius);
-    rmax = std::max(rmax, toolkit::max_radius(mo, ref).radius);
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1024) reduction(min : rmin) reduction(max : rmax)
+  for (long long il = 0; il < static_cast<long long>(mo.edges.size()); ++il) {
+    const std::size_t i = static_cast<std::size_t>(il);
+    try {
+      const MedialRef ref{EntityKind::Edge, static_cast<int>(i)};
+      if (primary == 0 || mo.edges[i].primary) rmin = std::min(rmin, toolkit::min_radius(mo, ref).radius);
+      rmax = std::max(rmax, toolkit::max_radius(mo, ref).radius);
+    } catch (...) {
+#pragma omp critical(medial_summary_failure)
+      if (!failure) failure = std::current_exception();
+    }
   }
+  if (failure) std::rethrow_exception(failure);
 
   nlohmann::json summary = {
       {"input", a.input},
