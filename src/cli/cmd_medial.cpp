@@ -148,6 +148,12 @@ void run_medial(const MedialArgs& a) {
     }
   }
   if (a.summary) std::cout << summary.dump(2) << "\n";
+  // The process ends next: leave the medial object (and the face it holds) to the system with the
+  // rest of the memory instead of freeing their million blocks one by one (0.1 s at 100k
+  // segments; clang's -disable-free does the same). Still reachable, so leak checkers stay quiet.
+  static MedialObject* kept = nullptr;
+  delete kept;
+  kept = new MedialObject(std::move(mo));
 }
 
 }  // namespace
