@@ -10,6 +10,37 @@
 #include "core/errors.hpp"
 
 namespace medmesh {
+namespace {
+
+// Least significant digit radix sort of 64-bit keys, 16-bit digits; a digit that is the same in
+// every key (the kinds, the high bits of small ids) costs no pass. Linear, where std::sort's
+// n log n comparisons dominated build_index on large medial axes.
+void radix_sort(std::vector<std::uint64_t>& keys) {
+  const std::size_t n = keys.size();
+  if (n < 256) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  constexpr int kDigits = 4, kBuckets = 1 << 16;
+  std::vector<std::size_t> count(static_cast<std::size_t>(kDigits) * kBuckets, 0);
+  for (std::uint64_t k : keys)
+    for (int d = 0; d < kDigits; ++d) ++count[static_cast<std::size_t>(d) * kBuckets + ((k >> (16 * d)) & 0xFFFF)];
+  std::vector<std::uint64_t> tmp(n);
+  for (int d = 0; d < kDigits; ++d) {
+    std::size_t* c = &count[static_cast<std::size_t>(d) * kBuckets];
+    if (c[(keys[0] >> (16 * d)) & 0xFFFF] == n) continue;  // one value: already in order
+    std::size_t sum = 0;
+    for (int b = 0; b < kBuckets; ++b) {
+      std::size_t m = c[b];
+      c[b] = sum;
+      sum += m;
+    }
+    for (std::uint64_t k : keys) tmp[c[(k >> (16 * d)) & 0xFFFF]++] = k;
+    keys.swap(tmp);
+  }
+}
+
+}  // namespace
 
 std::string_view to_string(BisectorKind k) {
   switch (k) {
@@ -44,7 +75,7 @@ void MedialObject::build_index() {
     for (const ObjectRef& o : edges[i].defining) keys.push_back(pack(o, {EntityKind::Edge, static_cast<int>(i)}));
   for (std::size_t i = 0; i < faces.size(); ++i)
     for (const ObjectRef& o : faces[i].defining) keys.push_back(pack(o, {EntityKind::Face, static_cast<int>(i)}));
-  std::sort(keys.begin(), keys.end());
+  radix_sort(keys);
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   index_keys_.clear();
   index_offsets_.clear();
