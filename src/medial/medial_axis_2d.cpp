@@ -11,6 +11,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 
@@ -113,6 +114,31 @@ struct Piece {  // an inner primary Voronoi edge
   int c0 = -1, c1 = -1;         // cells on its two sides
   ObjectRef e0, e1;             // their entities (e0 <= e1)
   bool alive = true;
+};
+
+// The alive pieces at each node, in compressed rows (one allocation rather than one per node),
+// in piece order.
+struct NodePieces {
+  std::vector<int> offset, list;
+  void build(std::size_t n_nodes, const std::vector<Piece>& pieces) {
+    offset.assign(n_nodes + 1, 0);
+    for (const Piece& pc : pieces)
+      if (pc.alive) {
+        ++offset[pc.n0 + 1];
+        ++offset[pc.n1 + 1];
+      }
+    for (std::size_t i = 0; i < n_nodes; ++i) offset[i + 1] += offset[i];
+    list.resize(offset[n_nodes]);
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+      if (pieces[i].alive) {
+        list[fill[pieces[i].n0]++] = static_cast<int>(i);
+        list[fill[pieces[i].n1]++] = static_cast<int>(i);
+      }
+  }
+  std::span<const int> operator[](std::size_t n) const {
+    return {list.data() + offset[n], static_cast<std::size_t>(offset[n + 1] - offset[n])};
+  }
 };
 
 struct Context {
@@ -904,12 +930,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   }
 
   // ---------------------------------------------------------------- 8. chains -> medial edges
-  std::vector<std::vector<int>> node_pieces(nodes.size());
-  for (std::size_t i = 0; i < pieces.size(); ++i) {
-    if (!pieces[i].alive) continue;
-    node_pieces[pieces[i].n0].push_back(static_cast<int>(i));
-    node_pieces[pieces[i].n1].push_back(static_cast<int>(i));
-  }
+  NodePieces node_pieces;
+  node_pieces.build(nodes.size(), pieces);
   auto is_through = [&](int n) {  // a degree-2 node inside one bisector: merged away
     const auto& np = node_pieces[n];
     if (np.size() != 2 || nodes[n].arc_centre) return false;
@@ -976,12 +998,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         pc.n1 = nodes[pc.n1].merged;
         if (pc.n0 == pc.n1) pc.alive = false;
       }
-      for (auto& np : node_pieces) np.clear();
-      for (std::size_t i = 0; i < pieces.size(); ++i) {
-        if (!pieces[i].alive) continue;
-        node_pieces[pieces[i].n0].push_back(static_cast<int>(i));
-        node_pieces[pieces[i].n1].push_back(static_cast<int>(i));
-      }
+      node_pieces.build(nodes.size(), pieces);
     }
   }
   MedialObject mo;
@@ -1000,21 +1017,27 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     return vertex_of_node[n];
   };
   struct Chain {
-    std::vector<int> nodes;  // node path
+    std::size_t begin = 0, end = 0;  // its node path: chain_nodes[begin, end)
     ObjectRef e0, e1;
   };
   std::vector<Chain> chains;
+  std::vector<int> chain_nodes;  // all node paths, one after the other
+  chain_nodes.reserve(pieces.size() + nodes.size());
+  auto nodes_of = [&](const Chain& ch) {
+    return std::span<const int>(chain_nodes.data() + ch.begin, ch.end - ch.begin);
+  };
   std::vector<char> piece_done(pieces.size(), 0);
   auto walk = [&](int start_node, int first_piece) {
     Chain ch;
     ch.e0 = pieces[first_piece].e0;
     ch.e1 = pieces[first_piece].e1;
-    ch.nodes.push_back(start_node);
+    ch.begin = chain_nodes.size();
+    chain_nodes.push_back(start_node);
     int n = start_node, p = first_piece;
     while (true) {
       piece_done[p] = 1;
       int next = pieces[p].n0 == n ? pieces[p].n1 : pieces[p].n0;
-      ch.nodes.push_back(next);
+      chain_nodes.push_back(next);
       if (!is_through(next) || next == start_node) break;
       const auto& np = node_pieces[next];
       int q = np[0] == p ? np[1] : np[0];
@@ -1022,7 +1045,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       n = next;
       p = q;
     }
-    chains.push_back(std::move(ch));
+    ch.end = chain_nodes.size();
+    chains.push_back(ch);
   };
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     if (node_pieces[n].empty() || is_through(static_cast<int>(n))) continue;
@@ -1042,8 +1066,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // reads the face and the nodes and writes its own MedialEdge.
   mo.edges.resize(chains.size());
   for (std::size_t ci = 0; ci < chains.size(); ++ci) {
-    mo.edges[ci].v0 = vertex_for(chains[ci].nodes.front());
-    mo.edges[ci].v1 = vertex_for(chains[ci].nodes.back());
+    mo.edges[ci].v0 = vertex_for(nodes_of(chains[ci]).front());
+    mo.edges[ci].v1 = vertex_for(nodes_of(chains[ci]).back());
   }
   std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 256)
@@ -1051,12 +1075,14 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     try {
       const std::size_t ci = static_cast<std::size_t>(cl);
       const Chain& ch = chains[ci];
+      const std::span<const int> ch_nodes = nodes_of(ch);
       MedialEdge& me = mo.edges[ci];
       me.defining = {ch.e0, ch.e1};
       me.kind = kind_of(face, ch.e0, ch.e1);
       auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
       std::vector<Vec2> path;
-      for (int n : ch.nodes) path.push_back(nodes[n].p);
+      path.reserve(ch_nodes.size());
+      for (int n : ch_nodes) path.push_back(nodes[n].p);
       if (me.kind == BisectorKind::Conic || me.kind == BisectorKind::Sampled) {
         // The touching point on each defining curve moves monotonically along a medial edge. The
         // end vertices are refined exactly but the interior nodes are Voronoi estimates, which can
@@ -1073,7 +1099,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
                                                                !is_closed(ch.e1))
                               ? ch.e0
                               : ch.e1;
-        if (path.size() > 2 && ch.nodes.front() != ch.nodes.back()) {
+        if (path.size() > 2 && ch_nodes.front() != ch_nodes.back()) {
           std::vector<double> ts(path.size());
           for (std::size_t i = 0; i < path.size(); ++i) ts[i] = face.closest(curve, path[i]).t;
           if (is_closed(curve))
@@ -1096,8 +1122,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       auto push = [&](Vec2 q, double r) { geo.push_back({Vec3(q), r}); };
       if (me.kind == BisectorKind::Line) {
         // Straight: the ends suffice (interior path points lie on the same line).
-        push(path.front(), nodes[ch.nodes.front()].r);
-        push(path.back(), nodes[ch.nodes.back()].r);
+        push(path.front(), nodes[ch_nodes.front()].r);
+        push(path.back(), nodes[ch_nodes.back()].r);
       } else if (me.kind == BisectorKind::Parabola) {
         // Exact parametrisation by the foot on the directrix: p(t) = a + u t + n h(t).
         ObjectRef pt = ch.e0.kind == EntityKind::Vertex ? ch.e0 : ch.e1;
@@ -1113,7 +1139,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         };
         double ta = dot(path.front() - a, u), tb = dot(path.back() - a, u);
         // Recursive subdivision on t until each chord's midpoint is within tolerance of the curve.
-        push(path.front(), nodes[ch.nodes.front()].r);
+        push(path.front(), nodes[ch_nodes.front()].r);
         auto emit = [&](auto&& self, double t0, Vec2 p0, double t1, Vec2 p1, int depth) -> void {
           double tm = 0.5 * (t0 + t1);
           Vec2 pm = at(tm);
@@ -1125,7 +1151,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           }
         };
         emit(emit, ta, path.front(), tb, path.back(), 0);
-        geo.back() = {Vec3(path.back()), nodes[ch.nodes.back()].r};
+        geo.back() = {Vec3(path.back()), nodes[ch_nodes.back()].r};
       } else {
         // Conic / sampled: the Voronoi path, densified and projected onto the exact bisector,
         // then subdivided until each chord's midpoint (projected) is within tolerance.
@@ -1171,7 +1197,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           if (!split) break;
         }
         for (std::size_t i = 0; i < pts.size(); ++i) {
-          double r = i == 0 ? nodes[ch.nodes.front()].r : i + 1 == pts.size() ? nodes[ch.nodes.back()].r : radius_at(pts[i]);
+          double r = i == 0 ? nodes[ch_nodes.front()].r : i + 1 == pts.size() ? nodes[ch_nodes.back()].r : radius_at(pts[i]);
           push(pts[i], r);
         }
       }
