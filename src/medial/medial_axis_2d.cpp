@@ -594,6 +594,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   std::vector<std::pair<int, int>> degenerate;  // node pairs to merge
   std::vector<Node> nodes;
   std::vector<Piece> pieces;
+  nodes.reserve(vd.num_vertices());  // bounds: growing copies (and touches) twice the memory
+  pieces.reserve(vd.num_edges() / 2);
   auto node_for = [&](const VD::vertex_type* v) {
     int vi = vertex_index(v);
     if (node_of_vertex[vi] < 0) {
@@ -1055,6 +1057,19 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   }
   for (std::size_t p = 0; p < pieces.size(); ++p)  // closed loops of through nodes (an annulus)
     if (pieces[p].alive && !piece_done[p]) walk(pieces[p].n0, static_cast<int>(p));
+  {  // the number of medial vertices (chain ends, arc centres below), to allocate them once
+    std::vector<char> is_vertex(nodes.size(), 0);
+    std::size_t count = 0;
+    auto mark = [&](int n) { count += is_vertex[n] ? 0 : 1; is_vertex[n] = 1; };
+    for (const Chain& ch : chains) {
+      mark(chain_nodes[ch.begin]);
+      mark(chain_nodes[ch.end - 1]);
+    }
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+      if (nodes[n].merged == static_cast<int>(n) && nodes[n].arc_centre && node_pieces[n].empty())
+        mark(static_cast<int>(n));
+    mo.vertices.reserve(count);
+  }
   // Isolated nodes that touch a whole arc (the centre of a disc) are medial vertices too.
   for (std::size_t n = 0; n < nodes.size(); ++n)
     if (nodes[n].merged == static_cast<int>(n) && nodes[n].arc_centre && node_pieces[n].empty())
