@@ -671,9 +671,11 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     if (root != static_cast<int>(i))
       nodes[root].cells.insert(nodes[root].cells.end(), nodes[i].cells.begin(), nodes[i].cells.end());
   }
-  for (Node& n : nodes) {
-    std::sort(n.cells.begin(), n.cells.end());
-    n.cells.erase(std::unique(n.cells.begin(), n.cells.end()), n.cells.end());
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
+    std::vector<int>& cells = nodes[static_cast<std::size_t>(nl)].cells;  // (no exception here)
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   }
 
   // ---------------------------------------------------------------- 5. refine nodes
@@ -1137,6 +1139,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       auto push = [&](Vec2 q, double r) { geo.push_back({Vec3(q), r}); };
       if (me.kind == BisectorKind::Line) {
         // Straight: the ends suffice (interior path points lie on the same line).
+        geo.reserve(2);
         push(path.front(), nodes[ch_nodes.front()].r);
         push(path.back(), nodes[ch_nodes.back()].r);
       } else if (me.kind == BisectorKind::Parabola) {
@@ -1223,6 +1226,14 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     }
   }
   if (failure) std::rethrow_exception(failure);
+  {
+    std::vector<int> degree(mo.vertices.size(), 0);  // each list allocated once, at its size
+    for (const MedialEdge& e : mo.edges) {
+      ++degree[e.v0];
+      ++degree[e.v1];
+    }
+    for (std::size_t vi = 0; vi < mo.vertices.size(); ++vi) mo.vertices[vi].edges.reserve(degree[vi]);
+  }
   for (std::size_t ci = 0; ci < mo.edges.size(); ++ci) {
     mo.vertices[mo.edges[ci].v0].edges.push_back(static_cast<int>(ci));
     mo.vertices[mo.edges[ci].v1].edges.push_back(static_cast<int>(ci));
@@ -1235,6 +1246,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
 #pragma omp parallel
   {
     std::vector<ObjectRef> ents;  // reused: this loop runs once per medial vertex
+    std::vector<ObjectRef> defining;  // collected here, then stored at their size (one allocation)
+    std::vector<TouchingPoint> touching;
 #pragma omp for schedule(dynamic, 512)
   for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
     const std::size_t n = static_cast<std::size_t>(nl);
@@ -1259,14 +1272,18 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       ents.erase(std::unique(ents.begin(), ents.end()), ents.end());
       Vec2 p = v.point.xy();
       double touch_tol = 1e-7 * diag + 1e-6 * v.radius;
+      defining.assign(v.defining.begin(), v.defining.end());
+      touching.assign(v.touching.begin(), v.touching.end());
       for (const ObjectRef& r : ents) {
         ClosestPoint c = face.closest(r, p);
         if (std::fabs(c.distance - v.radius) > touch_tol) continue;  // a neighbour's cell, not touched
-        v.defining.push_back(r);
+        defining.push_back(r);
         bool dup = false;
-        for (const auto& t : v.touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
-        if (!dup) v.touching.push_back({r, Vec3(c.point), c.parameter, 0});
+        for (const auto& t : touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
+        if (!dup) touching.push_back({r, Vec3(c.point), c.parameter, 0});
       }
+      v.defining.assign(defining.begin(), defining.end());
+      v.touching.assign(touching.begin(), touching.end());
     } catch (...) {
 #pragma omp critical(medial_failure)
       if (!failure) failure = std::current_exception();
@@ -1276,14 +1293,23 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   if (failure) std::rethrow_exception(failure);
 
   // ---------------------------------------------------------------- 11. primary flags
-  for (MedialEdge& e : mo.edges) {
-    for (int vi : {e.v0, e.v1}) {
-      const MedialVertex& v = mo.vertices[vi];
-      if (v.radius > 1e-12 * diag) continue;
-      for (const ObjectRef& r : v.defining)
-        if (r.kind == EntityKind::Vertex && face.interior_angle(r.id) < M_PI - 1e-12) e.primary = false;
+  // Each edge its own flag (in parallel).
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (long long el = 0; el < static_cast<long long>(mo.edges.size()); ++el) {
+    try {
+      MedialEdge& e = mo.edges[static_cast<std::size_t>(el)];
+      for (int vi : {e.v0, e.v1}) {
+        const MedialVertex& v = mo.vertices[vi];
+        if (v.radius > 1e-12 * diag) continue;
+        for (const ObjectRef& r : v.defining)
+          if (r.kind == EntityKind::Vertex && face.interior_angle(r.id) < M_PI - 1e-12) e.primary = false;
+      }
+    } catch (...) {
+#pragma omp critical(medial_failure)
+      if (!failure) failure = std::current_exception();
     }
   }
+  if (failure) std::rethrow_exception(failure);
   mo.build_index();
   st.seconds_refine = seconds_since(t0);
   progress("done", 1);
