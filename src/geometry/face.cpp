@@ -216,8 +216,18 @@ void Face::normalise() {
   bbox_valid_ = false;
   vertex_index_.clear();
   edge_index_.clear();
-  for (std::size_t i = 0; i < vertices.size(); ++i) vertex_index_[vertices[i].id] = static_cast<int>(i);
-  for (std::size_t i = 0; i < edges.size(); ++i) edge_index_[edges[i].id] = static_cast<int>(i);
+  // Ids 0..n-1 in storage order (JSON faces) need no map: the index is the id.
+  auto dense = [](const auto& entities) {
+    for (std::size_t i = 0; i < entities.size(); ++i)
+      if (entities[i].id != static_cast<int>(i)) return false;
+    return true;
+  };
+  dense_vertex_ids_ = dense(vertices);
+  dense_edge_ids_ = dense(edges);
+  if (!dense_vertex_ids_)
+    for (std::size_t i = 0; i < vertices.size(); ++i) vertex_index_[vertices[i].id] = static_cast<int>(i);
+  if (!dense_edge_ids_)
+    for (std::size_t i = 0; i < edges.size(); ++i) edge_index_[edges[i].id] = static_cast<int>(i);
   for (std::size_t li = 0; li < loops.size(); ++li) {
     if (loops[li].edges.empty()) throw InputError(source + ": loop " + std::to_string(li) + " is empty");
     double a = loop_area(static_cast<int>(li));
@@ -247,24 +257,35 @@ void Face::normalise() {
   bbox_valid_ = true;
 }
 
+namespace {
+
+// Index of the entity with this id, or -1: the id itself where ids are the indices (always tried
+// first: JSON faces number their entities 0..n-1 in storage order), else the map.
+template <class Entities>
+int find_index(const Entities& entities, bool dense, const std::unordered_map<int, int>& map, int id) {
+  if (id >= 0 && id < static_cast<int>(entities.size()) && entities[id].id == id) return id;
+  if (dense) return -1;
+  auto it = map.find(id);
+  return it == map.end() ? -1 : it->second;
+}
+
+}  // namespace
+
 int Face::vertex_index(int id) const {
-  // JSON faces number their entities 0..n-1 in storage order: no hashing needed.
-  if (id >= 0 && id < static_cast<int>(vertices.size()) && vertices[id].id == id) return id;
-  auto it = vertex_index_.find(id);
-  if (it == vertex_index_.end()) throw InvalidArgument("no object vertex with id " + std::to_string(id));
-  return it->second;
+  int i = find_index(vertices, dense_vertex_ids_, vertex_index_, id);
+  if (i < 0) throw InvalidArgument("no object vertex with id " + std::to_string(id));
+  return i;
 }
 
 int Face::edge_index(int id) const {
-  if (id >= 0 && id < static_cast<int>(edges.size()) && edges[id].id == id) return id;
-  auto it = edge_index_.find(id);
-  if (it == edge_index_.end()) throw InvalidArgument("no object edge with id " + std::to_string(id));
-  return it->second;
+  int i = find_index(edges, dense_edge_ids_, edge_index_, id);
+  if (i < 0) throw InvalidArgument("no object edge with id " + std::to_string(id));
+  return i;
 }
 
 bool Face::has(ObjectRef r) const {
-  if (r.kind == EntityKind::Vertex) return vertex_index_.count(r.id) > 0;
-  if (r.kind == EntityKind::Edge) return edge_index_.count(r.id) > 0;
+  if (r.kind == EntityKind::Vertex) return find_index(vertices, dense_vertex_ids_, vertex_index_, r.id) >= 0;
+  if (r.kind == EntityKind::Edge) return find_index(edges, dense_edge_ids_, edge_index_, r.id) >= 0;
   return false;
 }
 

@@ -106,7 +106,8 @@ struct Face {
   double interior_angle(int vertex_id) const;
 
  private:
-  std::unordered_map<int, int> vertex_index_, edge_index_;
+  std::unordered_map<int, int> vertex_index_, edge_index_;  // empty where the ids are the indices
+  bool dense_vertex_ids_ = false, dense_edge_ids_ = false;   // ids 0..n-1 in storage order
   std::vector<int> in_edge_, out_edge_;  // per vertex index: the edge ending / starting there
   Box2 bbox_;
   bool bbox_valid_ = false;
