@@ -10,6 +10,8 @@
 #include <exception>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <span>
 #include <string>
 #include <unordered_map>
 
@@ -112,6 +114,31 @@ struct Piece {  // an inner primary Voronoi edge
   int c0 = -1, c1 = -1;         // cells on its two sides
   ObjectRef e0, e1;             // their entities (e0 <= e1)
   bool alive = true;
+};
+
+// The alive pieces at each node, in compressed rows (one allocation rather than one per node),
+// in piece order.
+struct NodePieces {
+  std::vector<int> offset, list;
+  void build(std::size_t n_nodes, const std::vector<Piece>& pieces) {
+    offset.assign(n_nodes + 1, 0);
+    for (const Piece& pc : pieces)
+      if (pc.alive) {
+        ++offset[pc.n0 + 1];
+        ++offset[pc.n1 + 1];
+      }
+    for (std::size_t i = 0; i < n_nodes; ++i) offset[i + 1] += offset[i];
+    list.resize(offset[n_nodes]);
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+      if (pieces[i].alive) {
+        list[fill[pieces[i].n0]++] = static_cast<int>(i);
+        list[fill[pieces[i].n1]++] = static_cast<int>(i);
+      }
+  }
+  std::span<const int> operator[](std::size_t n) const {
+    return {list.data() + offset[n], static_cast<std::size_t>(offset[n + 1] - offset[n])};
+  }
 };
 
 struct Context {
@@ -496,7 +523,10 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // ---------------------------------------------------------------- 2. Voronoi diagram
   t0 = Clock::now();
   progress("voronoi", 0);
-  VD vd;
+  // Freed as soon as the pieces are extracted (below): the medial object built afterwards then
+  // reuses its memory instead of touching new pages.
+  std::optional<VD> vd_storage(std::in_place);
+  VD& vd = *vd_storage;
   try {
     boost::polygon::construct_voronoi(isegs.begin(), isegs.end(), &vd);
   } catch (const std::exception& ex) {
@@ -564,6 +594,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   std::vector<std::pair<int, int>> degenerate;  // node pairs to merge
   std::vector<Node> nodes;
   std::vector<Piece> pieces;
+  nodes.reserve(vd.num_vertices());  // bounds: growing copies (and touches) twice the memory
+  pieces.reserve(vd.num_edges() / 2);
   auto node_for = [&](const VD::vertex_type* v) {
     int vi = vertex_index(v);
     if (node_of_vertex[vi] < 0) {
@@ -621,6 +653,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     pc.e1 = std::max(a.entity, b.entity);
     pieces.push_back(pc);
   }
+  vd_storage.reset();  // nothing below reads the diagram
+  node_of_vertex = std::vector<int>();
   st.seconds_extract = seconds_since(t0);
 
   // ---------------------------------------------------------------- 4. node groups
@@ -637,9 +671,11 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     if (root != static_cast<int>(i))
       nodes[root].cells.insert(nodes[root].cells.end(), nodes[i].cells.begin(), nodes[i].cells.end());
   }
-  for (Node& n : nodes) {
-    std::sort(n.cells.begin(), n.cells.end());
-    n.cells.erase(std::unique(n.cells.begin(), n.cells.end()), n.cells.end());
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
+    std::vector<int>& cells = nodes[static_cast<std::size_t>(nl)].cells;  // (no exception here)
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   }
 
   // ---------------------------------------------------------------- 5. refine nodes
@@ -649,95 +685,112 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   const double chord_sag = 1.0 - std::cos(0.5 * chord_angle);  // relative to an arc's radius
   // How exact a node's position is, to choose the survivor when nodes merge.
   std::vector<int> priority(nodes.size(), 0);  // 3 object vertex, 2 arc centre, 1 refined, 0 estimate
-  for (std::size_t ni = 0; ni < nodes.size(); ++ni) {
-    if (find_root(parent, static_cast<int>(ni)) != static_cast<int>(ni)) continue;
-    Node& n = nodes[ni];
-    // A node on an object vertex (a convex corner, r = 0): exactly there.
-    bool on_vertex = false;
-    for (int ci : n.cells) {
-      const CellInfo& c = ctx.cells[ci];
-      if (!c.is_segment && c.entity.kind == EntityKind::Vertex && dist(c.point, n.p) <= 1e-8 * diag) {
-        n.p = c.point;
-        n.r = 0;
-        on_vertex = true;
-        break;
-      }
-    }
-    if (on_vertex) {
-      priority[ni] = 3;
-      continue;
-    }
-    // A disc touching one circle (one or several arcs of it) at two far apart places touches
-    // the whole circle: its centre.
-    bool snapped = false;
-    for (std::size_t i = 0; i < n.cells.size() && !snapped; ++i) {
-      const CellInfo& a = ctx.cells[n.cells[i]];
-      if (a.entity.kind != EntityKind::Edge || face.edges[a.edge].kind != CurveKind::Arc) continue;
-      const ObjectEdge& ea = face.edges[a.edge];
-      if (ea.sweep <= 0) continue;
-      for (std::size_t j = i + 1; j < n.cells.size() && !snapped; ++j) {
-        const CellInfo& b = ctx.cells[n.cells[j]];
-        if (b.entity.kind != EntityKind::Edge) continue;
-        const ObjectEdge& eb = face.edges[b.edge];
-        if (eb.sweep <= 0 || !arc_on_circle(eb, ea.center, ea.radius, 1e-12 * diag)) continue;
-        auto where = [&](const CellInfo& c) {
-          const Site& st = ctx.sites[c.site];
-          Vec2 q = c.is_segment ? (st.a + st.b) * 0.5 : c.point;
-          return std::atan2(q.y - ea.center.y, q.x - ea.center.x);
-        };
-        double d = std::fabs(std::remainder(where(a) - where(b), 2 * M_PI));
-        // The centre is the node only if every other entity it touches is at distance R there.
-        bool others_agree = d > 2.5 * chord_angle;
-        for (std::size_t k = 0; k < n.cells.size() && others_agree; ++k) {
-          const CellInfo& c = ctx.cells[n.cells[k]];
-          bool on_circle = c.entity.kind == EntityKind::Edge && arc_on_circle(face.edges[c.edge], ea.center, ea.radius, 1e-12 * diag);
-          if (!on_circle && std::fabs(face.closest(c.entity, ea.center).distance - ea.radius) > 1e-9 * diag)
-            others_agree = false;
-        }
-        if (others_agree) {
-          n.p = ea.center;
-          n.r = ea.radius;
-          n.arc_centre = true;
-          snapped = true;
+  // The group representatives, found before the parallel loop (find_root compresses paths: it writes).
+  std::vector<char> is_root(nodes.size());
+  for (std::size_t ni = 0; ni < nodes.size(); ++ni) is_root[ni] = find_root(parent, static_cast<int>(ni)) == static_cast<int>(ni);
+  // Each node independently (in parallel): it reads the face, the cells and its own cell list, and
+  // writes only its own position, radius, flag and priority.
+  std::exception_ptr refine_failure;
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
+    const std::size_t ni = static_cast<std::size_t>(nl);
+    if (!is_root[ni]) continue;
+    try {
+      Node& n = nodes[ni];
+      // A node on an object vertex (a convex corner, r = 0): exactly there.
+      bool on_vertex = false;
+      for (int ci : n.cells) {
+        const CellInfo& c = ctx.cells[ci];
+        if (!c.is_segment && c.entity.kind == EntityKind::Vertex && dist(c.point, n.p) <= 1e-8 * diag) {
+          n.p = c.point;
+          n.r = 0;
+          on_vertex = true;
+          break;
         }
       }
-    }
-    if (snapped) {
-      priority[ni] = 2;
-      continue;
-    }
-    std::vector<Residual> res;
-    for (int ci : n.cells) {
-      Residual r = residual_of(ctx, ctx.cells[ci]);
-      bool dup = false;
-      for (const auto& o : res) dup = dup || o.entity == r.entity;
-      if (!dup) res.push_back(r);
-    }
-    Vec2 p = n.p;
-    double r = 0;
-    if (!res.empty()) {
-      // Start from the Boost estimate; accept the refined disc if it stays close.
-      double r_sum = 0;
-      for (const auto& s : res) r_sum += signed_dist(s, p, face);
-      Vec2 q = p;
-      double rq = r_sum / res.size();
-      bool ok = solve_tangent_disc(res, face, q, rq, 1e-12 * diag);
-      double moved = dist(q, p);
-      // Chords move the Voronoi estimate by up to about r * chord angle near smooth joints.
-      double allowed = 1e-6 * diag + (4 * chord_sag + 2 * chord_angle) * std::fabs(rq);
-      if ((ok || moved < allowed) && moved <= allowed && rq >= -tol) {
-        p = q;
-        r = std::max(rq, 0.0);
-        priority[ni] = 1;
-      } else {  // keep the Voronoi estimate; radius = distance to the nearest of its entities
-        r = INFINITY;
-        for (const auto& s : res) r = std::min(r, face.closest(s.entity, p).distance);
+      if (on_vertex) {
+        priority[ni] = 3;
+        continue;
       }
+      // A disc touching one circle (one or several arcs of it) at two far apart places touches
+      // the whole circle: its centre.
+      bool snapped = false;
+      for (std::size_t i = 0; i < n.cells.size() && !snapped; ++i) {
+        const CellInfo& a = ctx.cells[n.cells[i]];
+        if (a.entity.kind != EntityKind::Edge || face.edges[a.edge].kind != CurveKind::Arc) continue;
+        const ObjectEdge& ea = face.edges[a.edge];
+        if (ea.sweep <= 0) continue;
+        for (std::size_t j = i + 1; j < n.cells.size() && !snapped; ++j) {
+          const CellInfo& b = ctx.cells[n.cells[j]];
+          if (b.entity.kind != EntityKind::Edge) continue;
+          const ObjectEdge& eb = face.edges[b.edge];
+          if (eb.sweep <= 0 || !arc_on_circle(eb, ea.center, ea.radius, 1e-12 * diag)) continue;
+          auto where = [&](const CellInfo& c) {
+            const Site& st = ctx.sites[c.site];
+            Vec2 q = c.is_segment ? (st.a + st.b) * 0.5 : c.point;
+            return std::atan2(q.y - ea.center.y, q.x - ea.center.x);
+          };
+          double d = std::fabs(std::remainder(where(a) - where(b), 2 * M_PI));
+          // The centre is the node only if every other entity it touches is at distance R there.
+          bool others_agree = d > 2.5 * chord_angle;
+          for (std::size_t k = 0; k < n.cells.size() && others_agree; ++k) {
+            const CellInfo& c = ctx.cells[n.cells[k]];
+            bool on_circle = c.entity.kind == EntityKind::Edge && arc_on_circle(face.edges[c.edge], ea.center, ea.radius, 1e-12 * diag);
+            if (!on_circle && std::fabs(face.closest(c.entity, ea.center).distance - ea.radius) > 1e-9 * diag)
+              others_agree = false;
+          }
+          if (others_agree) {
+            n.p = ea.center;
+            n.r = ea.radius;
+            n.arc_centre = true;
+            snapped = true;
+          }
+        }
+      }
+      if (snapped) {
+        priority[ni] = 2;
+        continue;
+      }
+      std::vector<Residual> res;
+      for (int ci : n.cells) {
+        Residual r = residual_of(ctx, ctx.cells[ci]);
+        bool dup = false;
+        for (const auto& o : res) dup = dup || o.entity == r.entity;
+        if (!dup) res.push_back(r);
+      }
+      Vec2 p = n.p;
+      double r = 0;
+      if (!res.empty()) {
+        // Start from the Boost estimate; accept the refined disc if it stays close.
+        double r_sum = 0;
+        for (const auto& s : res) r_sum += signed_dist(s, p, face);
+        Vec2 q = p;
+        double rq = r_sum / res.size();
+        bool ok = solve_tangent_disc(res, face, q, rq, 1e-12 * diag);
+        double moved = dist(q, p);
+        // Chords move the Voronoi estimate by up to about r * chord angle near smooth joints.
+        double allowed = 1e-6 * diag + (4 * chord_sag + 2 * chord_angle) * std::fabs(rq);
+        if ((ok || moved < allowed) && moved <= allowed && rq >= -tol) {
+          p = q;
+          r = std::max(rq, 0.0);
+          priority[ni] = 1;
+        } else {  // keep the Voronoi estimate; radius = distance to the nearest of its entities
+          r = INFINITY;
+          for (const auto& s : res) r = std::min(r, face.closest(s.entity, p).distance);
+        }
+      }
+      n.p = p;
+      n.r = r;
+      if (options.progress && (ni & 0xFFFF) == 0) {
+  #pragma omp critical(medial_progress)
+        progress("refine", 0.5 * double(ni) / double(nodes.size()));
+      }
+    } catch (...) {
+#pragma omp critical(medial_failure)
+      if (!refine_failure) refine_failure = std::current_exception();
     }
-    n.p = p;
-    n.r = r;
-    if (options.progress && (ni & 0xFFFF) == 0) progress("refine", 0.5 * double(ni) / double(nodes.size()));
   }
+  if (refine_failure) std::rethrow_exception(refine_failure);
 
   // ---------------------------------------------------------------- 6. merge coincident nodes
   const double merge_tol = 1e-9 * diag;
@@ -881,12 +934,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   }
 
   // ---------------------------------------------------------------- 8. chains -> medial edges
-  std::vector<std::vector<int>> node_pieces(nodes.size());
-  for (std::size_t i = 0; i < pieces.size(); ++i) {
-    if (!pieces[i].alive) continue;
-    node_pieces[pieces[i].n0].push_back(static_cast<int>(i));
-    node_pieces[pieces[i].n1].push_back(static_cast<int>(i));
-  }
+  NodePieces node_pieces;
+  node_pieces.build(nodes.size(), pieces);
   auto is_through = [&](int n) {  // a degree-2 node inside one bisector: merged away
     const auto& np = node_pieces[n];
     if (np.size() != 2 || nodes[n].arc_centre) return false;
@@ -953,12 +1002,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         pc.n1 = nodes[pc.n1].merged;
         if (pc.n0 == pc.n1) pc.alive = false;
       }
-      for (auto& np : node_pieces) np.clear();
-      for (std::size_t i = 0; i < pieces.size(); ++i) {
-        if (!pieces[i].alive) continue;
-        node_pieces[pieces[i].n0].push_back(static_cast<int>(i));
-        node_pieces[pieces[i].n1].push_back(static_cast<int>(i));
-      }
+      node_pieces.build(nodes.size(), pieces);
     }
   }
   MedialObject mo;
@@ -977,21 +1021,27 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     return vertex_of_node[n];
   };
   struct Chain {
-    std::vector<int> nodes;  // node path
+    std::size_t begin = 0, end = 0;  // its node path: chain_nodes[begin, end)
     ObjectRef e0, e1;
   };
   std::vector<Chain> chains;
+  std::vector<int> chain_nodes;  // all node paths, one after the other
+  chain_nodes.reserve(pieces.size() + nodes.size());
+  auto nodes_of = [&](const Chain& ch) {
+    return std::span<const int>(chain_nodes.data() + ch.begin, ch.end - ch.begin);
+  };
   std::vector<char> piece_done(pieces.size(), 0);
   auto walk = [&](int start_node, int first_piece) {
     Chain ch;
     ch.e0 = pieces[first_piece].e0;
     ch.e1 = pieces[first_piece].e1;
-    ch.nodes.push_back(start_node);
+    ch.begin = chain_nodes.size();
+    chain_nodes.push_back(start_node);
     int n = start_node, p = first_piece;
     while (true) {
       piece_done[p] = 1;
       int next = pieces[p].n0 == n ? pieces[p].n1 : pieces[p].n0;
-      ch.nodes.push_back(next);
+      chain_nodes.push_back(next);
       if (!is_through(next) || next == start_node) break;
       const auto& np = node_pieces[next];
       int q = np[0] == p ? np[1] : np[0];
@@ -999,7 +1049,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       n = next;
       p = q;
     }
-    chains.push_back(std::move(ch));
+    ch.end = chain_nodes.size();
+    chains.push_back(ch);
   };
   for (std::size_t n = 0; n < nodes.size(); ++n) {
     if (node_pieces[n].empty() || is_through(static_cast<int>(n))) continue;
@@ -1008,6 +1059,19 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   }
   for (std::size_t p = 0; p < pieces.size(); ++p)  // closed loops of through nodes (an annulus)
     if (pieces[p].alive && !piece_done[p]) walk(pieces[p].n0, static_cast<int>(p));
+  {  // the number of medial vertices (chain ends, arc centres below), to allocate them once
+    std::vector<char> is_vertex(nodes.size(), 0);
+    std::size_t count = 0;
+    auto mark = [&](int n) { count += is_vertex[n] ? 0 : 1; is_vertex[n] = 1; };
+    for (const Chain& ch : chains) {
+      mark(chain_nodes[ch.begin]);
+      mark(chain_nodes[ch.end - 1]);
+    }
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+      if (nodes[n].merged == static_cast<int>(n) && nodes[n].arc_centre && node_pieces[n].empty())
+        mark(static_cast<int>(n));
+    mo.vertices.reserve(count);
+  }
   // Isolated nodes that touch a whole arc (the centre of a disc) are medial vertices too.
   for (std::size_t n = 0; n < nodes.size(); ++n)
     if (nodes[n].merged == static_cast<int>(n) && nodes[n].arc_centre && node_pieces[n].empty())
@@ -1019,8 +1083,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // reads the face and the nodes and writes its own MedialEdge.
   mo.edges.resize(chains.size());
   for (std::size_t ci = 0; ci < chains.size(); ++ci) {
-    mo.edges[ci].v0 = vertex_for(chains[ci].nodes.front());
-    mo.edges[ci].v1 = vertex_for(chains[ci].nodes.back());
+    mo.edges[ci].v0 = vertex_for(nodes_of(chains[ci]).front());
+    mo.edges[ci].v1 = vertex_for(nodes_of(chains[ci]).back());
   }
   std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 256)
@@ -1028,12 +1092,14 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     try {
       const std::size_t ci = static_cast<std::size_t>(cl);
       const Chain& ch = chains[ci];
+      const std::span<const int> ch_nodes = nodes_of(ch);
       MedialEdge& me = mo.edges[ci];
       me.defining = {ch.e0, ch.e1};
       me.kind = kind_of(face, ch.e0, ch.e1);
       auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
       std::vector<Vec2> path;
-      for (int n : ch.nodes) path.push_back(nodes[n].p);
+      path.reserve(ch_nodes.size());
+      for (int n : ch_nodes) path.push_back(nodes[n].p);
       if (me.kind == BisectorKind::Conic || me.kind == BisectorKind::Sampled) {
         // The touching point on each defining curve moves monotonically along a medial edge. The
         // end vertices are refined exactly but the interior nodes are Voronoi estimates, which can
@@ -1050,7 +1116,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
                                                                !is_closed(ch.e1))
                               ? ch.e0
                               : ch.e1;
-        if (path.size() > 2 && ch.nodes.front() != ch.nodes.back()) {
+        if (path.size() > 2 && ch_nodes.front() != ch_nodes.back()) {
           std::vector<double> ts(path.size());
           for (std::size_t i = 0; i < path.size(); ++i) ts[i] = face.closest(curve, path[i]).t;
           if (is_closed(curve))
@@ -1073,8 +1139,9 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       auto push = [&](Vec2 q, double r) { geo.push_back({Vec3(q), r}); };
       if (me.kind == BisectorKind::Line) {
         // Straight: the ends suffice (interior path points lie on the same line).
-        push(path.front(), nodes[ch.nodes.front()].r);
-        push(path.back(), nodes[ch.nodes.back()].r);
+        geo.reserve(2);
+        push(path.front(), nodes[ch_nodes.front()].r);
+        push(path.back(), nodes[ch_nodes.back()].r);
       } else if (me.kind == BisectorKind::Parabola) {
         // Exact parametrisation by the foot on the directrix: p(t) = a + u t + n h(t).
         ObjectRef pt = ch.e0.kind == EntityKind::Vertex ? ch.e0 : ch.e1;
@@ -1090,7 +1157,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         };
         double ta = dot(path.front() - a, u), tb = dot(path.back() - a, u);
         // Recursive subdivision on t until each chord's midpoint is within tolerance of the curve.
-        push(path.front(), nodes[ch.nodes.front()].r);
+        push(path.front(), nodes[ch_nodes.front()].r);
         auto emit = [&](auto&& self, double t0, Vec2 p0, double t1, Vec2 p1, int depth) -> void {
           double tm = 0.5 * (t0 + t1);
           Vec2 pm = at(tm);
@@ -1102,7 +1169,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           }
         };
         emit(emit, ta, path.front(), tb, path.back(), 0);
-        geo.back() = {Vec3(path.back()), nodes[ch.nodes.back()].r};
+        geo.back() = {Vec3(path.back()), nodes[ch_nodes.back()].r};
       } else {
         // Conic / sampled: the Voronoi path, densified and projected onto the exact bisector,
         // then subdivided until each chord's midpoint (projected) is within tolerance.
@@ -1148,7 +1215,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           if (!split) break;
         }
         for (std::size_t i = 0; i < pts.size(); ++i) {
-          double r = i == 0 ? nodes[ch.nodes.front()].r : i + 1 == pts.size() ? nodes[ch.nodes.back()].r : radius_at(pts[i]);
+          double r = i == 0 ? nodes[ch_nodes.front()].r : i + 1 == pts.size() ? nodes[ch_nodes.back()].r : radius_at(pts[i]);
           push(pts[i], r);
         }
       }
@@ -1159,6 +1226,14 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     }
   }
   if (failure) std::rethrow_exception(failure);
+  {
+    std::vector<int> degree(mo.vertices.size(), 0);  // each list allocated once, at its size
+    for (const MedialEdge& e : mo.edges) {
+      ++degree[e.v0];
+      ++degree[e.v1];
+    }
+    for (std::size_t vi = 0; vi < mo.vertices.size(); ++vi) mo.vertices[vi].edges.reserve(degree[vi]);
+  }
   for (std::size_t ci = 0; ci < mo.edges.size(); ++ci) {
     mo.vertices[mo.edges[ci].v0].edges.push_back(static_cast<int>(ci));
     mo.vertices[mo.edges[ci].v1].edges.push_back(static_cast<int>(ci));
@@ -1171,6 +1246,8 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
 #pragma omp parallel
   {
     std::vector<ObjectRef> ents;  // reused: this loop runs once per medial vertex
+    std::vector<ObjectRef> defining;  // collected here, then stored at their size (one allocation)
+    std::vector<TouchingPoint> touching;
 #pragma omp for schedule(dynamic, 512)
   for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
     const std::size_t n = static_cast<std::size_t>(nl);
@@ -1195,14 +1272,18 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       ents.erase(std::unique(ents.begin(), ents.end()), ents.end());
       Vec2 p = v.point.xy();
       double touch_tol = 1e-7 * diag + 1e-6 * v.radius;
+      defining.assign(v.defining.begin(), v.defining.end());
+      touching.assign(v.touching.begin(), v.touching.end());
       for (const ObjectRef& r : ents) {
         ClosestPoint c = face.closest(r, p);
         if (std::fabs(c.distance - v.radius) > touch_tol) continue;  // a neighbour's cell, not touched
-        v.defining.push_back(r);
+        defining.push_back(r);
         bool dup = false;
-        for (const auto& t : v.touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
-        if (!dup) v.touching.push_back({r, Vec3(c.point), c.parameter, 0});
+        for (const auto& t : touching) dup = dup || dist(t.point.xy(), c.point) <= 1e-9 * diag;
+        if (!dup) touching.push_back({r, Vec3(c.point), c.parameter, 0});
       }
+      v.defining.assign(defining.begin(), defining.end());
+      v.touching.assign(touching.begin(), touching.end());
     } catch (...) {
 #pragma omp critical(medial_failure)
       if (!failure) failure = std::current_exception();
@@ -1212,14 +1293,23 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   if (failure) std::rethrow_exception(failure);
 
   // ---------------------------------------------------------------- 11. primary flags
-  for (MedialEdge& e : mo.edges) {
-    for (int vi : {e.v0, e.v1}) {
-      const MedialVertex& v = mo.vertices[vi];
-      if (v.radius > 1e-12 * diag) continue;
-      for (const ObjectRef& r : v.defining)
-        if (r.kind == EntityKind::Vertex && face.interior_angle(r.id) < M_PI - 1e-12) e.primary = false;
+  // Each edge its own flag (in parallel).
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (long long el = 0; el < static_cast<long long>(mo.edges.size()); ++el) {
+    try {
+      MedialEdge& e = mo.edges[static_cast<std::size_t>(el)];
+      for (int vi : {e.v0, e.v1}) {
+        const MedialVertex& v = mo.vertices[vi];
+        if (v.radius > 1e-12 * diag) continue;
+        for (const ObjectRef& r : v.defining)
+          if (r.kind == EntityKind::Vertex && face.interior_angle(r.id) < M_PI - 1e-12) e.primary = false;
+      }
+    } catch (...) {
+#pragma omp critical(medial_failure)
+      if (!failure) failure = std::current_exception();
     }
   }
+  if (failure) std::rethrow_exception(failure);
   mo.build_index();
   st.seconds_refine = seconds_since(t0);
   progress("done", 1);
