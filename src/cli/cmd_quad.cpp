@@ -129,6 +129,7 @@ void run_quad(const QuadArgs& a) {
     r["seconds"] = {{"read", t_read},
                     {"medial", t_medial},
                     {"subdivide", t_subdivide},
+                    {"mesh", t_mesh},
                     {"intervals", qst.seconds_intervals},
                     {"kernels", qst.seconds_kernels},
                     {"smoothing", qst.seconds_smoothing},
