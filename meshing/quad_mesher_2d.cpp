@@ -353,7 +353,8 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
             if (nb >= 0 && !seen[nb]) { seen[nb] = 1; queue.push_back(nb); }
       }
       if (!relaxed || attempt > static_cast<int>(kernels_.size()))
-        throw InternalError(std::string("quad mesher: ") + e.what() + ", and no kernel of it can take another corner");
+        throw IntervalInfeasible(std::string("quad mesher: ") + e.what() + ", and no kernel of it can take another corner",
+                                 e.kernels);
       ++st.relaxed_kernels;
     }
   }

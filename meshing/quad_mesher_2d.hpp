@@ -39,6 +39,8 @@ struct QuadMeshStats {
 /// Meshes every kernel of `sd` with quads. Cells carry their kernel index; boundary line facets
 /// carry the object edge id. Nodes on arcs lie exactly on the circle.
 /// \throw InvalidArgument for a size <= 0. \throw InternalError if a kernel cannot be meshed.
+/// \throw IntervalInfeasible if the kernels admit no interval assignment even with an extra corner
+///   on a linked kernel (subdivide differently, e.g. with one cut per reflex corner, and retry).
 Mesh mesh_quads(const subdivide::Subdivision2D& sd, const QuadMeshOptions& options = {},
                 QuadMeshStats* stats = nullptr);
 

@@ -91,7 +91,7 @@ class Subdivider {
   void build_chains();
   MedialSample chain_point(const Chain& c, double S, int* edge = nullptr, double* s_edge = nullptr) const;
   bool chord_at(int chain, double S, Vec2& pa, Vec2& pb) const;
-  End attach(Vec2 p) const;
+  End attach(Vec2 p, double snap = 0) const;
   void collect_cuts();
   void add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point = nullptr);
   bool meets_boundary_well(const End& e, Vec2 toward) const;
@@ -201,7 +201,7 @@ bool Subdivider::chord_at(int chain, double S, Vec2& pa, Vec2& pb) const {
   return dist(pa, pb) > 1e-6 * diag_;
 }
 
-End Subdivider::attach(Vec2 p) const {
+End Subdivider::attach(Vec2 p, double snap) const {
   End end;
   end.p = p;
   // Object vertices first, then edges: the closest boundary point decides.
@@ -210,7 +210,9 @@ End Subdivider::attach(Vec2 p) const {
     double d = dist(F_.vertices[i].p, p);
     if (d < best) { best = d; end.vertex = i; }
   }
-  if (best <= 1e-7 * diag_) {
+  // A cut ending next to an object vertex would leave a tiny boundary piece (one squashed quad):
+  // it ends at the vertex instead.
+  if (best <= std::max(1e-7 * diag_, snap)) {
     end.p = F_.vertices[end.vertex].p;
     return end;
   }
@@ -237,8 +239,9 @@ End Subdivider::attach(Vec2 p) const {
 
 void Subdivider::add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point) {
   Cut c;
-  c.a = attach(pa);
-  c.b = attach(pb);
+  const double snap = opt_.vertex_snap * dist(pa, pb);
+  c.a = attach(pa, snap);
+  c.b = attach(pb, snap);
   c.reason = reason;
   if (medial_point) { c.medial_point = *medial_point; c.has_medial_point = true; if (opt_.spokes) c.via = {*medial_point}; }
   if (dist(c.a.p, c.b.p) <= 1e-6 * diag_) return;
@@ -308,7 +311,7 @@ void Subdivider::collect_cuts() {
   // Reflex cuts at the joints where the disc touches a reflex corner and one other place: the
   // corner's normals. A mildly reflex corner gets one cut instead, between its two normals.
   std::vector<std::vector<Candidate>> reflex_cand(chains_.size());
-  for (int ci = 0; ci < static_cast<int>(chains_.size()); ++ci) {
+  for (int ci = 0; ci < static_cast<int>(chains_.size()) && opt_.reflex_normal_cuts; ++ci) {
     const Chain& c = chains_[ci];
     auto& cand = reflex_cand[ci];
 
@@ -800,12 +803,27 @@ std::vector<std::vector<CurveUse>> Subdivider::trace(const Subdivision2D& sd) co
 }
 
 std::vector<double> Subdivider::node_angles(const Subdivision2D& sd, const std::vector<CurveUse>& cycle) const {
-  // Interior angle (degrees) at the start node of each use.
+  // Interior angle (degrees) at the start node of each use, as the mesh will see it: along an arc,
+  // towards the point 20 degrees of arc away (the mesher's chords span up to 30 degrees), since a
+  // quad at a line-arc joint gets the chord's angle, not the tangent's.
+  auto chord_dir = [&](const CurveUse& u, bool at_start) {
+    const KernelCurve& c = sd.curves[u.curve];
+    CurveUse w = at_start ? u : CurveUse{u.curve, !u.reversed};  // leaving the node
+    if (c.role == CurveRole::Boundary && F_.edges[c.edge_index].kind == CurveKind::Arc) {
+      const ObjectEdge& e = F_.edges[c.edge_index];
+      double sweep = std::abs(e.sweep * (c.t1 - c.t0));
+      double f = std::min(1.0, (20.0 * kPi / 180.0) / std::max(sweep, 1e-300));
+      Vec2 from = sd.nodes[w.reversed ? c.node1 : c.node0].p;
+      Vec2 to = c.point_at(F_, w.reversed ? 1 - f : f);
+      return normalized(to - from);
+    }
+    return use_dir_start(sd, w);
+  };
   std::vector<double> ang(cycle.size());
   for (std::size_t k = 0; k < cycle.size(); ++k) {
     const CurveUse& prev = cycle[(k + cycle.size() - 1) % cycle.size()];
-    Vec2 dout = use_dir_start(sd, cycle[k]);
-    Vec2 dback = -use_dir_end(sd, prev);
+    Vec2 dout = chord_dir(cycle[k], true);
+    Vec2 dback = chord_dir(prev, false);
     double a = std::atan2(cross(dout, dback), dot(dout, dback));  // ccw from dout to dback
     if (a <= 0) a += 2 * kPi;
     ang[k] = a * 180.0 / kPi;

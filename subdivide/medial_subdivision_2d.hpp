@@ -42,6 +42,9 @@ struct MedialSubdivision2DOptions {
   /// Largest turning (radians) of a medial edge inside one kernel before a turning cut. Default
   /// 100 degrees.
   double max_turning = 100.0 * 3.14159265358979323846 / 180.0;
+  /// Cut reflex corners along their normals (below). If false, each reflex corner is cut later,
+  /// by the region repair, once along the medial edge that best bisects its angle. Default true.
+  bool reflex_normal_cuts = true;
   /// Reflex corners with an interior angle (degrees) at least this get two cuts, along the normals
   /// of their two edges; milder ones get one cut between the normals. Default 250.
   double two_cut_reflex_angle = 250.0;
@@ -56,6 +59,9 @@ struct MedialSubdivision2DOptions {
   /// Cuts run along the two spokes of the disc (from its centre to the touching points, each
   /// normal to its boundary entity) instead of the straight chord. Default false.
   bool spokes = false;
+  /// A cut end closer to an object vertex than this fraction of the cut's length moves onto the
+  /// vertex. Default 0.05.
+  double vertex_snap = 0.05;
   /// Interior angles (degrees) at or above this are never logical corners. Default 160.
   double max_corner_angle = 160.0;
   /// Rounds of region repair (extra cuts, cores) before giving up. Default 8.

@@ -69,20 +69,36 @@ void run_quad(const QuadArgs& a) {
   MedialObject mo = compute_medial_axis_2d(face, mopt);
   const double t_medial = seconds_since(t);
 
-  t = clock_type::now();
+  // Subdivide and mesh. If the kernels admit no interval assignment (a ring of mapped kernels
+  // around a hole with a step in it), subdivide again with one bisecting cut per reflex corner and retry.
+  subdivide::MedialSubdivision2DOptions sopt;
   subdivide::MedialSubdivision2DStats sst;
-  subdivide::Subdivision2D sd = subdivide::subdivide_face(mo, {}, &sst);
-  const double t_subdivide = seconds_since(t);
-  if (!a.quiet && t_medial + t_subdivide > 1.0)
-    print_progress("subdivided into " + std::to_string(sd.kernels.size()) + " kernels");
-
-  t = clock_type::now();
+  subdivide::Subdivision2D sd;
   meshing::QuadMeshOptions qopt;
   qopt.size = a.size;
   if (a.grading) qopt.size_at = meshing::medial_size_field(mo, {a.size, 4.0, 0.1});
   meshing::QuadMeshStats qst;
-  meshing::Mesh mesh = meshing::mesh_quads(sd, qopt, &qst);
-  const double t_mesh = seconds_since(t);
+  meshing::Mesh mesh;
+  double t_subdivide = 0, t_mesh = 0;
+  for (int attempt = 0;; ++attempt) {
+    t = clock_type::now();
+    sd = subdivide::subdivide_face(mo, sopt, &sst);
+    t_subdivide += seconds_since(t);
+    if (!a.quiet && t_medial + t_subdivide > 1.0)
+      print_progress("subdivided into " + std::to_string(sd.kernels.size()) + " kernels");
+    t = clock_type::now();
+    try {
+      qst = {};
+      mesh = meshing::mesh_quads(sd, qopt, &qst);
+      t_mesh += seconds_since(t);
+      break;
+    } catch (const IntervalInfeasible& e) {
+      t_mesh += seconds_since(t);
+      if (attempt > 0) throw InternalError(e.what());
+      if (!a.quiet) print_warning(std::string(e.what()) + "; subdividing again with one bisecting cut per reflex corner");
+      sopt.reflex_normal_cuts = false;
+    }
+  }
 
   t = clock_type::now();
   meshing::QualityReport q = meshing::quality_report(mesh);

@@ -18,6 +18,7 @@ struct SubdivideArgs {
   std::string input, output, svg;
   int face_tag = -1;
   bool quiet = false;
+  std::string reflex = "normal";
   CLI::Option* svg_opt = nullptr;
   CLI::Option* face_opt = nullptr;
 };
@@ -35,7 +36,9 @@ void run_subdivide(const SubdivideArgs& a) {
   mopt.progress = progress_printer(a.quiet);
   MedialObject mo = compute_medial_axis_2d(face, mopt);
   subdivide::MedialSubdivision2DStats st;
-  subdivide::Subdivision2D sd = subdivide::subdivide_face(mo, {}, &st);
+  subdivide::MedialSubdivision2DOptions so;
+  so.reflex_normal_cuts = a.reflex == "normal";
+  subdivide::Subdivision2D sd = subdivide::subdivide_face(mo, so, &st);
   nlohmann::json j = subdivide::kernels_to_json(sd);
   j["input"] = a.input;
   j["cuts"] = {{"branch", st.branch_cuts},     {"reflex", st.reflex_cuts},   {"constriction", st.constriction_cuts},
@@ -66,6 +69,9 @@ void register_subdivide(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "Write the kernels as JSON to this file")->required();
   args->svg_opt = sub->add_option("--svg", args->svg, "Also write an SVG picture of the kernels");
   args->face_opt = sub->add_option("--face", args->face_tag, "Surface tag of the planar face in a CAD file");
+  sub->add_option("--reflex-cuts", args->reflex,
+                  "Cuts at reflex corners: 'normal' (along the corner's edge normals, default) or 'bisector'")
+      ->check(CLI::IsMember({"normal", "bisector"}));
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
   sub->callback([args] { run_subdivide(*args); });
 }
