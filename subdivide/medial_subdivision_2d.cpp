@@ -564,6 +564,44 @@ void Subdivider::collect_cuts() {
       }
     }
   }
+
+  // Sharp corners: cuts across the flap at radii shrinking geometrically towards the corner, so
+  // the wedge becomes mapped strips and only a small tip is a 3-sided kernel.
+  const double sharp = opt_.sharp_corner_angle * kPi / 180.0;
+  for (int e = 0; e < static_cast<int>(mo_.edges.size()); ++e) {
+    const MedialEdge& me = mo_.edges[e];
+    if (me.primary) continue;
+    int corner = -1;
+    for (const ObjectRef& d : me.defining)
+      if (d.kind == EntityKind::Vertex) corner = F_.vertex_index(d.id);
+    // The flap's corner end is where the radius is 0; its other end the vertex it comes from.
+    const int vc = mo_.vertices[me.v0].radius < mo_.vertices[me.v1].radius ? me.v0 : me.v1;
+    const int vf = vc == me.v0 ? me.v1 : me.v0;
+    if (corner < 0 && mo_.vertices[vc].radius <= 1e-9 * diag_) {
+      for (int i = 0; i < static_cast<int>(F_.vertices.size()); ++i)
+        if (dist(F_.vertices[i].p, mo_.vertices[vc].point.xy()) <= 1e-9 * diag_) corner = i;
+    }
+    if (corner < 0 || !(F_.interior_angle(F_.vertices[corner].id) < sharp)) continue;
+    const double len = toolkit::edge_length(mo_, e), r_far = mo_.vertices[vf].radius;
+    if (!(r_far > 0) || !(len > 0)) continue;
+    auto s_from_far = [&](double s) { return vf == me.v0 ? s : len - s; };
+    for (double f = opt_.sharp_ratio; f >= opt_.sharp_tip; f *= opt_.sharp_ratio) {
+      // Where the radius is f * r_far: bisection on the flap (the radius falls towards the corner).
+      double lo = 0, hi = len;
+      for (int it = 0; it < 60; ++it) {
+        double mid = 0.5 * (lo + hi);
+        if (toolkit::point_at_length(mo_, e, s_from_far(mid)).r > f * r_far) lo = mid;
+        else hi = mid;
+      }
+      MedialSample m = toolkit::point_at_length(mo_, e, s_from_far(0.5 * (lo + hi)));
+      auto tp = toolkit::touching_points(mo_, {EntityKind::Edge, e}, m.p);
+      if (tp.size() < 2) continue;
+      Vec2 mp = m.p.xy();
+      std::size_t before = cuts_.size();
+      add_cut(tp[0].point.xy(), tp[1].point.xy(), "sharp", &mp);
+      if (cuts_.size() > before) ++stats_->sharp_cuts;
+    }
+  }
 }
 
 namespace {
@@ -588,6 +626,7 @@ bool polylines_cross(const std::vector<Vec2>& p, const std::vector<Vec2>& q, dou
 
 int cut_rank(const std::string& reason) {
   if (reason == "reflex") return 5;
+  if (reason == "sharp") return 4;
   if (reason == "end") return 4;
   if (reason == "branch") return 3;
   if (reason == "constriction") return 2;

@@ -14,7 +14,9 @@
 //  - end cuts: across the disc at a leaf with positive radius whose disc touches the boundary at
 //    both ends of its diameter (the ends of a slot);
 //  - turning cuts: along a primary edge whose direction turns by more than `max_turning` between
-//    two cuts (annuli, bends), so kernels stay simple and well shaped.
+//    two cuts (annuli, bends), so kernels stay simple and well shaped;
+//  - sharp cuts: across the flap of a sharp convex corner at geometrically shrinking radii, so the
+//    wedge becomes mapped strips and a small tip.
 // Cuts closer than `merge_distance` radii along the medial axis are merged. The regions of the
 // resulting planar graph are traced; a region with a hole or a repeated cut gets a cut in the
 // middle of its longest medial edge piece, and a region with fewer than three usable corners
@@ -62,6 +64,11 @@ struct MedialSubdivision2DOptions {
   /// A cut end closer to an object vertex than this fraction of the cut's length moves onto the
   /// vertex. Default 0.05.
   double vertex_snap = 0.05;
+  /// Convex corners sharper than this (degrees) get cuts across their flap where the radius is
+  /// sharp_ratio^k times the radius at the flap's other end, down to sharp_tip. Defaults 25, 0.55, 0.12.
+  double sharp_corner_angle = 25.0;
+  double sharp_ratio = 0.55;
+  double sharp_tip = 0.12;
   /// Interior angles (degrees) at or above this are never logical corners. Default 160.
   double max_corner_angle = 160.0;
   /// Rounds of region repair (extra cuts, cores) before giving up. Default 8.
@@ -71,7 +78,7 @@ struct MedialSubdivision2DOptions {
 /// Statistics for reports.
 struct MedialSubdivision2DStats {
   int branch_cuts = 0, reflex_cuts = 0, constriction_cuts = 0, end_cuts = 0, turning_cuts = 0;
-  int repair_cuts = 0, cores = 0;
+  int repair_cuts = 0, cores = 0, sharp_cuts = 0;
 };
 
 /// Subdivides the face of a 2D medial object into kernels with 3 to 6 logical sides.

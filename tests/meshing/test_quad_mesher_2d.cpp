@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/errors.hpp"
+#include "geometry/face_builder.hpp"
 #include "io/face_json.hpp"
 #include "medial/medial_axis_2d.hpp"
 #include "meshing/quad_mesher_2d.hpp"
@@ -153,4 +154,22 @@ TEST(MeshQuads, RejectsANonPositiveSize) {
   QuadMeshOptions o;
   o.size = 0;
   EXPECT_THROW(mesh_quads(sd, o), InvalidArgument);
+}
+
+TEST(MeshQuads, SharpCornerGetsMappedStripsAndATip) {
+  // A triangle with a 15-degree corner: cuts across the corner's flap make mapped strips, so the
+  // worst quad is the tip's, whose angle is the corner's (the bound of any quad there).
+  const double a = 15.0 * kPi / 180.0;
+  LoopInput loop;
+  loop.points = {{0, 0}, {4, 0}, {4, 4 * std::tan(a)}};
+  auto f = std::make_shared<const Face>(build_face({loop}, "sharp"));
+  MedialObject mo = compute_medial_axis_2d(f);
+  subdivide::MedialSubdivision2DStats st;
+  auto sd = subdivide::subdivide_face(mo, {}, &st);
+  EXPECT_GE(st.sharp_cuts, 2);
+  QuadMeshOptions o;
+  o.size = 0.1;
+  Mesh m = mesh_quads(sd, o);
+  check_mesh(m, *f, "sharp triangle");
+  EXPECT_GE(quality_report(m).min_scaled_jacobian, 0.9 * std::sin(a));
 }
