@@ -283,6 +283,11 @@ bool Subdivider::meets_boundary_well(const End& e, Vec2 toward) const {
     }
     double sector = angle_ccw(tout, -tin);  // the interior angle
     double a = angle_ccw(tout, d);
+    if (!opt_.reflex_normal_cuts && sector > kPi) {
+      // One cut per reflex corner, bisecting it: refuse cuts that continue one of its edges.
+      const double near = 20.0 * kPi / 180.0;
+      if (std::abs(a - kPi) < near || std::abs(a - (sector - kPi)) < near) return false;
+    }
     return a >= min_angle && a <= sector - min_angle;
   }
   return true;

@@ -44,8 +44,9 @@ struct MedialSubdivision2DOptions {
   /// Largest turning (radians) of a medial edge inside one kernel before a turning cut. Default
   /// 100 degrees.
   double max_turning = 100.0 * 3.14159265358979323846 / 180.0;
-  /// Cut reflex corners along their normals (below). If false, each reflex corner is cut later,
-  /// by the region repair, once along the medial edge that best bisects its angle. Default true.
+  /// Cut reflex corners along their normals (below). If false, no cut may continue an edge of a
+  /// reflex corner, and each reflex corner is cut later, by the region repair, once along the medial
+  /// edge that best bisects its angle. Default true.
   bool reflex_normal_cuts = true;
   /// Reflex corners with an interior angle (degrees) at least this get two cuts, along the normals
   /// of their two edges; milder ones get one cut between the normals. Default 250.

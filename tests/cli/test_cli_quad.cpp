@@ -90,8 +90,9 @@ TEST_F(CliQuad, EveryFormatOfEverySampleIsReadBackIndependently) {
       words >> ok >> quads >> groups;
       EXPECT_EQ(ok, "ok");
       EXPECT_EQ(quads, report.at("elements").at("quads").get<std::size_t>());
-      if (std::string(fmt) == "msh")  // a group per kernel and per boundary CAD edge
+      if (std::string(fmt) == "msh") {  // a group per kernel and per boundary CAD edge
         EXPECT_GE(groups, report.at("kernels").at("count").get<std::size_t>() + 4);
+      }
       for (const char* key : {"read", "medial", "subdivide", "intervals", "kernels", "smoothing", "write", "total"})
         EXPECT_TRUE(report.at("seconds").contains(key)) << key;
       EXPECT_GT(report.at("quality").at("scaled_jacobian").at("min").get<double>(), 0.3);
@@ -172,4 +173,21 @@ TEST_F(CliQuad, CadFaceIsMeshed) {
   EXPECT_NE(inp.find("*NSET, NSET=EDGE_"), std::string::npos);
 }
 
+}  // namespace
+
+namespace {
+TEST_F(CliQuad, RingWithAStepIsMeshedAfterResubdividing) {
+  // The ring of mapped kernels around the hole admits no interval assignment with the normal cut
+  // at the step's reflex corner; the command subdivides again with a bisecting cut and meshes it.
+  const fs::path part = fs::path(MEDMESH_SHARED_DIR) / "models" / "n11o_limit_cycle.step";
+  if (!fs::exists(part)) GTEST_SKIP() << part << " is missing";
+  const fs::path out = dir_ / "ring.msh", rep = dir_ / "ring.json";
+  Result r = medmesh("quad " + quote(part.string()) + " --face 5 --size 0.47 -o " + quote(out.string()) + " --report " +
+                     quote(rep.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("subdividing again"), std::string::npos) << r.err;
+  const json report = json::parse(slurp(rep));
+  EXPECT_GT(report.at("quality").at("scaled_jacobian").at("min").get<double>(), 0.3);
+  EXPECT_EQ(report.at("quality").at("irregular_interior_nodes").get<int>(), 0);
+}
 }  // namespace
