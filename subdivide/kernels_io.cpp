@@ -65,8 +65,18 @@ nlohmann::json kernels_to_json(const Subdivision2D& sd) {
         auto p = sd.use_polyline(u);
         pl.insert(pl.end(), pl.empty() ? p.begin() : p.begin() + 1, p.end());
       }
+      // Every piece of the side: a boundary piece with its CAD edge, or a cut with the kernel across.
+      nlohmann::json pieces = nlohmann::json::array();
+      for (const CurveUse& u : uses) {
+        const KernelCurve& cu = sd.curves[u.curve];
+        if (cu.role == CurveRole::Boundary)
+          pieces.push_back({{"curve", u.curve}, {"kind", "boundary"}, {"edge", cu.object_edge}});
+        else
+          pieces.push_back({{"curve", u.curve}, {"kind", "cut"}, {"neighbour", cu.kernels[u.reversed ? 0 : 1]}});
+      }
       nlohmann::json so{{"kind", all_cut ? "cut" : all_boundary ? "boundary" : "mixed"},
                         {"curves", cids},
+                        {"pieces", std::move(pieces)},
                         {"polyline", points_json(pl)}};
       if (!edges.empty()) so["edges"] = edges;
       if (all_cut) {  // the kernel across

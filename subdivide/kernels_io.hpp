@@ -10,8 +10,9 @@
 namespace medmesh::subdivide {
 
 /// {"format": "medmesh-kernels", "version": 1, "dimension": 2, "area", "curves": [...],
-///  "kernels": [{"id", "scheme", "area", "sides": [{"kind": "boundary"|"cut", "curves": [...],
-///  "edges": [cad ids], "polyline": [[x, y], ...]}], "polygon": [[x, y], ...]}]}
+///  "kernels": [{"id", "scheme", "area", "sides": [{"kind": "boundary"|"cut"|"mixed", "curves": [...],
+///  "pieces": [{"curve", "kind": "boundary", "edge": cad id} | {"curve", "kind": "cut", "neighbour"}],
+///  "edges": [cad ids], "neighbour" (all-cut sides), "polyline": [[x, y], ...]}], "polygon": [...]}]}
 nlohmann::json kernels_to_json(const Subdivision2D& sd);
 
 /// An SVG picture of the subdivision. `pixels` is the width of the picture.

@@ -156,6 +156,15 @@ TEST_F(CliQuad, SubdivideWritesKernelsThatTileTheFace) {
     const auto n = kernel.at("sides").size();
     EXPECT_GE(n, 3u);
     EXPECT_LE(n, 6u);
+    for (const auto& side : kernel.at("sides"))  // every piece names its CAD edge or the kernel across
+      for (const auto& piece : side.at("pieces")) {
+        if (piece.at("kind") == "boundary") {
+          EXPECT_TRUE(piece.contains("edge"));
+        } else {
+          EXPECT_GE(piece.at("neighbour").get<int>(), 0);
+          EXPECT_NE(piece.at("neighbour").get<int>(), kernel.at("id").get<int>());
+        }
+      }
   }
   EXPECT_NEAR(sum, k.at("face_area").get<double>(), 1e-9 * sum);
   EXPECT_NE(slurp(svg).find("</svg>"), std::string::npos);
