@@ -8,30 +8,11 @@ using namespace medmesh::testing::cli;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class CliQuad : public ::testing::Test {
+// The shared fixture (a fresh folder per test), with `medmesh` as the program run by default.
+class CliQuad : public Cli {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("medmesh-cliquad-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  Result run(const std::string& program, const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = quote(program) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string());
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-  Result medmesh(const std::string& args) { return run(kExe, args); }
-  static std::string sample(const std::string& name) { return (kSamples / name).string(); }
-  fs::path dir_;
+  Result medmesh(const std::string& args) { return Cli::run(args); }
+  Result run(const std::string& program, const std::string& args) { return run_program(program, args); }
 };
 
 // Reads a mesh with meshio (and .msh also with Gmsh) and prints "ok <quads> <groups>" or fails.

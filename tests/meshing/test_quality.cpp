@@ -3,6 +3,8 @@
 // valence and conformity counts on structured grids.
 #include <gtest/gtest.h>
 
+#include "support/test_meshes.hpp"
+
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -209,19 +211,7 @@ TEST(MeshQuality, ConformityFindsNonManifoldEdgesAndHangingNodes) {
 
 // One hex, a prism on its x = 1 face, a pyramid on its top, a tet on a pyramid side.
 Mesh mixed3d() {
-  Mesh m;
-  m.dimension = 3;
-  for (Vec3 p : {Vec3{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1},
-                 {2, 0, 0}, {2, 1, 0}, {0.5, 0.5, 1 + std::sqrt(0.5)}, {0.5, -0.5, 1.3}})
-    m.add_node(p);
-  const std::array<int, 8> hex{0, 1, 2, 3, 4, 5, 6, 7};
-  const std::array<int, 6> prism{1, 5, 8, 2, 6, 9};
-  const std::array<int, 5> pyr{4, 5, 6, 7, 10};
-  const std::array<int, 4> tet{4, 5, 10, 11};
-  m.add_cell(CellType::Hex8, hex, 0);
-  m.add_cell(CellType::Prism6, prism, 0);
-  m.add_cell(CellType::Pyramid5, pyr, 1);
-  m.add_cell(CellType::Tet4, tet, 1);
+  Mesh m = medmesh::testing::mixed3d_cells();
   return m;
 }
 

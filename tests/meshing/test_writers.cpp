@@ -3,6 +3,8 @@
 // .msh (physical groups, element counts, every element in a physical group, no load errors) and
 // a small parser applying the Abaqus face numbering to the .inp element-face surfaces.
 #include <gtest/gtest.h>
+
+#include "support/test_meshes.hpp"
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -62,19 +64,7 @@ Mesh two_kernel_grid() {
 // tet on the pyramid's y = 0 side (kernel 1). Boundary faces: entity 0 in z = 0, entity 1 the other
 // faces of the hex and prism, entity 2 those of the pyramid and tet.
 Mesh mixed3d() {
-  Mesh m;
-  m.dimension = 3;
-  for (Vec3 p : {Vec3{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1},
-                 {2, 0, 0}, {2, 1, 0}, {0.5, 0.5, 1 + std::sqrt(0.5)}, {0.5, -0.5, 1.3}})
-    m.add_node(p);
-  const std::array<int, 8> hex{0, 1, 2, 3, 4, 5, 6, 7};
-  const std::array<int, 6> prism{1, 5, 8, 2, 6, 9};
-  const std::array<int, 5> pyr{4, 5, 6, 7, 10};
-  const std::array<int, 4> tet{4, 5, 10, 11};
-  m.add_cell(CellType::Hex8, hex, 0);
-  m.add_cell(CellType::Prism6, prism, 0);
-  m.add_cell(CellType::Pyramid5, pyr, 1);
-  m.add_cell(CellType::Tet4, tet, 1);
+  Mesh m = medmesh::testing::mixed3d_cells();
 
   std::map<FacetKey, int> uses;
   auto faces_of = [&](std::size_t c, auto&& visit) {
