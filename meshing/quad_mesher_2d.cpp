@@ -87,14 +87,17 @@ bool QuadBuilder::add_corner(int k) {
 
 double QuadBuilder::curve_target(const KernelCurve& c) const {
   if (!opt_.size_at) return std::max(c.length / opt_.size, 1e-6);
-  // Integrate 1 / h along the curve.
+  // Boundary curves: 1 / h integrated along them. Cuts run across the part, one medial disc wide,
+  // so they take the smallest size along them (the layers across the thickness there).
   const int n = 16;
-  double t = 0;
+  double t = 0, h_min = opt_.size;
   for (int i = 0; i < n; ++i) {
     Vec2 p = c.point_at(F_, (i + 0.5) / n);
     double h = std::min(opt_.size, std::max(opt_.size_at(p), 1e-3 * opt_.size));
     t += c.length / n / h;
+    h_min = std::min(h_min, h);
   }
+  if (c.role == CurveRole::Cut) t = std::max(t, c.length / h_min);
   return std::max(t, 1e-6);
 }
 

@@ -14,6 +14,7 @@
 #include "medial/medial_axis_2d.hpp"
 #include "meshing/quad_mesher_2d.hpp"
 #include "meshing/quality.hpp"
+#include "meshing/size_field.hpp"
 #include "subdivide/medial_subdivision_2d.hpp"
 #include "support/test_faces.hpp"
 
@@ -172,4 +173,34 @@ TEST(MeshQuads, SharpCornerGetsMappedStripsAndATip) {
   Mesh m = mesh_quads(sd, o);
   check_mesh(m, *f, "sharp triangle");
   EXPECT_GE(quality_report(m).min_scaled_jacobian, 0.9 * std::sin(a));
+}
+
+TEST(MeshQuads, GradingPutsLayersAcrossThinParts) {
+  // A plate 10 x 4 with a thin 6 x 0.2 tongue: with the size field from the medial radius the
+  // tongue wants 4 elements across (2 r / 4 = 0.05 there); the kernel of the plate next to it, whose
+  // side holds the tongue's end, trades that against its own size (3 here). Uniform: 1 across.
+  LoopInput loop;
+  loop.points = {{0, 0}, {10, 0}, {10, 4}, {0, 4}, {0, 2.1}, {-6, 2.1}, {-6, 1.9}, {0, 1.9}};
+  auto f = std::make_shared<const Face>(build_face({loop}, "tongue"));
+  MedialObject mo = compute_medial_axis_2d(f);
+  auto sd = subdivide::subdivide_face(mo);
+  QuadMeshOptions o;
+  o.size = 0.5;
+  Mesh uniform = mesh_quads(sd, o);
+  o.size_at = medial_size_field(mo, {0.5, 4.0, 0.05});
+  Mesh graded = mesh_quads(sd, o);
+  check_mesh(graded, *f, "graded");
+  auto across_tongue = [](const Mesh& m) {  // quads crossed by the line x = -3 in the tongue
+    int n = 0;
+    for (std::size_t c = 0; c < m.num_cells(); ++c) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int id : m.cell(c)) { lo = std::min(lo, m.nodes[id].x); hi = std::max(hi, m.nodes[id].x); }
+      n += lo < -3 && hi > -3;
+    }
+    return n;
+  };
+  EXPECT_EQ(across_tongue(uniform), 1);
+  EXPECT_GE(across_tongue(graded), 3);
+  // The plate away from the tongue keeps sizes near 0.5: far fewer quads than a uniform 0.05 mesh.
+  EXPECT_LT(graded.num_cells(), 40.0 * 4.0 / (0.05 * 0.05) / 10);
 }
