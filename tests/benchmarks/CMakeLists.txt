@@ -17,3 +17,8 @@ if(MEDMESH_BUILD_CGAL_BENCH)
   target_include_directories(bench_cgal_sdg PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(bench_cgal_sdg PRIVATE medmesh_core benchmark::benchmark Boost::headers CGAL::CGAL)
 endif()
+
+# Robustness sweep of the quad mesher over random faces (a plain program; see its header).
+add_executable(quad_random_faces quad_random_faces.cpp ../support/test_faces.cpp)
+target_include_directories(quad_random_faces PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(quad_random_faces PRIVATE medmesh_meshing)
