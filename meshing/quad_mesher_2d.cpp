@@ -32,7 +32,8 @@ double quad_sj(const Mesh& m, const std::array<int, 4>& q) {
 /// Builds the mesh: curve nodes, kernel interiors, quads.
 class QuadBuilder {
  public:
-  QuadBuilder(const Subdivision2D& sd, const QuadMeshOptions& opt) : sd_(sd), F_(*sd.face), opt_(opt) {}
+  QuadBuilder(const Subdivision2D& sd, std::vector<Kernel> kernels, const QuadMeshOptions& opt)
+      : sd_(sd), F_(*sd.face), opt_(opt), kernels_(std::move(kernels)) {}
 
   Mesh run(QuadMeshStats& st);
 
@@ -296,7 +297,6 @@ void QuadBuilder::smooth(QuadMeshStats& st) {
 Mesh QuadBuilder::run(QuadMeshStats& st) {
   mesh_.dimension = 2;
   auto t0 = clock_type::now();
-  kernels_ = sd_.kernels;
   // Interval assignment over all curves. A kernel set with no integer solution (say a mapped
   // kernel whose side of two curves is forced equal to its opposite single curve) is relaxed:
   // a mapped kernel of that set takes its best remaining node as a fifth corner (midpoint
@@ -400,9 +400,46 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
 Mesh mesh_quads(const Subdivision2D& sd, const QuadMeshOptions& options, QuadMeshStats* stats) {
   if (!(options.size > 0) || !std::isfinite(options.size))
     throw InvalidArgument("mesh_quads: the element size must be a positive number");
-  QuadMeshStats own;
-  QuadBuilder b(sd, options);
-  return b.run(stats ? *stats : own);
+  QuadMeshStats own, &st = stats ? *stats : own;
+  // Mesh with every kernel's best corners; where a kernel's worst quad is below retry_below, try
+  // its next corner choice (the assignment and the mesh are redone) and keep the better mesh.
+  std::vector<Kernel> kernels = sd.kernels;
+  std::vector<std::size_t> next(kernels.size(), 0);
+  Mesh best;
+  double best_min = -INFINITY;
+  for (int round = 0; round <= options.corner_retries; ++round) {
+    QuadMeshStats s;
+    Mesh m;
+    try {
+      m = QuadBuilder(sd, kernels, options).run(s);
+    } catch (const IntervalInfeasible&) {
+      if (round == 0) throw;
+      break;  // an alternative made the intervals infeasible: keep the best mesh so far
+    }
+    std::vector<double> kmin(kernels.size(), INFINITY);
+    for (std::size_t c = 0; c < m.num_cells(); ++c) {
+      auto q = m.cell(c);
+      kmin[m.cell_kernel[c]] = std::min(kmin[m.cell_kernel[c]], quad_sj(m, {q[0], q[1], q[2], q[3]}));
+    }
+    const double mn = *std::min_element(kmin.begin(), kmin.end());
+    if (mn > best_min) {
+      best_min = mn;
+      best = std::move(m);
+      st = s;
+      st.corner_retries = round;
+    }
+    if (best_min >= options.retry_below) break;
+    bool changed = false;
+    for (std::size_t k = 0; k < kernels.size(); ++k)
+      if (kmin[k] < options.retry_below && next[k] < sd.kernels[k].alternatives.size()) {
+        kernels[k].corners = sd.kernels[k].alternatives[next[k]++];
+        kernels[k].scheme = kernels[k].corners.size() == 4 ? subdivide::KernelSchemeHint::Mapped
+                                                           : subdivide::KernelSchemeHint::Midpoint;
+        changed = true;
+      }
+    if (!changed) break;
+  }
+  return best;
 }
 
 double estimate_quads(double area, double size) { return area / (size * size); }

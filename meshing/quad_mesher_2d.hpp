@@ -23,6 +23,11 @@ struct QuadMeshOptions {
   /// around each node whose elements are below `optimise_below`). Default 30.
   int optimise_sweeps = 30;
   double optimise_below = 0.95;
+  /// Kernels whose worst quad is below retry_below are meshed again with their next choice of
+  /// logical corners (Kernel::alternatives), up to corner_retries times; the better mesh is kept.
+  /// Defaults 0.3 and 2.
+  double retry_below = 0.3;
+  int corner_retries = 2;
   /// Largest fraction of the face's area that the chords of its arcs may cut off or add, in all
   /// (arcs get at least the intervals this needs). Default 0.004.
   double arc_area_budget = 0.004;
@@ -31,6 +36,7 @@ struct QuadMeshOptions {
 struct QuadMeshStats {
   int kernels_mapped = 0, kernels_midpoint = 0;
   int relaxed_kernels = 0;  ///< kernels given an extra corner to make the intervals feasible
+  int corner_retries = 0;   ///< rounds of meshing again with other corners for poor kernels
   double interval_cost = 0;
   bool interval_optimal = true;
   double seconds_intervals = 0, seconds_kernels = 0, seconds_smoothing = 0;

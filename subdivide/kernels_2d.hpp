@@ -58,6 +58,9 @@ struct Kernel {
   /// Logical corners: indices into `boundary`; side j runs from the start of boundary[corners[j]]
   /// to the start of boundary[corners[j + 1]] (cyclically). 3 to 6 corners.
   std::vector<int> corners;
+  /// Other choices of logical corners, next best first (a mesher may try them where the first
+  /// choice gives poor elements).
+  std::vector<std::vector<int>> alternatives;
   KernelSchemeHint scheme = KernelSchemeHint::Mapped;  ///< Mapped when 4 sides, else Midpoint
   double area = 0;           ///< exact for straight and arc boundaries
   /// A point well inside the kernel (the centre used by midpoint subdivision).

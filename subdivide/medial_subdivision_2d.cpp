@@ -112,7 +112,7 @@ class Subdivider {
   bool insert_core(const Subdivision2D& sd, const std::vector<CurveUse>& cycle, const std::vector<double>& angles);
   std::vector<double> node_angles(const Subdivision2D& sd, const std::vector<CurveUse>& cycle) const;
   std::vector<int> choose_corners(const std::vector<double>& angles_deg, const std::vector<double>& lengths,
-                                  double max_angle) const;
+                                  double max_angle, std::vector<std::vector<int>>* alternatives = nullptr) const;
 };
 
 // ------------------------------------------------------------------ chains
@@ -907,7 +907,7 @@ std::vector<double> midpoint_lengths(const std::vector<double>& L) {
 }  // namespace
 
 std::vector<int> Subdivider::choose_corners(const std::vector<double>& angles, const std::vector<double>& lengths,
-                                            double max_angle) const {
+                                            double max_angle, std::vector<std::vector<int>>* alternatives) const {
   // Logical corners: the choice whose quads would have the best angles (see the costs below),
   // with side lengths that the scheme can follow (opposite sides alike for TFI, positive
   // centre lines for midpoint subdivision).
@@ -931,6 +931,7 @@ std::vector<int> Subdivider::choose_corners(const std::vector<double>& angles, c
   for (int i = 0; i < m; ++i) flat_cost_all += flat_cost(angles[i]);
   double best = INFINITY;
   std::vector<int> best_set;
+  std::vector<std::pair<double, std::vector<int>>> ranked;  // the best few choices
   const int nc = static_cast<int>(cand.size());
   for (int n = 3; n <= std::min(6, nc); ++n) {
     double pen = n == 4 ? 0.0 : 0.1;
@@ -961,12 +962,23 @@ std::vector<int> Subdivider::choose_corners(const std::vector<double>& angles, c
         best_set.clear();
         for (int i : idx) best_set.push_back(cand[i]);
       }
+      if (alternatives && (ranked.size() < 4 || cost < ranked.back().first)) {
+        std::vector<int> set;
+        for (int i : idx) set.push_back(cand[i]);
+        ranked.push_back({cost, std::move(set)});
+        std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        if (ranked.size() > 4) ranked.pop_back();
+      }
       int p = n - 1;
       while (p >= 0 && idx[p] == nc - n + p) --p;
       if (p < 0) break;
       ++idx[p];
       for (int q = p + 1; q < n; ++q) idx[q] = idx[q - 1] + 1;
     }
+  }
+  if (alternatives) {
+    alternatives->clear();
+    for (std::size_t i = 1; i < ranked.size(); ++i) alternatives->push_back(ranked[i].second);
   }
   return best_set;
 }
@@ -1294,8 +1306,9 @@ Subdivision2D Subdivider::run() {
     }
     if (changed) continue;
     std::vector<std::vector<int>> corners(cycles.size());
+    std::vector<std::vector<std::vector<int>>> alternatives(cycles.size());
     for (std::size_t i = 0; i < cycles.size(); ++i) {
-      corners[i] = choose_corners(angles[i], use_lengths(sd, cycles[i]), opt_.max_corner_angle);
+      corners[i] = choose_corners(angles[i], use_lengths(sd, cycles[i]), opt_.max_corner_angle, &alternatives[i]);
       if (corners[i].empty()) {
         if (insert_core(sd, cycles[i], angles[i])) {
           changed = true;
@@ -1314,6 +1327,7 @@ Subdivision2D Subdivider::run() {
       Kernel k;
       k.boundary = cycles[i];
       k.corners = corners[i];
+      k.alternatives = alternatives[i];
       k.scheme = k.corners.size() == 4 ? KernelSchemeHint::Mapped : KernelSchemeHint::Midpoint;
       k.area = areas[i];
       k.centre = polygon_centroid(cycle_polygon(sd, cycles[i]));
