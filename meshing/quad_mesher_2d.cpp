@@ -262,30 +262,42 @@ void QuadBuilder::smooth(QuadMeshStats& st) {
     }
     if (moved <= 1e-9 * opt_.size) break;
   }
-  // Local optimisation of the worst elements: pattern search on the smallest scaled Jacobian.
+  // Local optimisation of the worst elements: pattern search on the smallest scaled Jacobian around
+  // the nodes of the quads within `optimise_band` of the worst one (and below optimise_below), so
+  // the work follows the worst elements instead of the whole mesh.
+  static const std::array<Vec3, 8> dirs = [] {
+    std::array<Vec3, 8> d;
+    for (int i = 0; i < 8; ++i) d[i] = Vec3(std::cos(i * 3.14159265358979323846 / 4), std::sin(i * 3.14159265358979323846 / 4), 0);
+    return d;
+  }();
   for (int sweep = 0; sweep < opt_.optimise_sweeps; ++sweep) {
+    double worst = INFINITY;
+    std::vector<double> qsj(quads_.size());
+    for (std::size_t q = 0; q < quads_.size(); ++q) worst = std::min(worst, qsj[q] = quad_sj(mesh_, quads_[q]));
+    const double limit = std::min(opt_.optimise_below, worst + opt_.optimise_band);
     bool improved = false;
     for (int v = 0; v < nn; ++v) {
       if (fixed_[v] || node_quads[v].empty()) continue;
-      double before = local_min(v);
-      if (before >= opt_.optimise_below) continue;
+      double before = INFINITY;
+      for (int q : node_quads[v]) before = std::min(before, qsj[q]);
+      if (before >= limit) continue;
+      before = local_min(v);
       double h = 0;
       for (int b : nbrs[v]) h += norm(mesh_.nodes[b] - mesh_.nodes[v]);
       h /= nbrs[v].size();
       for (double step = 0.2 * h; step > 0.005 * h; step *= 0.5) {
-        bool found = true;
-        while (found) {
-          found = false;
+        for (int moves = 0; moves < 8; ++moves) {
+          bool found = false;
           Vec3 old = mesh_.nodes[v];
-          for (int d = 0; d < 8; ++d) {
-            double a = d * 3.14159265358979323846 / 4;
-            double r = try_move(v, old + Vec3(std::cos(a), std::sin(a), 0) * step, before + 1e-9);
+          for (const Vec3& d : dirs) {
+            double r = try_move(v, old + d * step, before + 1e-9);
             if (r >= 0) {
               before = r;
               found = improved = true;
               break;
             }
           }
+          if (!found) break;
         }
       }
     }

@@ -23,6 +23,9 @@ struct QuadMeshOptions {
   /// around each node whose elements are below `optimise_below`). Default 30.
   int optimise_sweeps = 30;
   double optimise_below = 0.95;
+  /// ... and only around quads within this of the mesh's worst scaled Jacobian (so the work follows
+  /// the worst elements). Default 0.3.
+  double optimise_band = 0.3;
   /// Kernels whose worst quad is below retry_below are meshed again with their next choice of
   /// logical corners (Kernel::alternatives), up to corner_retries times; the better mesh is kept.
   /// Defaults 0.3 and 2.
