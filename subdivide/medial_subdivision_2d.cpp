@@ -1309,6 +1309,18 @@ Subdivision2D Subdivider::run() {
     std::vector<std::vector<std::vector<int>>> alternatives(cycles.size());
     for (std::size_t i = 0; i < cycles.size(); ++i) {
       corners[i] = choose_corners(angles[i], use_lengths(sd, cycles[i]), opt_.max_corner_angle, &alternatives[i]);
+      if (!corners[i].empty()) {
+        // Fewer than three good corners (a cap between a cut and a bulging boundary): a flat
+        // logical corner would give its quad nearly 180 degrees, an O-grid core does better.
+        int good = 0;
+        double flattest = 0;
+        for (double a : angles[i]) good += a < opt_.good_corner_angle;
+        for (int c : corners[i]) flattest = std::max(flattest, angles[i][c]);
+        if (good < 3 && flattest >= opt_.good_corner_angle && insert_core(sd, cycles[i], angles[i])) {
+          changed = true;
+          continue;
+        }
+      }
       if (corners[i].empty()) {
         if (insert_core(sd, cycles[i], angles[i])) {
           changed = true;

@@ -70,6 +70,9 @@ struct MedialSubdivision2DOptions {
   double sharp_corner_angle = 25.0;
   double sharp_ratio = 0.55;
   double sharp_tip = 0.12;
+  /// A region whose logical corners include one at or above this angle (degrees) while fewer than
+  /// three of its nodes are below it gets an O-grid core instead. Default 140.
+  double good_corner_angle = 140.0;
   /// Interior angles (degrees) at or above this are never logical corners. Default 160.
   double max_corner_angle = 160.0;
   /// Rounds of region repair (extra cuts, cores) before giving up. Default 8.
