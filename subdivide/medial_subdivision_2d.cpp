@@ -456,6 +456,25 @@ void Subdivider::collect_cuts() {
       }
     }
 
+    // ... and at joints of the chain where the radius is a local minimum (the minimum of two edges
+    // meeting there, as between two holes made of two arcs each).
+    const double r_chain_end = std::min(mo_.vertices[c.v_begin].radius, mo_.vertices[c.v_end].radius);
+    for (std::size_t k = 1; k < c.edges.size(); ++k) {
+      auto [e, fwd] = c.edges[k];
+      int v = fwd ? mo_.edges[e].v0 : mo_.edges[e].v1;
+      const double r = mo_.vertices[v].radius, eps = 1e-3 * (c.start[k] - c.start[k - 1]);
+      const double eps2 = 1e-3 * toolkit::edge_length(mo_, e);
+      if (!(r < opt_.constriction_dip * r_chain_end)) continue;
+      if (!(radius_at_S(c.start[k] - eps) > r && radius_at_S(c.start[k] + eps2) > r)) continue;
+      Candidate cd;
+      cd.chain = ci;
+      cd.S = c.start[k];
+      cd.priority = kConstriction;
+      cd.r = r;
+      cd.reason = "constriction";
+      cand.push_back(cd);
+    }
+
     // Merge candidates closer than merge_distance radii.
     std::sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) { return a.S < b.S; });
     std::vector<Candidate> kept;

@@ -123,3 +123,50 @@ TEST(MedialSubdivision2D, RandomFacesAreTiledByKernels) {
     }
   }
 }
+
+TEST(MedialSubdivision2D, NeckGetsItsMinimumLengthCut) {
+  // Two sides pinched towards x = 3: the radius along the medial axis is smallest between the two
+  // pinch points, so a cut joins them there (length 1.8, the minimum width).
+  LoopInput loop;
+  loop.points = {{0, 0}, {3, 0.6}, {6, 0}, {6, 3}, {3, 2.4}, {0, 3}};
+  MedialSubdivision2DStats st;
+  auto sd = kernels_of(build_face({loop}, "neck"), &st);
+  check_invariants(sd, "neck");
+  bool found = false;
+  for (const auto& c : sd.curves)
+    if (c.role == CurveRole::Cut) {
+      Vec2 a = c.polyline.front(), b = c.polyline.back();
+      bool joins = (dist(a, {3, 0.6}) < 1e-9 && dist(b, {3, 2.4}) < 1e-9) || (dist(b, {3, 0.6}) < 1e-9 && dist(a, {3, 2.4}) < 1e-9);
+      if (joins) {
+        found = true;
+        EXPECT_NEAR(c.length, 1.8, 1e-9);
+      }
+    }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(sd.kernels.size(), 2u);
+}
+
+TEST(MedialSubdivision2D, ConstrictionBetweenTwoHolesIsCut) {
+  // Holes of radius 1 at (3, 2) and (6, 2): between them the radius is smallest on the line of
+  // the centres, a local minimum inside the medial edge (toolkit constrictions): cut (4, 2)-(5, 2).
+  LoopInput outer, h1, h2;
+  outer.points = {{0, 0}, {9, 0}, {9, 4}, {0, 4}};
+  h1.points = {{2, 2}, {4, 2}};
+  h1.bulges = {1, 1};
+  h2.points = {{5, 2}, {7, 2}};
+  h2.bulges = {1, 1};
+  MedialSubdivision2DStats st;
+  auto sd = kernels_of(build_face({outer, h1, h2}, "two holes"), &st);
+  check_invariants(sd, "two holes");
+  EXPECT_GE(st.constriction_cuts, 1);
+  bool found = false;
+  for (const auto& c : sd.curves)
+    if (c.role == CurveRole::Cut) {
+      Vec2 a = c.polyline.front(), b = c.polyline.back();
+      if ((dist(a, {4, 2}) < 1e-6 && dist(b, {5, 2}) < 1e-6) || (dist(b, {4, 2}) < 1e-6 && dist(a, {5, 2}) < 1e-6)) {
+        found = true;
+        EXPECT_NEAR(c.length, 1.0, 1e-6);
+      }
+    }
+  EXPECT_TRUE(found);
+}
