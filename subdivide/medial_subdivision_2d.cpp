@@ -594,16 +594,17 @@ void Subdivider::collect_cuts() {
   const double sharp = opt_.sharp_corner_angle * kPi / 180.0;
   for (int e = 0; e < static_cast<int>(mo_.edges.size()); ++e) {
     const MedialEdge& me = mo_.edges[e];
-    if (me.primary) continue;
+    // Flaps, and edges running into a cusp (two tangent curves, which may be marked primary).
+    if (std::min(mo_.vertices[me.v0].radius, mo_.vertices[me.v1].radius) > 1e-6 * diag_) continue;
     int corner = -1;
     for (const ObjectRef& d : me.defining)
       if (d.kind == EntityKind::Vertex) corner = F_.vertex_index(d.id);
     // The flap's corner end is where the radius is 0; its other end the vertex it comes from.
     const int vc = mo_.vertices[me.v0].radius < mo_.vertices[me.v1].radius ? me.v0 : me.v1;
     const int vf = vc == me.v0 ? me.v1 : me.v0;
-    if (corner < 0 && mo_.vertices[vc].radius <= 1e-9 * diag_) {
+    if (corner < 0 && mo_.vertices[vc].radius <= 1e-6 * diag_) {  // a cusp: defined by its two curves
       for (int i = 0; i < static_cast<int>(F_.vertices.size()); ++i)
-        if (dist(F_.vertices[i].p, mo_.vertices[vc].point.xy()) <= 1e-9 * diag_) corner = i;
+        if (dist(F_.vertices[i].p, mo_.vertices[vc].point.xy()) <= 1e-6 * diag_) corner = i;
     }
     if (corner < 0 || !(F_.interior_angle(F_.vertices[corner].id) < sharp)) continue;
     const double len = toolkit::edge_length(mo_, e), r_far = mo_.vertices[vf].radius;
