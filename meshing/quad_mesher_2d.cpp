@@ -199,7 +199,7 @@ void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& 
     centre += mesh_.nodes[sides[j][f]].xy();
   }
   centre = centre / ns;
-  centre = 0.5 * centre + 0.5 * k.centre;
+  // (the mean of the split points: the kernel centroid can lie far off in a thin or cusped kernel)
   const int c = add_node(centre, false);
   std::vector<std::vector<int>> line(ns);  // line j from split point of side j to the centre
   for (int j = 0; j < ns; ++j) {
