@@ -5,25 +5,9 @@
 
 namespace medmesh::subdivide {
 
-namespace {
-Vec2 polyline_at(const std::vector<Vec2>& pl, double u) {
-  double total = 0;
-  for (std::size_t i = 1; i < pl.size(); ++i) total += dist(pl[i - 1], pl[i]);
-  double target = std::clamp(u, 0.0, 1.0) * total, acc = 0;
-  for (std::size_t i = 1; i < pl.size(); ++i) {
-    double l = dist(pl[i - 1], pl[i]);
-    if (acc + l >= target || i + 1 == pl.size()) {
-      double f = l > 0 ? std::clamp((target - acc) / l, 0.0, 1.0) : 0.0;
-      return pl[i - 1] + (pl[i] - pl[i - 1]) * f;
-    }
-    acc += l;
-  }
-  return pl.empty() ? Vec2{} : pl.back();
-}
-}  // namespace
 
 Vec2 KernelCurve::point_at(const Face& face, double u) const {
-  if (role == CurveRole::Cut) return polyline_at(polyline, u);
+  if (role == CurveRole::Cut) return polyline_point_at(polyline, u);
   return face.edges[edge_index].point_at(face, t0 + (t1 - t0) * std::clamp(u, 0.0, 1.0));
 }
 
@@ -60,6 +44,15 @@ std::vector<Vec2> Subdivision2D::use_polyline(const CurveUse& u, int min_points)
   pts.back() = nodes[c.node1].p;
   if (u.reversed) std::reverse(pts.begin(), pts.end());
   return pts;
+}
+
+std::vector<Vec2> Subdivision2D::boundary_polygon(const std::vector<CurveUse>& uses) const {
+  std::vector<Vec2> poly;
+  for (const CurveUse& u : uses) {
+    auto p = use_polyline(u);
+    poly.insert(poly.end(), p.begin(), p.end() - 1);
+  }
+  return poly;
 }
 
 double Subdivision2D::total_area() const {

@@ -82,6 +82,8 @@ struct Subdivision2D {
   int use_end(const CurveUse& u) const { return u.reversed ? curves[u.curve].node0 : curves[u.curve].node1; }
   /// The points of a curve use as a polyline with at least `min_points` points (exact ends).
   std::vector<Vec2> use_polyline(const CurveUse& u, int min_points = 2) const;
+  /// A closed chain of curve uses (a kernel's boundary) as one polygon, each shared end once.
+  std::vector<Vec2> boundary_polygon(const std::vector<CurveUse>& uses) const;
   /// Sum of the kernels' areas.
   double total_area() const;
   /// Number of cut curves.

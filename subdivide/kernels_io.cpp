@@ -7,14 +7,6 @@
 namespace medmesh::subdivide {
 
 namespace {
-std::vector<Vec2> kernel_polygon(const Subdivision2D& sd, const Kernel& k) {
-  std::vector<Vec2> poly;
-  for (const CurveUse& u : k.boundary) {
-    auto p = sd.use_polyline(u);
-    poly.insert(poly.end(), p.begin(), p.end() - 1);
-  }
-  return poly;
-}
 nlohmann::json points_json(const std::vector<Vec2>& p) {
   nlohmann::json a = nlohmann::json::array();
   for (Vec2 q : p) a.push_back({q.x, q.y});
@@ -86,7 +78,7 @@ nlohmann::json kernels_to_json(const Subdivision2D& sd) {
       sides.push_back(std::move(so));
     }
     o["sides"] = std::move(sides);
-    o["polygon"] = points_json(kernel_polygon(sd, K));
+    o["polygon"] = points_json(sd.boundary_polygon(K.boundary));
     ks.push_back(std::move(o));
   }
   j["kernels"] = std::move(ks);
@@ -106,7 +98,7 @@ std::string kernels_to_svg(const Subdivision2D& sd, int pixels) {
     << "\">\n<g transform=\"scale(1,-1)\">\n";
   for (std::size_t k = 0; k < sd.kernels.size(); ++k) {
     const Kernel& K = sd.kernels[k];
-    auto poly = kernel_polygon(sd, K);
+    auto poly = sd.boundary_polygon(K.boundary);
     s << "<path fill=\"" << (K.scheme == KernelSchemeHint::Mapped ? "#cfe3f7" : "#f7e3c5")
       << "\" stroke=\"none\" d=\"";
     for (std::size_t i = 0; i < poly.size(); ++i) s << (i ? 'L' : 'M') << poly[i].x << ' ' << poly[i].y << ' ';

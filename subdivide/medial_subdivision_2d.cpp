@@ -1113,14 +1113,6 @@ bool Subdivider::repair_reflex(const Subdivision2D& sd, int node, Vec2 dout, Vec
 }
 
 namespace {
-std::vector<Vec2> cycle_polygon(const Subdivision2D& sd, const std::vector<CurveUse>& cycle) {
-  std::vector<Vec2> poly;
-  for (const CurveUse& u : cycle) {
-    auto p = sd.use_polyline(u);
-    poly.insert(poly.end(), p.begin(), p.end() - 1);
-  }
-  return poly;
-}
 Vec2 polygon_centroid(const std::vector<Vec2>& p) {
   double a = 0;
   Vec2 c;
@@ -1219,7 +1211,7 @@ bool Subdivider::insert_core(const Subdivision2D& sd, const std::vector<CurveUse
   }
   std::sort(splits.begin(), splits.end(), [](const Split& a, const Split& b) { return a.pos < b.pos; });
 
-  auto poly = cycle_polygon(sd, cycle);
+  auto poly = sd.boundary_polygon(cycle);
   Vec2 centre = polygon_centroid(poly);
   auto hits_boundary = [&](Vec2 a, Vec2 b) {
     const double eps = 1e-12 * diag_ * diag_;
@@ -1362,7 +1354,7 @@ Subdivision2D Subdivider::run() {
       k.alternatives = alternatives[i];
       k.scheme = k.corners.size() == 4 ? KernelSchemeHint::Mapped : KernelSchemeHint::Midpoint;
       k.area = areas[i];
-      k.centre = polygon_centroid(cycle_polygon(sd, cycles[i]));
+      k.centre = polygon_centroid(sd.boundary_polygon(cycles[i]));
       const int id = static_cast<int>(sd.kernels.size());
       for (const CurveUse& u : k.boundary) sd.curves[u.curve].kernels[u.reversed ? 1 : 0] = id;
       sd.kernels.push_back(std::move(k));

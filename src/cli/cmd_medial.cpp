@@ -125,19 +125,10 @@ void run_medial(const MedialArgs& a) {
     const auto at = json_text.find(quoted);
     if (at == std::string::npos) throw InternalError("medial: the summary slot is missing from the JSON document");
     json_text.replace(at, quoted.size(), summary.dump());
-    write_file_atomic(a.output, json_text);
   }
-  if (has_svg) {
-    try {
-      write_file_atomic(a.svg, svg_text);
-    } catch (...) {
-      if (has_output) {  // all or nothing
-        std::error_code ec;
-        std::filesystem::remove(a.output, ec);
-      }
-      throw;
-    }
-  }
+  RunOutputs outputs;
+  if (has_output) outputs.write(a.output, json_text);
+  if (has_svg) outputs.write(a.svg, svg_text);
   if (a.summary) std::cout << summary.dump(2) << "\n";
   // The process ends next: leave the medial object (and the face it holds) to the system with the
   // rest of the memory instead of freeing their million blocks one by one (0.1 s at 100k

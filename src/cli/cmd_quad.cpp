@@ -111,19 +111,9 @@ void run_quad(const QuadArgs& a) {
   meshing::MeshWriteOptions wo;
   wo.msh_version = a.msh_version;
   std::string svg_text = has_svg ? meshing::mesh_to_svg(mesh) : std::string();
-  meshing::write_mesh(a.output, mesh, wo);
-  std::vector<std::string> written{a.output};
-  auto write_or_undo = [&](const std::string& path, const std::string& text) {
-    try {
-      write_file_atomic(path, text);
-      written.push_back(path);
-    } catch (...) {
-      std::error_code ec;
-      for (const auto& w : written) std::filesystem::remove(w, ec);
-      throw;
-    }
-  };
-  if (has_svg) write_or_undo(a.svg, svg_text);
+  RunOutputs outputs;
+  outputs.write_with(a.output, [&] { meshing::write_mesh(a.output, mesh, wo); });
+  if (has_svg) outputs.write(a.svg, svg_text);
   const double t_write = seconds_since(t);
 
   if (has_report) {
@@ -152,7 +142,7 @@ void run_quad(const QuadArgs& a) {
                     {"quality", t_quality},
                     {"write", t_write},
                     {"total", seconds_since(start)}};
-    write_or_undo(a.report, r.dump(2));
+    outputs.write(a.report, r.dump(2));
   }
   if (!a.quiet) {
     std::ostringstream m;

@@ -45,16 +45,9 @@ void run_subdivide(const SubdivideArgs& a) {
                {"end", st.end_cuts},           {"turning", st.turning_cuts}, {"repair", st.repair_cuts},
                {"cores", st.cores}};
   std::string svg_text = has_svg ? subdivide::kernels_to_svg(sd) : std::string();
-  write_file_atomic(a.output, j.dump(1));
-  if (has_svg) {
-    try {
-      write_file_atomic(a.svg, svg_text);
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove(a.output, ec);
-      throw;
-    }
-  }
+  RunOutputs outputs;
+  outputs.write(a.output, j.dump(1));
+  if (has_svg) outputs.write(a.svg, svg_text);
   if (!a.quiet)
     print_progress(std::to_string(sd.kernels.size()) + " kernels, " + std::to_string(sd.num_cuts()) +
                    " cuts; wrote " + a.output + (has_svg ? " and " + a.svg : std::string()));

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geometry/face.hpp"
 
@@ -28,6 +29,19 @@ void register_quad(CLI::App& app);
 void print_warning(const std::string& message);
 /// Prints "medmesh: <message>" on stderr (one line): progress of a long step.
 void print_progress(const std::string& message);
+/// The output files of one run, all or nothing: each is written atomically, and if one fails the
+/// ones this run wrote before it are removed, so a failed run leaves no file.
+class RunOutputs {
+ public:
+  /// Writes `text` to `path`. \throw what write_file_atomic throws (after the undo).
+  void write(const std::string& path, const std::string& text);
+  /// Runs `writer`, which writes `path` itself (atomically), under the same rule.
+  void write_with(const std::string& path, const std::function<void()>& writer);
+
+ private:
+  std::vector<std::string> written_;
+};
+
 /// The folder of an output path must exist before anything is computed or written.
 /// \throw InputError naming the path otherwise.
 void check_output_folder(const std::string& path);

@@ -21,6 +21,7 @@
 
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
+#include "io/atomic_file.hpp"
 #include "io/cad_face.hpp"
 #include "io/face_json.hpp"
 #include "meshing/mesh.hpp"
@@ -47,6 +48,22 @@ void print_line(const std::string& prefix, const std::string& message) {
 void print_warning(const std::string& message) { print_line("warning: ", message); }
 
 void print_progress(const std::string& message) { print_line("", message); }
+
+void RunOutputs::write(const std::string& path, const std::string& text) {
+  write_with(path, [&] { write_file_atomic(path, text); });
+}
+
+void RunOutputs::write_with(const std::string& path, const std::function<void()>& writer) {
+  try {
+    writer();
+    written_.push_back(path);
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& w : written_) std::filesystem::remove(w, ec);
+    written_.clear();
+    throw;
+  }
+}
 
 void check_output_folder(const std::string& path) {
   namespace fs = std::filesystem;

@@ -61,20 +61,27 @@ Vec2 ObjectEdge::point_at(const Face& face, double t) const {
     }
     case CurveKind::Arc:
       return on_circle(center, radius, angle0 + t * sweep);
-    case CurveKind::Polyline: {
-      double total = length(face), target = t * total, acc = 0;
-      for (std::size_t i = 1; i < polyline.size(); ++i) {
-        double l = dist(polyline[i - 1], polyline[i]);
-        if (acc + l >= target || i + 1 == polyline.size()) {
-          double f = l > 0 ? std::clamp((target - acc) / l, 0.0, 1.0) : 0.0;
-          return polyline[i - 1] + (polyline[i] - polyline[i - 1]) * f;
-        }
-        acc += l;
-      }
-      return polyline.empty() ? face.vertices[v0].p : polyline.back();
-    }
+    case CurveKind::Polyline:
+      return polyline.empty() ? face.vertices[v0].p : polyline_point_at(polyline, t);
   }
   return {};
+}
+
+Vec2 polyline_point_at(const std::vector<Vec2>& pl, double u) {
+  if (pl.empty()) return {};
+  double total = 0;
+  for (std::size_t i = 1; i < pl.size(); ++i) total += dist(pl[i - 1], pl[i]);
+  const double target = std::clamp(u, 0.0, 1.0) * total;
+  double acc = 0;
+  for (std::size_t i = 1; i < pl.size(); ++i) {
+    double l = dist(pl[i - 1], pl[i]);
+    if (acc + l >= target || i + 1 == pl.size()) {
+      double f = l > 0 ? std::clamp((target - acc) / l, 0.0, 1.0) : 0.0;
+      return pl[i - 1] + (pl[i] - pl[i - 1]) * f;
+    }
+    acc += l;
+  }
+  return pl.back();
 }
 
 Vec2 ObjectEdge::tangent_at(const Face& face, double t) const {

@@ -114,6 +114,9 @@ struct Face {
   Box2 compute_bbox() const;
 };
 
+/// The point at fraction u in [0, 1] (clamped) of the length of a polyline, linear on its segments.
+Vec2 polyline_point_at(const std::vector<Vec2>& polyline, double u);
+
 /// Shared, immutable face: the medial object keeps one to answer geometric queries.
 using FacePtr = std::shared_ptr<const Face>;
 
