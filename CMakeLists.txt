@@ -27,6 +27,7 @@ add_library(medmesh_core
   src/geometry/face.cpp
   src/geometry/face_builder.cpp
   src/geometry/face_validation.cpp
+  src/geometry/solid.cpp
   src/io/face_json.cpp
   src/io/cad_face.cpp
   src/io/atomic_file.cpp

@@ -15,6 +15,7 @@
 #include "core/entity.hpp"
 #include "core/vec.hpp"
 #include "geometry/face.hpp"
+#include "geometry/solid.hpp"
 
 namespace medmesh {
 
@@ -75,6 +76,7 @@ class MedialObject {
   std::vector<MedialEdge> edges;
   std::vector<MedialFace> faces;
   FacePtr face;             ///< the 2D object it was computed from (dimension 2)
+  SolidPtr solid;           ///< the 3D object it was computed from (dimension 3)
   double tolerance = 0;     ///< geometric accuracy of stored points (absolute)
 
   /// Rebuild the object-to-medial index (call after filling or editing entities).

@@ -1,0 +1,30 @@
+// Reading solids: STEP, BREP and IGES through the Gmsh SDK's OpenCASCADE kernel (in the CAD
+// module, io/cad_face_gmsh.cpp), and STL (binary and ASCII) split into object faces by a feature
+// angle. Issue 4, items 1-2.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "geometry/solid.hpp"
+
+namespace medmesh {
+
+struct SolidReadOptions {
+  /// STL only: two triangles sharing an edge belong to the same object face when their normals
+  /// differ by less than this angle, in degrees. Default 30.
+  double feature_angle = 30;
+  /// Target edge length of the boundary triangulation (CAD files), relative to the bounding-box
+  /// diagonal. Default 0.02; Gmsh also refines it by curvature.
+  double mesh_size = 0.02;
+};
+
+/// True for the extensions read_solids reads (.step .stp .brep .brp .igs .iges .stl, any case).
+bool is_solid_file(const std::string& path);
+
+/// Every solid of the file, one by one, in volume-tag order.
+/// \throw InputError (one line naming the file and the problem) for a missing, empty, unreadable
+///        or garbage file, a file with surfaces but no solid, an open or non-manifold STL, or a
+///        solid whose volume is not positive.
+std::vector<Solid> read_solids(const std::string& path, const SolidReadOptions& options = {});
+
+}  // namespace medmesh

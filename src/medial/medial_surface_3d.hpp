@@ -1,0 +1,40 @@
+// The medial surface of a solid (issue 4, item 3), following the domain-Delaunay approach of
+// Sheehy, Armstrong & Robinson, "Shape description by medial surface construction" (IEEE TVCG 1996):
+// the Voronoi diagram of boundary samples tagged by object face, whose inner Voronoi vertices are
+// grouped by their defining faces into medial faces, edges and vertices, then refined onto the
+// exact bisectors with closest-point queries.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "geometry/solid.hpp"
+#include "medial/medial_object.hpp"
+
+namespace medmesh {
+
+struct MedialSurfaceOptions {
+  /// Largest spacing of medial edge samples and edge length of medial face triangles, absolute.
+  /// 0 = 1% of the solid's bounding-box diagonal (the default).
+  double sample_step = 0;
+  /// Number of threads (0 = all cores).
+  int threads = 0;
+  /// Called with a stage name and a fraction in [0, 1] on long runs (may be empty).
+  std::function<void(const std::string& stage, double fraction)> progress;
+};
+
+/// Figures of a run, for reports and the benchmark.
+struct MedialSurfaceStats {
+  long boundary_samples = 0;
+  double seconds_sampling = 0, seconds_delaunay = 0, seconds_grouping = 0, seconds_refinement = 0;
+  double seconds_total = 0;
+};
+
+/// The medial object (dimension 3) of `solid`: medial faces with triangulations and radii,
+/// medial edges as polylines with radii, medial vertices with touching points; flaps to convex
+/// edges marked primary = false. The result keeps `solid` for the toolkit.
+/// \pre solid was produced by read_solids (closed, outward-oriented boundary, volume > 0).
+/// \throw InternalError if the construction breaks down.
+MedialObject compute_medial_surface(SolidPtr solid, const MedialSurfaceOptions& options = {},
+                                    MedialSurfaceStats* stats = nullptr);
+
+}  // namespace medmesh
