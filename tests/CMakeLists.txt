@@ -5,12 +5,13 @@ include(GoogleTest)
 
 file(GLOB MEDMESH_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/test_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/geometry/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/io/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/medial/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/subdivide/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/meshing/test_*.cpp)
-add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp)
+add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp support/analytic_solids.cpp)
 target_include_directories(medmesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Gmsh directly: the CAD tests build their inputs with the Gmsh API (read_cad_face itself loads
 # the medmesh_cad module).
