@@ -53,6 +53,7 @@ class QuadBuilder {
 
   double curve_target(const KernelCurve& c) const;
   void make_curve_nodes(const std::vector<int>& intervals);
+  bool is_tip(int node) const;
   std::vector<int> use_nodes(const CurveUse& u) const;
   std::vector<int> side_nodes(const Kernel& k, int side) const;
   int add_node(Vec2 p, bool fixed) {
@@ -102,6 +103,31 @@ double QuadBuilder::curve_target(const KernelCurve& c) const {
   return std::max(t, 1e-6);
 }
 
+bool QuadBuilder::is_tip(int node) const {
+  const int ov = sd_.nodes[node].object_vertex;
+  return ov >= 0 && F_.interior_angle(ov) < opt_.tip_angle * M_PI / 180.0;
+}
+
+std::vector<double> graded_parameters(int n, bool from0, bool from1) {
+  // Interval i (counted from the graded end, or from both ends towards the middle) is
+  // min(h q^i, hmax) with q = 1.5 and hmax = 1.5 / n; h by bisection so that they sum to 1.
+  constexpr double q = 1.5;
+  const double hmax = 1.5 / n;
+  auto dist_from_end = [&](int i) { return from0 && from1 ? std::min(i, n - 1 - i) : (from0 ? i : n - 1 - i); };
+  auto total = [&](double h) {
+    double sum = 0;
+    for (int i = 0; i < n; ++i) sum += std::min(h * std::pow(q, dist_from_end(i)), hmax);
+    return sum;
+  };
+  double lo = 0, hi = hmax;
+  for (int it = 0; it < 80; ++it) (total(0.5 * (lo + hi)) < 1 ? lo : hi) = 0.5 * (lo + hi);
+  const double h = 0.5 * (lo + hi);
+  std::vector<double> t(n + 1, 0.0);
+  for (int i = 0; i < n; ++i) t[i + 1] = t[i] + std::min(h * std::pow(q, dist_from_end(i)), hmax);
+  for (double& x : t) x /= t[n];
+  return t;
+}
+
 void QuadBuilder::make_curve_nodes(const std::vector<int>& intervals) {
   graph_node_.assign(sd_.nodes.size(), -1);
   for (std::size_t i = 0; i < sd_.nodes.size(); ++i) {
@@ -114,8 +140,14 @@ void QuadBuilder::make_curve_nodes(const std::vector<int>& intervals) {
     const int n = intervals[c];
     auto& ids = curve_nodes_[c];
     ids.push_back(graph_node_[cu.node0]);
-    // Uniform in arc length: exact on lines and arcs (t is proportional to length there).
-    for (int i = 1; i < n; ++i) ids.push_back(add_node(cu.point_at(F_, double(i) / n), cu.role == CurveRole::Boundary));
+    // Uniform in arc length (exact on lines and arcs, where t is proportional to length), except
+    // on a boundary curve running into a tip (QuadMeshOptions::tip_angle): there the spacing
+    // grows geometrically from the tip, since where two tangent curves meet the width falls
+    // faster than the distance and only intervals shrinking with that distance give valid quads.
+    const bool tip0 = cu.role == CurveRole::Boundary && is_tip(cu.node0), tip1 = cu.role == CurveRole::Boundary && is_tip(cu.node1);
+    std::vector<double> t = (tip0 || tip1) && n > 1 ? graded_parameters(n, tip0, tip1) : std::vector<double>{};
+    for (int i = 1; i < n; ++i)
+      ids.push_back(add_node(cu.point_at(F_, t.empty() ? double(i) / n : t[i]), cu.role == CurveRole::Boundary));
     ids.push_back(graph_node_[cu.node1]);
     if (cu.role == CurveRole::Boundary) {
       for (int i = 0; i < n; ++i) {
@@ -183,41 +215,101 @@ void QuadBuilder::tfi(const std::array<std::vector<int>, 4>& S, int kernel) {
 }
 
 void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& kj) {
-  // Tam & Armstrong's midpoint subdivision: side j is split after k_{j-1} intervals; straight
-  // lines of k_j intervals join the split points to a centre; each corner's quad region is
-  // then mapped by TFI.
+  // Tam & Armstrong's midpoint subdivision: side j is split after k_{j-1} intervals; lines of
+  // k_j intervals join the split points to a centre; each corner's quad region is then mapped by
+  // TFI. Two placements of the centre and the lines are tried and the better kept:
+  //  - straight lines to the mean of the split points;
+  //  - "midlines": line j follows the mean of the two sides it runs beside (side j+1 from its
+  //    first corner and side j-1 back from corner j), with the end mismatches blended in, and the
+  //    centre is where the longest lines lead. This follows a long curved tip (a cusp or a sharp
+  //    corner cut off by a short side), where a straight line can leave the kernel.
   const int ns = k.num_sides();
   std::vector<std::vector<int>> sides(ns);
   std::vector<int> split(ns);
-  Vec2 centre{0, 0};
   for (int j = 0; j < ns; ++j) {
     sides[j] = side_nodes(k, j);
     int f = kj[(j + ns - 1) % ns];
     if (f < 1 || f >= static_cast<int>(sides[j].size()) - 1)
       throw InternalError("quad mesher: kernel " + std::to_string(kernel) + ": bad midpoint split");
     split[j] = f;
-    centre += mesh_.nodes[sides[j][f]].xy();
   }
-  centre = centre / ns;
-  // (the mean of the split points: the kernel centroid can lie far off in a thin or cusped kernel)
-  const int c = add_node(centre, false);
-  std::vector<std::vector<int>> line(ns);  // line j from split point of side j to the centre
-  for (int j = 0; j < ns; ++j) {
-    int s = sides[j][split[j]];
-    Vec2 a = mesh_.nodes[s].xy();
-    line[j].push_back(s);
-    for (int i = 1; i < kj[j]; ++i) line[j].push_back(add_node(a + (centre - a) * (double(i) / kj[j]), false));
-    line[j].push_back(c);
+  auto P = [&](int id) { return mesh_.nodes[id].xy(); };
+  auto S = [&](int j) { return P(sides[j][split[j]]); };
+  const std::size_t nodes0 = mesh_.nodes.size(), quads0 = quads_.size();
+
+  // variant 0: straight lines to the mean of the split points; 1: midlines to where the longest
+  // lines lead; 2: midlines to the corners' parallelogram completions S_j + S_{j-1} - corner_j,
+  // weighted by 1 / (intervals of the corner quad): a 1 x 1 quad at a cusp then fixes the centre.
+  auto build = [&](int variant) {
+    const bool midlines = variant > 0;
+    Vec2 centre{0, 0};
+    if (variant == 0) {
+      for (int j = 0; j < ns; ++j) centre += S(j);
+      centre = centre / ns;
+    } else if (variant == 1) {
+      double wsum = 0;
+      for (int j = 0; j < ns; ++j) {
+        double w = kj[j];
+        centre += w * 0.5 * (S((j + 1) % ns) + S((j + ns - 1) % ns));
+        wsum += w;
+      }
+      centre = centre / wsum;
+    } else {
+      double wsum = 0;
+      for (int j = 0; j < ns; ++j) {
+        const int jp = (j + ns - 1) % ns;
+        double w = 1.0 / (double(kj[jp]) * kj[j]);
+        centre += w * (S(j) + S(jp) - P(sides[j][0]));
+        wsum += w;
+      }
+      centre = centre / wsum;
+    }
+    const int c = add_node(centre, false);
+    std::vector<std::vector<int>> line(ns);  // line j from split point of side j to the centre
+    for (int j = 0; j < ns; ++j) {
+      const int jn = (j + 1) % ns, jp = (j + ns - 1) % ns;
+      const int s0 = sides[j][split[j]];
+      const Vec2 a = P(s0);
+      // Sides beside line j: side j+1 from corner j+1 and side j-1 back from corner j.
+      const auto& A = sides[jn];
+      const auto& B = sides[jp];
+      const int nb = static_cast<int>(B.size()) - 1;
+      const Vec2 e0 = a - 0.5 * (P(A[0]) + P(B[nb])), e1 = centre - 0.5 * (P(A[kj[j]]) + P(B[nb - kj[j]]));
+      line[j].push_back(s0);
+      for (int i = 1; i < kj[j]; ++i) {
+        double t = double(i) / kj[j];
+        Vec2 p = midlines ? 0.5 * (P(A[i]) + P(B[nb - i])) + (1 - t) * e0 + t * e1 : a + (centre - a) * t;
+        line[j].push_back(add_node(p, false));
+      }
+      line[j].push_back(c);
+    }
+    for (int j = 0; j < ns; ++j) {
+      int jp = (j + ns - 1) % ns;
+      std::array<std::vector<int>, 4> q;
+      q[0].assign(sides[j].begin(), sides[j].begin() + split[j] + 1);            // corner j -> split j
+      q[1] = line[j];                                                             // split j -> centre
+      q[2].assign(line[jp].rbegin(), line[jp].rend());                            // centre -> split j-1
+      q[3].assign(sides[jp].begin() + split[jp], sides[jp].end());                // split j-1 -> corner j
+      tfi(q, kernel);
+    }
+    double mn = INFINITY;
+    for (std::size_t q = quads0; q < quads_.size(); ++q) mn = std::min(mn, quad_sj(mesh_, quads_[q]));
+    return mn;
+  };
+  auto rollback = [&] {
+    mesh_.nodes.resize(nodes0);
+    fixed_.resize(nodes0);
+    quads_.resize(quads0);
+    quad_kernel_.resize(quads0);
+  };
+  double best = -INFINITY;
+  int best_variant = 0;
+  for (int v = 0; v < 3; ++v) {
+    double q = build(v);
+    rollback();
+    if (q > best + 1e-12) { best = q; best_variant = v; }
   }
-  for (int j = 0; j < ns; ++j) {
-    int jp = (j + ns - 1) % ns;
-    std::array<std::vector<int>, 4> q;
-    q[0].assign(sides[j].begin(), sides[j].begin() + split[j] + 1);            // corner j -> split j
-    q[1] = line[j];                                                             // split j -> centre
-    q[2].assign(line[jp].rbegin(), line[jp].rend());                            // centre -> split j-1
-    q[3].assign(sides[jp].begin() + split[jp], sides[jp].end());                // split j-1 -> corner j
-    tfi(q, kernel);
-  }
+  build(best_variant);
 }
 
 void QuadBuilder::smooth(QuadMeshStats& st) {
@@ -336,6 +428,22 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       prob.target[i] = std::max(prob.target[i], static_cast<double>(n));
     }
   }
+  // Tips (see QuadMeshOptions::tip_angle): the side opposite a sharp corner fixed to 2.
+  std::vector<int> tip_fixed(sd_.curves.size(), -1);
+  bool tips = false;
+  for (const Kernel& k : kernels_) {
+    if (k.num_sides() != 3) continue;
+    for (int j = 0; j < 3; ++j) {
+      const int node = sd_.use_start(k.boundary[k.corners[j]]);
+      const int ov = sd_.nodes[node].object_vertex;
+      if (ov < 0 || !(F_.interior_angle(ov) < opt_.tip_angle * M_PI / 180.0)) continue;
+      auto opposite = k.side((j + 1) % 3);
+      if (opposite.size() != 1) continue;
+      tip_fixed[opposite[0].curve] = 2;
+      tips = true;
+    }
+  }
+  if (tips) prob.fixed = tip_fixed;
   IntervalSolution sol;
   for (int attempt = 0;; ++attempt) {
     prob.kernels.clear();
@@ -355,6 +463,10 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       sol = assign_intervals(prob, io);
       break;
     } catch (const IntervalInfeasible& e) {
+      if (!prob.fixed.empty()) {  // the tips cannot all have 2 intervals: free them first
+        prob.fixed.clear();
+        continue;
+      }
       // The kernels named, then those linked to them through shared curves, nearest first.
       bool relaxed = false;
       std::vector<char> seen(kernels_.size(), 0);

@@ -34,6 +34,10 @@ struct QuadMeshOptions {
   /// Largest fraction of the face's area that the chords of its arcs may cut off or add, in all
   /// (arcs get at least the intervals this needs). Default 0.004.
   double arc_area_budget = 0.004;
+  /// A 3-sided kernel with a corner sharper than this (degrees; cusps are 0) gets 2 intervals on
+  /// the side opposite the corner when that side is one curve: its midpoint subdivision then
+  /// puts a single quad at the tip, the only valid one where two tangent curves meet. Default 10.
+  double tip_angle = 10.0;
 };
 
 struct QuadMeshStats {

@@ -94,6 +94,8 @@ class Subdivider {
   End attach(Vec2 p, double snap = 0) const;
   void collect_cuts();
   void add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point = nullptr);
+  /// Cuts across medial edge e at radii sharp_ratio^k r_far from its end vf, towards a tip.
+  void add_sharp_cuts(int e, int vf, double len, double r_far, double r_near);
   bool meets_boundary_well(const End& e, Vec2 toward) const;
   bool add_chain_cut(int chain, double S, const std::string& reason);
   void avoid_crossings();
@@ -595,22 +597,41 @@ void Subdivider::collect_cuts() {
   for (int e = 0; e < static_cast<int>(mo_.edges.size()); ++e) {
     const MedialEdge& me = mo_.edges[e];
     // Flaps, and edges running into a cusp (two tangent curves, which may be marked primary).
-    if (std::min(mo_.vertices[me.v0].radius, mo_.vertices[me.v1].radius) > 1e-6 * diag_) continue;
+    const int vc = mo_.vertices[me.v0].radius < mo_.vertices[me.v1].radius ? me.v0 : me.v1;
+    const int vf = vc == me.v0 ? me.v1 : me.v0;
+    const double len = toolkit::edge_length(mo_, e), r_far = mo_.vertices[vf].radius,
+                 r_near = mo_.vertices[vc].radius;
+    if (!(r_far > 0) || !(len > 0)) continue;
+    if (r_near > 1e-6 * diag_) {
+      // A blunt tip: a wedge narrower than the sharp angle that ends in a short edge (only flaps
+      // beyond it), as two arcs or lines meeting at a small end face. Same cuts as a sharp corner.
+      bool only_flaps = true;
+      for (int oe : mo_.vertices[vc].edges)
+        if (oe != e && mo_.edges[oe].primary) only_flaps = false;
+      if (!only_flaps || !(r_near < opt_.sharp_tip * r_far) ||
+          !((r_far - r_near) / len < std::sin(0.5 * sharp)))
+        continue;
+      add_sharp_cuts(e, vf, len, r_far, r_near);
+      continue;
+    }
     int corner = -1;
     for (const ObjectRef& d : me.defining)
       if (d.kind == EntityKind::Vertex) corner = F_.vertex_index(d.id);
     // The flap's corner end is where the radius is 0; its other end the vertex it comes from.
-    const int vc = mo_.vertices[me.v0].radius < mo_.vertices[me.v1].radius ? me.v0 : me.v1;
-    const int vf = vc == me.v0 ? me.v1 : me.v0;
     if (corner < 0 && mo_.vertices[vc].radius <= 1e-6 * diag_) {  // a cusp: defined by its two curves
       for (int i = 0; i < static_cast<int>(F_.vertices.size()); ++i)
         if (dist(F_.vertices[i].p, mo_.vertices[vc].point.xy()) <= 1e-6 * diag_) corner = i;
     }
     if (corner < 0 || !(F_.interior_angle(F_.vertices[corner].id) < sharp)) continue;
-    const double len = toolkit::edge_length(mo_, e), r_far = mo_.vertices[vf].radius;
-    if (!(r_far > 0) || !(len > 0)) continue;
+    add_sharp_cuts(e, vf, len, r_far, 0.0);
+  }
+}
+
+void Subdivider::add_sharp_cuts(int e, int vf, double len, double r_far, double r_near) {
+  const MedialEdge& me = mo_.edges[e];
+  {
     auto s_from_far = [&](double s) { return vf == me.v0 ? s : len - s; };
-    for (double f = opt_.sharp_ratio; f >= opt_.sharp_tip; f *= opt_.sharp_ratio) {
+    for (double f = opt_.sharp_ratio; f >= opt_.sharp_tip && f * r_far > 1.5 * r_near; f *= opt_.sharp_ratio) {
       // Where the radius is f * r_far: bisection on the flap (the radius falls towards the corner).
       double lo = 0, hi = len;
       for (int it = 0; it < 60; ++it) {

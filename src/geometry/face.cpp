@@ -429,6 +429,14 @@ double Face::interior_angle(int vertex_id) const {
   if (!in || !out) throw InvalidArgument("object vertex " + std::to_string(vertex_id) + " is not on a loop");
   Vec2 ti = in->tangent_at(*this, 1.0), to = out->tangent_at(*this, 0.0);
   double turn = std::atan2(cross(ti, to), dot(ti, to));
+  if (kPi - std::fabs(turn) < 1e-6) {
+    // A cusp (tangent curves running back): the sign of the tiny cross product says nothing.
+    // The interior wedge is 0 wide if the in-edge lies on the interior (left) side of the out-edge.
+    double d = 1e-3;
+    Vec2 pin = in->point_at(*this, 1.0 - d), pout = out->point_at(*this, d);
+    double side = dot(pin - pout, perp(to));
+    return side > 0 ? 0.0 : 2 * kPi;
+  }
   return kPi - turn;
 }
 
