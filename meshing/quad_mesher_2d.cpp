@@ -2,6 +2,7 @@
 #include "meshing/quad_mesher_2d.hpp"
 
 #include <algorithm>
+#include <map>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -108,22 +109,31 @@ bool QuadBuilder::is_tip(int node) const {
   return ov >= 0 && F_.interior_angle(ov) < opt_.tip_angle * M_PI / 180.0;
 }
 
-std::vector<double> graded_parameters(int n, bool from0, bool from1) {
-  // Interval i (counted from the graded end, or from both ends towards the middle) is
-  // min(h q^i, hmax) with q = 1.5 and hmax = 1.5 / n; h by bisection so that they sum to 1.
-  constexpr double q = 1.5;
-  const double hmax = 1.5 / n;
-  auto dist_from_end = [&](int i) { return from0 && from1 ? std::min(i, n - 1 - i) : (from0 ? i : n - 1 - i); };
-  auto total = [&](double h) {
-    double sum = 0;
-    for (int i = 0; i < n; ++i) sum += std::min(h * std::pow(q, dist_from_end(i)), hmax);
-    return sum;
-  };
-  double lo = 0, hi = hmax;
-  for (int it = 0; it < 80; ++it) (total(0.5 * (lo + hi)) < 1 ? lo : hi) = 0.5 * (lo + hi);
-  const double h = 0.5 * (lo + hi);
+// Grading towards a tip: interval i from the tip is min(h1 q^i, cap), q = 1.5.
+constexpr double kTipGrowth = 1.5;
+double graded_sum(int n, double h1, double cap) {
+  double sum = 0, h = h1;
+  for (int i = 0; i < n; ++i, h *= kTipGrowth) sum += std::min(h, cap);
+  return sum;
+}
+/// First interval of a curve of length L and n intervals graded from one end, the rest capped
+/// at 1.5 L / n.
+double tip_first_interval(int n, double L) {
+  const double cap = 1.5 * L / n;
+  double lo = 0, hi = cap;
+  for (int it = 0; it < 80; ++it) (graded_sum(n, 0.5 * (lo + hi), cap) < L ? lo : hi) = 0.5 * (lo + hi);
+  return 0.5 * (lo + hi);
+}
+/// Parameters (0..1 by length) of n intervals graded from the start with first interval h1
+/// (shared by every curve at the tip, so that nodes across the tip pair up), the cap adjusted.
+std::vector<double> tip_parameters(int n, double L, double h1) {
+  if (graded_sum(n, h1, L) < L) h1 = tip_first_interval(n, L);  // too fine for this curve alone
+  double lo = 0, hi = L;
+  for (int it = 0; it < 80; ++it) (graded_sum(n, h1, 0.5 * (lo + hi)) < L ? lo : hi) = 0.5 * (lo + hi);
+  const double cap = 0.5 * (lo + hi);
   std::vector<double> t(n + 1, 0.0);
-  for (int i = 0; i < n; ++i) t[i + 1] = t[i] + std::min(h * std::pow(q, dist_from_end(i)), hmax);
+  double h = h1;
+  for (int i = 0; i < n; ++i, h *= kTipGrowth) t[i + 1] = t[i] + std::min(h, cap);
   for (double& x : t) x /= t[n];
   return t;
 }
@@ -135,6 +145,19 @@ void QuadBuilder::make_curve_nodes(const std::vector<int>& intervals) {
     graph_node_[i] = add_node(sd_.nodes[i].p, on_boundary);
   }
   curve_nodes_.assign(sd_.curves.size(), {});
+  // Boundary curves with one end at a tip, and per tip node the first interval its curves share.
+  std::vector<int> tip_end(sd_.curves.size(), -1);
+  std::map<int, double> tip_h1;
+  for (std::size_t c = 0; c < sd_.curves.size(); ++c) {
+    const KernelCurve& cu = sd_.curves[c];
+    if (cu.role != CurveRole::Boundary || intervals[c] < 2) continue;
+    const bool t0 = is_tip(cu.node0), t1 = is_tip(cu.node1);
+    if (t0 == t1) continue;
+    tip_end[c] = t0 ? cu.node0 : cu.node1;
+    const double h1 = tip_first_interval(intervals[c], cu.length);
+    auto [it, fresh] = tip_h1.emplace(tip_end[c], h1);
+    if (!fresh) it->second = std::min(it->second, h1);
+  }
   for (std::size_t c = 0; c < sd_.curves.size(); ++c) {
     const KernelCurve& cu = sd_.curves[c];
     const int n = intervals[c];
@@ -144,8 +167,15 @@ void QuadBuilder::make_curve_nodes(const std::vector<int>& intervals) {
     // on a boundary curve running into a tip (QuadMeshOptions::tip_angle): there the spacing
     // grows geometrically from the tip, since where two tangent curves meet the width falls
     // faster than the distance and only intervals shrinking with that distance give valid quads.
-    const bool tip0 = cu.role == CurveRole::Boundary && is_tip(cu.node0), tip1 = cu.role == CurveRole::Boundary && is_tip(cu.node1);
-    std::vector<double> t = (tip0 || tip1) && n > 1 ? graded_parameters(n, tip0, tip1) : std::vector<double>{};
+    std::vector<double> t;
+    if (n > 1 && tip_end[c] >= 0) {
+      t = tip_parameters(n, cu.length, tip_h1[tip_end[c]]);
+      if (tip_end[c] == cu.node1) {  // graded from the end: mirror
+        std::vector<double> m(t.size());
+        for (std::size_t i = 0; i < t.size(); ++i) m[i] = 1.0 - t[t.size() - 1 - i];
+        t = m;
+      }
+    }
     for (int i = 1; i < n; ++i)
       ids.push_back(add_node(cu.point_at(F_, t.empty() ? double(i) / n : t[i]), cu.role == CurveRole::Boundary));
     ids.push_back(graph_node_[cu.node1]);
@@ -214,6 +244,9 @@ void QuadBuilder::tfi(const std::array<std::vector<int>, 4>& S, int kernel) {
     }
 }
 
+// Fractions tried by the "leading line" placement of the midpoint centre (variants 3 and up).
+constexpr double kLeadBack[] = {0.03, 0.1, 0.2, 0.33};
+
 void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& kj) {
   // Tam & Armstrong's midpoint subdivision: side j is split after k_{j-1} intervals; lines of
   // k_j intervals join the split points to a centre; each corner's quad region is then mapped by
@@ -236,6 +269,7 @@ void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& 
   auto P = [&](int id) { return mesh_.nodes[id].xy(); };
   auto S = [&](int j) { return P(sides[j][split[j]]); };
   const std::size_t nodes0 = mesh_.nodes.size(), quads0 = quads_.size();
+  const int lead = static_cast<int>(std::max_element(kj.begin(), kj.end()) - kj.begin());
 
   // variant 0: straight lines to the mean of the split points; 1: midlines to where the longest
   // lines lead; 2: midlines to the corners' parallelogram completions S_j + S_{j-1} - corner_j,
@@ -254,7 +288,7 @@ void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& 
         wsum += w;
       }
       centre = centre / wsum;
-    } else {
+    } else if (variant == 2) {
       double wsum = 0;
       for (int j = 0; j < ns; ++j) {
         const int jp = (j + ns - 1) % ns;
@@ -263,6 +297,16 @@ void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& 
         wsum += w;
       }
       centre = centre / wsum;
+    } else {
+      // The longest line leads: the centre just beyond the end of its midline, a fraction of the
+      // way back to the midline's last node (so the corner quad before it is convex; at a cusp
+      // only a small fraction keeps that quad's angles below 180 degrees).
+      const int j = lead;
+      const auto& A = sides[(j + 1) % ns];
+      const auto& B = sides[(j + ns - 1) % ns];
+      const int nb = static_cast<int>(B.size()) - 1, k = kj[j];
+      const Vec2 end = 0.5 * (P(A[k]) + P(B[nb - k])), prev = 0.5 * (P(A[k - 1]) + P(B[nb - k + 1]));
+      centre = end + (prev - end) * kLeadBack[variant - 3];
     }
     const int c = add_node(centre, false);
     std::vector<std::vector<int>> line(ns);  // line j from split point of side j to the centre
@@ -278,7 +322,9 @@ void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& 
       line[j].push_back(s0);
       for (int i = 1; i < kj[j]; ++i) {
         double t = double(i) / kj[j];
-        Vec2 p = midlines ? 0.5 * (P(A[i]) + P(B[nb - i])) + (1 - t) * e0 + t * e1 : a + (centre - a) * t;
+        // (the leading line of variant 3 ends exactly at its midline: no blend towards the centre)
+        const double te = variant >= 3 && j == lead ? 0.0 : t;
+        Vec2 p = midlines ? 0.5 * (P(A[i]) + P(B[nb - i])) + (1 - t) * e0 + te * e1 : a + (centre - a) * t;
         line[j].push_back(add_node(p, false));
       }
       line[j].push_back(c);
@@ -304,7 +350,8 @@ void QuadBuilder::midpoint(const Kernel& k, int kernel, const std::vector<int>& 
   };
   double best = -INFINITY;
   int best_variant = 0;
-  for (int v = 0; v < 3; ++v) {
+  for (int v = 0; v < 3 + static_cast<int>(std::size(kLeadBack)); ++v) {
+    if (v >= 3 && kj[lead] < 2) continue;
     double q = build(v);
     rollback();
     if (q > best + 1e-12) { best = q; best_variant = v; }
@@ -438,13 +485,14 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       const int ov = sd_.nodes[node].object_vertex;
       if (ov < 0 || !(F_.interior_angle(ov) < opt_.tip_angle * M_PI / 180.0)) continue;
       auto opposite = k.side((j + 1) % 3);
-      if (opposite.size() != 1) continue;
-      tip_fixed[opposite[0].curve] = 2;
+      if (opposite.size() > 2) continue;
+      for (const CurveUse& u : opposite) tip_fixed[u.curve] = opposite.size() == 1 ? 2 : 1;
       tips = true;
     }
   }
   if (tips) prob.fixed = tip_fixed;
   IntervalSolution sol;
+  const std::vector<Kernel> original_kernels = kernels_;
   for (int attempt = 0;; ++attempt) {
     prob.kernels.clear();
     for (const Kernel& k : kernels_) {
@@ -463,10 +511,6 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       sol = assign_intervals(prob, io);
       break;
     } catch (const IntervalInfeasible& e) {
-      if (!prob.fixed.empty()) {  // the tips cannot all have 2 intervals: free them first
-        prob.fixed.clear();
-        continue;
-      }
       // The kernels named, then those linked to them through shared curves, nearest first.
       bool relaxed = false;
       std::vector<char> seen(kernels_.size(), 0);
@@ -478,6 +522,15 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
         for (const CurveUse& u : kernels_[k].boundary)
           for (int nb : sd_.curves[u.curve].kernels)
             if (nb >= 0 && !seen[nb]) { seen[nb] = 1; queue.push_back(nb); }
+      }
+      if ((!relaxed || attempt > static_cast<int>(kernels_.size())) && !prob.fixed.empty()) {
+        // The tips cannot have 2 intervals even with extra corners: free them, undo the extra
+        // corners, and start again.
+        prob.fixed.clear();
+        kernels_ = original_kernels;
+        st.relaxed_kernels = 0;
+        attempt = 0;
+        continue;
       }
       if (!relaxed || attempt > static_cast<int>(kernels_.size()))
         throw IntervalInfeasible(std::string("quad mesher: ") + e.what() + ", and no kernel of it can take another corner",

@@ -34,9 +34,12 @@ struct QuadMeshOptions {
   /// Largest fraction of the face's area that the chords of its arcs may cut off or add, in all
   /// (arcs get at least the intervals this needs). Default 0.004.
   double arc_area_budget = 0.004;
-  /// A 3-sided kernel with a corner sharper than this (degrees; cusps are 0) gets 2 intervals on
-  /// the side opposite the corner when that side is one curve: its midpoint subdivision then
-  /// puts a single quad at the tip, the only valid one where two tangent curves meet. Default 10.
+  /// Tips: a 3-sided kernel with a corner sharper than this (degrees; cusps are 0) gets 2
+  /// intervals on the side opposite the corner (when that side is one or two curves; kernels
+  /// linked to it take extra corners if needed), so that midpoint subdivision puts a single quad
+  /// at the tip, and the curves running into the tip get intervals growing geometrically from it.
+  /// Where two tangent curves meet the width falls with the square of the distance: only these
+  /// give valid quads there. Default 10.
   double tip_angle = 10.0;
 };
 

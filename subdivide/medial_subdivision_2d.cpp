@@ -629,8 +629,8 @@ void Subdivider::collect_cuts() {
 
 void Subdivider::add_sharp_cuts(int e, int vf, double len, double r_far, double r_near) {
   const MedialEdge& me = mo_.edges[e];
+  auto s_from_far = [&](double s) { return vf == me.v0 ? s : len - s; };
   {
-    auto s_from_far = [&](double s) { return vf == me.v0 ? s : len - s; };
     for (double f = opt_.sharp_ratio; f >= opt_.sharp_tip && f * r_far > 1.5 * r_near; f *= opt_.sharp_ratio) {
       // Where the radius is f * r_far: bisection on the flap (the radius falls towards the corner).
       double lo = 0, hi = len;

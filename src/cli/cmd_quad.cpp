@@ -124,6 +124,17 @@ void run_quad(const QuadArgs& a) {
     r["nodes"] = mesh.nodes.size();
     r["elements"] = {{"quads", mesh.num_cells()}, {"boundary_edges", mesh.num_facets()}};
     r["quality"] = meshing::to_json(q);
+    {
+      // The face's sharpest corner bounds any quad there: the quality goal is a min scaled
+      // Jacobian of 0.3, or 0.9 sin(a) with a corner of angle a under 20 degrees (0 at a cusp).
+      double a_min = M_PI;
+      for (const auto& v : sd.face->vertices) a_min = std::min(a_min, sd.face->interior_angle(v.id));
+      const double a_deg = a_min * 180.0 / M_PI;
+      const double goal = a_deg < 20.0 ? 0.9 * std::sin(a_min) : 0.3;
+      r["quality"]["sharpest_corner_degrees"] = a_deg;
+      r["quality"]["goal_min_scaled_jacobian"] = goal;
+      r["quality"]["goal_met"] = q.min_scaled_jacobian >= goal && q.non_positive == 0;
+    }
     r["kernels"] = {{"count", sd.kernels.size()},
                     {"mapped", qst.kernels_mapped},
                     {"midpoint", qst.kernels_midpoint},
