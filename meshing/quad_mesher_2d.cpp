@@ -117,17 +117,20 @@ double graded_sum(int n, double h1, double cap) {
   return sum;
 }
 /// First interval of a curve of length L and n intervals graded from one end, the rest capped
-/// at 1.5 L / n.
+/// at 1.5 L / n; at least the uniform interval over 1.5^6 (about 11), so that many intervals do
+/// not make the tip needlessly fine (the grading needs intervals proportional to the distance
+/// from the tip, not smaller).
 double tip_first_interval(int n, double L) {
   const double cap = 1.5 * L / n;
   double lo = 0, hi = cap;
   for (int it = 0; it < 80; ++it) (graded_sum(n, 0.5 * (lo + hi), cap) < L ? lo : hi) = 0.5 * (lo + hi);
-  return 0.5 * (lo + hi);
+  return std::max(0.5 * (lo + hi), L / n / std::pow(kTipGrowth, 6));
 }
 /// Parameters (0..1 by length) of n intervals graded from the start with first interval h1
 /// (shared by every curve at the tip, so that nodes across the tip pair up), the cap adjusted.
 std::vector<double> tip_parameters(int n, double L, double h1) {
   if (graded_sum(n, h1, L) < L) h1 = tip_first_interval(n, L);  // too fine for this curve alone
+  if (n * h1 > L) h1 = L / n;                                   // too coarse: uniform
   double lo = 0, hi = L;
   for (int it = 0; it < 80; ++it) (graded_sum(n, h1, 0.5 * (lo + hi)) < L ? lo : hi) = 0.5 * (lo + hi);
   const double cap = 0.5 * (lo + hi);

@@ -432,8 +432,10 @@ double Face::interior_angle(int vertex_id) const {
   if (kPi - std::fabs(turn) < 1e-6) {
     // A cusp (tangent curves running back): the sign of the tiny cross product says nothing.
     // The interior wedge is 0 wide if the in-edge lies on the interior (left) side of the out-edge.
-    double d = 1e-3;
-    Vec2 pin = in->point_at(*this, 1.0 - d), pout = out->point_at(*this, d);
+    // Points at the same small arc length from the vertex on both curves (t is proportional to
+    // length on lines and arcs): their offset across the common tangent is the curvature difference.
+    const double li = in->length(*this), lo = out->length(*this), s = 1e-3 * std::min(li, lo);
+    Vec2 pin = in->point_at(*this, 1.0 - s / li), pout = out->point_at(*this, s / lo);
     double side = dot(pin - pout, perp(to));
     return side > 0 ? 0.0 : 2 * kPi;
   }

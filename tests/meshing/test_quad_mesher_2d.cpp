@@ -175,6 +175,36 @@ TEST(MeshQuads, SharpCornerGetsMappedStripsAndATip) {
   EXPECT_GE(quality_report(m).min_scaled_jacobian, 0.9 * std::sin(a));
 }
 
+TEST(MeshQuads, CuspsBetweenTangentCurvesMeshValidly) {
+  // Two tangent curves meet at a cusp (interior angle 0), where the width falls with the square of
+  // the distance: a line and a tangent arc, and two internally tangent arcs (the face inside a
+  // circle of radius 2 and outside one of radius 1 touching it). Nothing may be inverted.
+  std::vector<std::pair<std::string, LoopInput>> faces;
+  {
+    const double R = 109.0 / 6.0;  // circle through (0, 0) and (10, 3), centre (0, R)
+    const double sweep = std::atan2(-R, 0.0) - std::atan2(3 - R, 10.0);  // clockwise, negative
+    LoopInput l;
+    l.points = {{0, 0}, {10, 0}, {10, 3}};
+    l.bulges = {0, 0, std::tan(sweep / 4)};
+    faces.push_back({"line and arc", l});
+  }
+  {
+    LoopInput l;
+    l.points = {{0, -2}, {2, 0}, {1, -1}};
+    l.bulges = {std::tan(kPi / 8), 0, -std::tan(kPi / 8)};
+    faces.push_back({"two arcs", l});
+  }
+  for (auto& [name, loop] : faces) {
+    auto f = std::make_shared<const Face>(build_face({loop}, name));
+    ASSERT_LT(sharpest_corner(*f), 1e-6) << name << ": not a cusp";
+    for (double size : {default_size(*f), 0.3 * default_size(*f)}) {
+      Mesh m = mesh_face(f, size);
+      check_mesh(m, *f, name + " at size " + std::to_string(size));
+      EXPECT_GT(quality_report(m).min_scaled_jacobian, 0.0) << name;
+    }
+  }
+}
+
 TEST(MeshQuads, GradingPutsLayersAcrossThinParts) {
   // A plate 10 x 4 with a thin 6 x 0.2 tongue: with the size field from the medial radius the
   // tongue wants 4 elements across (2 r / 4 = 0.05 there); the kernel of the plate next to it, whose
