@@ -77,6 +77,10 @@ TEST_F(CliQuad, EveryFormatOfEverySampleIsReadBackIndependently) {
       for (const char* key : {"read", "medial", "subdivide", "intervals", "kernels", "smoothing", "write", "total"})
         EXPECT_TRUE(report.at("seconds").contains(key)) << key;
       EXPECT_GT(report.at("quality").at("scaled_jacobian").at("min").get<double>(), 0.3);
+      // The samples have no corner under 20 degrees: the goal is 0.3, and it is met.
+      EXPECT_GE(report.at("quality").at("sharpest_corner_degrees").get<double>(), 20.0);
+      EXPECT_DOUBLE_EQ(report.at("quality").at("goal_min_scaled_jacobian").get<double>(), 0.3);
+      EXPECT_TRUE(report.at("quality").at("goal_met").get<bool>());
     }
 }
 
