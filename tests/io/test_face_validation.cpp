@@ -146,7 +146,9 @@ TEST(FaceValidation, BigJaggedPolygonIsValidatedFast) {
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(problem(f), "");
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 1.0);  // typically 0.2 s; a quadratic method takes minutes
+  // Typically 0.2 s (1.6 s with the 2 cores loaded by builds); a quadratic method takes minutes,
+  // so a generous bound keeps the test about the method, not the machine's load.
+  EXPECT_LT(seconds, 10.0);
 }
 
 TEST(FaceValidation, OneCrossingInABigPolygonIsFound) {
@@ -157,7 +159,7 @@ TEST(FaceValidation, OneCrossingInABigPolygonIsFound) {
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_THAT(problem(build({l})), HasSubstr("loop 0 self-intersects near"));
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 1.0);
+  EXPECT_LT(seconds, 10.0);  // as above
 }
 
 TEST(FaceValidation, ManyHolesAreCheckedFast) {
@@ -168,7 +170,7 @@ TEST(FaceValidation, ManyHolesAreCheckedFast) {
   Face ok = build(loops);
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(problem(ok), "");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);  // as above
   loops.push_back(square(150.8, 150.8, 0.5));  // overlaps hole (150, 150)
   EXPECT_THAT(problem(build(loops)), HasSubstr("(holes) overlap"));
 }
