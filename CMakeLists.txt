@@ -28,8 +28,12 @@ add_library(medmesh_core
   src/geometry/face_builder.cpp
   src/geometry/face_validation.cpp
   src/geometry/solid.cpp
+  src/geometry/triangle_bvh.cpp
+  src/geometry/closed_surface.cpp
   src/io/face_json.cpp
   src/io/cad_face.cpp
+  src/io/solid_reader.cpp
+  src/io/stl_solid.cpp
   src/io/atomic_file.cpp
   src/io/medial_json.cpp
   src/io/medial_svg.cpp
@@ -49,7 +53,7 @@ target_compile_definitions(medmesh_core PRIVATE MEDMESH_CAD_MODULE="$<TARGET_FIL
 
 # The Gmsh (OpenCASCADE) CAD reader: a module loaded by src/io/cad_face.cpp on the first CAD file,
 # so that programs reading JSON faces do not load Gmsh's ~90 shared libraries at start-up.
-add_library(medmesh_cad MODULE src/io/cad_face_gmsh.cpp)
+add_library(medmesh_cad MODULE src/io/cad_face_gmsh.cpp src/io/cad_solid_gmsh.cpp)
 target_link_libraries(medmesh_cad PRIVATE medmesh_core Eigen3::Eigen ${GMSH_LIBRARY})
 target_include_directories(medmesh_cad PRIVATE ${GMSH_INCLUDE_DIR})
 target_link_options(medmesh_cad PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)

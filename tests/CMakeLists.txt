@@ -11,11 +11,12 @@ file(GLOB MEDMESH_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/subdivide/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/meshing/test_*.cpp)
-add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp support/analytic_solids.cpp)
+add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp support/analytic_solids.cpp
+               support/test_solids.cpp)
 target_include_directories(medmesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Gmsh directly: the CAD tests build their inputs with the Gmsh API (read_cad_face itself loads
 # the medmesh_cad module).
-target_link_libraries(medmesh_tests PRIVATE medmesh_meshing GTest::gtest_main ${GMSH_LIBRARY})
+target_link_libraries(medmesh_tests PRIVATE medmesh_meshing GTest::gtest_main ${GMSH_LIBRARY} OpenMP::OpenMP_CXX)
 target_include_directories(medmesh_tests PRIVATE ${GMSH_INCLUDE_DIR})
 add_dependencies(medmesh_tests medmesh_cad)
 target_compile_definitions(medmesh_tests PRIVATE

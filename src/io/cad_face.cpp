@@ -65,13 +65,15 @@ LoadedBackend load_backend() {
   return out;
 }
 
-const detail::CadBackend& backend() {
+const detail::CadBackend& backend() { return detail::cad_backend(); }
+
+}  // namespace
+
+const detail::CadBackend& detail::cad_backend() {
   static const LoadedBackend loaded = load_backend();  // once, thread-safe
   if (!loaded.backend) throw InternalError("cannot load the CAD reader module (Gmsh): " + loaded.error);
   return *loaded.backend;
 }
-
-}  // namespace
 
 bool is_cad_file(const std::string& path) {
   static const char* const known[] = {".step", ".stp", ".brep", ".brp", ".igs", ".iges"};

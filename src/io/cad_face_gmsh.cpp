@@ -8,6 +8,7 @@
 // that callers may query it further with the Gmsh API.
 #include "io/cad_backend.hpp"
 #include "io/cad_face.hpp"
+#include "io/gmsh_session.hpp"
 #include "io/input_file.hpp"
 
 #include <fcntl.h>
@@ -40,125 +41,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-std::mutex& gmsh_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s;
-}
-
-std::string extension(const std::string& path) { return lower(std::filesystem::path(path).extension().string()); }
-
-// OpenCASCADE's readers print straight to the terminal (syntax errors of a STEP file, version
-// notes of a BREP file), whatever Gmsh's own verbosity. Their output goes to /dev/null while a
-// file is imported.
-class QuietTerminal {
- public:
-  QuietTerminal() {
-    std::cout.flush();
-    std::cerr.flush();
-    std::fflush(stdout);
-    std::fflush(stderr);
-    int null = ::open("/dev/null", O_WRONLY);
-    if (null < 0) return;
-    out_ = ::dup(1);
-    err_ = ::dup(2);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::close(null);
-  }
-  ~QuietTerminal() {
-    std::cout.flush();
-    std::cerr.flush();
-    std::fflush(stdout);
-    std::fflush(stderr);
-    if (out_ >= 0) {
-      ::dup2(out_, 1);
-      ::close(out_);
-    }
-    if (err_ >= 0) {
-      ::dup2(err_, 2);
-      ::close(err_);
-    }
-  }
-  QuietTerminal(const QuietTerminal&) = delete;
-  QuietTerminal& operator=(const QuietTerminal&) = delete;
-
- private:
-  int out_ = -1, err_ = -1;
-};
-
-// Gmsh 4.8 has no gmsh::isInitialized; initialize() on an initialised Gmsh only warns, and the
-// warning is not printed with General.Terminal = 0 (options can be set before initialising).
-void ensure_gmsh() {
-  gmsh::option::setNumber("General.Terminal", 0);
-  gmsh::initialize(0, nullptr, false);
-  gmsh::option::setNumber("General.Terminal", 0);
-  gmsh::option::setNumber("General.Verbosity", 0);
-}
-
-[[noreturn]] void rethrow_as_input_error(const std::string& path, const std::string& doing) {
-  try {
-    throw;
-  } catch (const Error&) {
-    throw;
-  } catch (const std::string& e) {
-    throw InputError(path + ": " + doing + " (" + one_line(e) + ")");
-  } catch (const std::exception& e) {
-    throw InputError(path + ": " + doing + " (" + one_line(e.what()) + ")");
-  } catch (...) {
-    throw InputError(path + ": " + doing);
-  }
-}
-
-// Checks the file itself before OpenCASCADE sees it: missing, a directory, unreadable, or
-// obviously not the format its extension claims.
-void check_file(const std::string& path) {
-  if (!is_cad_file(path)) {
-    std::string ext = extension(path);
-    throw InputError(path + ": unknown CAD file extension " + (ext.empty() ? std::string("(none)") : "\"" + ext + "\"") +
-                     " (expected .step, .stp, .brep, .brp, .igs or .iges)");
-  }
-  std::ifstream in = open_input_file(path);
-  std::string head(4096, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  if (head.empty()) throw InputError(path + ": the file is empty");
-  std::string ext = extension(path);
-  if ((ext == ".step" || ext == ".stp") && head.find("ISO-10303-21") == std::string::npos)
-    throw InputError(path + ": not a STEP file (no ISO-10303-21 header)");
-  if ((ext == ".brep" || ext == ".brp") && head.find("CASCADE Topology") == std::string::npos)
-    throw InputError(path + ": not an OpenCASCADE BREP file (no \"CASCADE Topology\" header)");
-}
-
-void import_file(const std::string& path) {
-  check_file(path);
-  try {
-    ensure_gmsh();
-    gmsh::clear();
-    gmsh::vectorpair out;
-    {
-      QuietTerminal quiet;
-      gmsh::model::occ::importShapes(path, out, false);
-      gmsh::model::occ::synchronize();
-    }
-  } catch (...) {
-    rethrow_as_input_error(path, "cannot read the CAD file");
-  }
-  gmsh::vectorpair all;
-  gmsh::model::getEntities(all);
-  if (all.empty()) throw InputError(path + ": no shapes could be read from the file");
-}
+using namespace gmsh_io;
 
 std::vector<int> surface_tags() {
   gmsh::vectorpair s;
@@ -530,7 +413,7 @@ Face build_cad_face(const std::string& path, int face_tag, const CadFaceOptions&
 }
 
 Face gmsh_read_cad_face(const std::string& path, int face_tag, const CadFaceOptions& options, std::vector<double>* frame) {
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
+  std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   import_file(path);
   try {
     return build_cad_face(path, face_tag, options, frame);
@@ -540,7 +423,7 @@ Face gmsh_read_cad_face(const std::string& path, int face_tag, const CadFaceOpti
 }
 
 std::vector<int> gmsh_planar_face_tags(const std::string& path) {
-  std::lock_guard<std::mutex> lock(gmsh_mutex());
+  std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   import_file(path);
   std::vector<int> out;
   try {
@@ -558,6 +441,7 @@ std::vector<int> gmsh_planar_face_tags(const std::string& path) {
 }  // namespace medmesh
 
 extern "C" __attribute__((visibility("default"))) const medmesh::detail::CadBackend* medmesh_cad_backend() {
-  static const medmesh::detail::CadBackend backend{&medmesh::gmsh_read_cad_face, &medmesh::gmsh_planar_face_tags};
+  static const medmesh::detail::CadBackend backend{&medmesh::gmsh_read_cad_face, &medmesh::gmsh_planar_face_tags,
+                                                   &medmesh::gmsh_io::read_cad_solids};
   return &backend;
 }

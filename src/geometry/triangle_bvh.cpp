@@ -1,0 +1,155 @@
+#include "geometry/triangle_bvh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace medmesh {
+
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                               std::array<double, 3>* bary) {
+  // Voronoi regions of the triangle's features (Ericson 5.1.5).
+  auto out = [&](double wa, double wb, double wc) {
+    if (bary) *bary = {wa, wb, wc};
+    return a * wa + b * wb + c * wc;
+  };
+  Vec3 ab = b - a, ac = c - a, ap = p - a;
+  double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return out(1, 0, 0);
+  Vec3 bp = p - b;
+  double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return out(0, 1, 0);
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    double v = d1 / (d1 - d3);
+    return out(1 - v, v, 0);
+  }
+  Vec3 cp = p - c;
+  double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return out(0, 0, 1);
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    double w = d2 / (d2 - d6);
+    return out(1 - w, 0, w);
+  }
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return out(0, 1 - w, w);
+  }
+  double denom = va + vb + vc;
+  if (!(std::fabs(denom) > 0)) return out(1, 0, 0);  // degenerate triangle
+  double v = vb / denom, w = vc / denom;
+  return out(1 - v - w, v, w);
+}
+
+namespace {
+constexpr int kLeafSize = 4;
+
+double box_dist2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  double dx = std::max({lo.x - p.x, 0.0, p.x - hi.x});
+  double dy = std::max({lo.y - p.y, 0.0, p.y - hi.y});
+  double dz = std::max({lo.z - p.z, 0.0, p.z - hi.z});
+  return dx * dx + dy * dy + dz * dz;
+}
+}  // namespace
+
+TriangleBVH::TriangleBVH(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> triangles)
+    : nodes_(std::move(nodes)), tris_(std::move(triangles)) {
+  if (tris_.empty()) return;
+  std::vector<Vec3> centroids(tris_.size());
+  for (std::size_t t = 0; t < tris_.size(); ++t)
+    centroids[t] = (nodes_[tris_[t][0]] + nodes_[tris_[t][1]] + nodes_[tris_[t][2]]) / 3.0;
+  order_.resize(tris_.size());
+  for (std::size_t t = 0; t < tris_.size(); ++t) order_[t] = static_cast<int>(t);
+  tree_.reserve(2 * tris_.size() / kLeafSize + 2);
+  build(0, static_cast<int>(tris_.size()), centroids);
+}
+
+int TriangleBVH::build(int first, int count, std::vector<Vec3>& centroids) {
+  int id = static_cast<int>(tree_.size());
+  tree_.push_back({});
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  Vec3 clo = lo, chi = hi;
+  for (int i = first; i < first + count; ++i) {
+    for (int k : tris_[order_[i]]) {
+      const Vec3& q = nodes_[k];
+      lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
+      hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
+    }
+    const Vec3& c = centroids[order_[i]];
+    clo = {std::min(clo.x, c.x), std::min(clo.y, c.y), std::min(clo.z, c.z)};
+    chi = {std::max(chi.x, c.x), std::max(chi.y, c.y), std::max(chi.z, c.z)};
+  }
+  tree_[id].lo = lo;
+  tree_[id].hi = hi;
+  if (count <= kLeafSize) {
+    tree_[id].first = first;
+    tree_[id].count = count;
+    return id;
+  }
+  Vec3 ext = chi - clo;
+  int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+  auto key = [axis](const Vec3& c) { return axis == 0 ? c.x : (axis == 1 ? c.y : c.z); };
+  int mid = first + count / 2;
+  std::nth_element(order_.begin() + first, order_.begin() + mid, order_.begin() + first + count,
+                   [&](int a, int b) { return key(centroids[a]) < key(centroids[b]); });
+  int left = build(first, mid - first, centroids);
+  int right = build(mid, first + count - mid, centroids);
+  tree_[id].first = left;
+  tree_[id].count = 0;
+  tree_[id].right = right;
+  return id;
+}
+
+TriangleBVH::Hit TriangleBVH::closest(const Vec3& p) const {
+  Hit best;
+  double best2 = std::numeric_limits<double>::infinity();
+  if (tree_.empty()) return best;
+  // Depth-first, nearer child first; a small fixed stack (depth ~ log2(n / 4) * 2).
+  int stack[128];
+  double stack_d[128];
+  int top = 0;
+  stack[top] = 0;
+  stack_d[top++] = box_dist2(p, tree_[0].lo, tree_[0].hi);
+  while (top > 0) {
+    --top;
+    if (stack_d[top] >= best2) continue;
+    const Node& n = tree_[stack[top]];
+    if (n.count > 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        const auto& t = tris_[order_[i]];
+        std::array<double, 3> bary;
+        Vec3 q = closest_point_on_triangle(p, nodes_[t[0]], nodes_[t[1]], nodes_[t[2]], &bary);
+        Vec3 d = q - p;
+        double d2 = dot(d, d);
+        if (d2 < best2) {
+          best2 = d2;
+          best.point = q;
+          best.triangle = order_[i];
+          best.bary = bary;
+        }
+      }
+      continue;
+    }
+    int a = n.first, b = n.right;
+    double da = box_dist2(p, tree_[a].lo, tree_[a].hi), db = box_dist2(p, tree_[b].lo, tree_[b].hi);
+    if (da < db) {
+      std::swap(a, b);
+      std::swap(da, db);
+    }
+    // Push the farther first so that the nearer is popped first.
+    if (db < best2 && top + 2 <= 128) {
+      if (da < best2) {
+        stack[top] = a;
+        stack_d[top++] = da;
+      }
+      stack[top] = b;
+      stack_d[top++] = db;
+    }
+  }
+  best.distance = std::sqrt(best2);
+  return best;
+}
+
+}  // namespace medmesh

@@ -1,0 +1,961 @@
+// Solids of CAD files (STEP, BREP, IGES) through the Gmsh SDK's OpenCASCADE kernel: topology with
+// Gmsh's tags, a conformal outward boundary triangulation from Gmsh's surface mesher, and a
+// thread-safe SurfaceGeometry. Part of the module medmesh_cad (with cad_face_gmsh.cpp).
+//
+// Closest points: Gmsh's API is a process-wide singleton and not thread-safe, while the medial
+// surface asks for 10^5-10^6 closest points from OpenMP threads. So planes, cylinders, cones,
+// spheres and tori get an analytic model (frame and radii fitted to Gmsh evaluations of the face,
+// checked at sample points of its parameter range; (u, v) are Gmsh's own parameters), queried
+// without Gmsh. Trimming: the exact foot on the untrimmed surface is used when it lies on the
+// face (within the face's mesh tolerance of its triangles); otherwise the closest point on the
+// face's triangles (bounding-volume hierarchy) is snapped onto the exact surface. Other faces
+// (B-splines, surfaces of revolution, faces whose fit failed) ask Gmsh under the module's mutex,
+// re-importing the file into its own named model if another caller has replaced it.
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "geometry/closed_surface.hpp"
+#include "geometry/solid.hpp"
+#include "geometry/triangle_bvh.hpp"
+#include "io/gmsh_session.hpp"
+
+namespace medmesh::gmsh_io {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Vec3 value_at(int dim, int tag, std::vector<double> param) {
+  std::vector<double> xyz;
+  gmsh::model::getValue(dim, tag, param, xyz);
+  if (xyz.size() < 3) throw InternalError("Gmsh returned no point for entity (" + std::to_string(dim) + ", " + std::to_string(tag) + ")");
+  return {xyz[0], xyz[1], xyz[2]};
+}
+
+void derivative_at(int tag, double u, double v, Vec3& du, Vec3& dv) {
+  std::vector<double> d;
+  gmsh::model::getDerivative(2, tag, {u, v}, d);
+  if (d.size() < 6) throw InternalError("Gmsh returned no derivative for surface " + std::to_string(tag));
+  du = {d[0], d[1], d[2]};
+  dv = {d[3], d[4], d[5]};
+}
+
+/// Wraps a periodic parameter into the period centred on the face's parameter range.
+double wrap(double t, double lo, double hi) {
+  double start = 0.5 * (lo + hi) - kPi;
+  return t - 2 * kPi * std::floor((t - start) / (2 * kPi));
+}
+
+SurfaceKind kind_of(const std::string& type) {
+  if (type == "Plane") return SurfaceKind::Plane;
+  if (type == "Cylinder") return SurfaceKind::Cylinder;
+  if (type == "Cone") return SurfaceKind::Cone;
+  if (type == "Sphere") return SurfaceKind::Sphere;
+  if (type == "Torus") return SurfaceKind::Torus;
+  if (type.find("BSpline") != std::string::npos || type.find("Bezier") != std::string::npos) return SurfaceKind::BSpline;
+  return SurfaceKind::Other;
+}
+
+/// Analytic model of one face, in Gmsh's (u, v).
+///  plane:  P = O + (u - um) X + (v - vm) Y
+///  linear revolution (cylinder, cone): P = O + v zs Z + (rho0 + v s) e(u), e(u) = cos u X + sin u Y
+///  circle revolution (sphere, torus):  P = O + (rc + r cos v) e(u) + r sin v Z
+struct Analytic {
+  enum Type { None, Plane, Linear, Circle } type = None;
+  Vec3 O, X, Y, Z;
+  double um = 0, vm = 0;
+  double rho0 = 0, s = 0, zs = 1;
+  double rc = 0, r = 0;
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  bool v_periodic = false;
+
+  Vec3 e(double u) const { return X * std::cos(u) + Y * std::sin(u); }
+
+  /// Point at (u, v) and the model's unit normal (sign not yet oriented).
+  Vec3 eval(double u, double v, Vec3* n) const {
+    switch (type) {
+      case Plane:
+        if (n) *n = normalized(cross(X, Y));
+        return O + X * (u - um) + Y * (v - vm);
+      case Linear: {
+        double rho = rho0 + v * s;
+        Vec3 ev = e(u);
+        if (n) *n = normalized(ev * zs - Z * s) * (rho < 0 ? -1.0 : 1.0);
+        return O + Z * (v * zs) + ev * rho;
+      }
+      case Circle: {
+        Vec3 ev = e(u);
+        if (n) *n = ev * std::cos(v) + Z * std::sin(v);
+        return O + ev * (rc + r * std::cos(v)) + Z * (r * std::sin(v));
+      }
+      default:
+        return {};
+    }
+  }
+
+  /// The foot of p on the untrimmed surface (the global closest point), with its parameters.
+  Vec3 project(const Vec3& p, double& u, double& v, Vec3* n) const {
+    if (type == Plane) {
+      Vec3 d = p - O;
+      double a = dot(X, X), b = dot(X, Y), c = dot(Y, Y), det = a * c - b * b;
+      double px = dot(d, X), py = dot(d, Y);
+      u = um + (c * px - b * py) / det;
+      v = vm + (a * py - b * px) / det;
+      return eval(u, v, n);
+    }
+    Vec3 d = p - O;
+    double z = dot(d, Z);
+    Vec3 w = d - Z * z;
+    double rho_p = norm(w);
+    u = rho_p > 1e-300 ? std::atan2(dot(w, Y), dot(w, X)) : 0.5 * (u0 + u1);
+    if (type == Linear) {
+      double den = s * s + zs * zs;
+      double va = ((rho_p - rho0) * s + z * zs) / den;
+      double ra = rho0 + va * s, da = (rho_p - ra) * (rho_p - ra) + (z - va * zs) * (z - va * zs);
+      v = va;
+      if (s != 0) {  // the other nappe of a cone, through the axis
+        double vb = ((-rho_p - rho0) * s + z * zs) / den;
+        double rb = rho0 + vb * s, db = (-rho_p - rb) * (-rho_p - rb) + (z - vb * zs) * (z - vb * zs);
+        if (db < da) {
+          v = vb;
+          u += kPi;
+        }
+      }
+    } else {
+      v = std::atan2(z, rho_p - rc);
+      if (v_periodic) v = wrap(v, v0, v1);
+    }
+    u = wrap(u, u0, u1);
+    return eval(u, v, n);
+  }
+};
+
+// Fits the analytic model of surface `tag` of the given kind from Gmsh evaluations and checks it
+// at a grid of parameter points; returns a model of type None when it does not fit.
+Analytic fit_analytic(int tag, SurfaceKind kind, double tolerance) {
+  Analytic a;
+  std::vector<double> lo, hi;
+  gmsh::model::getParametrizationBounds(2, tag, lo, hi);
+  if (lo.size() < 2 || hi.size() < 2) return a;
+  a.u0 = lo[0], a.u1 = hi[0], a.v0 = lo[1], a.v1 = hi[1];
+  a.um = 0.5 * (a.u0 + a.u1), a.vm = 0.5 * (a.v0 + a.v1);
+  auto rotate_to_zero = [&](double ua, Vec3 Xa, Vec3 Ya) {
+    a.X = Xa * std::cos(ua) - Ya * std::sin(ua);
+    a.Y = Xa * std::sin(ua) + Ya * std::cos(ua);
+  };
+  Vec3 du, dv;
+  switch (kind) {
+    case SurfaceKind::Plane:
+      a.type = Analytic::Plane;
+      a.O = value_at(2, tag, {a.um, a.vm});
+      derivative_at(tag, a.um, a.vm, a.X, a.Y);
+      if (!(norm(cross(a.X, a.Y)) > 0)) return {};
+      break;
+    case SurfaceKind::Cylinder:
+    case SurfaceKind::Cone: {
+      a.type = Analytic::Linear;
+      double ua = a.u0, vr = a.vm;
+      Vec3 A = value_at(2, tag, {ua, vr}), B = value_at(2, tag, {ua + kPi, vr});
+      double rho = 0.5 * dist(A, B);
+      for (double vt : {a.v0, a.v1}) {  // a reference circle away from a cone's apex
+        if (rho > 1e-6 * tolerance) break;
+        vr = vt;
+        A = value_at(2, tag, {ua, vr});
+        B = value_at(2, tag, {ua + kPi, vr});
+        rho = 0.5 * dist(A, B);
+      }
+      if (!(rho > 0)) return {};
+      Vec3 C = (A + B) * 0.5, Xa = (A - C) / rho;
+      derivative_at(tag, ua, vr, du, dv);
+      Vec3 Ya = du / rho;
+      a.s = dot(dv, Xa);
+      Vec3 Zc = dv - Xa * a.s;
+      a.zs = norm(Zc);
+      if (!(a.zs > 0)) return {};
+      a.Z = Zc / a.zs;
+      rotate_to_zero(ua, Xa, Ya);
+      a.O = C - a.Z * (vr * a.zs);
+      a.rho0 = rho - vr * a.s;
+      if (kind == SurfaceKind::Cylinder) a.s = 0, a.rho0 = rho;
+      break;
+    }
+    case SurfaceKind::Sphere:
+    case SurfaceKind::Torus: {
+      a.type = Analytic::Circle;
+      a.v_periodic = kind == SurfaceKind::Torus;
+      double ua = a.u0;
+      Vec3 A = value_at(2, tag, {ua, 0.0}), B = value_at(2, tag, {ua + kPi, 0.0});
+      double rho = 0.5 * dist(A, B);
+      if (!(rho > 0)) return {};
+      a.O = (A + B) * 0.5;
+      Vec3 Xa = (A - a.O) / rho;
+      derivative_at(tag, ua, 0.0, du, dv);
+      Vec3 Ya = du / rho;
+      Vec3 D = value_at(2, tag, {ua, kPi / 2}) - a.O;
+      a.rc = kind == SurfaceKind::Sphere ? 0.0 : dot(D, Xa);
+      Vec3 Zr = D - Xa * a.rc;
+      a.r = norm(Zr);
+      if (!(a.r > 0)) return {};
+      a.Z = Zr / a.r;
+      rotate_to_zero(ua, Xa, Ya);
+      break;
+    }
+    default:
+      return {};
+  }
+  // The model must reproduce Gmsh's points over the face's parameter range.
+  const int n = 5;
+  std::vector<double> params;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      params.push_back(a.u0 + (a.u1 - a.u0) * (i + 0.37) / n);
+      params.push_back(a.v0 + (a.v1 - a.v0) * (j + 0.41) / n);
+    }
+  std::vector<double> xyz;
+  gmsh::model::getValue(2, tag, params, xyz);
+  if (xyz.size() != 3 * static_cast<std::size_t>(n * n)) return {};
+  for (int k = 0; k < n * n; ++k) {
+    Vec3 g{xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+    double u = params[2 * k], v = params[2 * k + 1];
+    if (!(dist(a.eval(u, v, nullptr), g) <= tolerance)) return {};
+    // and the projection must give back the same parameters (up to the period)
+    double pu, pv;
+    Vec3 f = a.project(g, pu, pv, nullptr);
+    if (!(dist(f, g) <= tolerance)) return {};
+  }
+  return a;
+}
+
+/// The named Gmsh model holding the shapes of one file, made current again (re-importing the
+/// file if another caller cleared it) before Gmsh is asked about its faces.
+/// \pre the caller holds gmsh_mutex().
+void make_current(const std::string& path, const std::string& model) {
+  ensure_gmsh();
+  std::string current;
+  gmsh::model::getCurrent(current);
+  if (current == model) return;
+  try {
+    gmsh::model::setCurrent(model);
+    gmsh::model::getCurrent(current);
+    if (current == model) return;
+  } catch (...) {
+  }
+  gmsh::model::add(model);
+  gmsh::vectorpair out;
+  QuietTerminal quiet;
+  gmsh::model::occ::importShapes(path, out, false);
+  gmsh::model::occ::synchronize();
+}
+
+class CadGeometry final : public SurfaceGeometry {
+ public:
+  struct Face {
+    int tag = -1;
+    SurfaceKind kind = SurfaceKind::Other;
+    Analytic model;
+    double sign = 1;        // times the model's (or Gmsh's) normal = outward normal of the solid
+    double tolerance = 0;   // distance within which a surface point counts as on the face
+    TriangleBVH triangles;  // the face's part of the boundary mesh
+  };
+
+  CadGeometry(std::string path, std::string model, std::vector<Face> faces)
+      : path_(std::move(path)), model_(std::move(model)), faces_(std::move(faces)) {
+    int max_tag = 0;
+    for (const Face& f : faces_) max_tag = std::max(max_tag, f.tag);
+    index_.assign(max_tag + 1, -1);
+    for (std::size_t i = 0; i < faces_.size(); ++i) index_[faces_[i].tag] = static_cast<int>(i);
+  }
+
+  const Face& face(int id) const {
+    if (id < 0 || id >= static_cast<int>(index_.size()) || index_[id] < 0)
+      throw InvalidArgument("the solid of " + path_ + " has no face " + std::to_string(id));
+    return faces_[index_[id]];
+  }
+  std::vector<Face>& faces() { return faces_; }
+
+  SurfacePoint closest_point(int face_id, const Vec3& p) const override {
+    const Face& f = face(face_id);
+    SurfacePoint out;
+    if (f.model.type != Analytic::None) {
+      Vec3 n;
+      Vec3 foot = f.model.project(p, out.u, out.v, &n);
+      if (!(f.triangles.distance(foot) <= f.tolerance)) {
+        // The foot is off the face: the closest point is on its boundary; the nearest point of
+        // the face's triangles, snapped onto the surface.
+        TriangleBVH::Hit h = f.triangles.closest(p);
+        foot = f.model.project(h.point, out.u, out.v, &n);
+      }
+      out.point = foot;
+      out.normal = n * f.sign;
+    } else {
+      out = gmsh_closest(f, p);
+    }
+    out.distance = dist(p, out.point);
+    return out;
+  }
+
+  Vec3 point_at(int face_id, double u, double v, Vec3* normal) const override {
+    const Face& f = face(face_id);
+    if (f.model.type != Analytic::None) {
+      Vec3 n;
+      Vec3 p = f.model.eval(u, v, &n);
+      if (normal) *normal = n * f.sign;
+      return p;
+    }
+    std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
+    try {
+      make_current(path_, model_);
+      Vec3 p = value_at(2, f.tag, {u, v});
+      if (normal) *normal = gmsh_normal(f, u, v);
+      return p;
+    } catch (const Error&) {
+      throw;
+    } catch (...) {
+      throw InternalError(path_ + ": Gmsh could not evaluate face " + std::to_string(f.tag));
+    }
+  }
+
+  /// The normal by Gmsh at (u, v), outward. \pre the caller holds the lock, the model is current.
+  Vec3 gmsh_normal(const Face& f, double u, double v) const {
+    std::vector<double> n;
+    gmsh::model::getNormal(f.tag, {u, v}, n);
+    if (n.size() < 3) return {};
+    return normalized(Vec3{n[0], n[1], n[2]}) * f.sign;
+  }
+
+  /// Closest point by Gmsh (OCC projection), for faces without an analytic model.
+  SurfacePoint gmsh_closest(const Face& f, const Vec3& p) const {
+    TriangleBVH::Hit h = f.triangles.closest(p);
+    SurfacePoint out;
+    std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
+    try {
+      make_current(path_, model_);
+      auto project = [&](const Vec3& q, Vec3& foot, double& u, double& v) {
+        std::vector<double> xyz, uv;
+        gmsh::model::getClosestPoint(2, f.tag, {q.x, q.y, q.z}, xyz, uv);
+        if (xyz.size() < 3 || uv.size() < 2) return false;
+        foot = {xyz[0], xyz[1], xyz[2]};
+        u = uv[0], v = uv[1];
+        if (!(dist(value_at(2, f.tag, {u, v}), foot) <= f.tolerance)) {
+          std::vector<double> uv2;
+          gmsh::model::getParametrization(2, f.tag, xyz, uv2);
+          if (uv2.size() < 2) return false;
+          u = uv2[0], v = uv2[1];
+        }
+        return std::isfinite(foot.x) && std::isfinite(foot.y) && std::isfinite(foot.z);
+      };
+      // Candidates: the foot of p (if on the face; OCC may return a farther local extremum)
+      // and the surface point at the nearest point of the face's triangles; the nearer wins.
+      Vec3 foot = h.point, f0, f1;
+      double u = 0, v = 0, u0, v0, u1, v1;
+      double best = INFINITY;
+      if (project(p, f0, u0, v0) && f.triangles.distance(f0) <= f.tolerance) {
+        best = dist(p, f0);
+        foot = f0, u = u0, v = v0;
+      }
+      if (project(h.point, f1, u1, v1) && dist(f1, h.point) <= 10 * f.tolerance && dist(p, f1) < best) {
+        best = dist(p, f1);
+        foot = f1, u = u1, v = v1;
+      }
+      if (!(best < INFINITY)) {  // projection failed: the mesh point itself
+        std::vector<double> uv;
+        gmsh::model::getParametrization(2, f.tag, {foot.x, foot.y, foot.z}, uv);
+        u = uv.size() >= 2 ? uv[0] : 0.0;
+        v = uv.size() >= 2 ? uv[1] : 0.0;
+      }
+      out.point = foot;
+      out.u = u, out.v = v;
+      out.normal = gmsh_normal(f, u, v);
+    } catch (const Error&) {
+      throw;
+    } catch (...) {
+      throw InternalError(path_ + ": Gmsh could not project onto face " + std::to_string(f.tag));
+    }
+    return out;
+  }
+
+ private:
+  std::string path_, model_;
+  std::vector<Face> faces_;
+  std::vector<int> index_;  // face tag -> index into faces_
+};
+
+std::atomic<long> g_model_counter{0};
+
+/// Longest time one attempt of the surface mesher may take (a hang is reported, not waited for).
+constexpr double kMeshTimeoutSeconds = 120;
+
+// Saves and restores the Gmsh options the reader changes (other code in the process uses Gmsh).
+class MeshOptions {
+ public:
+  MeshOptions(double size_max) {
+    for (const char* name : kNames) saved_.emplace_back(name, get(name));
+    gmsh::option::setNumber("Mesh.MeshSizeMax", size_max);
+    gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 20);  // elements per 2 pi of curvature
+    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+    gmsh::option::setNumber("Mesh.RecombineAll", 0);
+    gmsh::option::setNumber("Mesh.ElementOrder", 1);
+    // Gmsh meshes faces in OpenMP threads; an exception of its mesher inside such a region
+    // terminates the process, so one thread.
+    gmsh::option::setNumber("General.NumThreads", 1);
+    gmsh::option::setNumber("Mesh.MaxNumThreads1D", 1);
+    gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
+    // The API's default throws on the first mesher error, also from inside those regions; the
+    // result is checked here instead (closed, manifold, volume) and meshed again otherwise.
+    gmsh::option::setNumber("General.AbortOnError", 0);
+  }
+  void set(int algorithm, double curvature, double size_max) {
+    gmsh::option::setNumber("Mesh.Algorithm", algorithm);
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", curvature);
+    gmsh::option::setNumber("Mesh.MeshSizeMax", size_max);
+  }
+  ~MeshOptions() {
+    for (const auto& [name, value] : saved_) {
+      try {
+        gmsh::option::setNumber(name, value);
+      } catch (...) {
+      }
+    }
+  }
+
+ private:
+  static double get(const char* name) {
+    double v = 0;
+    gmsh::option::getNumber(name, v);
+    return v;
+  }
+  static constexpr const char* kNames[] = {"Mesh.MeshSizeMax",         "Mesh.MeshSizeMin",
+                                           "Mesh.MeshSizeFromCurvature", "Mesh.MeshSizeFromPoints",
+                                           "Mesh.MeshSizeExtendFromBoundary", "Mesh.RecombineAll",
+                                           "Mesh.ElementOrder", "General.NumThreads",
+                                           "Mesh.MaxNumThreads1D", "Mesh.MaxNumThreads2D",
+                                           "General.AbortOnError", "Mesh.Algorithm"};
+  std::vector<std::pair<std::string, double>> saved_;
+};
+
+/// The boundary triangulation of a volume is unusable (the mesher failed on some face).
+struct MeshFailure : InputError {
+  using InputError::InputError;
+};
+
+std::vector<int> boundary_tags(int dim, int tag) {
+  gmsh::vectorpair out;
+  gmsh::model::getBoundary({{dim, tag}}, out, false, false, false);
+  std::vector<int> tags;
+  for (const auto& dt : out) tags.push_back(std::abs(dt.second));
+  std::sort(tags.begin(), tags.end());
+  tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+  return tags;
+}
+
+/// Gmsh's surface mesh of the whole model, by entity (node tags as Gmsh numbers them).
+struct MeshData {
+  std::unordered_map<std::size_t, Vec3> xyz;
+  std::map<int, std::vector<std::size_t>> face_triangles;  // 3 node tags per triangle
+  std::map<int, std::vector<std::size_t>> curve_segments;  // 2 node tags per segment
+  std::map<int, std::size_t> point_node;
+  Vec3 at(std::size_t tag) const {
+    auto it = xyz.find(tag);
+    if (it == xyz.end()) throw InternalError("Gmsh mesh refers to a missing node " + std::to_string(tag));
+    return it->second;
+  }
+};
+
+MeshData collect_mesh() {
+  MeshData m;
+  std::vector<std::size_t> tags;
+  std::vector<double> xyz, param;
+  gmsh::model::mesh::getNodes(tags, xyz, param, -1, -1, false, false);
+  m.xyz.reserve(tags.size());
+  for (std::size_t k = 0; k < tags.size(); ++k) m.xyz[tags[k]] = {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+  gmsh::vectorpair ents;
+  gmsh::model::getEntities(ents);
+  for (const auto& [dim, tag] : ents) {
+    std::vector<std::size_t> elements, nodes;
+    if (dim == 2) {
+      gmsh::model::mesh::getElementsByType(2, elements, nodes, tag);
+      m.face_triangles[tag] = nodes;
+    } else if (dim == 1) {
+      gmsh::model::mesh::getElementsByType(1, elements, nodes, tag);
+      m.curve_segments[tag] = nodes;
+    } else if (dim == 0) {
+      std::vector<double> c, p;
+      gmsh::model::mesh::getNodes(nodes, c, p, 0, tag, false, false);
+      if (!nodes.empty()) m.point_node[tag] = nodes[0];
+    }
+  }
+  return m;
+}
+
+// A flat byte encoding of MeshData, to pass it from the meshing child process.
+void put_u64(std::string& b, std::uint64_t x) { b.append(reinterpret_cast<const char*>(&x), 8); }
+void put_f64(std::string& b, double x) { b.append(reinterpret_cast<const char*>(&x), 8); }
+std::string encode(const MeshData& m) {
+  std::string b;
+  put_u64(b, m.xyz.size());
+  for (const auto& [t, p] : m.xyz) {
+    put_u64(b, t);
+    put_f64(b, p.x), put_f64(b, p.y), put_f64(b, p.z);
+  }
+  for (const auto* group : {&m.face_triangles, &m.curve_segments}) {
+    put_u64(b, group->size());
+    for (const auto& [tag, nodes] : *group) {
+      put_u64(b, static_cast<std::uint64_t>(tag));
+      put_u64(b, nodes.size());
+      for (std::size_t n : nodes) put_u64(b, n);
+    }
+  }
+  put_u64(b, m.point_node.size());
+  for (const auto& [tag, n] : m.point_node) put_u64(b, static_cast<std::uint64_t>(tag)), put_u64(b, n);
+  return b;
+}
+bool decode(const std::string& b, MeshData& m) {
+  std::size_t at = 0;
+  auto u64 = [&](std::uint64_t& x) {
+    if (at + 8 > b.size()) return false;
+    std::memcpy(&x, b.data() + at, 8);
+    at += 8;
+    return true;
+  };
+  auto f64 = [&](double& x) {
+    if (at + 8 > b.size()) return false;
+    std::memcpy(&x, b.data() + at, 8);
+    at += 8;
+    return true;
+  };
+  std::uint64_t n = 0;
+  if (!u64(n) || n > b.size()) return false;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    std::uint64_t t;
+    Vec3 p;
+    if (!u64(t) || !f64(p.x) || !f64(p.y) || !f64(p.z)) return false;
+    m.xyz[t] = p;
+  }
+  for (auto* group : {&m.face_triangles, &m.curve_segments}) {
+    if (!u64(n) || n > b.size()) return false;
+    for (std::uint64_t i = 0; i < n; ++i) {
+      std::uint64_t tag, count;
+      if (!u64(tag) || !u64(count) || count > b.size()) return false;
+      auto& nodes = (*group)[static_cast<int>(tag)];
+      nodes.resize(count);
+      for (auto& x : nodes) {
+        std::uint64_t v;
+        if (!u64(v)) return false;
+        x = v;
+      }
+    }
+  }
+  if (!u64(n) || n > b.size()) return false;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    std::uint64_t tag, node;
+    if (!u64(tag) || !u64(node)) return false;
+    m.point_node[static_cast<int>(tag)] = node;
+  }
+  return at == b.size();
+}
+
+/// Meshes the current model's surfaces in a forked child process, which sends the mesh back
+/// through a pipe: Gmsh 4.8's mesher can crash (segmentation faults in curvature-based sizing
+/// on some STEP faces, aborts from exceptions inside its OpenMP regions) or loop, and a bad
+/// file must not take the program down. Returns false if the child failed or timed out.
+bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why) {
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    why = "cannot create a pipe";
+    return false;
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    why = "cannot fork";
+    return false;
+  }
+  if (pid == 0) {  // child: mesh, send, _exit (no destructors, no atexit handlers)
+    ::close(fds[0]);
+    int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+    }
+    int status = 0;
+    try {
+      gmsh::model::mesh::generate(2);
+      std::string bytes = encode(collect_mesh());
+      std::size_t done = 0;
+      while (done < bytes.size()) {
+        ssize_t w = ::write(fds[1], bytes.data() + done, bytes.size() - done);
+        if (w <= 0) {
+          status = 3;
+          break;
+        }
+        done += static_cast<std::size_t>(w);
+      }
+    } catch (...) {
+      status = 2;
+    }
+    ::close(fds[1]);
+    ::_exit(status);
+  }
+  ::close(fds[1]);
+  std::string bytes;
+  bool timed_out = false;
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
+  char buf[1 << 16];
+  while (true) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) break;
+    if (r == 0) continue;
+    ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // EOF: the child is done
+    bytes.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    why = "the mesher did not finish in " + std::to_string(static_cast<int>(timeout_seconds)) + " s";
+    return false;
+  }
+  if (WIFSIGNALED(status)) {
+    why = "the mesher crashed (signal " + std::to_string(WTERMSIG(status)) + ")";
+    return false;
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    why = "the mesher failed";
+    return false;
+  }
+  if (!decode(bytes, out)) {
+    why = "the mesher's output was incomplete";
+    return false;
+  }
+  return true;
+}
+
+Solid build_solid(const std::string& path, const std::string& model, int volume, const MeshData& mesh,
+                  double model_diagonal) {
+  Solid s;
+  s.id = volume;
+  s.source = path;
+  const std::string where = path + ": volume " + std::to_string(volume);
+
+  double mass = 0;
+  gmsh::model::occ::getMass(3, volume, mass);
+  if (!(mass > 0)) throw InputError(where + " has a volume that is not positive (" + std::to_string(mass) + ")");
+  s.volume = mass;
+
+  // Boundary mesh: the triangles of the volume's faces, nodes renumbered.
+  std::vector<int> face_tags = boundary_tags(3, volume);
+  if (face_tags.empty()) throw InputError(where + " has no boundary faces");
+  std::unordered_map<std::size_t, int> local;
+  auto local_node = [&](std::size_t tag) {
+    auto [it, fresh] = local.emplace(tag, static_cast<int>(s.boundary.nodes.size()));
+    if (fresh) s.boundary.nodes.push_back(mesh.at(tag));
+    return it->second;
+  };
+  for (int f : face_tags) {
+    static const std::vector<std::size_t> none;
+    auto found = mesh.face_triangles.find(f);
+    const std::vector<std::size_t>& nodes = found == mesh.face_triangles.end() ? none : found->second;
+    if (nodes.empty()) throw MeshFailure(where + ": face " + std::to_string(f) + " could not be triangulated");
+    for (std::size_t k = 0; k + 2 < nodes.size(); k += 3) {
+      s.boundary.triangles.push_back({local_node(nodes[k]), local_node(nodes[k + 1]), local_node(nodes[k + 2])});
+      s.boundary.triangle_face.push_back(f);
+    }
+  }
+  std::string problem = orient_closed_surface(s.boundary.nodes, s.boundary.triangles);
+  if (!problem.empty()) throw MeshFailure(where + ": the boundary triangulation is not a closed surface (" + problem + ")");
+  double mesh_volume = signed_volume(s.boundary.nodes, s.boundary.triangles);
+  if (!(std::fabs(mesh_volume - mass) <= 0.05 * mass))
+    throw MeshFailure(where + ": the boundary triangulation encloses " + std::to_string(mesh_volume) +
+                     " but the solid's volume is " + std::to_string(mass) + " (invalid solid)");
+
+  // Bounding box: OCC's, clipped to the mesh nodes (OCC's box is enlarged by tolerances).
+  Vec3 nlo{INFINITY, INFINITY, INFINITY}, nhi{-INFINITY, -INFINITY, -INFINITY};
+  for (const Vec3& p : s.boundary.nodes) {
+    nlo = {std::min(nlo.x, p.x), std::min(nlo.y, p.y), std::min(nlo.z, p.z)};
+    nhi = {std::max(nhi.x, p.x), std::max(nhi.y, p.y), std::max(nhi.z, p.z)};
+  }
+
+  // Geometry: per face an analytic model if it fits, its triangles, its orientation and tolerance.
+  const double diag = dist(nlo, nhi);
+  const double fit_tol = 1e-7 * std::max(diag, 1e-300);
+  std::vector<CadGeometry::Face> gfaces;
+  for (int f : face_tags) {
+    CadGeometry::Face g;
+    g.tag = f;
+    std::string type;
+    gmsh::model::getType(2, f, type);
+    g.kind = kind_of(type);
+    try {
+      g.model = fit_analytic(f, g.kind, fit_tol);
+    } catch (...) {
+      g.model = {};
+    }
+    std::vector<std::array<int, 3>> tris;
+    for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
+      if (s.boundary.triangle_face[t] == f) tris.push_back(s.boundary.triangles[t]);
+    g.triangles = TriangleBVH(s.boundary.nodes, tris);
+
+    // Points of the triangles off the surface (centroids, edge midpoints): the mesh tolerance,
+    // and the orientation of the surface's normal against the outward triangles.
+    std::vector<Vec3> probes;
+    std::vector<Vec3> area_normals;
+    for (const auto& t : tris) {
+      const Vec3 &a = s.boundary.nodes[t[0]], &b = s.boundary.nodes[t[1]], &c = s.boundary.nodes[t[2]];
+      probes.push_back((a + b + c) / 3.0);
+      area_normals.push_back(cross(b - a, c - a) * 0.5);
+      probes.push_back((a + b) * 0.5);
+      probes.push_back((b + c) * 0.5);
+      probes.push_back((c + a) * 0.5);
+    }
+    double max_dev = 0, orientation = 0;
+    if (g.model.type != Analytic::None) {
+      for (std::size_t k = 0; k < probes.size(); ++k) {
+        double u, v;
+        Vec3 n;
+        Vec3 foot = g.model.project(probes[k], u, v, &n);
+        max_dev = std::max(max_dev, dist(foot, probes[k]));
+        if (k % 4 == 0) orientation += dot(n, area_normals[k / 4]);
+      }
+    } else {
+      std::vector<double> coords, xyz, uv;
+      for (const Vec3& p : probes) coords.insert(coords.end(), {p.x, p.y, p.z});
+      gmsh::model::getClosestPoint(2, f, coords, xyz, uv);
+      if (xyz.size() != coords.size()) throw InternalError(where + ": Gmsh could not project onto face " + std::to_string(f));
+      std::vector<double> uv_centroids;
+      for (std::size_t k = 0; k < probes.size(); ++k) {
+        Vec3 foot{xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+        max_dev = std::max(max_dev, dist(foot, probes[k]));
+      }
+      std::vector<double> cxyz;
+      for (std::size_t k = 0; k < probes.size(); k += 4) cxyz.insert(cxyz.end(), {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]});
+      gmsh::model::getParametrization(2, f, cxyz, uv_centroids);
+      std::vector<double> normals;
+      gmsh::model::getNormal(f, uv_centroids, normals);
+      for (std::size_t k = 0; 3 * k + 2 < normals.size() && k < area_normals.size(); ++k)
+        orientation += dot(Vec3{normals[3 * k], normals[3 * k + 1], normals[3 * k + 2]}, area_normals[k]);
+    }
+    g.sign = orientation < 0 ? -1.0 : 1.0;
+    g.tolerance = 1.5 * max_dev + 1e-8 * std::max(diag, model_diagonal);
+    gfaces.push_back(std::move(g));
+  }
+  double max_tol = 0;
+  for (const auto& g : gfaces) max_tol = std::max(max_tol, g.tolerance);
+  {
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::getBoundingBox(3, volume, x0, y0, z0, x1, y1, z1);
+    s.box_lo = {std::clamp(x0, nlo.x - max_tol, nlo.x), std::clamp(y0, nlo.y - max_tol, nlo.y), std::clamp(z0, nlo.z - max_tol, nlo.z)};
+    s.box_hi = {std::clamp(x1, nhi.x, nhi.x + max_tol), std::clamp(y1, nhi.y, nhi.y + max_tol), std::clamp(z1, nhi.z, nhi.z + max_tol)};
+  }
+  auto geometry = std::make_shared<CadGeometry>(path, model, std::move(gfaces));
+
+  // Faces, edges, vertices.
+  std::set<int> face_set(face_tags.begin(), face_tags.end());
+  std::map<int, SolidEdge> edges;
+  std::set<int> vertex_tags;
+  for (int f : face_tags) {
+    SolidFace face;
+    face.id = f;
+    face.kind = geometry->face(f).kind;
+    gmsh::model::occ::getMass(2, f, face.area);
+    face.edges = boundary_tags(2, f);
+    std::set<int> fv;
+    for (int c : face.edges) {
+      if (!edges.count(c)) {
+        SolidEdge e;
+        e.id = c;
+        std::vector<int> up, down;
+        gmsh::model::getAdjacencies(1, c, up, down);
+        if (down.size() >= 1) e.v0 = down[0];
+        if (down.size() >= 2) e.v1 = down[1];
+        if (down.size() == 1) e.v1 = e.v0;
+        for (int g : up)
+          if (face_set.count(g)) e.faces.push_back(g);
+        std::sort(e.faces.begin(), e.faces.end());
+        e.faces.erase(std::unique(e.faces.begin(), e.faces.end()), e.faces.end());
+        if (e.faces.size() == 1) e.faces.push_back(e.faces[0]);  // a seam (or a degenerate curve)
+        edges[c] = e;
+      }
+      for (int v : {edges[c].v0, edges[c].v1})
+        if (v >= 0) fv.insert(v);
+    }
+    face.vertices.assign(fv.begin(), fv.end());
+    vertex_tags.insert(fv.begin(), fv.end());
+    s.faces.push_back(face);
+  }
+  for (int v : vertex_tags) s.vertices.push_back({v, value_at(0, v, {})});
+
+  // Edge polylines from the curve's mesh segments, chained from v0 to v1.
+  std::map<std::pair<int, int>, std::vector<int>> tri_of_edge;  // local mesh edge -> triangles
+  for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      int a = s.boundary.triangles[t][k], b = s.boundary.triangles[t][(k + 1) % 3];
+      tri_of_edge[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(t));
+    }
+  for (auto& [c, e] : edges) {
+    static const std::vector<std::size_t> none;
+    auto found = mesh.curve_segments.find(c);
+    const std::vector<std::size_t>& nodes = found == mesh.curve_segments.end() ? none : found->second;
+    std::vector<int> chain;  // local node indices
+    if (!nodes.empty()) {
+      std::map<int, std::vector<int>> next;
+      for (std::size_t k = 0; k + 1 < nodes.size(); k += 2) {
+        auto ia = local.find(nodes[k]), ib = local.find(nodes[k + 1]);
+        if (ia == local.end() || ib == local.end()) continue;
+        next[ia->second].push_back(ib->second);
+        next[ib->second].push_back(ia->second);
+      }
+      int start = -1;
+      if (e.v0 >= 0) {
+        auto vn = mesh.point_node.find(e.v0);
+        if (vn != mesh.point_node.end() && local.count(vn->second)) start = local[vn->second];
+      }
+      if (start < 0 || !next.count(start)) {
+        for (const auto& [n, nb] : next)
+          if (nb.size() == 1) start = n;  // an end of an open chain
+        if (start < 0 && !next.empty()) start = next.begin()->first;
+      }
+      std::set<std::pair<int, int>> used;
+      int cur = start;
+      chain.push_back(cur);
+      while (true) {
+        int step = -1;
+        for (int n : next[cur])
+          if (!used.count({std::min(cur, n), std::max(cur, n)})) {
+            step = n;
+            break;
+          }
+        if (step < 0) break;
+        used.insert({std::min(cur, step), std::max(cur, step)});
+        cur = step;
+        chain.push_back(cur);
+        if (cur == start) break;
+      }
+    }
+    for (int n : chain) e.polyline.push_back(s.boundary.nodes[n]);
+    if (e.polyline.empty() && e.v0 >= 0) e.polyline.push_back(value_at(0, e.v0, {}));
+
+    // Dihedral angle, length-weighted over the segments.
+    double total = 0, weight = 0;
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      int a = chain[k], b = chain[k + 1];
+      auto it = tri_of_edge.find({std::min(a, b), std::max(a, b)});
+      if (it == tri_of_edge.end() || it->second.size() != 2) continue;
+      int t1 = it->second[0], t2 = it->second[1];
+      Vec3 m = (s.boundary.nodes[a] + s.boundary.nodes[b]) * 0.5;
+      Vec3 n1 = geometry->closest_point(s.boundary.triangle_face[t1], m).normal;
+      Vec3 n2 = geometry->closest_point(s.boundary.triangle_face[t2], m).normal;
+      double theta = std::acos(std::clamp(dot(n1, n2), -1.0, 1.0));
+      int c2 = -1;
+      for (int q : s.boundary.triangles[t2])
+        if (q != a && q != b) c2 = q;
+      bool convex = dot(s.boundary.nodes[c2] - m, n1) < 0;
+      double len = dist(s.boundary.nodes[a], s.boundary.nodes[b]);
+      total += len * (convex ? kPi - theta : kPi + theta);
+      weight += len;
+    }
+    e.dihedral = weight > 0 ? total / weight : kPi;
+    s.edges.push_back(e);
+  }
+  s.geometry = geometry;
+  return s;
+}
+
+}  // namespace
+
+std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptions& options) {
+  if (!(options.mesh_size > 0) || !std::isfinite(options.mesh_size))
+    throw InvalidArgument("read_solids: mesh_size must be positive");
+  std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
+  check_file(path);
+  const std::string model = "medmesh-solids-" + std::to_string(++g_model_counter);
+  try {
+    ensure_gmsh();
+    gmsh::clear();
+    gmsh::model::add(model);
+    gmsh::vectorpair out;
+    QuietTerminal quiet;
+    gmsh::model::occ::importShapes(path, out, false);
+    gmsh::model::occ::synchronize();
+  } catch (...) {
+    rethrow_as_input_error(path, "cannot read the CAD file");
+  }
+  try {
+    gmsh::vectorpair volumes, surfaces;
+    gmsh::model::getEntities(volumes, 3);
+    gmsh::model::getEntities(surfaces, 2);
+    if (volumes.empty()) {
+      if (!surfaces.empty())
+        throw InputError(path + ": the file has " + std::to_string(surfaces.size()) + " surfaces but no solid");
+      throw InputError(path + ": no solid could be read from the file");
+    }
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+    double diagonal = dist(Vec3{x0, y0, z0}, Vec3{x1, y1, z1});
+    if (!(diagonal > 0) || !std::isfinite(diagonal)) throw InputError(path + ": the shapes have an empty bounding box");
+    MeshOptions mesh_options(options.mesh_size * diagonal);
+    std::vector<int> volume_tags;
+    for (const auto& dt : volumes) volume_tags.push_back(dt.second);
+    std::sort(volume_tags.begin(), volume_tags.end());
+    // Curvature-adapted Frontal-Delaunay first; if the mesher crashes or leaves a face broken,
+    // a uniform finer mesh, then the other algorithms.
+    struct Attempt {
+      int algorithm;
+      double curvature;  // elements per 2 pi (0: off)
+      double size;       // relative to options.mesh_size
+    };
+    const Attempt attempts[] = {{6, 20, 1}, {6, 0, 0.5}, {6, 0, 1}, {5, 0, 1}, {1, 0, 1}};
+    std::string failure;
+    for (const Attempt& a : attempts) {
+      mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal);
+      MeshData mesh;
+      std::string why;
+      if (!mesh_in_child(kMeshTimeoutSeconds, mesh, why)) {
+        if (failure.empty()) failure = path + ": cannot triangulate the boundary (" + why + ")";
+        continue;
+      }
+      try {
+        std::vector<Solid> solids;
+        for (int v : volume_tags) solids.push_back(build_solid(path, model, v, mesh, diagonal));
+        return solids;
+      } catch (const MeshFailure& e) {
+        if (failure.empty()) failure = e.what();
+      }
+    }
+    throw InputError(failure);
+  } catch (...) {
+    rethrow_as_input_error(path, "cannot build the solids");
+  }
+}
+
+}  // namespace medmesh::gmsh_io

@@ -1,0 +1,269 @@
+#include "support/test_solids.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include <gmsh.h>
+
+namespace medmesh::test {
+
+namespace fs = std::filesystem;
+
+std::string solid_fixture_dir() {
+  static const std::string dir = [] {
+    fs::path d = fs::temp_directory_path() / ("medmesh_test_solids_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+namespace {
+
+std::string num(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+// Builds the shapes with `build` in a fresh Gmsh model and writes them to `name` (once).
+std::string generate(const std::string& name, const std::function<void()>& build) {
+  static std::mutex m;
+  static std::set<std::string> done;
+  std::lock_guard<std::mutex> lock(m);
+  std::string path = (fs::path(solid_fixture_dir()) / name).string();
+  if (done.count(path) && fs::exists(path)) return path;
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::initialize(0, nullptr, false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::model::add("medmesh-fixture-" + name);
+  build();
+  gmsh::model::occ::synchronize();
+  {
+    // OpenCASCADE's STEP writer prints its statistics straight to the terminal.
+    std::fflush(nullptr);
+    int saved = ::dup(1), null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 1);
+    try {
+      gmsh::write(path);
+    } catch (...) {
+      std::fflush(nullptr);
+      if (saved >= 0) ::dup2(saved, 1), ::close(saved);
+      if (null >= 0) ::close(null);
+      throw;
+    }
+    std::fflush(nullptr);
+    if (saved >= 0) ::dup2(saved, 1), ::close(saved);
+    if (null >= 0) ::close(null);
+  }
+  gmsh::model::remove();
+  if (!fs::exists(path)) throw std::runtime_error("fixture not written: " + path);
+  done.insert(path);
+  return path;
+}
+
+// A planar polygon in the xz plane (y = 0) extruded by w along y.
+void extrude_xz_polygon(const std::vector<std::array<double, 2>>& pts, double w) {
+  std::vector<int> p, l;
+  for (const auto& q : pts) p.push_back(gmsh::model::occ::addPoint(q[0], 0, q[1]));
+  for (std::size_t i = 0; i < p.size(); ++i) l.push_back(gmsh::model::occ::addLine(p[i], p[(i + 1) % p.size()]));
+  int loop = gmsh::model::occ::addCurveLoop(l);
+  int s = gmsh::model::occ::addPlaneSurface({loop});
+  gmsh::vectorpair out;
+  gmsh::model::occ::extrude({{2, s}}, 0, w, 0, out);
+}
+
+void put_float(std::string& b, float f) {
+  char c[4];
+  std::memcpy(c, &f, 4);
+  b.append(c, 4);
+}
+
+void write_stl_triangles_ascii(const std::vector<std::array<Vec3, 3>>& tris, const std::string& path) {
+  std::ofstream out(path);
+  out.precision(17);
+  out << "solid medmesh_test\n";
+  for (const auto& t : tris) {
+    Vec3 n = normalized(cross(t[1] - t[0], t[2] - t[0]));
+    out << " facet normal " << n.x << " " << n.y << " " << n.z << "\n  outer loop\n";
+    for (const Vec3& p : t) out << "   vertex " << p.x << " " << p.y << " " << p.z << "\n";
+    out << "  endloop\n endfacet\n";
+  }
+  out << "endsolid medmesh_test\n";
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::vector<std::array<Vec3, 3>> triangles_of(const Solid& s) {
+  std::vector<std::array<Vec3, 3>> out;
+  for (const auto& t : s.boundary.triangles)
+    out.push_back({s.boundary.nodes[t[0]], s.boundary.nodes[t[1]], s.boundary.nodes[t[2]]});
+  return out;
+}
+
+std::vector<std::array<Vec3, 3>> tetrahedron(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  // outward for a positively oriented tetrahedron (a, b, c, d)
+  return {{a, c, b}, {a, b, d}, {b, c, d}, {c, a, d}};
+}
+
+}  // namespace
+
+std::string box_step(double lx, double ly, double lz) {
+  return generate("box_" + num(lx) + "x" + num(ly) + "x" + num(lz) + ".step",
+                  [&] { gmsh::model::occ::addBox(0, 0, 0, lx, ly, lz); });
+}
+
+std::string cylinder_step(double r, double h) {
+  return generate("cylinder_r" + num(r) + "_h" + num(h) + ".step",
+                  [&] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, h, r); });
+}
+
+std::string sphere_step(double r) {
+  return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
+}
+
+std::string torus_step(double R, double r) {
+  return generate("torus_R" + num(R) + "_r" + num(r) + ".step", [&] { gmsh::model::occ::addTorus(0, 0, 0, R, r); });
+}
+
+std::string plate_with_hole_step(double lx, double ly, double t, double hole_r) {
+  return generate("plate_hole_" + num(lx) + "x" + num(ly) + "x" + num(t) + "_r" + num(hole_r) + ".step", [&] {
+    int plate = gmsh::model::occ::addBox(0, 0, 0, lx, ly, t);
+    int hole = gmsh::model::occ::addCylinder(lx / 2, ly / 2, -t, 0, 0, 3 * t, hole_r);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::cut({{3, plate}}, {{3, hole}}, out, map);
+  });
+}
+
+std::string l_bracket_step(double a, double b, double t, double w) {
+  return generate("l_bracket_" + num(a) + "_" + num(b) + "_" + num(t) + "_" + num(w) + ".step",
+                  [&] { extrude_xz_polygon({{0, 0}, {a, 0}, {a, t}, {t, t}, {t, b}, {0, b}}, w); });
+}
+
+std::string t_junction_step(double a, double t, double t2, double h, double w) {
+  return generate("t_junction_" + num(a) + "_" + num(t) + "_" + num(t2) + "_" + num(h) + "_" + num(w) + ".step", [&] {
+    double x0 = a / 2 - t2 / 2, x1 = a / 2 + t2 / 2;
+    extrude_xz_polygon({{0, 0}, {a, 0}, {a, t}, {x1, t}, {x1, t + h}, {x0, t + h}, {x0, t}, {0, t}}, w);
+  });
+}
+
+std::string box_with_boss_step() {
+  return generate("box_with_boss.step", [] {
+    int box = gmsh::model::occ::addBox(0, 0, 0, 4, 3, 1);
+    int boss = gmsh::model::occ::addCylinder(2, 1.5, 1, 0, 0, 1, 0.6);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fuse({{3, box}}, {{3, boss}}, out, map);
+  });
+}
+
+std::string loft_step() {
+  return generate("loft.step", [] {
+    int c0 = gmsh::model::occ::addCircle(0, 0, 0, 1);
+    int w0 = gmsh::model::occ::addWire({c0});
+    int c1 = gmsh::model::occ::addEllipse(0, 0, 2, 1.5, 0.8);
+    int w1 = gmsh::model::occ::addWire({c1});
+    gmsh::vectorpair out;
+    gmsh::model::occ::addThruSections({w0, w1}, out, -1, true, false);
+  });
+}
+
+std::string flat_stl() {
+  std::vector<std::array<Vec3, 3>> tris = {{Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}},
+                                           {Vec3{0, 0, 0}, Vec3{0, 1, 0}, Vec3{1, 0, 0}}};
+  std::string path = (fs::path(solid_fixture_dir()) / "flat.stl").string();
+  write_stl_triangles_ascii(tris, path);
+  return path;
+}
+
+std::string two_boxes_step() {
+  return generate("two_boxes.step", [] {
+    gmsh::model::occ::addBox(0, 0, 0, 1, 1, 1);
+    gmsh::model::occ::addBox(3, 0, 0, 1, 1, 1);
+  });
+}
+
+std::string surfaces_only_step() {
+  return generate("surfaces_only.step", [] {
+    int box = gmsh::model::occ::addBox(0, 0, 0, 1, 1, 1);
+    gmsh::model::occ::remove({{3, box}}, false);  // keeps its six faces
+  });
+}
+
+void write_stl_ascii(const Solid& solid, const std::string& path) { write_stl_triangles_ascii(triangles_of(solid), path); }
+
+void write_stl_binary(const Solid& solid, const std::string& path) {
+  std::string b(80, ' ');
+  b.replace(0, 18, "medmesh test solid");
+  std::uint32_t n = static_cast<std::uint32_t>(solid.boundary.triangles.size());
+  b.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : triangles_of(solid)) {
+    Vec3 nn = normalized(cross(t[1] - t[0], t[2] - t[0]));
+    for (double c : {nn.x, nn.y, nn.z}) put_float(b, static_cast<float>(c));
+    for (const Vec3& p : t)
+      for (double c : {p.x, p.y, p.z}) put_float(b, static_cast<float>(c));
+    b.append(2, '\0');
+  }
+  std::ofstream out(path, std::ios::binary);
+  out.write(b.data(), static_cast<std::streamsize>(b.size()));
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::string open_stl() {
+  // A unit cube of 12 triangles with one missing.
+  std::vector<Vec3> c;
+  for (int k = 0; k < 8; ++k) c.push_back({double(k & 1), double((k >> 1) & 1), double((k >> 2) & 1)});
+  std::vector<std::array<Vec3, 3>> tris = {
+      {c[0], c[2], c[3]}, {c[0], c[3], c[1]},  // z = 0
+      {c[4], c[5], c[7]}, {c[4], c[7], c[6]},  // z = 1
+      {c[0], c[1], c[5]}, {c[0], c[5], c[4]},  // y = 0
+      {c[2], c[6], c[7]}, {c[2], c[7], c[3]},  // y = 1
+      {c[0], c[4], c[6]}, {c[0], c[6], c[2]},  // x = 0
+      {c[1], c[3], c[7]},                      // x = 1, one of two
+  };
+  std::string path = (fs::path(solid_fixture_dir()) / "open_box.stl").string();
+  write_stl_triangles_ascii(tris, path);
+  return path;
+}
+
+std::string non_manifold_edge_stl() {
+  auto t1 = tetrahedron({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
+  auto t2 = tetrahedron({0, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 0, -1});  // shares the edge (0,0,0)-(1,0,0)
+  t1.insert(t1.end(), t2.begin(), t2.end());
+  std::string path = (fs::path(solid_fixture_dir()) / "non_manifold_edge.stl").string();
+  write_stl_triangles_ascii(t1, path);
+  return path;
+}
+
+std::string non_manifold_vertex_stl() {
+  auto t1 = tetrahedron({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
+  auto t2 = tetrahedron({0, 0, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1});  // shares only the origin
+  t1.insert(t1.end(), t2.begin(), t2.end());
+  std::string path = (fs::path(solid_fixture_dir()) / "non_manifold_vertex.stl").string();
+  write_stl_triangles_ascii(t1, path);
+  return path;
+}
+
+std::string write_bytes(const std::string& name, const std::string& bytes) {
+  std::string path = (fs::path(solid_fixture_dir()) / name).string();
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return path;
+}
+
+}  // namespace medmesh::test

@@ -1,0 +1,54 @@
+// CAD and STL test solids for the solid reader and the medial surface (issues 4 and 5), written
+// with the Gmsh OCC API into a per-process temporary folder and returned as paths. Each file is
+// generated once per process and parameter set. Gmsh's entity tags in these files are those of
+// occ.importShapes + synchronize of the written file (tests ask Gmsh, they do not assume them).
+#pragma once
+#include <string>
+
+#include "geometry/solid.hpp"
+
+namespace medmesh::test {
+
+/// The folder the files go to (created on first use, per process).
+std::string solid_fixture_dir();
+
+/// Box [0, lx] x [0, ly] x [0, lz].
+std::string box_step(double lx = 4, double ly = 3, double lz = 1);
+/// Cylinder of radius r, axis z from z = 0 to z = h (h > 2 r for the issue's exact case).
+std::string cylinder_step(double r = 1, double h = 5);
+/// Sphere of radius r centred at the origin.
+std::string sphere_step(double r = 1);
+/// Torus around the z axis, centre-circle radius R, tube radius r.
+std::string torus_step(double R = 2, double r = 0.5);
+/// Plate [0, lx] x [0, ly] x [0, t] with a through hole of radius hole_r at its centre.
+std::string plate_with_hole_step(double lx = 6, double ly = 4, double t = 0.5, double hole_r = 1);
+/// L-bracket: the L profile (legs a along x and b along z, thickness t) in the xz plane extruded
+/// by w along y.
+std::string l_bracket_step(double a = 4, double b = 3, double t = 0.5, double w = 2);
+/// T-junction of two plates: a flange [0, a] x [0, w] x [0, t] and a web of thickness t2 and
+/// height h standing on its middle (x in [a/2 - t2/2, a/2 + t2/2]), extruded along y by w.
+std::string t_junction_step(double a = 4, double t = 0.5, double t2 = 0.4, double h = 2, double w = 2);
+/// Box [0, 4] x [0, 3] x [0, 1] fused with a cylindrical boss of radius 0.6, height 1 on its top.
+std::string box_with_boss_step();
+/// A loft from a circle (radius 1, z = 0) to an ellipse (semi-axes 1.5, 0.8, z = 2): a solid
+/// whose lateral face is a B-spline surface.
+std::string loft_step();
+/// A flat closed surface (a triangle and its reverse): closed and manifold but of zero volume.
+std::string flat_stl();
+/// Two disjoint unit boxes in one file (two volumes).
+std::string two_boxes_step();
+/// The six faces of a box as surfaces, without a solid.
+std::string surfaces_only_step();
+
+/// STL of a solid's boundary mesh (its triangles as they are).
+void write_stl_ascii(const Solid& solid, const std::string& path);
+void write_stl_binary(const Solid& solid, const std::string& path);
+/// Broken STL files: a box missing one triangle (open); two tetrahedra sharing an edge
+/// (an edge in four triangles); two tetrahedra sharing only a vertex (two fans at a vertex).
+std::string open_stl();
+std::string non_manifold_edge_stl();
+std::string non_manifold_vertex_stl();
+/// A file with the given bytes in the fixture folder.
+std::string write_bytes(const std::string& name, const std::string& bytes);
+
+}  // namespace medmesh::test
