@@ -240,6 +240,173 @@ Analytic fit_analytic(int tag, SurfaceKind kind, double tolerance) {
   return a;
 }
 
+/// A free-form face (B-spline, surface of revolution, ...) as a bicubic Hermite surface over a
+/// grid of Gmsh's (u, v), with Gmsh's exact points, first and mixed derivatives at the grid
+/// nodes: evaluated without Gmsh (thread-safe, a few hundred ns), accurate to O(h^4), and
+/// checked against Gmsh at the cell centres when built.
+struct SampledSurface {
+  int nu = 0, nv = 0;  // cells per direction
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0, hu = 0, hv = 0;
+  bool u_periodic = false, v_periodic = false;
+  std::vector<Vec3> P, Pu, Pv, Puv;  // (nu + 1) x (nv + 1), index i * (nv + 1) + j
+  TriangleBVH grid;                  // two triangles per cell, for a starting (u, v)
+
+  bool empty() const { return nu == 0; }
+  int at(int i, int j) const { return i * (nv + 1) + j; }
+
+  static void basis(double s, double h[2], double g[2], double dh[2], double dg[2], double ddh[2], double ddg[2]) {
+    double s2 = s * s, s3 = s2 * s;
+    h[0] = 2 * s3 - 3 * s2 + 1, h[1] = -2 * s3 + 3 * s2;
+    g[0] = s3 - 2 * s2 + s, g[1] = s3 - s2;
+    dh[0] = 6 * s2 - 6 * s, dh[1] = -6 * s2 + 6 * s;
+    dg[0] = 3 * s2 - 4 * s + 1, dg[1] = 3 * s2 - 2 * s;
+    ddh[0] = 12 * s - 6, ddh[1] = -12 * s + 6;
+    ddg[0] = 6 * s - 4, ddg[1] = 6 * s - 2;
+  }
+  void clamp_param(double& u, double& v) const {
+    if (u_periodic) u = u0 + std::fmod(std::fmod(u - u0, u1 - u0) + (u1 - u0), u1 - u0);
+    if (v_periodic) v = v0 + std::fmod(std::fmod(v - v0, v1 - v0) + (v1 - v0), v1 - v0);
+    u = std::clamp(u, u0, u1);
+    v = std::clamp(v, v0, v1);
+  }
+  /// Point and derivatives (first; second if asked) at (u, v), clamped into the range.
+  Vec3 eval(double u, double v, Vec3* su = nullptr, Vec3* sv = nullptr, Vec3* suu = nullptr, Vec3* svv = nullptr,
+            Vec3* suv = nullptr) const {
+    int i = std::clamp(static_cast<int>(std::floor((u - u0) / hu)), 0, nu - 1);
+    int j = std::clamp(static_cast<int>(std::floor((v - v0) / hv)), 0, nv - 1);
+    double s = (u - (u0 + i * hu)) / hu, t = (v - (v0 + j * hv)) / hv;
+    double hs[2], gs[2], dhs[2], dgs[2], ddhs[2], ddgs[2], ht[2], gt[2], dht[2], dgt[2], ddht[2], ddgt[2];
+    basis(s, hs, gs, dhs, dgs, ddhs, ddgs);
+    basis(t, ht, gt, dht, dgt, ddht, ddgt);
+    Vec3 p, pu, pv, puu, pvv, puv;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        int k = at(i + a, j + b);
+        // value terms: f(s) f(t) with f in {h, g}, weights P, hu Pu, hv Pv, hu hv Puv
+        const Vec3 c0 = P[k], c1 = Pu[k] * hu, c2 = Pv[k] * hv, c3 = Puv[k] * (hu * hv);
+        p = p + c0 * (hs[a] * ht[b]) + c1 * (gs[a] * ht[b]) + c2 * (hs[a] * gt[b]) + c3 * (gs[a] * gt[b]);
+        pu = pu + c0 * (dhs[a] * ht[b]) + c1 * (dgs[a] * ht[b]) + c2 * (dhs[a] * gt[b]) + c3 * (dgs[a] * gt[b]);
+        pv = pv + c0 * (hs[a] * dht[b]) + c1 * (gs[a] * dht[b]) + c2 * (hs[a] * dgt[b]) + c3 * (gs[a] * dgt[b]);
+        if (suu) {
+          puu = puu + c0 * (ddhs[a] * ht[b]) + c1 * (ddgs[a] * ht[b]) + c2 * (ddhs[a] * gt[b]) + c3 * (ddgs[a] * gt[b]);
+          pvv = pvv + c0 * (hs[a] * ddht[b]) + c1 * (gs[a] * ddht[b]) + c2 * (hs[a] * ddgt[b]) + c3 * (gs[a] * ddgt[b]);
+          puv = puv + c0 * (dhs[a] * dht[b]) + c1 * (dgs[a] * dht[b]) + c2 * (dhs[a] * dgt[b]) + c3 * (dgs[a] * dgt[b]);
+        }
+      }
+    if (su) *su = pu / hu;
+    if (sv) *sv = pv / hv;
+    if (suu) *suu = puu / (hu * hu), *svv = pvv / (hv * hv), *suv = puv / (hu * hv);
+    return p;
+  }
+  /// The (u, v) of the grid point nearest to q (linear within the grid's triangles).
+  void start(const Vec3& q, double& u, double& v) const {
+    TriangleBVH::Hit h = grid.closest(q);
+    const auto& t = grid.triangles()[h.triangle];
+    u = v = 0;
+    for (int k = 0; k < 3; ++k) {
+      int i = t[k] / (nv + 1), j = t[k] % (nv + 1);
+      u += h.bary[k] * (u0 + i * hu);
+      v += h.bary[k] * (v0 + j * hv);
+    }
+  }
+  /// Newton's method for the closest point to p from (u, v) (a local minimum of the distance).
+  Vec3 project(const Vec3& p, double& u, double& v) const {
+    Vec3 x;
+    for (int it = 0; it < 30; ++it) {
+      Vec3 su, sv, suu, svv, suv;
+      x = eval(u, v, &su, &sv, &suu, &svv, &suv);
+      Vec3 r = x - p;
+      double gu = dot(r, su), gv = dot(r, sv);
+      double a = dot(su, su) + dot(r, suu), b = dot(su, sv) + dot(r, suv), c = dot(sv, sv) + dot(r, svv);
+      double det = a * c - b * b;
+      if (!(det > 0 && a > 0)) {  // not convex here: Gauss-Newton
+        a = dot(su, su), b = dot(su, sv), c = dot(sv, sv);
+        det = a * c - b * b;
+        if (!(det > 0)) break;
+      }
+      double du = -(c * gu - b * gv) / det, dv = -(a * gv - b * gu) / det;
+      double nu_ = u + du, nv_ = v + dv;
+      clamp_param(nu_, nv_);
+      // accept only steps that do not increase the distance (halve otherwise)
+      double d0 = dot(r, r);
+      for (int half = 0; half < 8; ++half) {
+        Vec3 y = eval(nu_, nv_);
+        if (dot(y - p, y - p) <= d0) break;
+        nu_ = u + 0.5 * (nu_ - u), nv_ = v + 0.5 * (nv_ - v);
+      }
+      double step = std::fabs(nu_ - u) / (u1 - u0) + std::fabs(nv_ - v) / (v1 - v0);
+      u = nu_, v = nv_;
+      if (step < 1e-14) break;
+    }
+    return eval(u, v);
+  }
+};
+
+/// Samples surface `tag` on a grid fine enough that the Hermite surface matches Gmsh within
+/// `tolerance` at the cell centres and edge midpoints; empty if no grid up to 256 x 256 does.
+SampledSurface sample_surface(int tag, double tolerance) {
+  std::vector<double> lo, hi;
+  gmsh::model::getParametrizationBounds(2, tag, lo, hi);
+  if (lo.size() < 2 || hi.size() < 2 || !(hi[0] > lo[0]) || !(hi[1] > lo[1])) return {};
+  for (int n : {32, 64, 128, 256}) {
+    SampledSurface S;
+    S.nu = S.nv = n;
+    S.u0 = lo[0], S.u1 = hi[0], S.v0 = lo[1], S.v1 = hi[1];
+    S.hu = (S.u1 - S.u0) / n, S.hv = (S.v1 - S.v0) / n;
+    std::vector<double> params;
+    params.reserve(2 * (n + 1) * (n + 1));
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) params.insert(params.end(), {S.u0 + i * S.hu, S.v0 + j * S.hv});
+    std::vector<double> xyz, d1, d2;
+    gmsh::model::getValue(2, tag, params, xyz);
+    gmsh::model::getDerivative(2, tag, params, d1);
+    gmsh::model::getSecondDerivative(2, tag, params, d2);
+    const std::size_t m = static_cast<std::size_t>(n + 1) * (n + 1);
+    if (xyz.size() != 3 * m || d1.size() != 6 * m || d2.size() != 9 * m) return {};
+    S.P.resize(m), S.Pu.resize(m), S.Pv.resize(m), S.Puv.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      S.P[k] = {xyz[3 * k], xyz[3 * k + 1], xyz[3 * k + 2]};
+      S.Pu[k] = {d1[6 * k], d1[6 * k + 1], d1[6 * k + 2]};
+      S.Pv[k] = {d1[6 * k + 3], d1[6 * k + 4], d1[6 * k + 5]};
+      S.Puv[k] = {d2[9 * k + 6], d2[9 * k + 7], d2[9 * k + 8]};
+    }
+    bool finite_data = true;
+    for (std::size_t k = 0; k < m && finite_data; ++k)
+      for (const Vec3* q : {&S.P[k], &S.Pu[k], &S.Pv[k], &S.Puv[k]})
+        finite_data = finite_data && std::isfinite(q->x) && std::isfinite(q->y) && std::isfinite(q->z);
+    if (!finite_data) return {};
+    // Periodic directions (closed surfaces): the first and last grid lines coincide.
+    double span = 0;
+    for (const Vec3& q : S.P) span = std::max(span, dist(q, S.P[0]));
+    bool up = true, vp = true;
+    for (int j = 0; j <= n; ++j) up = up && dist(S.P[S.at(0, j)], S.P[S.at(n, j)]) <= 1e-9 * span;
+    for (int i = 0; i <= n; ++i) vp = vp && dist(S.P[S.at(i, 0)], S.P[S.at(i, n)]) <= 1e-9 * span;
+    S.u_periodic = up, S.v_periodic = vp;
+    // Check at cell centres and edge midpoints.
+    std::vector<double> check;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (auto [a, b] : {std::pair{0.5, 0.5}, std::pair{0.5, 0.0}, std::pair{0.0, 0.5}})
+          check.insert(check.end(), {S.u0 + (i + a) * S.hu, S.v0 + (j + b) * S.hv});
+    std::vector<double> exact;
+    gmsh::model::getValue(2, tag, check, exact);
+    if (exact.size() != check.size() / 2 * 3) return {};
+    double err = 0;
+    for (std::size_t k = 0; k < check.size() / 2; ++k)
+      err = std::max(err, dist(S.eval(check[2 * k], check[2 * k + 1]), Vec3{exact[3 * k], exact[3 * k + 1], exact[3 * k + 2]}));
+    if (!(err <= tolerance)) continue;
+    std::vector<std::array<int, 3>> tris;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        tris.push_back({S.at(i, j), S.at(i + 1, j), S.at(i + 1, j + 1)});
+        tris.push_back({S.at(i, j), S.at(i + 1, j + 1), S.at(i, j + 1)});
+      }
+    S.grid = TriangleBVH(S.P, std::move(tris));
+    return S;
+  }
+  return {};
+}
+
 /// The named Gmsh model holding the shapes of one file, made current again (re-importing the
 /// file if another caller cleared it) before Gmsh is asked about its faces.
 /// \pre the caller holds gmsh_mutex().
@@ -267,6 +434,7 @@ class CadGeometry final : public SurfaceGeometry {
     int tag = -1;
     SurfaceKind kind = SurfaceKind::Other;
     Analytic model;
+    SampledSurface sampled;  // free-form faces without an analytic model
     double sign = 1;        // times the model's (or Gmsh's) normal = outward normal of the solid
     double tolerance = 0;   // distance within which a surface point counts as on the face
     TriangleBVH triangles;  // the face's part of the boundary mesh
@@ -301,6 +469,8 @@ class CadGeometry final : public SurfaceGeometry {
       }
       out.point = foot;
       out.normal = n * f.sign;
+    } else if (!f.sampled.empty()) {
+      out = sampled_closest(f, p);
     } else {
       out = gmsh_closest(f, p);
     }
@@ -316,6 +486,14 @@ class CadGeometry final : public SurfaceGeometry {
       if (normal) *normal = n * f.sign;
       return p;
     }
+    if (!f.sampled.empty()) {
+      double uu = u, vv = v;
+      f.sampled.clamp_param(uu, vv);
+      Vec3 su, sv;
+      Vec3 p = f.sampled.eval(uu, vv, &su, &sv);
+      if (normal) *normal = normalized(cross(su, sv)) * f.sign;
+      return p;
+    }
     std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
     try {
       make_current(path_, model_);
@@ -327,6 +505,29 @@ class CadGeometry final : public SurfaceGeometry {
     } catch (...) {
       throw InternalError(path_ + ": Gmsh could not evaluate face " + std::to_string(f.tag));
     }
+  }
+
+  /// Closest point on a sampled free-form face: Newton's method from the (u, v) of the nearest
+  /// point of the face's triangles, towards p; if that foot leaves the face, the projection of
+  /// the triangles' nearest point (on the face's boundary).
+  SurfacePoint sampled_closest(const Face& f, const Vec3& p) const {
+    const SampledSurface& S = f.sampled;
+    TriangleBVH::Hit h = f.triangles.closest(p);
+    double u, v;
+    S.start(h.point, u, v);
+    double uq = u, vq = v;
+    Vec3 foot = S.project(p, u, v);
+    SurfacePoint out;
+    if (!(f.triangles.distance(foot) <= f.tolerance && dist(p, foot) <= h.distance + f.tolerance)) {
+      u = uq, v = vq;
+      foot = S.project(h.point, u, v);
+    }
+    Vec3 su, sv;
+    S.eval(u, v, &su, &sv);
+    out.point = foot;
+    out.u = u, out.v = v;
+    out.normal = normalized(cross(su, sv)) * f.sign;
+    return out;
   }
 
   /// The normal by Gmsh at (u, v), outward. \pre the caller holds the lock, the model is current.
@@ -721,6 +922,13 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
     } catch (...) {
       g.model = {};
     }
+    if (g.model.type == Analytic::None) {
+      try {
+        g.sampled = sample_surface(f, 10 * fit_tol);
+      } catch (...) {
+        g.sampled = {};
+      }
+    }
     std::vector<std::array<int, 3>> tris;
     for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
       if (s.boundary.triangle_face[t] == f) tris.push_back(s.boundary.triangles[t]);
@@ -746,6 +954,18 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
         Vec3 foot = g.model.project(probes[k], u, v, &n);
         max_dev = std::max(max_dev, dist(foot, probes[k]));
         if (k % 4 == 0) orientation += dot(n, area_normals[k / 4]);
+      }
+    } else if (!g.sampled.empty()) {
+      for (std::size_t k = 0; k < probes.size(); ++k) {
+        double u, v;
+        g.sampled.start(probes[k], u, v);
+        Vec3 foot = g.sampled.project(probes[k], u, v);
+        max_dev = std::max(max_dev, dist(foot, probes[k]));
+        if (k % 4 == 0) {
+          Vec3 su, sv;
+          g.sampled.eval(u, v, &su, &sv);
+          orientation += dot(normalized(cross(su, sv)), area_normals[k / 4]);
+        }
       }
     } else {
       std::vector<double> coords, xyz, uv;

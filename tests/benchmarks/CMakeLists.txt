@@ -22,3 +22,9 @@ endif()
 add_executable(quad_random_faces quad_random_faces.cpp ../support/test_faces.cpp)
 target_include_directories(quad_random_faces PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(quad_random_faces PRIVATE medmesh_meshing)
+
+# Cost of SurfaceGeometry::closest_point per face kind (CAD through the Gmsh module, STL).
+add_executable(bench_surface_geometry bench_surface_geometry.cpp ../support/test_solids.cpp)
+target_include_directories(bench_surface_geometry PRIVATE ${PROJECT_SOURCE_DIR}/tests ${GMSH_INCLUDE_DIR})
+target_link_libraries(bench_surface_geometry PRIVATE medmesh_core benchmark::benchmark ${GMSH_LIBRARY})
+add_dependencies(bench_surface_geometry medmesh_cad)

@@ -292,7 +292,8 @@ TEST(SolidReader, BSplineFaceThroughGmsh) {
   auto solids = read_solids(loft_step());
   ASSERT_EQ(solids.size(), 1u);
   const Solid& s = solids[0];
-  check_invariants(s, 1e-7, 0.03);
+  // Free-form faces are sampled Hermite surfaces checked against Gmsh within 1e-6 of the diagonal.
+  check_invariants(s, 1e-6 * s.diagonal(), 0.03);
   bool has_bspline = false;
   for (const SolidFace& f : s.faces)
     if (f.kind == SurfaceKind::BSpline || f.kind == SurfaceKind::Other) {
@@ -300,6 +301,35 @@ TEST(SolidReader, BSplineFaceThroughGmsh) {
       check_closest_points(s, f.id, 40, 0.05);
     }
   EXPECT_TRUE(has_bspline);
+  // Points off the face along its normal at interior nodes project back onto those nodes.
+  for (const SolidFace& f : s.faces) {
+    if (f.kind != SurfaceKind::BSpline) continue;
+    std::set<int> on_edges;
+    std::map<std::pair<int, int>, int> count;
+    for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        int a = s.boundary.triangles[t][k], b = s.boundary.triangles[t][(k + 1) % 3];
+        if (s.boundary.triangle_face[t] != f.id) count[{std::min(a, b), std::max(a, b)}] += 0;
+      }
+    for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
+      if (s.boundary.triangle_face[t] != f.id)
+        for (int n : s.boundary.triangles[t]) on_edges.insert(n);
+    int tested = 0;
+    for (std::size_t t = 0; t < s.boundary.triangles.size() && tested < 200; ++t) {
+      if (s.boundary.triangle_face[t] != f.id) continue;
+      int n = s.boundary.triangles[t][0];
+      if (on_edges.count(n)) continue;
+      const Vec3 x = s.boundary.nodes[n];
+      SurfacePoint at = s.geometry->closest_point(f.id, x);
+      for (double off : {0.05, -0.05}) {
+        SurfacePoint q = s.geometry->closest_point(f.id, x + at.normal * off);
+        EXPECT_LE(dist(q.point, x), 1e-6 * s.diagonal()) << "node " << n << " offset " << off;
+        EXPECT_NEAR(q.distance, std::fabs(off), 1e-6 * s.diagonal());
+      }
+      ++tested;
+    }
+    EXPECT_GT(tested, 20);
+  }
   // The Gmsh model may be replaced by another caller: the geometry still answers the same.
   std::vector<Vec3> probe = {{0.3, 0.2, 1.0}, {2, 1, 0.5}, {-1, -1, 3}};
   std::vector<SurfacePoint> before;
