@@ -325,16 +325,16 @@ struct SampledSurface {
         if (!(det > 0)) break;
       }
       double du = -(c * gu - b * gv) / det, dv = -(a * gv - b * gu) / det;
-      double nu_ = u + du, nv_ = v + dv;
-      clamp_param(nu_, nv_);
-      // accept only steps that do not increase the distance (halve otherwise)
-      double d0 = dot(r, r);
-      for (int half = 0; half < 8; ++half) {
+      // Accept only steps that do not increase the distance (halved otherwise); the step is
+      // halved before wrapping, so that it may cross the seam of a periodic direction.
+      double d0 = dot(r, r), scale = 1, nu_ = u, nv_ = v;
+      for (int half = 0; half < 12; ++half, scale *= 0.5) {
+        nu_ = u + scale * du, nv_ = v + scale * dv;
+        clamp_param(nu_, nv_);
         Vec3 y = eval(nu_, nv_);
         if (dot(y - p, y - p) <= d0) break;
-        nu_ = u + 0.5 * (nu_ - u), nv_ = v + 0.5 * (nv_ - v);
       }
-      double step = std::fabs(nu_ - u) / (u1 - u0) + std::fabs(nv_ - v) / (v1 - v0);
+      double step = scale * (std::fabs(du) / (u1 - u0) + std::fabs(dv) / (v1 - v0));
       u = nu_, v = nv_;
       if (step < 1e-14) break;
     }

@@ -323,7 +323,7 @@ TEST(SolidReader, BSplineFaceThroughGmsh) {
       SurfacePoint at = s.geometry->closest_point(f.id, x);
       for (double off : {0.05, -0.05}) {
         SurfacePoint q = s.geometry->closest_point(f.id, x + at.normal * off);
-        EXPECT_LE(dist(q.point, x), 1e-6 * s.diagonal()) << "node " << n << " offset " << off;
+        EXPECT_LE(dist(q.point, x), 1e-6 * s.diagonal()) << "node " << n << " offset " << off << " at " << x.x << " " << x.y << " " << x.z << " uv " << q.u << " " << q.v << " got " << q.point.x << " " << q.point.y << " " << q.point.z;
         EXPECT_NEAR(q.distance, std::fabs(off), 1e-6 * s.diagonal());
       }
       ++tested;
