@@ -621,7 +621,8 @@ class MeshOptions {
     // result is checked here instead (closed, manifold, volume) and meshed again otherwise.
     gmsh::option::setNumber("General.AbortOnError", 0);
   }
-  void set(int algorithm, double curvature, double size_max) {
+  void set(int algorithm, double curvature, double size_max, bool point_sizes) {
+    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", point_sizes ? 1 : 0);
     gmsh::option::setNumber("Mesh.Algorithm", algorithm);
     gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", curvature);
     gmsh::option::setNumber("Mesh.MeshSizeMax", size_max);
@@ -1111,6 +1112,67 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
   return s;
 }
 
+/// Mesh sizes at the model's points from the curvature of the faces around them (an analytic
+/// model's radii, else Gmsh's principal curvatures on a grid): 2 pi R / 20, between
+/// size_max / 50 and size_max. Gmsh 4.8's own curvature sizing crashes on some STEP faces.
+void set_curvature_point_sizes(double size_max, double fit_tolerance) {
+  gmsh::vectorpair faces;
+  gmsh::model::getEntities(faces, 2);
+  std::map<int, double> face_size;
+  for (const auto& [dim, f] : faces) {
+    std::string type;
+    gmsh::model::getType(2, f, type);
+    SurfaceKind kind = kind_of(type);
+    double radius = INFINITY;
+    Analytic a;
+    try {
+      a = fit_analytic(f, kind, fit_tolerance);
+    } catch (...) {
+    }
+    if (kind == SurfaceKind::Plane && a.type == Analytic::Plane) {
+      radius = INFINITY;
+    } else if (a.type == Analytic::Linear) {
+      double r0 = std::fabs(a.rho0 + a.v0 * a.s), r1 = std::fabs(a.rho0 + a.v1 * a.s);
+      radius = std::max(std::min(r0, r1), 0.25 * std::max(r0, r1));  // a cone's apex: not down to 0
+    } else if (a.type == Analytic::Circle) {
+      radius = a.rc > 0 ? std::min(a.r, a.rc) : a.r;
+    } else {
+      std::vector<double> lo, hi, uv, kmax, kmin, dmax, dmin;
+      gmsh::model::getParametrizationBounds(2, f, lo, hi);
+      if (lo.size() >= 2 && hi.size() >= 2) {
+        for (int i = 0; i < 9; ++i)
+          for (int j = 0; j < 9; ++j)
+            uv.insert(uv.end(), {lo[0] + (hi[0] - lo[0]) * (i + 0.5) / 9, lo[1] + (hi[1] - lo[1]) * (j + 0.5) / 9});
+        try {
+          gmsh::model::getPrincipalCurvatures(f, uv, kmax, kmin, dmax, dmin);
+        } catch (...) {
+        }
+        double k = 0;
+        for (double x : kmax)
+          if (std::isfinite(x)) k = std::max(k, std::fabs(x));
+        for (double x : kmin)
+          if (std::isfinite(x)) k = std::max(k, std::fabs(x));
+        if (k > 0) radius = 1 / k;
+      }
+    }
+    face_size[f] = std::clamp(2 * kPi * radius / 20, size_max / 50, size_max);
+  }
+  gmsh::vectorpair points;
+  gmsh::model::getEntities(points, 0);
+  for (const auto& [dim, p] : points) {
+    double size = size_max;
+    std::vector<int> curves, down;
+    gmsh::model::getAdjacencies(0, p, curves, down);
+    for (int c : curves) {
+      std::vector<int> fs;
+      gmsh::model::getAdjacencies(1, c, fs, down);
+      for (int f : fs)
+        if (face_size.count(f)) size = std::min(size, face_size[f]);
+    }
+    gmsh::model::mesh::setSize({{0, p}}, size);
+  }
+}
+
 }  // namespace
 
 std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptions& options) {
@@ -1147,17 +1209,19 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     std::vector<int> volume_tags;
     for (const auto& dt : volumes) volume_tags.push_back(dt.second);
     std::sort(volume_tags.begin(), volume_tags.end());
-    // Curvature-adapted Frontal-Delaunay first; if the mesher crashes or leaves a face broken,
-    // a uniform finer mesh, then the other algorithms.
+    // Frontal-Delaunay with our curvature sizes first; if the mesher crashes or leaves a face
+    // broken, Gmsh's curvature sizes, a uniform finer mesh, then the other algorithms.
     struct Attempt {
       int algorithm;
-      double curvature;  // elements per 2 pi (0: off)
+      double curvature;  // elements per 2 pi by Gmsh (0: off)
       double size;       // relative to options.mesh_size
+      bool point_sizes;  // our curvature sizes at the points
     };
-    const Attempt attempts[] = {{6, 20, 1}, {6, 0, 0.5}, {6, 0, 1}, {5, 0, 1}, {1, 0, 1}};
+    const Attempt attempts[] = {{6, 0, 1, true}, {6, 20, 1, false}, {6, 0, 0.5, false}, {5, 0, 1, true}, {1, 0, 1, false}};
+    set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal);
     std::string failure;
     for (const Attempt& a : attempts) {
-      mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal);
+      mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal, a.point_sizes);
       MeshData mesh;
       std::string why;
       if (!mesh_in_child(kMeshTimeoutSeconds, mesh, why)) {

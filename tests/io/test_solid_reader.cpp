@@ -446,7 +446,7 @@ TEST(SolidReader, StlFeatureAngleSplitsCylinder) {
   auto cad = read_solids(cylinder_step(1, 5));
   std::string path = (fs::path(solid_fixture_dir()) / "cylinder.stl").string();
   write_stl_binary(cad[0], path);
-  // Neighbouring lateral triangles differ by about 2 pi / 20 = 18 degrees.
+  // Neighbouring lateral triangles differ by a few degrees (at most 2 pi / 20 = 18).
   SolidReadOptions coarse;
   auto s30 = read_solids(path, coarse);
   ASSERT_EQ(s30.size(), 1u);
