@@ -776,7 +776,7 @@ bool decode(const std::string& b, MeshData& m) {
 /// through a pipe: Gmsh 4.8's mesher can crash (segmentation faults in curvature-based sizing
 /// on some STEP faces, aborts from exceptions inside its OpenMP regions) or loop, and a bad
 /// file must not take the program down. Returns false if the child failed or timed out.
-bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why) {
+bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why, bool& timed_out) {
   int fds[2];
   if (::pipe(fds) != 0) {
     why = "cannot create a pipe";
@@ -820,7 +820,7 @@ bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why) {
   }
   ::close(fds[1]);
   std::string bytes;
-  bool timed_out = false;
+  timed_out = false;
   auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
   char buf[1 << 16];
   while (true) {
@@ -1224,8 +1224,10 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
       mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal, a.point_sizes);
       MeshData mesh;
       std::string why;
-      if (!mesh_in_child(kMeshTimeoutSeconds, mesh, why)) {
+      bool timed_out = false;
+      if (!mesh_in_child(kMeshTimeoutSeconds, mesh, why, timed_out)) {
         if (failure.empty()) failure = path + ": cannot triangulate the boundary (" + why + ")";
+        if (timed_out) break;  // a mesher that loops once likely loops again: report, do not wait
         continue;
       }
       try {

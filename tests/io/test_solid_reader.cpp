@@ -211,6 +211,19 @@ TEST(SolidReader, BoxTagsVolumeTopology) {
   EXPECT_THROW(s.geometry->closest_point(99, {0, 0, 0}), InvalidArgument);
 }
 
+// Gmsh 4.8 writes STEP and BREP but not IGES, so IGES is only checked for bad input here.
+TEST(SolidReader, BrepBox) {
+  {
+    std::string path = box_file("brep");
+    auto solids = read_solids(path);
+    ASSERT_EQ(solids.size(), 1u);
+    EXPECT_NEAR(solids[0].volume, 12.0, 1e-6);
+    EXPECT_EQ(solids[0].faces.size(), 6u);
+    EXPECT_EQ(ids_of(solids[0].faces), gmsh_tags(path).surfaces);
+    check_invariants(solids[0], 1e-7, 1e-6);
+  }
+}
+
 TEST(SolidReader, CylinderExactClosestPoints) {
   std::string path = cylinder_step(1, 5);
   auto solids = read_solids(path);

@@ -126,6 +126,11 @@ std::string box_step(double lx, double ly, double lz) {
                   [&] { gmsh::model::occ::addBox(0, 0, 0, lx, ly, lz); });
 }
 
+std::string box_file(const std::string& extension, double lx, double ly, double lz) {
+  return generate("box_" + num(lx) + "x" + num(ly) + "x" + num(lz) + "." + extension,
+                  [&] { gmsh::model::occ::addBox(0, 0, 0, lx, ly, lz); });
+}
+
 std::string cylinder_step(double r, double h) {
   return generate("cylinder_r" + num(r) + "_h" + num(h) + ".step",
                   [&] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, h, r); });

@@ -14,6 +14,8 @@ std::string solid_fixture_dir();
 
 /// Box [0, lx] x [0, ly] x [0, lz].
 std::string box_step(double lx = 4, double ly = 3, double lz = 1);
+/// The same box in another format Gmsh writes (extension "brep"; Gmsh 4.8 writes no IGES).
+std::string box_file(const std::string& extension, double lx = 4, double ly = 3, double lz = 1);
 /// Cylinder of radius r, axis z from z = 0 to z = h (h > 2 r for the exact case).
 std::string cylinder_step(double r = 1, double h = 5);
 /// Sphere of radius r centred at the origin.
