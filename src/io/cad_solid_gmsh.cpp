@@ -864,7 +864,7 @@ bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why, bool
 }
 
 Solid build_solid(const std::string& path, const std::string& model, int volume, const MeshData& mesh,
-                  double model_diagonal) {
+                  double model_diagonal, bool sample_free_form) {
   Solid s;
   s.id = volume;
   s.source = path;
@@ -923,7 +923,7 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
     } catch (...) {
       g.model = {};
     }
-    if (g.model.type == Analytic::None) {
+    if (g.model.type == Analytic::None && sample_free_form) {
       try {
         g.sampled = sample_surface(f, 10 * fit_tol);
       } catch (...) {
@@ -1232,7 +1232,7 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
       }
       try {
         std::vector<Solid> solids;
-        for (int v : volume_tags) solids.push_back(build_solid(path, model, v, mesh, diagonal));
+        for (int v : volume_tags) solids.push_back(build_solid(path, model, v, mesh, diagonal, options.sample_free_form));
         return solids;
       } catch (const MeshFailure& e) {
         if (failure.empty()) failure = e.what();

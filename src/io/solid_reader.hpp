@@ -16,6 +16,11 @@ struct SolidReadOptions {
   /// Target edge length of the boundary triangulation (CAD files), relative to the bounding-box
   /// diagonal. Default 0.02; Gmsh also refines it by curvature.
   double mesh_size = 0.02;
+  /// CAD files: free-form faces (B-splines, surfaces of revolution, ...) answer closest points
+  /// from a sampled bicubic Hermite surface checked against Gmsh within 1e-6 of the diagonal
+  /// (thread-parallel, ~20 us a query). false: ask Gmsh (OpenCASCADE's projection) under a lock
+  /// instead, for comparisons (serialised, slower). Default true.
+  bool sample_free_form = true;
 };
 
 /// True for the extensions read_solids reads (.step .stp .brep .brp .igs .iges .stl, any case).

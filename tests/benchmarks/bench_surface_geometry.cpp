@@ -20,9 +20,9 @@ struct Case {
   std::vector<Vec3> points;
 };
 
-Case make_case(const std::string& path, SurfaceKind kind) {
+Case make_case(const std::string& path, SurfaceKind kind, const SolidReadOptions& options = {}) {
   Case c;
-  c.solids = read_solids(path);
+  c.solids = read_solids(path, options);
   const Solid& s = c.solids[0];
   for (const SolidFace& f : s.faces)
     if (f.kind == kind && c.face < 0) c.face = f.id;
@@ -66,6 +66,14 @@ void BM_BSpline(benchmark::State& st) {
   static Case c = make_case(test::loft_step(), SurfaceKind::BSpline);
   run(st, c);
 }
+void BM_BSplineThroughGmsh(benchmark::State& st) {
+  static Case c = [] {
+    SolidReadOptions o;
+    o.sample_free_form = false;
+    return make_case(test::loft_step(), SurfaceKind::BSpline, o);
+  }();
+  run(st, c);
+}
 void BM_StlPatch(benchmark::State& st) {
   static Case c = [] {
     auto cad = read_solids(test::cylinder_step(1, 5));
@@ -81,6 +89,7 @@ BENCHMARK(BM_Cylinder);
 BENCHMARK(BM_Sphere);
 BENCHMARK(BM_Torus);
 BENCHMARK(BM_BSpline);
+BENCHMARK(BM_BSplineThroughGmsh);
 BENCHMARK(BM_StlPatch);
 
 }  // namespace

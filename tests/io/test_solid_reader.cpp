@@ -354,14 +354,53 @@ TEST(SolidReader, BSplineFaceThroughGmsh) {
     for (const Vec3& p : probe) EXPECT_LE(dist(s.geometry->closest_point(f.id, p).point, before[k++].point), 1e-9);
 }
 
+// The loft read with free-form faces through Gmsh under a lock (read once: its set-up projects
+// every mesh probe with OpenCASCADE, which takes seconds).
+const std::vector<Solid>& locked_loft() {
+  static const std::vector<Solid> solids = [] {
+    SolidReadOptions exact;
+    exact.sample_free_form = false;
+    return read_solids(loft_step(), exact);
+  }();
+  return solids;
+}
+
+TEST(SolidReader, BSplineFaceThroughGmshUnderALock) {
+  auto sampled = read_solids(loft_step());
+  const Solid& s = locked_loft()[0];
+  check_invariants(s, 1e-7 * s.diagonal(), 0.03, 40);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-1.5, 1.5), Z(-0.5, 2.5);
+  for (const SolidFace& f : s.faces) {
+    if (f.kind != SurfaceKind::BSpline) continue;
+    check_closest_points(s, f.id, 20, 0.05);
+    // OCC's projection and the sampled surface agree.
+    for (int i = 0; i < 50; ++i) {
+      Vec3 p{U(rng), U(rng), Z(rng)};
+      SurfacePoint a = s.geometry->closest_point(f.id, p), b = sampled[0].geometry->closest_point(f.id, p);
+      // Interior feet agree exactly; where the foot leaves the face both snap the triangles'
+      // nearest point, within the mesh tolerance.
+      EXPECT_NEAR(a.distance, b.distance, 1e-3 * s.diagonal()) << p.x << " " << p.y << " " << p.z;
+    }
+    // The Gmsh model is replaced by another caller: the geometry imports the file again.
+    std::vector<Vec3> probe = {{0.3, 0.2, 1.0}, {2, 1, 0.5}, {-1, -1, 3}};
+    std::vector<SurfacePoint> before;
+    for (const Vec3& p : probe) before.push_back(s.geometry->closest_point(f.id, p));
+    gmsh::clear();
+    for (std::size_t k = 0; k < probe.size(); ++k)
+      EXPECT_LE(dist(s.geometry->closest_point(f.id, probe[k]).point, before[k].point), 1e-9);
+  }
+}
+
 TEST(SolidReader, ThreadSafeQueries) {
   auto solids = read_solids(loft_step());
   auto more = read_solids(cylinder_step(1, 5));
-  for (const Solid* s : {&solids[0], &more[0]}) {
+  const auto& locked = locked_loft();
+  for (const Solid* s : std::vector<const Solid*>{&solids[0], &more[0], &locked[0]}) {
     std::vector<Vec3> pts;
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> U(-2, 2);
-    for (int i = 0; i < 400; ++i) pts.push_back({U(rng), U(rng), U(rng) + 1});
+    for (int i = 0; i < (s == &locked[0] ? 60 : 400); ++i) pts.push_back({U(rng), U(rng), U(rng) + 1});
     std::vector<SurfacePoint> serial, parallel(pts.size() * s->faces.size());
     for (const SolidFace& f : s->faces)
       for (const Vec3& p : pts) serial.push_back(s->geometry->closest_point(f.id, p));
