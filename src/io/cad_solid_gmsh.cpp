@@ -334,9 +334,12 @@ struct SampledSurface {
         Vec3 y = eval(nu_, nv_);
         if (dot(y - p, y - p) <= d0) break;
       }
-      double step = scale * (std::fabs(du) / (u1 - u0) + std::fabs(dv) / (v1 - v0));
+      // The actual move (0 when clamped at the range's border; across a seam, the short way).
+      double mu = std::fabs(nu_ - u), mv = std::fabs(nv_ - v);
+      if (u_periodic) mu = std::min(mu, (u1 - u0) - mu);
+      if (v_periodic) mv = std::min(mv, (v1 - v0) - mv);
       u = nu_, v = nv_;
-      if (step < 1e-14) break;
+      if (mu / (u1 - u0) + mv / (v1 - v0) < 1e-13) break;
     }
     return eval(u, v);
   }
