@@ -16,7 +16,8 @@ find_package(Boost 1.74 REQUIRED)              # Boost.Polygon segment Voronoi (
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenMP REQUIRED)                  # two cores: edge geometry and vertices in parallel
+find_package(OpenMP REQUIRED)
+find_package(CGAL REQUIRED)                    # Delaunay_triangulation_3 for the medial surface (one .cpp)                  # two cores: edge geometry and vertices in parallel
 find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 
@@ -35,12 +36,13 @@ add_library(medmesh_core
   src/io/medial_svg.cpp
   src/medial/medial_object.cpp
   src/medial/medial_axis_2d.cpp
+  src/medial/medial_surface_3d.cpp
   src/toolkit/toolkit.cpp
   src/toolkit/inspect.cpp
 )
 target_include_directories(medmesh_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(medmesh_core PUBLIC nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
-                                   PRIVATE Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX)
+                                   PRIVATE Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX CGAL::CGAL)
 # Position independent (the CAD module below links it); no semantic interposition, so that
 # calls inside the library are still inlined as in an executable.
 set_target_properties(medmesh_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

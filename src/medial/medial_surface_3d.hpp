@@ -25,7 +25,11 @@ struct MedialSurfaceOptions {
 /// Figures of a run, for reports and the benchmark.
 struct MedialSurfaceStats {
   long boundary_samples = 0;
-  double seconds_sampling = 0, seconds_delaunay = 0, seconds_grouping = 0, seconds_refinement = 0;
+  double seconds_sampling = 0;    ///< both sampling passes (with the coarse triangulation)
+  double seconds_delaunay = 0;    ///< the Delaunay triangulation of the final samples
+  double seconds_grouping = 0;    ///< inner Voronoi vertices and their defining faces
+  double seconds_refinement = 0;  ///< onto the exact equidistant loci (parallel)
+  double seconds_assembly = 0;    ///< sheets, chains, vertices, triangulation splitting
   double seconds_total = 0;
 };
 

@@ -1,0 +1,1170 @@
+// The medial surface of a solid by the domain-Delaunay approach of Sheehy, Armstrong & Robinson,
+// "Shape description by medial surface construction" (IEEE TVCG 2(1), 1996):
+//   1. sample the boundary, each sample tagged with its object face, at a spacing adapted to the
+//      local size (a coarse pass estimates the local medial radius from the Voronoi poles, the
+//      final pass samples each boundary triangle at a spacing proportional to it, bounded by the
+//      step), samples snapped onto the exact surface;
+//   2. the Delaunay triangulation of the samples (CGAL, built from one range: spatially sorted);
+//   3. the inner Voronoi vertices (tetrahedron circumcentres inside the solid) get the set of
+//      object faces of their four samples: two faces = a point of a medial face (sheet), three = of
+//      a medial edge, four = a medial vertex; one curved face whose samples surround the centre =
+//      a degenerate touch (a cylinder's axis, a sphere's centre, a torus's core circle);
+//   4. every such point is refined onto the exact equidistant locus of its defining faces with
+//      closest-point queries (Newton's method on the distance differences), so that the accuracy
+//      does not depend on the sampling;
+//   5. medial faces are the Voronoi facets dual to Delaunay edges between samples of two faces,
+//      grouped by face pair and connectivity; medial edges are the chains of Voronoi edges dual to
+//      Delaunay triangles with three faces; their ends and the four-face points are the vertices.
+// CGAL stays in this file.
+#include "medial/medial_surface_3d.hpp"
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <numeric>
+#include <unordered_map>
+
+#include "core/errors.hpp"
+
+namespace medmesh {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
+using Cb = CGAL::Triangulation_cell_base_with_info_3<int, K>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using DT = CGAL::Delaunay_triangulation_3<K, Tds>;
+using Point = K::Point_3;
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Sample {
+  Vec3 p, n;     // snapped point and outward normal
+  int face = -1; // object face id
+  int tri = -1;  // boundary triangle it came from
+};
+
+Point to_cgal(const Vec3& v) { return Point(v.x, v.y, v.z); }
+Vec3 from_cgal(const Point& p) { return {p.x(), p.y(), p.z()}; }
+
+// ------------------------------------------------------------------------------------------------
+// Sampling
+
+/// Boundary samples: one per mesh node, points along mesh edges and inside triangles at each
+/// triangle's spacing. Points on feature edges (between two object faces) are moved a little into
+/// each side's triangle, so that every sample belongs to exactly one face.
+std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double>& spacing) {
+  const BoundaryMesh& m = solid.boundary;
+  const std::size_t nt = m.triangles.size();
+  // Mesh edges: (a, b) with a < b -> triangles.
+  std::unordered_map<std::uint64_t, std::array<int, 2>> edge_tris;
+  edge_tris.reserve(nt * 2);
+  auto key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b)); };
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      auto [it, fresh] = edge_tris.try_emplace(key(m.triangles[t][k], m.triangles[t][(k + 1) % 3]), std::array<int, 2>{static_cast<int>(t), -1});
+      if (!fresh) it->second[1] = static_cast<int>(t);
+    }
+  std::vector<char> feature_node(m.nodes.size(), 0);
+  std::vector<int> node_face(m.nodes.size(), -1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int a : m.triangles[t]) {
+      if (node_face[a] == -1) node_face[a] = m.triangle_face[t];
+      else if (node_face[a] != m.triangle_face[t]) feature_node[a] = 1;
+    }
+  std::vector<Vec3> centroid(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    centroid[t] = (m.nodes[m.triangles[t][0]] + m.nodes[m.triangles[t][1]] + m.nodes[m.triangles[t][2]]) / 3.0;
+
+  std::vector<Sample> out;
+  auto push_inward = [&](Vec3 p, int t) {
+    // Into triangle t by a quarter of its spacing (at most a quarter of the way to its centroid).
+    Vec3 d = centroid[t] - p;
+    double len = norm(d);
+    double s = std::min(0.25 * spacing[t], 0.25 * len);
+    if (len > 0) p = p + d * (s / len);
+    out.push_back({p, {}, m.triangle_face[t], static_cast<int>(t)});
+  };
+  // Nodes.
+  std::vector<std::vector<int>> node_tris(m.nodes.size());
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int a : m.triangles[t]) node_tris[a].push_back(static_cast<int>(t));
+  for (std::size_t a = 0; a < m.nodes.size(); ++a) {
+    if (node_tris[a].empty()) continue;
+    if (!feature_node[a]) {
+      out.push_back({m.nodes[a], {}, node_face[a], node_tris[a][0]});
+      continue;
+    }
+    std::vector<int> done;
+    for (int t : node_tris[a])
+      if (std::find(done.begin(), done.end(), m.triangle_face[t]) == done.end()) {
+        done.push_back(m.triangle_face[t]);
+        push_inward(m.nodes[a], t);
+      }
+  }
+  // Edges.
+  for (const auto& [k, tris] : edge_tris) {
+    int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
+    double s = spacing[tris[0]];
+    if (tris[1] >= 0) s = std::min(s, spacing[tris[1]]);
+    double len = dist(m.nodes[a], m.nodes[b]);
+    int n = static_cast<int>(std::ceil(len / s - 1e-9));
+    if (n <= 1) continue;
+    bool feature = tris[1] >= 0 && m.triangle_face[tris[0]] != m.triangle_face[tris[1]];
+    for (int i = 1; i < n; ++i) {
+      Vec3 p = m.nodes[a] + (m.nodes[b] - m.nodes[a]) * (static_cast<double>(i) / n);
+      if (!feature) {
+        out.push_back({p, {}, m.triangle_face[tris[0]], tris[0]});
+      } else {
+        push_inward(p, tris[0]);
+        push_inward(p, tris[1]);
+      }
+    }
+  }
+  // Triangle interiors.
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Vec3 &A = m.nodes[m.triangles[t][0]], &B = m.nodes[m.triangles[t][1]], &C = m.nodes[m.triangles[t][2]];
+    // About one point per spacing squared (the grid has n^2 / 2 points per triangle), and not
+    // much sparser than the spacing along the longest side.
+    double len = std::max({dist(A, B), dist(B, C), dist(C, A)});
+    double area = 0.5 * norm(cross(B - A, C - A));
+    int n = static_cast<int>(std::ceil(std::max(std::sqrt(2 * area) / spacing[t], len / (1.5 * spacing[t])) - 1e-9));
+    for (int i = 1; i < n; ++i)
+      for (int j = 1; i + j < n; ++j) {
+        double u = static_cast<double>(i) / n, v = static_cast<double>(j) / n;
+        out.push_back({A * (1 - u - v) + B * u + C * v, {}, m.triangle_face[t], static_cast<int>(t)});
+      }
+  }
+  return out;
+}
+
+/// A reproducible pseudo-random number in [-1, 1) from an index (splitmix64).
+double hash_unit(std::uint64_t i) {
+  std::uint64_t z = i + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) / static_cast<double>(1ull << 52) - 1.0;
+}
+
+/// Snaps the samples onto the exact faces (parallel; closest_point is thread-safe), after a small
+/// reproducible jitter: regular grids on opposite faces give cospherical sample sets whose nearly
+/// flat tetrahedra have unstable circumcentres.
+void snap_samples(const Solid& solid, std::vector<Sample>& samples, const std::vector<double>& spacing) {
+  std::exception_ptr failure;
+  const long n = static_cast<long>(samples.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long i = 0; i < n; ++i) {
+    try {
+      const double j = 0.15 * spacing[samples[i].tri];
+      Vec3 p = samples[i].p + Vec3{hash_unit(3 * i), hash_unit(3 * i + 1), hash_unit(3 * i + 2)} * j;
+      SurfacePoint sp = solid.geometry->closest_point(samples[i].face, p);
+      samples[i].p = sp.point;
+      samples[i].n = sp.normal;
+    } catch (...) {
+#pragma omp critical(medial3d_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+// ------------------------------------------------------------------------------------------------
+// The triangulation and its inner Voronoi vertices
+
+struct Cell {
+  Vec3 c;              // circumcentre
+  double R = 0;        // circumradius
+  std::array<int, 4> labels{};  // distinct face ids, sorted
+  int nlabels = 0;
+  bool inner = false;
+  // Refinement result.
+  bool ok = false;
+  Vec3 x;
+  double r = 0;
+  std::vector<TouchingPoint> touch;
+};
+
+struct Triangulation {
+  DT dt;
+  std::vector<DT::Cell_handle> cells;  // finite cells by index (cell info)
+  std::vector<Cell> cell;
+};
+
+void build_triangulation(const std::vector<Sample>& samples, Triangulation& T) {
+  std::vector<std::pair<Point, int>> pts;
+  pts.reserve(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) pts.emplace_back(to_cgal(samples[i].p), static_cast<int>(i));
+  T.dt = DT(pts.begin(), pts.end());  // one range: CGAL sorts it spatially
+}
+
+void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const Solid& solid) {
+  for (auto c : T.dt.all_cell_handles()) c->info() = -1;
+  T.cells.clear();
+  for (auto c : T.dt.finite_cell_handles()) {
+    c->info() = static_cast<int>(T.cells.size());
+    T.cells.push_back(c);
+  }
+  T.cell.assign(T.cells.size(), Cell{});
+  const double diag = solid.diagonal();
+  const long n = static_cast<long>(T.cells.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    auto ch = T.cells[i];
+    Cell& C = T.cell[i];
+    const Sample* s[4];
+    for (int k = 0; k < 4; ++k) s[k] = &samples[ch->vertex(k)->info()];
+    Point cc = CGAL::circumcenter(ch->vertex(0)->point(), ch->vertex(1)->point(), ch->vertex(2)->point(),
+                                  ch->vertex(3)->point());
+    C.c = from_cgal(cc);
+    C.R = dist(C.c, s[0]->p);
+    std::array<int, 4> l{s[0]->face, s[1]->face, s[2]->face, s[3]->face};
+    std::sort(l.begin(), l.end());
+    C.nlabels = static_cast<int>(std::unique(l.begin(), l.end()) - l.begin());
+    C.labels = l;
+    if (!std::isfinite(C.R) || C.R > diag) continue;
+    bool in = true;
+    for (int k = 0; k < 4 && in; ++k) in = dot(C.c - s[k]->p, s[k]->n) < 0;
+    C.inner = in;
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Refinement onto the exact equidistant loci
+
+struct Refiner {
+  const Solid& solid;
+  double tol;       // convergence of the distance differences
+  double max_move;  // a point that moves further than this was not near its locus
+
+  SurfacePoint cp(int face, const Vec3& p) const { return solid.geometry->closest_point(face, p); }
+
+  /// Moves x onto the points equidistant from the faces (2 to 4 of them): Newton's method on
+  /// d_j(x) - d_0(x) = 0, least-norm steps (x moves across the locus, not along it).
+  bool equidistant(const int* faces, int k, Vec3 x, Vec3& out, double& r, std::vector<TouchingPoint>* touch) const {
+    const Vec3 x0 = x;
+    std::array<SurfacePoint, 4> q;
+    for (int it = 0; it < 30; ++it) {
+      double d[4];
+      Vec3 g[4];
+      for (int j = 0; j < k; ++j) {
+        q[j] = cp(faces[j], x);
+        d[j] = q[j].distance;
+        if (!(d[j] > 0)) return false;
+        g[j] = (x - q[j].point) / d[j];
+      }
+      double err = 0;
+      for (int j = 1; j < k; ++j) err = std::max(err, std::fabs(d[j] - d[0]));
+      if (err < tol) {
+        for (int j = 0; j < k; ++j)
+          if (dot(x - q[j].point, q[j].normal) > 1e-9 * (1 + d[j])) return false;  // outside a face
+        out = x;
+        r = 0;
+        for (int j = 0; j < k; ++j) r += d[j];
+        r /= k;
+        if (touch) {
+          touch->clear();
+          for (int j = 0; j < k; ++j) touch->push_back({{EntityKind::Face, faces[j]}, q[j].point, q[j].u, q[j].v});
+        }
+        return true;
+      }
+      Eigen::Matrix<double, 3, Eigen::Dynamic> Jt(3, k - 1);
+      Eigen::VectorXd F(k - 1);
+      for (int j = 1; j < k; ++j) {
+        Vec3 row = g[j] - g[0];
+        Jt.col(j - 1) << row.x, row.y, row.z;
+        F(j - 1) = d[j] - d[0];
+      }
+      Eigen::MatrixXd JJt = Jt.transpose() * Jt;
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(JJt);
+      if (ldlt.info() != Eigen::Success || std::fabs(JJt.determinant()) < 1e-12) return false;
+      Eigen::Vector3d step = -Jt * ldlt.solve(F);
+      x = x + Vec3{step(0), step(1), step(2)};
+      if (!std::isfinite(x.x) || dist(x, x0) > max_move) return false;
+    }
+    return false;
+  }
+
+  /// A ball touching one curved face at several points around it (a cylinder's axis, a sphere's
+  /// centre): least-squares fit of centre and radius to the touch points, which are updated by
+  /// closest-point queries towards each of them; a small pull towards the current centre fixes the
+  /// directions the touches leave free (along a cylinder's axis).
+  bool degenerate(int face, const std::vector<Vec3>& hints, Vec3 x, Vec3& out, double& r,
+                  std::vector<TouchingPoint>* touch) const {
+    const Vec3 x0 = x;
+    std::vector<SurfacePoint> q(hints.size());
+    std::vector<Vec3> h = hints;
+    for (int it = 0; it < 40; ++it) {
+      for (std::size_t i = 0; i < h.size(); ++i) q[i] = cp(face, (x + h[i]) * 0.5);
+      Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+      Eigen::Vector4d b = Eigen::Vector4d::Zero();
+      const double eps = 1e-3 * static_cast<double>(h.size());
+      for (const auto& s : q) {
+        Eigen::Vector4d m3;
+        // Rows of x + r m = q: [I m] (x, r) = q.
+        Eigen::Matrix<double, 3, 4> M;
+        M << 1, 0, 0, s.normal.x, 0, 1, 0, s.normal.y, 0, 0, 1, s.normal.z;
+        A += M.transpose() * M;
+        b += M.transpose() * Eigen::Vector3d(s.point.x, s.point.y, s.point.z);
+      }
+      for (int j = 0; j < 3; ++j) A(j, j) += eps;
+      b(0) += eps * x.x;
+      b(1) += eps * x.y;
+      b(2) += eps * x.z;
+      Eigen::Vector4d z = A.ldlt().solve(b);
+      Vec3 nx{z(0), z(1), z(2)};
+      if (!std::isfinite(nx.x) || dist(nx, x0) > max_move) return false;
+      double moved = dist(nx, x);
+      x = nx;
+      for (std::size_t i = 0; i < h.size(); ++i) h[i] = q[i].point;
+      if (moved < 0.1 * tol && it > 2) break;
+    }
+    // Every touch at the same distance, within tolerance.
+    double lo = INFINITY, hi = 0;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      q[i] = cp(face, (x + h[i]) * 0.5);
+      double d = dist(x, q[i].point);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+      if (dot(x - q[i].point, q[i].normal) > 0) return false;
+    }
+    SurfacePoint c = cp(face, x);  // the true distance must not be shorter
+    if (!(hi - lo < 10 * tol) || c.distance < lo - 10 * tol) return false;
+    out = x;
+    r = c.distance;
+    if (touch) {
+      touch->clear();
+      for (const auto& s : q) touch->push_back({{EntityKind::Face, face}, s.point, s.u, s.v});
+    }
+    return true;
+  }
+};
+
+// ------------------------------------------------------------------------------------------------
+// Small helpers
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int a) {
+    while (p[a] != a) a = p[a] = p[p[a]];
+    return a;
+  }
+  void unite(int a, int b) { p[find(a)] = find(b); }
+};
+
+std::uint64_t pair_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+         static_cast<std::uint32_t>(std::max(a, b));
+}
+
+template <class F>
+void parallel_for(long n, F&& f) {
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 64)
+  for (long i = 0; i < n; ++i) {
+    try {
+      f(i);
+    } catch (...) {
+#pragma omp critical(medial3d_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------------
+
+MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptions& options, MedialSurfaceStats* stats) {
+  if (!solid_ptr) throw InvalidArgument("compute_medial_surface: null solid");
+  if (!solid_ptr->geometry) throw InvalidArgument("compute_medial_surface: solid without surface geometry");
+  if (options.sample_step < 0) throw InvalidArgument("compute_medial_surface: negative sample_step");
+  const Solid& solid = *solid_ptr;
+  const BoundaryMesh& mesh = solid.boundary;
+  if (mesh.triangles.empty() || mesh.triangle_face.size() != mesh.triangles.size())
+    throw InvalidArgument("compute_medial_surface: solid without a tagged boundary mesh");
+  const auto t_start = Clock::now();
+  MedialSurfaceStats st;
+  const double diag = solid.diagonal();
+  const double step = options.sample_step > 0 ? options.sample_step : 0.01 * diag;
+  const double tol = 1e-9 * diag;
+  auto progress = [&](const char* stage, double f) {
+    if (options.progress) options.progress(stage, f);
+  };
+
+  // 1. Sampling: a coarse pass at twice the step estimates the local medial radius (the pole of
+  // each sample: its farthest inner Voronoi vertex); the final pass samples each boundary triangle
+  // at half that radius, bounded by the step and by a quarter of it.
+  auto t0 = Clock::now();
+  progress("sampling", 0);
+  const std::size_t nt = mesh.triangles.size();
+  std::vector<double> spacing(nt, 2 * step);
+  std::vector<Sample> samples = sample_boundary(solid, spacing);
+  snap_samples(solid, samples, spacing);
+  {
+    Triangulation coarse;
+    build_triangulation(samples, coarse);
+    classify_cells(samples, coarse, solid);
+    std::vector<double> pole(samples.size(), 0);
+    for (std::size_t i = 0; i < coarse.cells.size(); ++i) {
+      if (!coarse.cell[i].inner) continue;
+      for (int k = 0; k < 4; ++k) {
+        int s = coarse.cells[i]->vertex(k)->info();
+        pole[s] = std::max(pole[s], coarse.cell[i].R);
+      }
+    }
+    // Radius at each triangle: the smallest pole among the samples nearest its corners and centroid
+    // and their neighbours.
+    DT::Vertex_handle hint;
+    std::vector<DT::Vertex_handle> ring;
+    for (std::size_t t = 0; t < nt; ++t) {
+      std::vector<double> near;
+      const auto& tr = mesh.triangles[t];
+      Vec3 q[4] = {mesh.nodes[tr[0]], mesh.nodes[tr[1]], mesh.nodes[tr[2]],
+                   (mesh.nodes[tr[0]] + mesh.nodes[tr[1]] + mesh.nodes[tr[2]]) / 3.0};
+      for (const Vec3& p : q) {
+        hint = coarse.dt.nearest_vertex(to_cgal(p), hint == DT::Vertex_handle() ? DT::Cell_handle() : hint->cell());
+        if (hint == DT::Vertex_handle() || coarse.dt.is_infinite(hint)) continue;
+        auto consider = [&](DT::Vertex_handle v) {
+          if (coarse.dt.is_infinite(v)) return;
+          double pr = pole[v->info()];
+          if (pr > 0) near.push_back(pr);
+        };
+        consider(hint);
+        ring.clear();
+        coarse.dt.finite_adjacent_vertices(hint, std::back_inserter(ring));
+        for (auto v : ring) consider(v);
+      }
+      // The lower quartile: robust to the odd shallow pole next to an edge.
+      double rho = INFINITY;
+      if (!near.empty()) {
+        std::nth_element(near.begin(), near.begin() + near.size() / 4, near.end());
+        rho = near[near.size() / 4];
+      }
+      spacing[t] = std::isfinite(rho) ? std::clamp(0.5 * rho, 0.25 * step, step) : step;
+    }
+  }
+  if (std::getenv("MEDMESH_DEBUG3D")) {
+    std::map<int, int> hist;
+    for (double x : spacing) hist[static_cast<int>(std::round(4 * x / step))]++;
+    for (auto [k, n] : hist) std::fprintf(stderr, "spacing %.2f step: %d triangles\n", k / 4.0, n);
+  }
+  samples = sample_boundary(solid, spacing);
+  snap_samples(solid, samples, spacing);
+  st.boundary_samples = static_cast<long>(samples.size());
+  st.seconds_sampling = seconds_since(t0);
+
+  // 2. Delaunay triangulation.
+  t0 = Clock::now();
+  progress("delaunay", 0);
+  Triangulation T;
+  build_triangulation(samples, T);
+  st.seconds_delaunay = seconds_since(t0);
+
+  // 3. Inner Voronoi vertices and their defining faces.
+  t0 = Clock::now();
+  progress("grouping", 0);
+  classify_cells(samples, T, solid);
+  const long ncell = static_cast<long>(T.cells.size());
+  // One-face cells whose samples face each other (normals more than 120 degrees apart): the ball
+  // touches that face around a curve or at a circle (a cylinder's axis, a sphere's centre).
+  std::vector<char> degenerate(ncell, 0);
+  for (long i = 0; i < ncell; ++i) {
+    Cell& C = T.cell[i];
+    if (!C.inner || C.nlabels != 1) continue;
+    double lo = 1;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b)
+        lo = std::min(lo, dot(samples[T.cells[i]->vertex(a)->info()].n, samples[T.cells[i]->vertex(b)->info()].n));
+    degenerate[i] = lo < -0.5;
+  }
+  st.seconds_grouping = seconds_since(t0);
+
+  // 4. Refinement (parallel).
+  t0 = Clock::now();
+  progress("refinement", 0);
+  Refiner ref{solid, tol, 4 * step};
+  // Sample adjacency, for the empty-ball check below (CGAL's own traversals mark cells: not
+  // thread-safe).
+  std::vector<std::vector<int>> adjacent(samples.size());
+  for (auto e : T.dt.finite_edges()) {
+    int a = e.first->vertex(e.second)->info(), b = e.first->vertex(e.third)->info();
+    adjacent[a].push_back(b);
+    adjacent[b].push_back(a);
+  }
+  // The refined ball must be empty of samples: a sample of another face inside it (among the
+  // neighbours of the cell's samples) means that face is one of its defining faces too (refine
+  // again with it), or that the point is not medial (drop it).
+  auto intruder = [&](long i) {
+    const Cell& C = T.cell[i];
+    const int* lb = C.labels.data();
+    for (int k = 0; k < 4; ++k)
+      for (int nb : adjacent[T.cells[i]->vertex(k)->info()]) {
+        const Sample& s = samples[nb];
+        if (dist(s.p, C.x) >= C.r * (1 - 1e-3) - tol) continue;
+        if (std::find(lb, lb + C.nlabels, s.face) != lb + C.nlabels) continue;
+        if (solid.geometry->closest_point(s.face, C.x).distance >= C.r * (1 - 1e-3) - tol) continue;
+        return s.face;
+      }
+    return -1;
+  };
+  parallel_for(ncell, [&](long i) {
+    Cell& C = T.cell[i];
+    if (!C.inner) return;
+    Refiner local = ref;
+    local.max_move = std::max(4 * step, 2 * C.R);
+    if (C.nlabels >= 2) {
+      C.ok = local.equidistant(C.labels.data(), C.nlabels, C.c, C.x, C.r, &C.touch);
+      for (int round = 0; round < 2 && C.ok; ++round) {
+        int f = intruder(i);
+        if (f < 0) break;
+        if (C.nlabels >= 4) {
+          C.ok = false;
+          break;
+        }
+        C.labels[C.nlabels++] = f;
+        std::sort(C.labels.begin(), C.labels.begin() + C.nlabels);
+        C.ok = local.equidistant(C.labels.data(), C.nlabels, C.c, C.x, C.r, &C.touch);
+      }
+    } else if (degenerate[i]) {
+      std::vector<Vec3> hints;
+      for (int k = 0; k < 4; ++k) hints.push_back(samples[T.cells[i]->vertex(k)->info()].p);
+      C.ok = local.degenerate(C.labels[0], hints, C.c, C.x, C.r, &C.touch);
+    }
+  });
+  // A two-face point whose two touches coincide lies in the wedge of a concave edge (one touch,
+  // not medial): drop it.
+  for (long i = 0; i < ncell; ++i) {
+    Cell& C = T.cell[i];
+    if (C.ok && C.nlabels == 2 && dist(C.touch[0].point, C.touch[1].point) < 0.2 * C.r) C.ok = false;
+  }
+  st.seconds_refinement = seconds_since(t0);
+
+  // 5. Assembly.
+  t0 = Clock::now();
+  progress("assembly", 0);
+  MedialObject mo;
+  mo.dimension = 3;
+  mo.solid = solid_ptr;
+  mo.tolerance = 1e-6 * diag;
+
+  // 5a. Sheets: Voronoi facets dual to Delaunay edges between two faces, every vertex refined.
+  struct Facet {
+    int a, b;                // face ids, a < b
+    std::vector<int> cells;  // polygon
+  };
+  std::vector<Facet> facets;
+  std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> facet
+  for (auto e : T.dt.finite_edges()) {
+    auto ch = e.first;
+    int sa = ch->vertex(e.second)->info(), sb = ch->vertex(e.third)->info();
+    int fa = samples[sa].face, fb = samples[sb].face;
+    if (fa == fb) continue;
+    Facet F{std::min(fa, fb), std::max(fa, fb), {}};
+    bool good = true;
+    auto cc = T.dt.incident_cells(e), done = cc;
+    do {
+      int id = cc->info();
+      if (id < 0 || !T.cell[id].ok) {
+        good = false;
+        break;
+      }
+      F.cells.push_back(id);
+    } while (++cc != done);
+    if (!good || F.cells.size() < 3) continue;
+    facet_of_edge[pair_key(sa, sb)] = static_cast<int>(facets.size());
+    facets.push_back(std::move(F));
+  }
+  // Group by face pair and shared Voronoi vertices.
+  UnionFind uf(facets.size());
+  {
+    std::unordered_map<std::uint64_t, int> first;  // (cell, pair) -> facet
+    for (std::size_t f = 0; f < facets.size(); ++f)
+      for (int c : facets[f].cells) {
+        std::uint64_t k = (static_cast<std::uint64_t>(c) << 24) ^ (static_cast<std::uint64_t>(facets[f].a) << 12) ^
+                          static_cast<std::uint64_t>(facets[f].b);
+        auto [it, fresh] = first.try_emplace(k, static_cast<int>(f));
+        if (!fresh) uf.unite(static_cast<int>(f), it->second);
+      }
+  }
+  std::vector<int> sheet_of_facet(facets.size(), -1);
+  {
+    std::unordered_map<int, int> sheet_of_root;
+    std::vector<std::unordered_map<int, int>> node_of_cell;
+    for (std::size_t f = 0; f < facets.size(); ++f) {
+      int root = uf.find(static_cast<int>(f));
+      auto [it, fresh] = sheet_of_root.try_emplace(root, static_cast<int>(mo.faces.size()));
+      if (fresh) {
+        MedialFace mf;
+        mf.defining = {{EntityKind::Face, facets[f].a}, {EntityKind::Face, facets[f].b}};
+        mo.faces.push_back(std::move(mf));
+        node_of_cell.emplace_back();
+      }
+      int s = it->second;
+      sheet_of_facet[f] = s;
+      MedialFace& mf = mo.faces[s];
+      auto node = [&](int c) {
+        auto [nit, nfresh] = node_of_cell[s].try_emplace(c, static_cast<int>(mf.points.size()));
+        if (nfresh) mf.points.push_back({T.cell[c].x, T.cell[c].r});
+        return nit->second;
+      };
+      const auto& cs = facets[f].cells;
+      int n0 = node(cs[0]);
+      for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
+        int n1 = node(cs[k]), n2 = node(cs[k + 1]);
+        if (n0 != n1 && n1 != n2 && n0 != n2) mf.triangles.push_back({n0, n1, n2});
+      }
+    }
+  }
+
+  // Sheets of a few sample spacings are sampling noise at corners (a real sheet spans at least the
+  // step): drop them.
+  {
+    std::vector<int> new_id(mo.faces.size(), -1);
+    std::vector<MedialFace> kept;
+    for (std::size_t f = 0; f < mo.faces.size(); ++f) {
+      const MedialFace& mf = mo.faces[f];
+      double area = 0;
+      for (const auto& t : mf.triangles)
+        area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
+      if (area < 0.5 * step * step) continue;
+      new_id[f] = static_cast<int>(kept.size());
+      kept.push_back(mf);
+    }
+    mo.faces = std::move(kept);
+    for (int& s : sheet_of_facet) s = s >= 0 ? new_id[s] : -1;
+  }
+
+  // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet.
+  parallel_for(static_cast<long>(mo.faces.size()), [&](long fi) {
+    MedialFace& mf = mo.faces[fi];
+    int def[2] = {mf.defining[0].id, mf.defining[1].id};
+    Refiner local = ref;
+    local.max_move = step;
+    for (int round = 0; round < (std::getenv("MEDMESH_NOSPLIT") ? 0 : 12); ++round) {
+      std::unordered_map<std::uint64_t, std::vector<int>> tris_of_edge;
+      for (std::size_t t = 0; t < mf.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) tris_of_edge[pair_key(mf.triangles[t][k], mf.triangles[t][(k + 1) % 3])].push_back(static_cast<int>(t));
+      std::vector<std::pair<double, std::uint64_t>> long_edges;
+      for (const auto& [k, ts] : tris_of_edge) {
+        int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
+        double l = dist(mf.points[a].p, mf.points[b].p);
+        if (l > step) long_edges.push_back({l, k});
+      }
+      if (long_edges.empty()) break;
+      std::sort(long_edges.rbegin(), long_edges.rend());
+      std::vector<char> touched(mf.triangles.size(), 0);
+      for (const auto& [l, k] : long_edges) {
+        const auto& ts = tris_of_edge[k];
+        bool free = true;
+        for (int t : ts) free = free && !touched[t];
+        if (!free) continue;
+        int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
+        Vec3 m = (mf.points[a].p + mf.points[b].p) * 0.5;
+        MedialSample ms{m, 0.5 * (mf.points[a].r + mf.points[b].r)};
+        Vec3 x;
+        double r;
+        if (local.equidistant(def, 2, m, x, r, nullptr)) ms = {x, r};
+        int mid = static_cast<int>(mf.points.size());
+        mf.points.push_back(ms);
+        for (int t : ts) {
+          touched[t] = 1;
+          auto tri = mf.triangles[t];
+          int c = -1;
+          for (int v : tri)
+            if (v != a && v != b) c = v;
+          // Keep the orientation: replace b by mid in one half, a by mid in the other.
+          auto t1 = tri, t2 = tri;
+          for (int& v : t1)
+            if (v == b) v = mid;
+          for (int& v : t2)
+            if (v == a) v = mid;
+          (void)c;
+          mf.triangles[t] = t1;
+          mf.triangles.push_back(t2);
+          touched.push_back(1);
+        }
+      }
+    }
+  });
+
+  // 5b. Medial edges: chains of Voronoi edges dual to Delaunay triangles with three faces.
+  // Chain graph per face triple; four-face cells are vertices.
+  struct Link {
+    int c0, c1;
+    std::array<int, 3> triple;
+    std::array<int, 3> sheets;  // sheet of each Delaunay edge of the triangle (or -1)
+  };
+  std::vector<Link> links;
+  for (auto f : T.dt.finite_facets()) {
+    auto ch = f.first;
+    int i = f.second;
+    auto nb = ch->neighbor(i);
+    int c0 = ch->info(), c1 = nb->info();
+    if (c0 < 0 || c1 < 0 || !T.cell[c0].ok || !T.cell[c1].ok) continue;
+    int s[3], k = 0;
+    for (int j = 0; j < 4; ++j)
+      if (j != i) s[k++] = ch->vertex(j)->info();
+    std::array<int, 3> l{samples[s[0]].face, samples[s[1]].face, samples[s[2]].face};
+    if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) continue;
+    std::array<int, 3> sorted = l;
+    std::sort(sorted.begin(), sorted.end());
+    Link L{c0, c1, sorted, {-1, -1, -1}};
+    for (int j = 0; j < 3; ++j) {
+      auto it = facet_of_edge.find(pair_key(s[j], s[(j + 1) % 3]));
+      if (it != facet_of_edge.end()) L.sheets[j] = sheet_of_facet[it->second];
+    }
+    links.push_back(L);
+  }
+  // Cell -> its links, per triple.
+  std::unordered_map<int, std::vector<int>> links_of_cell;
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    links_of_cell[links[k].c0].push_back(static_cast<int>(k));
+    links_of_cell[links[k].c1].push_back(static_cast<int>(k));
+  }
+  std::vector<char> link_used(links.size(), 0);
+  std::unordered_map<int, int> vertex_of_cell;
+  auto vertex_at_cell = [&](int c) {
+    auto [it, fresh] = vertex_of_cell.try_emplace(c, static_cast<int>(mo.vertices.size()));
+    if (fresh) {
+      MedialVertex v;
+      v.point = T.cell[c].x;
+      v.radius = T.cell[c].r;
+      v.touching = T.cell[c].touch;
+      for (const auto& t : v.touching) v.defining.push_back(t.entity);
+      mo.vertices.push_back(std::move(v));
+    }
+    return it->second;
+  };
+  // A chain node: a cell with exactly two links of this triple (three-face cell in the middle).
+  auto links_of = [&](int c, const std::array<int, 3>& triple) {
+    std::vector<int> out;
+    for (int k : links_of_cell[c])
+      if (links[k].triple == triple) out.push_back(k);
+    return out;
+  };
+  auto is_end = [&](int c, const std::array<int, 3>& triple) {
+    return T.cell[c].nlabels != 3 || links_of(c, triple).size() != 2;
+  };
+  std::vector<std::vector<int>> edge_cells;  // cells along each medial edge
+  std::vector<std::vector<int>> edge_sheets;
+  auto trace = [&](int start, int first_link) {
+    std::array<int, 3> triple = links[first_link].triple;
+    std::vector<int> cells{start};
+    std::vector<int> sheets;
+    int c = start, k = first_link;
+    for (;;) {
+      link_used[k] = 1;
+      for (int s : links[k].sheets)
+        if (s >= 0) sheets.push_back(s);
+      int next = links[k].c0 == c ? links[k].c1 : links[k].c0;
+      cells.push_back(next);
+      if (next == start || is_end(next, triple)) break;
+      int nk = -1;
+      for (int kk : links_of(next, triple))
+        if (!link_used[kk]) nk = kk;
+      if (nk < 0) break;
+      c = next;
+      k = nk;
+    }
+    std::sort(sheets.begin(), sheets.end());
+    sheets.erase(std::unique(sheets.begin(), sheets.end()), sheets.end());
+    edge_cells.push_back(std::move(cells));
+    edge_sheets.push_back(std::move(sheets));
+  };
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    if (link_used[k]) continue;
+    const auto& L = links[k];
+    if (is_end(L.c0, L.triple)) trace(L.c0, static_cast<int>(k));
+    else if (is_end(L.c1, L.triple)) trace(L.c1, static_cast<int>(k));
+  }
+  for (std::size_t k = 0; k < links.size(); ++k)  // closed loops left
+    if (!link_used[k]) trace(links[k].c0, static_cast<int>(k));
+
+  // Medial edges from the chains; their ends become vertices (merged below by position).
+  const double merge_tol = 1e-5 * diag;
+  for (std::size_t e = 0; e < edge_cells.size(); ++e) {
+    const auto& cells = edge_cells[e];
+    MedialEdge me;
+    me.kind = BisectorKind::Sampled;
+    int triple_faces[3];
+    {
+      // The triple of the chain: the first link's (all links of a chain share it).
+      const auto& t = links[links_of_cell[cells[0]][0]].triple;
+      (void)t;
+    }
+    for (int c : cells) {
+      const MedialSample s{T.cell[c].x, T.cell[c].r};
+      if (!me.geometry.empty() && dist(me.geometry.back().p, s.p) < merge_tol) continue;
+      me.geometry.push_back(s);
+    }
+    // The defining faces: those the middle cells share (the triple).
+    std::vector<int> common;
+    const Cell& mid = T.cell[cells[cells.size() / 2]];
+    for (int j = 0; j < mid.nlabels; ++j) common.push_back(mid.labels[j]);
+    for (int c : cells) {
+      if (T.cell[c].nlabels != 3) continue;
+      std::vector<int> keep;
+      for (int f : common)
+        if (std::find(T.cell[c].labels.begin(), T.cell[c].labels.begin() + T.cell[c].nlabels, f) !=
+            T.cell[c].labels.begin() + T.cell[c].nlabels)
+          keep.push_back(f);
+      common = keep;
+    }
+    if (common.size() != 3) continue;
+    std::copy(common.begin(), common.end(), triple_faces);
+    // Drop back-steps (a sampling zig-zag after refinement onto the curve).
+    for (bool changed = true; changed && me.geometry.size() > 2;) {
+      changed = false;
+      for (std::size_t i = 1; i + 1 < me.geometry.size(); ++i) {
+        Vec3 a = me.geometry[i].p - me.geometry[i - 1].p, b = me.geometry[i + 1].p - me.geometry[i].p;
+        if (dot(a, b) < 0) {
+          me.geometry.erase(me.geometry.begin() + static_cast<long>(i));
+          changed = true;
+          break;
+        }
+      }
+    }
+    // Samples at most a step apart, refined onto the curve.
+    std::vector<MedialSample> dense;
+    Refiner local = ref;
+    local.max_move = step;
+    for (std::size_t i = 0; i < me.geometry.size(); ++i) {
+      if (i > 0) {
+        const auto &a = me.geometry[i - 1], &b = me.geometry[i];
+        int n = static_cast<int>(std::ceil(dist(a.p, b.p) / step - 1e-9));
+        for (int j = 1; j < n; ++j) {
+          double t = static_cast<double>(j) / n;
+          MedialSample s{a.p * (1 - t) + b.p * t, a.r * (1 - t) + b.r * t};
+          Vec3 x;
+          double r;
+          if (local.equidistant(triple_faces, 3, s.p, x, r, nullptr)) s = {x, r};
+          dense.push_back(s);
+        }
+      }
+      dense.push_back(me.geometry[i]);
+    }
+    me.geometry = std::move(dense);
+    if (me.geometry.size() < 2) continue;
+    me.v0 = vertex_at_cell(cells.front());
+    me.v1 = vertex_at_cell(cells.back());
+    for (int f : common) me.defining.push_back({EntityKind::Face, f});
+    me.faces = edge_sheets[e];
+    int id = static_cast<int>(mo.edges.size());
+    mo.vertices[me.v0].edges.push_back(id);
+    mo.vertices[me.v1].edges.push_back(id);
+    for (int s : me.faces) mo.faces[s].edges.push_back(id);
+    mo.edges.push_back(std::move(me));
+  }
+  // Lone four-face cells (not on a chain) are vertices too only if some sheet uses them; skip.
+
+  // 5c. Degenerate touches of one face: components of adjacent degenerate cells collapse onto a
+  // point (a vertex) or a curve (an edge).
+  {
+    std::vector<int> dcells;
+    for (long i = 0; i < ncell; ++i)
+      if (degenerate[i] && T.cell[i].ok) dcells.push_back(static_cast<int>(i));
+    std::unordered_map<int, int> pos;
+    for (std::size_t k = 0; k < dcells.size(); ++k) pos[dcells[k]] = static_cast<int>(k);
+    // Components by proximity of the refined points (the cells along an axis are interleaved
+    // with others, not adjacent to each other).
+    UnionFind duf(dcells.size());
+    {
+      // A hash grid of cell size `link`; points that coincide (a sphere's centre) are united with
+      // the first point of their grid cell only, so that this stays linear.
+      const double link = 3 * step;
+      std::unordered_map<std::uint64_t, std::vector<int>> grid;
+      auto gkey = [&](long long i, long long j, long long k) {
+        return (static_cast<std::uint64_t>(i & 0x1FFFFF) << 42) | (static_cast<std::uint64_t>(j & 0x1FFFFF) << 21) |
+               static_cast<std::uint64_t>(k & 0x1FFFFF);
+      };
+      auto gcoord = [&](double v) { return static_cast<long long>(std::floor(v / link)); };
+      for (std::size_t a = 0; a < dcells.size(); ++a) {
+        const Cell& A = T.cell[dcells[a]];
+        long long gi = gcoord(A.x.x), gj = gcoord(A.x.y), gk = gcoord(A.x.z);
+        bool merged_close = false;
+        for (long long di = -1; di <= 1; ++di)
+          for (long long dj = -1; dj <= 1; ++dj)
+            for (long long dk = -1; dk <= 1; ++dk) {
+              auto it = grid.find(gkey(gi + di, gj + dj, gk + dk));
+              if (it == grid.end()) continue;
+              for (int b : it->second) {
+                const Cell& B = T.cell[dcells[b]];
+                double d = dist(A.x, B.x);
+                if (A.labels[0] == B.labels[0] && d < link) {
+                  duf.unite(static_cast<int>(a), b);
+                  if (d < 0.25 * step) merged_close = true;
+                }
+              }
+            }
+        if (!merged_close) grid[gkey(gi, gj, gk)].push_back(static_cast<int>(a));
+      }
+    }
+    std::map<int, std::vector<int>> comps;
+    for (std::size_t k = 0; k < dcells.size(); ++k) comps[duf.find(static_cast<int>(k))].push_back(dcells[k]);
+    for (auto& [root, cs] : comps) {
+      const int face = T.cell[cs[0]].labels[0];
+      Vec3 mean{};
+      for (int c : cs) mean = mean + T.cell[c].x;
+      mean = mean / static_cast<double>(cs.size());
+      double extent = 0;
+      for (int c : cs) extent = std::max(extent, dist(T.cell[c].x, mean));
+      if (extent < 0.5 * step) {
+        // A point: the centre of a sphere-like touch. The cell nearest the mean carries it.
+        int best = cs[0];
+        for (int c : cs)
+          if (dist(T.cell[c].x, mean) < dist(T.cell[best].x, mean)) best = c;
+        MedialVertex v;
+        v.point = T.cell[best].x;
+        v.radius = T.cell[best].r;
+        v.touching = T.cell[best].touch;
+        v.defining = {{EntityKind::Face, face}};
+        mo.vertices.push_back(std::move(v));
+        continue;
+      }
+      if (cs.size() < 3) continue;
+      // A curve: principal axes of the points.
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (int c : cs) {
+        Vec3 d = T.cell[c].x - mean;
+        Eigen::Vector3d v(d.x, d.y, d.z);
+        cov += v * v.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+      Eigen::Vector3d e2 = es.eigenvectors().col(2), e1 = es.eigenvectors().col(1), e0 = es.eigenvectors().col(0);
+      Vec3 ax{e2(0), e2(1), e2(2)}, ay{e1(0), e1(1), e1(2)}, az{e0(0), e0(1), e0(2)};
+      double off_line = 0;
+      for (int c : cs) {
+        Vec3 d = T.cell[c].x - mean;
+        off_line = std::max(off_line, norm(d - ax * dot(d, ax)));
+      }
+      std::vector<std::pair<double, int>> order;
+      bool closed = false;
+      if (off_line < std::max(1e-4 * diag, 0.05 * extent)) {
+        for (int c : cs) order.push_back({dot(T.cell[c].x - mean, ax), c});
+      } else {
+        for (int c : cs) {
+          Vec3 d = T.cell[c].x - mean;
+          order.push_back({std::atan2(dot(d, ay), dot(d, ax)), c});
+        }
+        closed = true;
+        (void)az;
+      }
+      std::sort(order.begin(), order.end());
+      // Resample at about the step along the ordering: average the points in each bin.
+      MedialEdge me;
+      me.kind = BisectorKind::Sampled;
+      me.defining = {{EntityKind::Face, face}};
+      std::vector<MedialSample> pts;
+      for (const auto& [t, c] : order) pts.push_back({T.cell[c].x, T.cell[c].r});
+      std::vector<MedialSample> geo{pts.front()};
+      for (std::size_t i = 1; i < pts.size(); ++i)
+        if (dist(pts[i].p, geo.back().p) >= 0.5 * step || i + 1 == pts.size()) geo.push_back(pts[i]);
+      Refiner local = ref;
+      local.max_move = step;
+      if (!closed) {
+        // Extend each end to where another face is as near as this one (a cone's apex).
+        std::vector<int> others;
+        for (int c : cs)
+          for (int j = 0; j < 4; ++j) {
+            int nb = T.cells[c]->neighbor(j)->info();
+            if (nb < 0) continue;
+            for (int l = 0; l < T.cell[nb].nlabels; ++l)
+              if (T.cell[nb].labels[l] != face) others.push_back(T.cell[nb].labels[l]);
+          }
+        std::sort(others.begin(), others.end());
+        others.erase(std::unique(others.begin(), others.end()), others.end());
+        auto gap = [&](const Vec3& x, int* who) {
+          double dl = solid.geometry->closest_point(face, x).distance, best = INFINITY;
+          for (int f : others) {
+            double d = solid.geometry->closest_point(f, x).distance;
+            if (d < best) {
+              best = d;
+              if (who) *who = f;
+            }
+          }
+          return best - dl;
+        };
+        for (int end = 0; end < 2; ++end) {
+          Vec3 p = end == 0 ? geo.front().p : geo.back().p;
+          Vec3 dir = end == 0 ? ax * -1.0 : ax;
+          if (others.empty()) continue;
+          double a = -2 * step, b = 4 * step;
+          double ga = gap(p + dir * a, nullptr), gb = gap(p + dir * b, nullptr);
+          if (!(ga > 0 && gb < 0)) continue;
+          for (int it = 0; it < 48; ++it) {
+            double m = 0.5 * (a + b);
+            (gap(p + dir * m, nullptr) > 0 ? a : b) = m;
+          }
+          int who = -1;
+          Vec3 x = p + dir * (0.5 * (a + b));
+          gap(x, &who);
+          SurfacePoint sl = solid.geometry->closest_point(face, x), so = solid.geometry->closest_point(who, x);
+          MedialSample s{x, sl.distance};
+          // Replace samples beyond the new end.
+          if (end == 0) {
+            while (!geo.empty() && dot(geo.front().p - x, dir) > 0) geo.erase(geo.begin());
+            geo.insert(geo.begin(), s);
+          } else {
+            while (!geo.empty() && dot(geo.back().p - x, dir) > 0) geo.pop_back();
+            geo.push_back(s);
+          }
+          MedialVertex v;
+          v.point = x;
+          v.radius = sl.distance;
+          v.defining = {{EntityKind::Face, face}, {EntityKind::Face, who}};
+          v.touching = {{{EntityKind::Face, face}, sl.point, sl.u, sl.v}, {{EntityKind::Face, who}, so.point, so.u, so.v}};
+          mo.vertices.push_back(std::move(v));
+        }
+      }
+      // Points at most a step apart.
+      std::vector<MedialSample> dense;
+      for (std::size_t i = 0; i < geo.size(); ++i) {
+        if (i > 0) {
+          int n = static_cast<int>(std::ceil(dist(geo[i - 1].p, geo[i].p) / step - 1e-9));
+          for (int j = 1; j < n; ++j) {
+            double t = static_cast<double>(j) / n;
+            dense.push_back({geo[i - 1].p * (1 - t) + geo[i].p * t, geo[i - 1].r * (1 - t) + geo[i].r * t});
+          }
+        }
+        dense.push_back(geo[i]);
+      }
+      if (closed) {
+        int n = static_cast<int>(std::ceil(dist(geo.back().p, geo.front().p) / step - 1e-9));
+        for (int j = 1; j < n; ++j) {
+          double t = static_cast<double>(j) / n;
+          dense.push_back({geo.back().p * (1 - t) + geo.front().p * t, geo.back().r * (1 - t) + geo.front().r * t});
+        }
+        dense.push_back(geo.front());
+      }
+      me.geometry = std::move(dense);
+      // End vertices: the apex vertices just added, or new ones at the ends.
+      auto end_vertex = [&](const MedialSample& s) {
+        for (std::size_t v = 0; v < mo.vertices.size(); ++v)
+          if (dist(mo.vertices[v].point, s.p) < merge_tol) return static_cast<int>(v);
+        MedialVertex v;
+        v.point = s.p;
+        v.radius = s.r;
+        v.defining = {{EntityKind::Face, face}};
+        SurfacePoint sp = solid.geometry->closest_point(face, s.p);
+        v.touching = {{{EntityKind::Face, face}, sp.point, sp.u, sp.v}};
+        mo.vertices.push_back(std::move(v));
+        return static_cast<int>(mo.vertices.size() - 1);
+      };
+      me.v0 = end_vertex(me.geometry.front());
+      me.v1 = closed ? me.v0 : end_vertex(me.geometry.back());
+      int id = static_cast<int>(mo.edges.size());
+      mo.vertices[me.v0].edges.push_back(id);
+      mo.vertices[me.v1].edges.push_back(id);
+      mo.edges.push_back(std::move(me));
+    }
+  }
+
+  // 5d. Merge vertices at the same point (a point equidistant from five or more faces is found by
+  // several four-face cells).
+  {
+    const std::size_t nv = mo.vertices.size();
+    std::vector<int> order(nv);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return mo.vertices[a].point.x < mo.vertices[b].point.x; });
+    UnionFind vuf(nv);
+    for (std::size_t i = 0; i < nv; ++i)
+      for (std::size_t j = i + 1; j < nv && mo.vertices[order[j]].point.x - mo.vertices[order[i]].point.x < merge_tol; ++j)
+        if (dist(mo.vertices[order[i]].point, mo.vertices[order[j]].point) < merge_tol) vuf.unite(order[i], order[j]);
+    std::vector<int> new_id(nv, -1);
+    std::vector<MedialVertex> merged;
+    for (std::size_t v = 0; v < nv; ++v) {
+      int root = vuf.find(static_cast<int>(v));
+      if (new_id[root] < 0) {
+        new_id[root] = static_cast<int>(merged.size());
+        merged.push_back(mo.vertices[root]);
+        merged.back().edges.clear();
+      }
+      new_id[v] = new_id[root];
+      if (static_cast<int>(v) != root) {
+        MedialVertex& m = merged[new_id[root]];
+        for (const auto& t : mo.vertices[v].touching)
+          if (std::find(m.defining.begin(), m.defining.end(), t.entity) == m.defining.end()) {
+            m.defining.push_back(t.entity);
+            m.touching.push_back(t);
+          }
+      }
+    }
+    for (auto& v : merged) std::sort(v.defining.begin(), v.defining.end());
+    mo.vertices = std::move(merged);
+    // Drop edges that collapsed to a point between merged vertices.
+    std::vector<MedialEdge> kept;
+    std::vector<int> edge_id(mo.edges.size(), -1);
+    for (std::size_t e = 0; e < mo.edges.size(); ++e) {
+      MedialEdge& me = mo.edges[e];
+      me.v0 = new_id[me.v0];
+      me.v1 = new_id[me.v1];
+      double len = 0;
+      for (std::size_t i = 1; i < me.geometry.size(); ++i) len += dist(me.geometry[i - 1].p, me.geometry[i].p);
+      if (me.v0 == me.v1 && len < 10 * merge_tol) continue;
+      // Ends exactly at the vertices.
+      me.geometry.front().p = mo.vertices[me.v0].point;
+      me.geometry.back().p = mo.vertices[me.v1].point;
+      edge_id[e] = static_cast<int>(kept.size());
+      kept.push_back(std::move(me));
+    }
+    mo.edges = std::move(kept);
+    for (std::size_t e = 0; e < mo.edges.size(); ++e) {
+      mo.vertices[mo.edges[e].v0].edges.push_back(static_cast<int>(e));
+      mo.vertices[mo.edges[e].v1].edges.push_back(static_cast<int>(e));
+    }
+    for (auto& f : mo.faces) {
+      std::vector<int> es;
+      for (int e : f.edges)
+        if (edge_id[e] >= 0) es.push_back(edge_id[e]);
+      std::sort(es.begin(), es.end());
+      es.erase(std::unique(es.begin(), es.end()), es.end());
+      f.edges = std::move(es);
+    }
+  }
+
+  // 5e. Flaps: a sheet between two faces that meet at a convex edge and that reaches down to it.
+  {
+    std::map<std::pair<int, int>, bool> convex_pair;
+    for (const auto& e : solid.edges)
+      if (e.faces.size() == 2 && e.faces[0] != e.faces[1] && e.convex())
+        convex_pair[{std::min(e.faces[0], e.faces[1]), std::max(e.faces[0], e.faces[1])}] = true;
+    for (auto& f : mo.faces) {
+      double rmin = INFINITY;
+      for (const auto& p : f.points) rmin = std::min(rmin, p.r);
+      int a = f.defining[0].id, b = f.defining[1].id;
+      f.primary = !(convex_pair.count({std::min(a, b), std::max(a, b)}) && rmin < 2 * step);
+    }
+    for (auto& e : mo.edges) {
+      if (e.faces.empty()) continue;
+      bool any = false;
+      for (int f : e.faces) any = any || mo.faces[f].primary;
+      e.primary = any;
+    }
+  }
+
+  mo.build_index();
+  mo.validate();
+  st.seconds_assembly = seconds_since(t0);
+  st.seconds_total = seconds_since(t_start);
+  if (stats) *stats = st;
+  progress("done", 1);
+  return mo;
+}
+
+}  // namespace medmesh
