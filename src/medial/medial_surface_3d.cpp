@@ -467,6 +467,10 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   samples = sample_boundary(solid, spacing);
   snap_samples(solid, samples, spacing);
   st.boundary_samples = static_cast<long>(samples.size());
+  if (options.samples_out) {
+    options.samples_out->clear();
+    for (const Sample& s : samples) options.samples_out->push_back(s.p);
+  }
   st.seconds_sampling = seconds_since(t0);
 
   // 2. Delaunay triangulation.
@@ -863,6 +867,40 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     if (me.geometry.size() < 2) continue;
     me.v0 = vertex_at_cell(cells.front());
     me.v1 = vertex_at_cell(cells.back());
+    // A chain that fades out (radius near zero) runs into a convex corner of the solid: end it
+    // there, at radius 0, when an object vertex of its three faces is that near.
+    for (int end = 0; end < 2; ++end) {
+      const MedialSample& last = end == 0 ? me.geometry.front() : me.geometry.back();
+      if (T.cell[end == 0 ? cells.front() : cells.back()].nlabels != 3 || last.r > 2 * step) continue;
+      const SolidVertex* best = nullptr;
+      for (const SolidVertex& sv : solid.vertices)
+        if (dist(sv.point, last.p) < 3 * last.r + step && (!best || dist(sv.point, last.p) < dist(best->point, last.p)))
+          best = &sv;
+      if (!best) continue;
+      MedialVertex v;
+      v.point = best->point;
+      v.radius = 0;
+      v.defining = {{EntityKind::Vertex, best->id}};
+      v.touching = {{{EntityKind::Vertex, best->id}, best->point, 0, 0}};
+      mo.vertices.push_back(std::move(v));
+      int id = static_cast<int>(mo.vertices.size()) - 1;
+      MedialSample corner{best->point, 0};
+      const MedialSample from = last;
+      int n = static_cast<int>(std::ceil(dist(from.p, corner.p) / step - 1e-9));
+      std::vector<MedialSample> ext;
+      for (int j = 1; j <= n; ++j) {
+        double t = static_cast<double>(j) / n;
+        ext.push_back({from.p * (1 - t) + corner.p * t, from.r * (1 - t)});
+      }
+      if (end == 0) {
+        std::reverse(ext.begin(), ext.end());
+        me.geometry.insert(me.geometry.begin(), ext.begin(), ext.end());
+        me.v0 = id;
+      } else {
+        me.geometry.insert(me.geometry.end(), ext.begin(), ext.end());
+        me.v1 = id;
+      }
+    }
     for (int f : common) me.defining.push_back({EntityKind::Face, f});
     me.faces = edge_sheets[e];
     int id = static_cast<int>(mo.edges.size());

@@ -6,6 +6,7 @@
 #pragma once
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "geometry/solid.hpp"
 #include "medial/medial_object.hpp"
@@ -20,6 +21,8 @@ struct MedialSurfaceOptions {
   int threads = 0;
   /// Called with a stage name and a fraction in [0, 1] on long runs (may be empty).
   std::function<void(const std::string& stage, double fraction)> progress;
+  /// If set, receives the final boundary samples (for the benchmark against the raw triangulation).
+  std::vector<Vec3>* samples_out = nullptr;
 };
 
 /// Figures of a run, for reports and the benchmark.

@@ -22,3 +22,11 @@ endif()
 add_executable(quad_random_faces quad_random_faces.cpp ../support/test_faces.cpp)
 target_include_directories(quad_random_faces PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(quad_random_faces PRIVATE medmesh_meshing)
+
+# The 3D medial surface against CGAL's raw Delaunay_triangulation_3 of the same samples (a plain
+# program; scripts/bench-medial-3d runs it per model). Opt-in with the CGAL benchmark above.
+if(MEDMESH_BUILD_CGAL_BENCH)
+  add_executable(bench_medial_3d bench_medial_3d.cpp ../support/analytic_solids.cpp)
+  target_include_directories(bench_medial_3d PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(bench_medial_3d PRIVATE medmesh_core CGAL::CGAL)
+endif()

@@ -1,0 +1,99 @@
+// Invariants of a 3D medial object (issue 4, item 8), measured against the solid's exact
+// geometry and its boundary mesh, for the tests and the benchmark.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "geometry/solid.hpp"
+#include "medial/medial_object.hpp"
+
+namespace medmesh::test {
+
+/// Generalised winding number of p with respect to the closed boundary mesh (1 inside, 0 outside).
+inline double winding_number(const BoundaryMesh& m, const Vec3& p) {
+  double sum = 0;
+  for (const auto& t : m.triangles) {
+    Vec3 a = m.nodes[t[0]] - p, b = m.nodes[t[1]] - p, c = m.nodes[t[2]] - p;
+    double la = norm(a), lb = norm(b), lc = norm(c);
+    double num = dot(a, cross(b, c));
+    double den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+    sum += 2 * std::atan2(num, den);
+  }
+  return sum / (4 * 3.14159265358979323846);
+}
+
+/// Distance from p to the solid's boundary: the nearest exact closest point over all faces.
+inline double boundary_distance(const Solid& s, const Vec3& p) {
+  double best = INFINITY;
+  for (const auto& f : s.faces) best = std::min(best, s.geometry->closest_point(f.id, p).distance);
+  return best;
+}
+
+struct MedialSample3D {
+  Vec3 p;
+  double r;
+  int face = -1;  // medial face index, or -1 for edge and vertex samples
+};
+
+inline std::vector<MedialSample3D> all_samples(const MedialObject& mo) {
+  std::vector<MedialSample3D> out;
+  for (std::size_t f = 0; f < mo.faces.size(); ++f)
+    for (const auto& s : mo.faces[f].points) out.push_back({s.p, s.r, static_cast<int>(f)});
+  for (const auto& e : mo.edges)
+    for (const auto& s : e.geometry) out.push_back({s.p, s.r, -1});
+  for (const auto& v : mo.vertices) out.push_back({v.point, v.radius, -1});
+  return out;
+}
+
+struct InvariantReport {
+  int checked = 0;
+  int outside = 0;             // medial samples outside the solid
+  double worst_radius = 0;     // max |distance to boundary - r| / diagonal
+  double worst_sheet = 0;      // max |distance to a defining face - r| / diagonal (sheet samples)
+  int interior_points = 0;
+  double worst_cover = 0;      // max over interior points of (distance to nearest ball) / step
+  int bad_sheets = 0;          // sheets without exactly two distinct defining faces
+};
+
+/// Checks `n` random medial samples and `m` random interior points.
+inline InvariantReport check_invariants(const MedialObject& mo, double step, int n = 300, int m = 200,
+                                        unsigned seed = 1) {
+  const Solid& s = *mo.solid;
+  const double diag = s.diagonal();
+  InvariantReport rep;
+  for (const auto& f : mo.faces)
+    if (f.defining.size() != 2 || f.defining[0] == f.defining[1]) ++rep.bad_sheets;
+  std::vector<MedialSample3D> all = all_samples(mo);
+  std::mt19937 rng(seed);
+  std::vector<std::size_t> pick(all.size());
+  for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = i;
+  std::shuffle(pick.begin(), pick.end(), rng);
+  if (pick.size() > static_cast<std::size_t>(n)) pick.resize(n);
+  for (std::size_t k : pick) {
+    const auto& q = all[k];
+    ++rep.checked;
+    // Inside: the boundary mesh approximates curved faces, so points within 1e-3 of the diagonal
+    // of the boundary count as on it.
+    if (q.r > 1e-3 * diag && winding_number(s.boundary, q.p) < 0.5) ++rep.outside;
+    rep.worst_radius = std::max(rep.worst_radius, std::fabs(boundary_distance(s, q.p) - q.r) / diag);
+    if (q.face >= 0)
+      for (const auto& d : mo.faces[q.face].defining)
+        rep.worst_sheet =
+            std::max(rep.worst_sheet, std::fabs(s.geometry->closest_point(d.id, q.p).distance - q.r) / diag);
+  }
+  std::uniform_real_distribution<double> ux(s.box_lo.x, s.box_hi.x), uy(s.box_lo.y, s.box_hi.y),
+      uz(s.box_lo.z, s.box_hi.z);
+  for (int tries = 0; rep.interior_points < m && tries < 100 * m; ++tries) {
+    Vec3 p{ux(rng), uy(rng), uz(rng)};
+    if (winding_number(s.boundary, p) < 0.5) continue;
+    ++rep.interior_points;
+    double best = INFINITY;
+    for (const auto& q : all) best = std::min(best, dist(p, q.p) - q.r);
+    rep.worst_cover = std::max(rep.worst_cover, std::max(0.0, best) / step);
+  }
+  return rep;
+}
+
+}  // namespace medmesh::test

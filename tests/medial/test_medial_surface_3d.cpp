@@ -1,0 +1,194 @@
+// The medial surface of solids (issue 4, items 7 and 8): exact cases on analytic solids (box,
+// cylinder, sphere, torus) and the invariants.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "medial/medial3d_checks.hpp"
+#include "medial/medial_surface_3d.hpp"
+#include "support/analytic_solids.hpp"
+
+using namespace medmesh;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double face_area(const MedialFace& f) {
+  double a = 0;
+  for (const auto& t : f.triangles)
+    a += 0.5 * norm(cross(f.points[t[1]].p - f.points[t[0]].p, f.points[t[2]].p - f.points[t[0]].p));
+  return a;
+}
+
+double edge_length(const MedialEdge& e) {
+  double l = 0;
+  for (std::size_t i = 1; i < e.geometry.size(); ++i) l += dist(e.geometry[i - 1].p, e.geometry[i].p);
+  return l;
+}
+
+const MedialFace* sheet_between(const MedialObject& mo, int a, int b, int* count = nullptr) {
+  const MedialFace* found = nullptr;
+  int n = 0;
+  for (const auto& f : mo.faces) {
+    int x = f.defining[0].id, y = f.defining[1].id;
+    if ((x == a && y == b) || (x == b && y == a)) {
+      ++n;
+      if (!found || face_area(f) > face_area(*found)) found = &f;
+    }
+  }
+  if (count) *count = n;
+  return found;
+}
+
+void expect_invariants(const MedialObject& mo, double step) {
+  auto rep = test::check_invariants(mo, step);
+  EXPECT_GT(rep.checked, 0);
+  EXPECT_EQ(rep.outside, 0);
+  EXPECT_LT(rep.worst_radius, 1e-3);
+  EXPECT_LT(rep.worst_sheet, 1e-3);
+  EXPECT_GT(rep.interior_points, 0);
+  EXPECT_LE(rep.worst_cover, 1.0);
+  EXPECT_EQ(rep.bad_sheets, 0);
+}
+
+}  // namespace
+
+TEST(MedialSurface3D, BoxSheetFlapsAndInvariants) {
+  const double L = 10, W = 8, H = 2;
+  auto solid = test::make_box_solid(L, W, H);
+  MedialSurfaceStats st;
+  MedialObject mo = compute_medial_surface(solid, {}, &st);
+  EXPECT_EQ(mo.dimension, 3);
+  EXPECT_EQ(mo.solid, solid);
+  EXPECT_GT(st.boundary_samples, 1000);
+  mo.validate();
+  // The sheet between the two largest faces (z = 0: id 5, z = H: id 6).
+  int n = 0;
+  const MedialFace* main = sheet_between(mo, 5, 6, &n);
+  ASSERT_NE(main, nullptr);
+  EXPECT_EQ(n, 1);
+  EXPECT_TRUE(main->primary);
+  EXPECT_NEAR(face_area(*main), (L - H) * (W - H), 0.01 * (L - H) * (W - H));
+  for (const auto& p : main->points) {
+    EXPECT_NEAR(p.r, H / 2, 1e-6 * solid->diagonal());
+    EXPECT_NEAR(p.p.z, H / 2, 1e-6 * solid->diagonal());
+  }
+  // Triangle edges at most the step (1% of the diagonal).
+  const double step = 0.01 * solid->diagonal();
+  double longest = 0;
+  for (const auto& t : main->triangles)
+    for (int k = 0; k < 3; ++k) longest = std::max(longest, dist(main->points[t[k]].p, main->points[t[(k + 1) % 3]].p));
+  EXPECT_LE(longest, step * (1 + 1e-9));
+  // A flap to each of the 12 convex edges, not primary.
+  for (const auto& e : solid->edges) {
+    const MedialFace* flap = sheet_between(mo, e.faces[0], e.faces[1]);
+    ASSERT_NE(flap, nullptr) << "no flap to edge " << e.id;
+    EXPECT_FALSE(flap->primary) << "edge " << e.id;
+    EXPECT_LT(std::min_element(flap->points.begin(), flap->points.end(),
+                               [](auto& a, auto& b) { return a.r < b.r; })->r, 0.05 * H);
+  }
+  EXPECT_EQ(mo.faces.size(), 13u);
+  // The main sheet's four bounding edges: lengths L - H and W - H, at radius H / 2.
+  std::vector<double> lengths;
+  for (int e : main->edges) lengths.push_back(edge_length(mo.edges[e]));
+  std::sort(lengths.begin(), lengths.end());
+  ASSERT_EQ(lengths.size(), 4u);
+  EXPECT_NEAR(lengths[0], W - H, 0.01 * (W - H));
+  EXPECT_NEAR(lengths[1], W - H, 0.01 * (W - H));
+  EXPECT_NEAR(lengths[2], L - H, 0.01 * (L - H));
+  EXPECT_NEAR(lengths[3], L - H, 0.01 * (L - H));
+  // Four medial vertices equidistant from four faces at the sheet's corners.
+  int corners = 0;
+  for (const auto& v : mo.vertices)
+    if (v.defining.size() >= 4 && std::fabs(v.radius - H / 2) < 1e-6) ++corners;
+  EXPECT_EQ(corners, 4);
+  expect_invariants(mo, step);
+}
+
+TEST(MedialSurface3D, BoxAccuracyDoesNotDependOnSampling) {
+  // A coarser step moves nothing: the points are refined onto the exact bisectors.
+  auto solid = test::make_box_solid(6, 5, 1.5);
+  MedialSurfaceOptions opt;
+  opt.sample_step = 0.03 * solid->diagonal();
+  MedialObject mo = compute_medial_surface(solid, opt);
+  const MedialFace* main = sheet_between(mo, 5, 6);
+  ASSERT_NE(main, nullptr);
+  EXPECT_NEAR(face_area(*main), 4.5 * 3.5, 0.01 * 4.5 * 3.5);
+  for (const auto& p : main->points) EXPECT_NEAR(p.r, 0.75, 1e-9 * solid->diagonal());
+  expect_invariants(mo, opt.sample_step);
+}
+
+TEST(MedialSurface3D, CylinderAxisAndCones) {
+  const double R = 2, h = 10;
+  auto solid = test::make_cylinder_solid(R, h);
+  MedialObject mo = compute_medial_surface(solid);
+  // The axis: one medial edge defined by the lateral face (id 1) alone, of length h - 2R, radius R.
+  const MedialEdge* axis = nullptr;
+  for (const auto& e : mo.edges)
+    if (e.defining.size() == 1 && e.defining[0] == ObjectRef{EntityKind::Face, 1}) {
+      EXPECT_EQ(axis, nullptr) << "more than one axis edge";
+      axis = &e;
+    }
+  ASSERT_NE(axis, nullptr);
+  EXPECT_NEAR(edge_length(*axis), h - 2 * R, 0.01 * (h - 2 * R));
+  for (const auto& s : axis->geometry) {
+    EXPECT_NEAR(s.r, R, 1e-6 * solid->diagonal());
+    EXPECT_NEAR(std::hypot(s.p.x, s.p.y), 0, 1e-6 * solid->diagonal());
+  }
+  // The cone apexes at distance R from the caps.
+  EXPECT_NEAR(std::min(mo.vertices[axis->v0].point.z, mo.vertices[axis->v1].point.z), R, 0.01 * R);
+  EXPECT_NEAR(std::max(mo.vertices[axis->v0].point.z, mo.vertices[axis->v1].point.z), h - R, 0.01 * R);
+  // Two cones (lateral with each cap); a cone of half-angle 45 degrees: r = distance to the cap.
+  for (int cap : {2, 3}) {
+    int n = 0;
+    const MedialFace* cone = sheet_between(mo, 1, cap, &n);
+    ASSERT_NE(cone, nullptr);
+    EXPECT_EQ(n, 1);
+    double slant = kPi * R * R * std::sqrt(2.0);
+    EXPECT_NEAR(face_area(*cone), slant, 0.05 * slant);
+    for (const auto& p : cone->points) {
+      double to_cap = cap == 2 ? p.p.z : h - p.p.z;
+      EXPECT_NEAR(p.r, to_cap, 1e-6 * solid->diagonal());
+      EXPECT_NEAR(R - std::hypot(p.p.x, p.p.y), p.r, 1e-6 * solid->diagonal());
+    }
+  }
+  EXPECT_EQ(mo.faces.size(), 2u);
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3D, SphereCentre) {
+  auto solid = test::make_sphere_solid(3);
+  MedialObject mo = compute_medial_surface(solid);
+  ASSERT_EQ(mo.vertices.size(), 1u);
+  EXPECT_LT(norm(mo.vertices[0].point), 1e-6);
+  EXPECT_NEAR(mo.vertices[0].radius, 3, 1e-6);
+  EXPECT_EQ(mo.vertices[0].defining, (std::vector<ObjectRef>{{EntityKind::Face, 1}}));
+  EXPECT_GE(mo.vertices[0].touching.size(), 4u);
+  EXPECT_TRUE(mo.edges.empty());
+  EXPECT_TRUE(mo.faces.empty());
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3D, TorusCoreCircle) {
+  const double R = 5, r = 1;
+  auto solid = test::make_torus_solid(R, r);
+  MedialObject mo = compute_medial_surface(solid);
+  ASSERT_EQ(mo.edges.size(), 1u);
+  const MedialEdge& e = mo.edges[0];
+  EXPECT_EQ(e.v0, e.v1);  // a closed loop
+  EXPECT_NEAR(edge_length(e), 2 * kPi * R, 0.01 * 2 * kPi * R);
+  for (const auto& s : e.geometry) {
+    EXPECT_NEAR(s.r, r, 1e-6 * solid->diagonal());
+    EXPECT_NEAR(std::hypot(s.p.x, s.p.y), R, 1e-3 * solid->diagonal());
+  }
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3D, RejectsMisuse) {
+  EXPECT_THROW(compute_medial_surface(nullptr), InvalidArgument);
+  MedialSurfaceOptions opt;
+  opt.sample_step = -1;
+  EXPECT_THROW(compute_medial_surface(test::make_box_solid(1, 1, 1), opt), InvalidArgument);
+}
