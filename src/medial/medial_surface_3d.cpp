@@ -505,9 +505,27 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   Refiner ref{solid, tol, 4 * step};
   // Sample adjacency, for the empty-ball check below (CGAL's own traversals mark cells: not
   // thread-safe).
+  // The Delaunay edges from the cells' six vertex pairs, sorted and unique (CGAL's edge iterator
+  // circulates around every edge: several times slower). Each with one cell and its two indices.
+  struct EdgeRef {
+    std::uint64_t key;
+    int cell;
+    std::int8_t i, j;
+    bool operator<(const EdgeRef& o) const { return key < o.key || (key == o.key && cell < o.cell); }
+  };
+  std::vector<EdgeRef> dedges;
+  dedges.reserve(6 * T.cells.size());
+  for (std::size_t c = 0; c < T.cells.size(); ++c)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        dedges.push_back({pair_key(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info()), static_cast<int>(c),
+                          static_cast<std::int8_t>(i), static_cast<std::int8_t>(j)});
+  std::sort(dedges.begin(), dedges.end());
+  dedges.erase(std::unique(dedges.begin(), dedges.end(), [](const EdgeRef& a, const EdgeRef& b) { return a.key == b.key; }),
+               dedges.end());
   std::vector<std::vector<int>> adjacent(samples.size());
-  for (auto e : T.dt.finite_edges()) {
-    int a = e.first->vertex(e.second)->info(), b = e.first->vertex(e.third)->info();
+  for (const EdgeRef& e : dedges) {
+    int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
     adjacent[a].push_back(b);
     adjacent[b].push_back(a);
   }
@@ -574,9 +592,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   };
   std::vector<Facet> facets;
   std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> facet
-  for (auto e : T.dt.finite_edges()) {
-    auto ch = e.first;
-    int sa = ch->vertex(e.second)->info(), sb = ch->vertex(e.third)->info();
+  facet_of_edge.reserve(4 * samples.size());
+  for (const EdgeRef& er : dedges) {
+    auto ch = T.cells[er.cell];
+    int sa = ch->vertex(er.i)->info(), sb = ch->vertex(er.j)->info();
+    if (samples[sa].face == samples[sb].face) continue;
+    DT::Edge e(ch, er.i, er.j);
     int fa = samples[sa].face, fb = samples[sb].face;
     if (fa == fb) continue;
     Facet F{std::min(fa, fb), std::max(fa, fb), {}};
@@ -597,14 +618,22 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // Group by face pair and shared Voronoi vertices.
   UnionFind uf(facets.size());
   {
-    std::unordered_map<std::uint64_t, int> first;  // (cell, pair) -> facet
+    // (cell, facet) pairs sorted by cell: facets of the same face pair at one cell are united.
+    std::vector<std::pair<int, int>> cf;
     for (std::size_t f = 0; f < facets.size(); ++f)
-      for (int c : facets[f].cells) {
-        std::uint64_t k = (static_cast<std::uint64_t>(c) << 24) ^ (static_cast<std::uint64_t>(facets[f].a) << 12) ^
-                          static_cast<std::uint64_t>(facets[f].b);
-        auto [it, fresh] = first.try_emplace(k, static_cast<int>(f));
-        if (!fresh) uf.unite(static_cast<int>(f), it->second);
-      }
+      for (int c : facets[f].cells) cf.push_back({c, static_cast<int>(f)});
+    std::sort(cf.begin(), cf.end());
+    for (std::size_t i = 0; i < cf.size();) {
+      std::size_t j = i;
+      while (j < cf.size() && cf[j].first == cf[i].first) ++j;
+      for (std::size_t a = i; a < j; ++a)
+        for (std::size_t b = i; b < a; ++b)
+          if (facets[cf[a].second].a == facets[cf[b].second].a && facets[cf[a].second].b == facets[cf[b].second].b) {
+            uf.unite(cf[a].second, cf[b].second);
+            break;
+          }
+      i = j;
+    }
   }
   std::vector<int> sheet_of_facet(facets.size(), -1);
   {
@@ -661,20 +690,37 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     Refiner local = ref;
     local.max_move = step;
     for (int round = 0; round < (std::getenv("MEDMESH_NOSPLIT") ? 0 : 12); ++round) {
-      std::unordered_map<std::uint64_t, std::vector<int>> tris_of_edge;
+      bool any = false;
+      for (const auto& t : mf.triangles)
+        for (int k = 0; k < 3 && !any; ++k) any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step;
+      if (!any) break;
+      // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
+      std::vector<std::pair<std::uint64_t, int>> et;
+      et.reserve(3 * mf.triangles.size());
       for (std::size_t t = 0; t < mf.triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k) tris_of_edge[pair_key(mf.triangles[t][k], mf.triangles[t][(k + 1) % 3])].push_back(static_cast<int>(t));
-      std::vector<std::pair<double, std::uint64_t>> long_edges;
-      for (const auto& [k, ts] : tris_of_edge) {
-        int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
+        for (int k = 0; k < 3; ++k)
+          et.push_back({pair_key(mf.triangles[t][k], mf.triangles[t][(k + 1) % 3]), static_cast<int>(t)});
+      std::sort(et.begin(), et.end());
+      struct LongEdge {
+        double length;
+        std::uint64_t key;
+        std::size_t first, count;  // range in et
+      };
+      std::vector<LongEdge> long_edges;
+      for (std::size_t i = 0; i < et.size();) {
+        std::size_t j = i;
+        while (j < et.size() && et[j].first == et[i].first) ++j;
+        int a = static_cast<int>(et[i].first >> 32), b = static_cast<int>(et[i].first & 0xFFFFFFFFu);
         double l = dist(mf.points[a].p, mf.points[b].p);
-        if (l > step) long_edges.push_back({l, k});
+        if (l > step) long_edges.push_back({l, et[i].first, i, j - i});
+        i = j;
       }
-      if (long_edges.empty()) break;
-      std::sort(long_edges.rbegin(), long_edges.rend());
+      std::sort(long_edges.begin(), long_edges.end(), [](const LongEdge& x, const LongEdge& y) { return x.length > y.length; });
       std::vector<char> touched(mf.triangles.size(), 0);
-      for (const auto& [l, k] : long_edges) {
-        const auto& ts = tris_of_edge[k];
+      for (const LongEdge& le : long_edges) {
+        const std::uint64_t k = le.key;
+        std::vector<int> ts;
+        for (std::size_t q = le.first; q < le.first + le.count; ++q) ts.push_back(et[q].second);
         bool free = true;
         for (int t : ts) free = free && !touched[t];
         if (!free) continue;
@@ -736,7 +782,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     links.push_back(L);
   }
   // Cell -> its links, per triple.
-  std::unordered_map<int, std::vector<int>> links_of_cell;
+  std::vector<std::vector<int>> links_of_cell(ncell);
   for (std::size_t k = 0; k < links.size(); ++k) {
     links_of_cell[links[k].c0].push_back(static_cast<int>(k));
     links_of_cell[links[k].c1].push_back(static_cast<int>(k));
