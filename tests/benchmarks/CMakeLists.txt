@@ -29,4 +29,11 @@ if(MEDMESH_BUILD_CGAL_BENCH)
   add_executable(bench_medial_3d bench_medial_3d.cpp ../support/analytic_solids.cpp)
   target_include_directories(bench_medial_3d PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(bench_medial_3d PRIVATE medmesh_core CGAL::CGAL)
+  add_dependencies(bench_medial_3d medmesh_cad)  # read_solids loads it for CAD files
 endif()
+
+# Cost of SurfaceGeometry::closest_point per face kind (CAD through the Gmsh module, STL).
+add_executable(bench_surface_geometry bench_surface_geometry.cpp ../support/test_solids.cpp)
+target_include_directories(bench_surface_geometry PRIVATE ${PROJECT_SOURCE_DIR}/tests ${GMSH_INCLUDE_DIR})
+target_link_libraries(bench_surface_geometry PRIVATE medmesh_core benchmark::benchmark ${GMSH_LIBRARY})
+add_dependencies(bench_surface_geometry medmesh_cad)
