@@ -192,3 +192,146 @@ TEST(MedialSurface3D, RejectsMisuse) {
   opt.sample_step = -1;
   EXPECT_THROW(compute_medial_surface(test::make_box_solid(1, 1, 1), opt), InvalidArgument);
 }
+
+// ------------------------------------------------------------------------------------------------
+// The same exact cases read from CAD files (Gmsh OCC), and the invariants on the shared models.
+
+#include <filesystem>
+
+#include "io/solid_reader.hpp"
+#include "support/test_solids.hpp"
+
+namespace {
+
+SolidPtr read_one(const std::string& path) {
+  auto solids = read_solids(path);
+  EXPECT_EQ(solids.size(), 1u) << path;
+  return std::make_shared<Solid>(std::move(solids.at(0)));
+}
+
+std::vector<int> faces_of_kind(const Solid& s, SurfaceKind k) {
+  std::vector<int> ids;
+  for (const auto& f : s.faces)
+    if (f.kind == k) ids.push_back(f.id);
+  return ids;
+}
+
+}  // namespace
+
+TEST(MedialSurface3DCad, BoxSheet) {
+  auto solid = read_one(test::box_step(4, 3, 1));
+  MedialObject mo = compute_medial_surface(solid);
+  // The two largest faces are the ones with normal z: area 12 each.
+  std::vector<int> big;
+  for (const auto& f : solid->faces)
+    if (std::fabs(f.area - 12) < 1e-6) big.push_back(f.id);
+  ASSERT_EQ(big.size(), 2u);
+  const MedialFace* main = sheet_between(mo, big[0], big[1]);
+  ASSERT_NE(main, nullptr);
+  EXPECT_TRUE(main->primary);
+  EXPECT_NEAR(face_area(*main), 3.0 * 2.0, 0.01 * 6);
+  for (const auto& p : main->points) EXPECT_NEAR(p.r, 0.5, 1e-6);
+  for (const auto& e : solid->edges) {
+    const MedialFace* flap = sheet_between(mo, e.faces[0], e.faces[1]);
+    ASSERT_NE(flap, nullptr) << "edge " << e.id;
+    EXPECT_FALSE(flap->primary);
+  }
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3DCad, CylinderAxis) {
+  const double R = 1, h = 5;
+  auto solid = read_one(test::cylinder_step(R, h));
+  auto lateral = faces_of_kind(*solid, SurfaceKind::Cylinder);
+  ASSERT_EQ(lateral.size(), 1u);
+  MedialObject mo = compute_medial_surface(solid);
+  int axes = 0;
+  for (const auto& e : mo.edges)
+    if (e.defining == std::vector<ObjectRef>{{EntityKind::Face, lateral[0]}}) {
+      ++axes;
+      EXPECT_NEAR(edge_length(e), h - 2 * R, 0.01 * (h - 2 * R));
+      for (const auto& s : e.geometry) EXPECT_NEAR(s.r, R, 1e-3 * solid->diagonal());
+    }
+  EXPECT_EQ(axes, 1);
+  int cones = 0;
+  for (const auto& f : mo.faces)
+    if (f.defining[0].id == lateral[0] || f.defining[1].id == lateral[0]) ++cones;
+  EXPECT_EQ(cones, 2);
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3DCad, SphereCentre) {
+  auto solid = read_one(test::sphere_step(1));
+  MedialObject mo = compute_medial_surface(solid);
+  ASSERT_EQ(mo.vertices.size(), 1u);
+  EXPECT_LT(norm(mo.vertices[0].point), 1e-3 * solid->diagonal());
+  EXPECT_NEAR(mo.vertices[0].radius, 1, 1e-3);
+  EXPECT_TRUE(mo.faces.empty());
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3DCad, TorusCircle) {
+  const double R = 2, r = 0.5;
+  auto solid = read_one(test::torus_step(R, r));
+  MedialObject mo = compute_medial_surface(solid);
+  ASSERT_EQ(mo.edges.size(), 1u);
+  EXPECT_EQ(mo.edges[0].v0, mo.edges[0].v1);
+  EXPECT_NEAR(edge_length(mo.edges[0]), 2 * kPi * R, 0.01 * 2 * kPi * R);
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3DCad, PlateWithHole) {
+  const double lx = 6, ly = 4, t = 0.5, hr = 1;
+  auto solid = read_one(test::plate_with_hole_step(lx, ly, t, hr));
+  MedialObject mo = compute_medial_surface(solid);
+  std::vector<int> big;
+  for (const auto& f : solid->faces)
+    if (f.kind == SurfaceKind::Plane && f.area > 0.5 * lx * ly) big.push_back(f.id);
+  ASSERT_EQ(big.size(), 2u);
+  const MedialFace* main = sheet_between(mo, big[0], big[1]);
+  ASSERT_NE(main, nullptr);
+  // The mid-plane inset by t/2 from the sides, less the disc of radius hole_r + t/2.
+  double exact = (lx - t) * (ly - t) - kPi * (hr + t / 2) * (hr + t / 2);
+  EXPECT_NEAR(face_area(*main), exact, 0.01 * exact);
+  for (const auto& p : main->points) EXPECT_NEAR(p.r, t / 2, 1e-6);
+  // Flaps from the hole's face to both plates.
+  auto hole = faces_of_kind(*solid, SurfaceKind::Cylinder);
+  ASSERT_FALSE(hole.empty());
+  for (int b : big) {
+    const MedialFace* flap = sheet_between(mo, hole[0], b);
+    ASSERT_NE(flap, nullptr);
+    EXPECT_FALSE(flap->primary);
+  }
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3DCad, SharedModelsInvariants) {
+  // Every model of ../shared/models at a coarse step (3% of the diagonal, to keep the test fast;
+  // the default sampling runs in the benchmark): the invariants of issue 4 item 8.
+  const std::filesystem::path dir = MEDMESH_SHARED_DIR "/models";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir;
+  int models = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".step") continue;
+    for (Solid& s : read_solids(entry.path().string())) {
+      auto solid = std::make_shared<Solid>(std::move(s));
+      MedialSurfaceOptions opt;
+      opt.sample_step = 0.03 * solid->diagonal();
+      MedialObject mo;
+      ASSERT_NO_THROW(mo = compute_medial_surface(solid, opt)) << entry.path();
+      ++models;
+      EXPECT_FALSE(mo.faces.empty()) << entry.path();
+      auto rep = test::check_invariants(mo, opt.sample_step, 100, 60);
+      SCOPED_TRACE(entry.path().filename().string());
+      EXPECT_EQ(rep.outside, 0);
+      EXPECT_LT(rep.worst_radius, 1e-3);
+      EXPECT_LT(rep.worst_sheet, 1e-3);
+      EXPECT_LE(rep.worst_cover, 1.0);
+      EXPECT_EQ(rep.bad_sheets, 0);
+      RecordProperty(entry.path().filename().string(),
+                     "outside " + std::to_string(rep.outside) + " radius " + std::to_string(rep.worst_radius) +
+                         " sheet " + std::to_string(rep.worst_sheet) + " cover " + std::to_string(rep.worst_cover));
+    }
+  }
+  EXPECT_GT(models, 0);
+}
