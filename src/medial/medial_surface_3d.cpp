@@ -532,15 +532,20 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // The refined ball must be empty of samples: a sample of another face inside it (among the
   // neighbours of the cell's samples) means that face is one of its defining faces too (refine
   // again with it), or that the point is not medial (drop it).
+  // Faces with a sample within half a step outside the ball are checked exactly too: between its
+  // samples a face can come closer than they do.
   auto intruder = [&](long i) {
     const Cell& C = T.cell[i];
     const int* lb = C.labels.data();
+    int checked[16], nchecked = 0;
     for (int k = 0; k < 4; ++k)
       for (int nb : adjacent[T.cells[i]->vertex(k)->info()]) {
         const Sample& s = samples[nb];
-        if (dist(s.p, C.x) >= C.r * (1 - 1e-3) - tol) continue;
+        if (dist(s.p, C.x) >= C.r + 0.5 * step) continue;
         if (std::find(lb, lb + C.nlabels, s.face) != lb + C.nlabels) continue;
-        if (solid.geometry->closest_point(s.face, C.x).distance >= C.r * (1 - 1e-3) - tol) continue;
+        if (std::find(checked, checked + nchecked, s.face) != checked + nchecked) continue;
+        if (nchecked < 16) checked[nchecked++] = s.face;
+        if (solid.geometry->closest_point(s.face, C.x).distance >= C.r * (1 - 1e-4) - tol) continue;
         return s.face;
       }
     return -1;

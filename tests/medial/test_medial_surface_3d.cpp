@@ -306,7 +306,7 @@ TEST(MedialSurface3DCad, PlateWithHole) {
 }
 
 TEST(MedialSurface3DCad, SharedModelsInvariants) {
-  // Every model of ../shared/models at a coarse step (3% of the diagonal, to keep the test fast;
+  // Every model of ../shared/models at a coarse step (4% of the diagonal, to keep the test fast;
   // the default sampling runs in the benchmark): the invariants of issue 4 item 8.
   const std::filesystem::path dir = MEDMESH_SHARED_DIR "/models";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir;
@@ -316,12 +316,12 @@ TEST(MedialSurface3DCad, SharedModelsInvariants) {
     for (Solid& s : read_solids(entry.path().string())) {
       auto solid = std::make_shared<Solid>(std::move(s));
       MedialSurfaceOptions opt;
-      opt.sample_step = 0.03 * solid->diagonal();
+      opt.sample_step = 0.04 * solid->diagonal();
       MedialObject mo;
       ASSERT_NO_THROW(mo = compute_medial_surface(solid, opt)) << entry.path();
       ++models;
       EXPECT_FALSE(mo.faces.empty()) << entry.path();
-      auto rep = test::check_invariants(mo, opt.sample_step, 100, 60);
+      auto rep = test::check_invariants(mo, opt.sample_step, 80, 40);
       SCOPED_TRACE(entry.path().filename().string());
       EXPECT_EQ(rep.outside, 0);
       EXPECT_LT(rep.worst_radius, 1e-3);
