@@ -6,6 +6,7 @@
 #pragma once
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "geometry/solid.hpp"
 #include "medial/medial_object.hpp"
@@ -20,12 +21,18 @@ struct MedialSurfaceOptions {
   int threads = 0;
   /// Called with a stage name and a fraction in [0, 1] on long runs (may be empty).
   std::function<void(const std::string& stage, double fraction)> progress;
+  /// If set, receives the final boundary samples (for the benchmark against the raw triangulation).
+  std::vector<Vec3>* samples_out = nullptr;
 };
 
 /// Figures of a run, for reports and the benchmark.
 struct MedialSurfaceStats {
   long boundary_samples = 0;
-  double seconds_sampling = 0, seconds_delaunay = 0, seconds_grouping = 0, seconds_refinement = 0;
+  double seconds_sampling = 0;    ///< both sampling passes (with the coarse triangulation)
+  double seconds_delaunay = 0;    ///< the Delaunay triangulation of the final samples
+  double seconds_grouping = 0;    ///< inner Voronoi vertices and their defining faces
+  double seconds_refinement = 0;  ///< onto the exact equidistant loci (parallel)
+  double seconds_assembly = 0;    ///< sheets, chains, vertices, triangulation splitting
   double seconds_total = 0;
 };
 
