@@ -33,6 +33,7 @@ add_library(medmesh_core
   src/io/atomic_file.cpp
   src/io/medial_json.cpp
   src/io/medial_svg.cpp
+  src/io/medial_vtu.cpp
   src/medial/medial_object.cpp
   src/medial/medial_axis_2d.cpp
   src/toolkit/toolkit.cpp
@@ -89,8 +90,18 @@ add_executable(medmesh
   src/cli/cmd_inspect.cpp
   src/cli/cmd_subdivide.cpp
   src/cli/cmd_quad.cpp
+  src/cli/solid_pipeline.cpp
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11 OpenMP::OpenMP_CXX)
+# The solid commands (issue 4) need read_solids and compute_medial_surface; until their sources
+# are in the tree, the commands keep their 2D behaviour (src/cli/solid_pipeline.cpp).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/solid_reader.cpp AND
+   EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/medial/medial_surface_3d.cpp)
+  set(MEDMESH_WITH_SOLIDS 1)
+else()
+  set(MEDMESH_WITH_SOLIDS 0)
+endif()
+target_compile_definitions(medmesh PRIVATE MEDMESH_WITH_SOLIDS=${MEDMESH_WITH_SOLIDS})
 add_dependencies(medmesh medmesh_cad)  # loaded at run time for CAD files
 
 if(MEDMESH_BUILD_TESTS)

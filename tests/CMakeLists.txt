@@ -11,7 +11,8 @@ file(GLOB MEDMESH_UNIT_TESTS CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/toolkit/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/subdivide/test_*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/meshing/test_*.cpp)
-add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp support/analytic_solids.cpp)
+add_executable(medmesh_tests ${MEDMESH_UNIT_TESTS} support/test_faces.cpp support/analytic_solids.cpp
+  support/box_medial.cpp)
 target_include_directories(medmesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Gmsh directly: the CAD tests build their inputs with the Gmsh API (read_cad_face itself loads
 # the medmesh_cad module).
@@ -26,6 +27,11 @@ gtest_discover_tests(medmesh_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # End-to-end tests of the medmesh command (run the built executable, check outputs with
 # Debian's /usr/bin/python3 where an independent reader is needed).
 file(GLOB MEDMESH_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.cpp)
+# The solid commands exist only when read_solids and compute_medial_surface are built (see the
+# medmesh target in ../CMakeLists.txt).
+if(NOT MEDMESH_WITH_SOLIDS)
+  list(FILTER MEDMESH_CLI_TESTS EXCLUDE REGEX "test_cli_solids\\.cpp$")
+endif()
 if(MEDMESH_CLI_TESTS)
   add_executable(medmesh_cli_tests ${MEDMESH_CLI_TESTS} support/test_faces.cpp)
   target_include_directories(medmesh_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

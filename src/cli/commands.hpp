@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "geometry/face.hpp"
+#include "medial/medial_object.hpp"
+#include "medial/medial_surface_3d.hpp"
 
 namespace CLI {
 class App;
@@ -51,6 +53,30 @@ void check_output_folder(const std::string& path);
 /// \throw InputError for a missing file, a CAD file without a tag (the message lists the planar
 ///        face tags), and every reader failure.
 FacePtr load_face(const std::string& path, std::optional<int> face_tag, bool quiet);
+
+/// True when `path` is to be read as solids (STL always; STEP/BREP/IGES unless a planar face is
+/// chosen with --face) and this build has the 3D medial surface (solids_available()).
+bool is_solid_input(const std::string& path, bool has_face_tag);
+/// Whether this build links read_solids and compute_medial_surface (src/cli/solid_pipeline.cpp).
+bool solids_available();
+
+/// The medial objects of every solid of a file, computed one by one.
+struct SolidRun {
+  std::vector<MedialObject> medial;          ///< one per solid, in the file's order; each keeps its solid
+  std::vector<MedialSurfaceStats> stats;
+  std::vector<double> seconds_medial;        ///< wall time of each compute_medial_surface
+  double seconds_read = 0;
+};
+struct SolidRunOptions {
+  double feature_angle = 30;  ///< STL patches (degrees)
+  double sample_step = 0;     ///< 0 = 1% of each solid's diagonal
+  bool quiet = false;
+};
+/// Reads the solids of `path` and computes their medial surfaces (validated), with progress lines
+/// on stderr unless quiet ("solid ID: <stage> ..." when the file has several).
+/// \throw InputError for bad input (a CAD file without solids but with planar faces gets a hint
+///        to --face); InternalError if this build has no 3D pipeline or the computation fails.
+SolidRun run_solids(const std::string& path, const SolidRunOptions& options);
 
 /// A progress callback for compute_medial_axis_2d: prints "medmesh: <stage> ..." on stderr once
 /// per stage that has been running for over a second; an empty function when `quiet`.

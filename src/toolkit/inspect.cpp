@@ -5,6 +5,8 @@
 #include <locale>
 #include <sstream>
 
+#include "core/errors.hpp"
+
 namespace medmesh {
 namespace {
 
@@ -145,6 +147,161 @@ std::string format_inspect_report(const InspectReport& r, const MedialObject& mo
     s << "  medial edge " << a.edge << (primary ? "" : " (flap)") << ": aspect ratio " << a.ratio
       << ", length " << a.length << ", mean radius " << a.mean_radius << ", between " << between(def) << "\n";
   }
+  return s.str();
+}
+
+// ------------------------------------------------------------------ solids
+
+SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptions& options) {
+  if (mo.dimension != 3) throw InvalidArgument("inspect_solid: the medial object is not of dimension 3");
+  SolidInspectReport r;
+  if (mo.solid) {
+    r.solid_id = mo.solid->id;
+    r.source = mo.solid->source;
+    r.volume = mo.solid->volume;
+    r.object_vertices = mo.solid->vertices.size();
+    r.object_edges = mo.solid->edges.size();
+    r.object_faces = mo.solid->faces.size();
+  }
+  r.medial_vertices = mo.vertices.size();
+  r.medial_edges = mo.edges.size();
+  r.medial_faces = mo.faces.size();
+  for (const MedialFace& f : mo.faces) (f.primary ? r.primary_faces : r.flaps) += 1;
+  const double diag = mo.solid ? mo.solid->diagonal() : 1.0;
+
+  // Minimum wall thickness: over the primary faces (flaps run to radius 0 at convex edges), else
+  // all faces, else the edges (primary first) and vertices.
+  double rmin = INFINITY, rmax = -INFINITY;
+  auto consider_min = [&](MedialRef m) {
+    toolkit::RadiusExtreme lo = toolkit::min_radius(mo, m);
+    if (lo.radius < rmin) {
+      rmin = lo.radius;
+      r.min_wall_at = lo.point;
+      r.min_wall_on = m;
+      r.min_wall_between = toolkit::defining_entities(mo, m);
+    }
+  };
+  for (std::size_t i = 0; i < mo.faces.size(); ++i) {
+    if (mo.faces[i].points.empty()) continue;
+    const MedialRef m{EntityKind::Face, static_cast<int>(i)};
+    if (r.primary_faces == 0 || mo.faces[i].primary) consider_min(m);
+    rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
+  }
+  std::size_t primary_edges = 0;
+  for (const MedialEdge& e : mo.edges) primary_edges += e.primary && !e.geometry.empty();
+  const bool faces_gave_min = std::isfinite(rmin);
+  for (std::size_t i = 0; i < mo.edges.size(); ++i) {
+    if (mo.edges[i].geometry.empty()) continue;
+    const MedialRef m{EntityKind::Edge, static_cast<int>(i)};
+    if (!faces_gave_min && (primary_edges == 0 || mo.edges[i].primary)) consider_min(m);
+    rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
+  }
+  if (!std::isfinite(rmin))
+    for (std::size_t i = 0; i < mo.vertices.size(); ++i) consider_min({EntityKind::Vertex, static_cast<int>(i)});
+  for (const MedialVertex& v : mo.vertices) rmax = std::max(rmax, v.radius);
+  r.min_wall_thickness = std::isfinite(rmin) ? 2 * rmin : 0;
+  r.max_thickness = std::isfinite(rmax) ? 2 * rmax : 0;
+
+  // Thin regions.
+  std::vector<SolidInspectReport::Thin> thin;
+  for (std::size_t i = 0; i < mo.faces.size(); ++i) {
+    const MedialFace& f = mo.faces[i];
+    if (f.points.empty()) continue;
+    const int id = static_cast<int>(i);
+    r.medial_area += toolkit::face_area(mo, id);
+    const double extent = toolkit::face_extent(mo, id);
+    const double rm = toolkit::max_radius(mo, {EntityKind::Face, id}).radius;
+    if (!(extent > 0)) continue;
+    const double ratio = rm / extent;
+    if (ratio < options.thin_ratio) thin.push_back({id, ratio, rm, extent, toolkit::face_area(mo, id), f.primary, f.defining});
+  }
+  std::stable_sort(thin.begin(), thin.end(), [](const auto& a, const auto& b) { return a.ratio < b.ratio; });
+  r.thin_count = thin.size();
+  const std::size_t top = static_cast<std::size_t>(std::max(0, options.top));
+  if (thin.size() > top) thin.resize(top);
+  r.thin = std::move(thin);
+
+  // Constrictions.
+  std::vector<SolidInspectReport::Constriction> cs;
+  for (std::size_t i = 0; i < mo.edges.size(); ++i) {
+    if (!mo.edges[i].primary || mo.edges[i].geometry.empty()) continue;
+    for (const toolkit::RadiusExtreme& c : toolkit::constrictions(mo, static_cast<int>(i)))
+      cs.push_back({{EntityKind::Edge, static_cast<int>(i)}, c.radius, c.point, mo.edges[i].defining});
+  }
+  for (std::size_t i = 0; i < mo.faces.size(); ++i) {
+    const MedialFace& f = mo.faces[i];
+    if (!f.primary || f.triangles.empty()) continue;
+    const std::size_t n = f.points.size();
+    // Boundary nodes: on a triangle side used once. Neighbours: along triangle sides.
+    std::vector<std::pair<int, int>> sides;
+    for (const auto& t : f.triangles)
+      for (int k = 0; k < 3; ++k) sides.push_back(std::minmax(t[k], t[(k + 1) % 3]));
+    std::sort(sides.begin(), sides.end());
+    std::vector<char> boundary(n, 0);
+    std::vector<double> nb_min(n, INFINITY);
+    for (std::size_t k = 0; k < sides.size();) {
+      std::size_t j = k;
+      while (j < sides.size() && sides[j] == sides[k]) ++j;
+      auto [a, b] = sides[k];
+      if (j - k == 1) boundary[a] = boundary[b] = 1;
+      nb_min[a] = std::min(nb_min[a], f.points[b].r);
+      nb_min[b] = std::min(nb_min[b], f.points[a].r);
+      k = j;
+    }
+    double r_boundary = INFINITY;
+    for (std::size_t k = 0; k < n; ++k)
+      if (boundary[k]) r_boundary = std::min(r_boundary, f.points[k].r);
+    int best = -1;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (boundary[k] || !std::isfinite(nb_min[k])) continue;
+      const double rk = f.points[k].r;
+      if (rk < nb_min[k] - 1e-9 * diag && rk < r_boundary - 1e-6 * diag && (best < 0 || rk < f.points[best].r))
+        best = static_cast<int>(k);
+    }
+    if (best >= 0) cs.push_back({{EntityKind::Face, static_cast<int>(i)}, f.points[best].r, f.points[best].p, f.defining});
+  }
+  std::stable_sort(cs.begin(), cs.end(), [](const auto& a, const auto& b) { return a.radius < b.radius; });
+  r.constriction_count = cs.size();
+  if (cs.size() > top) cs.resize(top);
+  r.constrictions = std::move(cs);
+  return r;
+}
+
+std::string format_solid_inspect_report(const SolidInspectReport& r) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s.precision(6);
+  auto at = [](Vec3 p) {
+    std::ostringstream o;
+    o.imbue(std::locale::classic());
+    o.precision(6);
+    o << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+    return o.str();
+  };
+  auto medial_name = [](MedialRef m) { return "medial " + std::string(to_string(m.kind)) + " " + std::to_string(m.id); };
+  s << "medmesh inspect: solid " << r.solid_id;
+  if (!r.source.empty()) s << " of " << r.source;
+  s << "\n";
+  s << "object: " << count(r.object_faces, "face", "faces") << ", " << count(r.object_edges, "edge", "edges") << ", "
+    << count(r.object_vertices, "vertex", "vertices") << ", volume " << r.volume << "\n";
+  s << "medial surface: " << count(r.medial_faces, "face", "faces") << " (" << r.primary_faces << " primary, "
+    << count(r.flaps, "flap", "flaps") << "), " << count(r.medial_edges, "edge", "edges") << ", "
+    << count(r.medial_vertices, "vertex", "vertices") << ", area " << r.medial_area << "\n";
+  if (r.medial_faces == 0 && r.medial_edges == 0 && r.medial_vertices == 0) {
+    s << "minimum wall thickness: n/a (empty medial object)\n";
+    return s.str();
+  }
+  s << "minimum wall thickness: " << r.min_wall_thickness << " (radius " << r.min_wall_thickness / 2 << ") at "
+    << at(r.min_wall_at) << " on " << medial_name(r.min_wall_on) << ", between " << between(r.min_wall_between) << "\n";
+  s << "maximum thickness: " << r.max_thickness << " (radius " << r.max_thickness / 2 << ")\n";
+  s << "thin regions (max radius / extent below the threshold): " << r.thin_count << "\n";
+  for (const auto& t : r.thin)
+    s << "  medial face " << t.face << (t.primary ? "" : " (flap)") << ": thickness " << 2 * t.max_radius << ", extent "
+      << t.extent << ", ratio " << t.ratio << ", area " << t.area << ", between " << between(t.between) << "\n";
+  s << "constrictions: " << r.constriction_count << "\n";
+  for (const auto& c : r.constrictions)
+    s << "  " << medial_name(c.on) << ": thickness " << 2 * c.radius << " at " << at(c.point) << ", between "
+      << between(c.between) << "\n";
   return s.str();
 }
 

@@ -29,4 +29,55 @@ InspectReport inspect(const MedialObject& mo, const InspectOptions& options = {}
 /// Human-readable multi-line text of the report.
 std::string format_inspect_report(const InspectReport& r, const MedialObject& mo);
 
+// ------------------------------------------------------------------ solids (issue 4, item 6)
+
+struct SolidInspectOptions {
+  int top = 5;              ///< how many thin regions / constrictions to list (all are counted)
+  /// A medial face is a thin region when its max radius / longest extent is below this: a wall
+  /// more than 1 / (2 x 0.1) = 5 times as wide as it is thick. Default 0.1.
+  double thin_ratio = 0.1;
+};
+
+struct SolidInspectReport {
+  int solid_id = -1;
+  std::string source;
+  double volume = 0;
+  std::size_t object_vertices = 0, object_edges = 0, object_faces = 0;
+  std::size_t medial_vertices = 0, medial_edges = 0, medial_faces = 0, primary_faces = 0, flaps = 0;
+  double medial_area = 0;
+  /// 2 x min radius over the primary medial faces (all faces if none is primary; medial edges
+  /// and vertices if there are no faces, e.g. a cylinder's axis).
+  double min_wall_thickness = 0;
+  Vec3 min_wall_at;
+  MedialRef min_wall_on{EntityKind::Face, -1};
+  std::vector<ObjectRef> min_wall_between;
+  double max_thickness = 0;  ///< 2 x max radius over everything
+  /// Medial faces with max radius / longest extent below thin_ratio (ascending ratio).
+  struct Thin {
+    int face;
+    double ratio, max_radius, extent, area;
+    bool primary;
+    std::vector<ObjectRef> between;
+  };
+  std::vector<Thin> thin;
+  std::size_t thin_count = 0;  ///< all of them (thin lists at most `top`)
+  /// Necks: interior local minima of the radius on primary medial edges (below both ends), and
+  /// interior nodes of primary faces whose radius is a local minimum below the radius everywhere
+  /// on the face's boundary (the deepest per face). Ascending radius.
+  struct Constriction {
+    MedialRef on;
+    double radius;
+    Vec3 point;
+    std::vector<ObjectRef> between;
+  };
+  std::vector<Constriction> constrictions;
+  std::size_t constriction_count = 0;
+};
+
+/// The report of one solid's medial object. \pre mo.dimension == 3.
+/// \throw InvalidArgument for a medial object of dimension 2.
+SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptions& options = {});
+/// Human-readable multi-line text of the report.
+std::string format_solid_inspect_report(const SolidInspectReport& r);
+
 }  // namespace medmesh

@@ -9,12 +9,17 @@
 // Otherwise the stored sample radii are interpolated linearly.
 // The points handed out by point_at_length and resample are moreover moved onto the exact bisector
 // in 2D (EdgeCurve::onto_bisector): the polyline is only within MedialObject::tolerance of it.
+// In 3D the radius off the stored nodes is the mean distance to the defining entities of the
+// solid (SolidDistance); the nodes keep their stored radius (they are on the exact surface, and
+// a closest-point query on a CAD face costs microseconds: the JSON writer asks for every figure
+// of every edge).
 #include "toolkit/toolkit.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "core/errors.hpp"
@@ -123,6 +128,93 @@ Vec3 closest_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c, double w[3]) {
   return a + ab * v + ac * u;
 }
 
+/// Distance from a point to one object entity of a solid: a face through the exact
+/// SurfaceGeometry, an edge through its polyline, a vertex exactly. Resolved once.
+class SolidDistance {
+ public:
+  /// \return false if the solid lacks the entity (then the object is not usable).
+  bool resolve(const Solid& solid, ObjectRef d) {
+    solid_ = &solid;
+    ref_ = d;
+    switch (d.kind) {
+      case EntityKind::Face: return solid.geometry && solid.face_index(d.id) >= 0;
+      case EntityKind::Edge: {
+        int i = solid.edge_index(d.id);
+        if (i < 0 || solid.edges[i].polyline.empty()) return false;
+        edge_ = &solid.edges[i];
+        return true;
+      }
+      case EntityKind::Vertex: {
+        int i = solid.vertex_index(d.id);
+        if (i < 0) return false;
+        point_ = solid.vertices[i].point;
+        return true;
+      }
+    }
+    return false;
+  }
+  double distance(Vec3 q) const {
+    if (ref_.kind == EntityKind::Face) return solid_->geometry->closest_point(ref_.id, q).distance;
+    return dist(q, touch(q).point);
+  }
+  /// The closest point: (u, v) on a face, the arc length along an edge's polyline.
+  TouchingPoint touch(Vec3 q) const {
+    TouchingPoint t;
+    t.entity = ref_;
+    switch (ref_.kind) {
+      case EntityKind::Face: {
+        SurfacePoint sp = solid_->geometry->closest_point(ref_.id, q);
+        t.point = sp.point;
+        t.parameter = sp.u;
+        t.parameter_v = sp.v;
+        break;
+      }
+      case EntityKind::Edge: {
+        const auto& pl = edge_->polyline;
+        double best = kInf, acc = 0;
+        t.point = pl.front();
+        for (std::size_t i = 0; i + 1 < pl.size(); ++i) {
+          double f;
+          Vec3 c = closest_on_segment(pl[i], pl[i + 1], q, &f);
+          double l = dist(pl[i], pl[i + 1]);
+          if (dist(q, c) < best) {
+            best = dist(q, c);
+            t.point = c;
+            t.parameter = acc + f * l;
+          }
+          acc += l;
+        }
+        break;
+      }
+      case EntityKind::Vertex: t.point = point_; break;
+    }
+    return t;
+  }
+
+ private:
+  const Solid* solid_ = nullptr;
+  ObjectRef ref_;
+  const SolidEdge* edge_ = nullptr;
+  Vec3 point_;
+};
+
+/// The defining entities of a 3D medial entity resolved on the solid; empty if any is missing.
+std::vector<SolidDistance> resolve_all(const MedialObject& mo, const std::vector<ObjectRef>& defining) {
+  std::vector<SolidDistance> out;
+  if (mo.dimension != 3 || !mo.solid || defining.empty()) return out;
+  out.resize(defining.size());
+  for (std::size_t i = 0; i < defining.size(); ++i)
+    if (!out[i].resolve(*mo.solid, defining[i])) return {};
+  return out;
+}
+
+/// Mean distance to the resolved entities (equal to each on the exact medial surface).
+double mean_distance(const std::vector<SolidDistance>& ds, Vec3 q) {
+  double sum = 0;
+  for (const SolidDistance& d : ds) sum += d.distance(q);
+  return sum / static_cast<double>(ds.size());
+}
+
 /// Distance from a point to one object entity of a face, resolved once (no id look-up per call).
 /// Gives exactly Face::closest(entity, q).distance.
 class EntityDistance {
@@ -156,12 +248,24 @@ class EdgeCurve {
                                   [&](const ObjectRef& d) { return mo.face->has(d); });
       // Line edges are exact with their two ends; the others are projected (onto_bisector).
       projects_ = all_defining_ && e_.defining.size() == 2 && e_.kind != BisectorKind::Line;
+    } else if (mo.dimension == 3) {
+      solid_ = resolve_all(mo, e_.defining);
     }
   }
 
   const MedialEdge& edge() const { return e_; }
   /// The 2D face when the radius is exact, else null.
   const Face* face() const { return exact_ ? mo_.face.get() : nullptr; }
+  bool is2d() const { return mo_.dimension == 2; }
+  /// 3D with the solid: exact radius off the nodes, the stored radius at them.
+  bool keeps_nodes() const { return !solid_.empty(); }
+  /// True if arc length s falls on a stored node (within round-off of its arc length).
+  bool at_node(double s) const {
+    if (segments() == 0) return true;
+    s = std::clamp(s, 0.0, length());
+    std::size_t i = segment_of(s);
+    return s <= cum_[i] || s >= cum_[i + 1];
+  }
   int index() const { return index_; }
   double length() const { return cum_.back(); }
   std::size_t segments() const { return e_.geometry.size() - 1; }
@@ -194,6 +298,7 @@ class EdgeCurve {
   /// distance gradients being mirror images across the bisector), where one distance errs by
   /// O(delta); so the mean is used.
   double radius(Vec3 p, double fallback) const {
+    if (!solid_.empty()) return mean_distance(solid_, p);
     if (!exact_) return fallback;
     if (!all_defining_ || e_.defining.size() == 1) return mo_.face->closest(e_.defining[0], p.xy()).distance;
     double sum = 0;
@@ -204,7 +309,7 @@ class EdgeCurve {
   /// Point and radius (exact where possible) at arc length s.
   MedialSample at(double s) const {
     MedialSample m = interpolate(s);
-    m.r = radius(m.p, m.r);
+    if (!(keeps_nodes() && at_node(s))) m.r = radius(m.p, m.r);
     return m;
   }
   double radius_at_length(double s) const { return at(s).r; }
@@ -215,7 +320,7 @@ class EdgeCurve {
     s = std::clamp(s, 0.0, length());
     MedialSample m = interpolate(s);
     if (projects_ && s > 0 && s < length()) m.p = onto_bisector(m.p, segment_of(s));
-    m.r = radius(m.p, m.r);
+    if (!(keeps_nodes() && at_node(s))) m.r = radius(m.p, m.r);
     return m;
   }
 
@@ -300,6 +405,7 @@ class EdgeCurve {
   bool exact_ = false;
   bool all_defining_ = false;
   bool projects_ = false;       ///< points handed out are moved onto the exact bisector
+  std::vector<SolidDistance> solid_;  ///< 3D: the defining entities on the solid (empty: interpolate)
   mutable double window_ = -1;  ///< half-width of the projection search, computed on first use
 };
 
@@ -331,6 +437,9 @@ Fine fine_samples(const EdgeCurve& c) {
   } else if (me.kind == BisectorKind::Parabola) {
     target = 64.0;
   }
+  // 3D: the nodes are at most a sample step apart on the exact curve, and an exact radius costs
+  // closest-point queries on CAD faces: a midpoint per segment, at least 16 intervals in all.
+  if (!c.is2d()) target = 16.0;
   int sub = static_cast<int>(std::ceil(target / static_cast<double>(nseg)));
   sub = std::clamp(sub + (sub % 2), 2, 256);
   out.s.reserve(nseg * sub + 1);
@@ -342,7 +451,8 @@ Fine fine_samples(const EdgeCurve& c) {
       double f = double(k) / sub;
       MedialSample m{lerp(g[i].p, g[i + 1].p, f), g[i].r + (g[i + 1].r - g[i].r) * f};
       if (k == sub) m = g[i + 1];
-      m.r = c.radius(m.p, m.r);
+      const bool node = k == sub || k == 0;
+      if (!(c.keeps_nodes() && node)) m.r = c.radius(m.p, m.r);
       out.s.push_back(k == sub ? s1 : s0 + f * (s1 - s0));
       out.m.push_back(m);
     }
@@ -385,7 +495,8 @@ RadiusExtreme edge_extreme(const EdgeCurve& c, double sign) {
   // Along line and parabola bisectors the radius is linear or has a single minimum: the maximum
   // is at an end, and so is the minimum of a line-line bisector. No sampling needed there.
   const MedialEdge& me = c.edge();
-  bool straight_sites = me.kind == BisectorKind::Line || me.kind == BisectorKind::Parabola;
+  // (2D only: in 3D the kind does not tell how the radius varies.)
+  bool straight_sites = c.is2d() && (me.kind == BisectorKind::Line || me.kind == BisectorKind::Parabola);
   bool line_line = me.kind == BisectorKind::Line && me.defining.size() == 2 &&
                    me.defining[0].kind == EntityKind::Edge && me.defining[1].kind == EntityKind::Edge;
   if (straight_sites && (sign < 0 || line_line) && !me.geometry.empty()) {
@@ -442,12 +553,86 @@ RadiusExtreme edge_extreme(const EdgeCurve& c, double sign) {
   return refine(c, fine, k, sign);
 }
 
+/// The nearest point of a medial face's triangulation (its points if it has no triangles).
+struct FaceProjection {
+  Vec3 point;
+  double distance = kInf;
+  double sample_r = 0;   ///< radius interpolated linearly from the nodes there
+  bool at_node = false;  ///< the point is a node (a barycentric weight is 1)
+};
+FaceProjection project_on_face(const MedialFace& f, Vec3 p) {
+  FaceProjection best;
+  for (const auto& t : f.triangles) {
+    double w[3];
+    Vec3 q = closest_on_triangle(p, f.points[t[0]].p, f.points[t[1]].p, f.points[t[2]].p, w);
+    double d = dist(p, q);
+    if (d < best.distance) {
+      best.distance = d;
+      best.point = q;
+      best.sample_r = w[0] * f.points[t[0]].r + w[1] * f.points[t[1]].r + w[2] * f.points[t[2]].r;
+      best.at_node = w[0] == 1 || w[1] == 1 || w[2] == 1;
+      if (best.at_node) best.point = f.points[t[w[0] == 1 ? 0 : w[1] == 1 ? 1 : 2]].p;
+    }
+  }
+  if (f.triangles.empty()) {
+    for (const auto& s : f.points)
+      if (dist(p, s.p) < best.distance) {
+        best.distance = dist(p, s.p);
+        best.point = s.p;
+        best.sample_r = s.r;
+        best.at_node = true;
+      }
+  }
+  return best;
+}
+
+/// The radius at a projected point of a face: stored at a node, else exact where the solid is
+/// known, else interpolated.
+double face_radius(const MedialObject& mo, const MedialFace& f, const FaceProjection& pr) {
+  if (pr.at_node) return pr.sample_r;
+  std::vector<SolidDistance> ds = resolve_all(mo, f.defining);
+  return ds.empty() ? pr.sample_r : mean_distance(ds, pr.point);
+}
+
+/// Diameter of a point set: exact (all pairs) up to 4096 points; above, the largest width over
+/// 400 directions spread on a hemisphere (a lower bound: any direction is within about 0.09 rad
+/// of one of them, so the width there is at least cos(0.09) > 0.995 of the diameter).
+double diameter(const std::vector<Vec3>& pts) {
+  const std::size_t n = pts.size();
+  if (n < 2) return 0;
+  double best2 = 0;
+  if (n <= 4096) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        Vec3 d = pts[i] - pts[j];
+        best2 = std::max(best2, dot(d, d));
+      }
+    return std::sqrt(best2);
+  }
+  constexpr int kDirections = 400;
+  const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+  double best = 0;
+  for (int k = 0; k < kDirections; ++k) {
+    double z = (k + 0.5) / kDirections;  // hemisphere z in (0, 1)
+    double rho = std::sqrt(1 - z * z), phi = golden * k;
+    Vec3 d{rho * std::cos(phi), rho * std::sin(phi), z};
+    double lo = kInf, hi = -kInf;
+    for (const Vec3& p : pts) {
+      double t = dot(p, d);
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    best = std::max(best, hi - lo);
+  }
+  return best;
+}
+
 RadiusExtreme point_extreme(const std::vector<MedialSample>& pts, double sign, const std::string& what) {
   if (pts.empty()) throw InvalidArgument(what + " has no points");
   std::size_t k = 0;
   for (std::size_t i = 1; i < pts.size(); ++i)
     if (sign * pts[i].r < sign * pts[k].r) k = i;
-  return {pts[k].r, pts[k].p, 0};
+  return {pts[k].r, pts[k].p, static_cast<double>(k)};
 }
 
 RadiusExtreme extreme(const MedialObject& mo, MedialRef m, double sign, const char* fn) {
@@ -501,23 +686,10 @@ double radius_at(const MedialObject& mo, Vec3 p, MedialRef on, double* off_dista
       case EntityKind::Face: {
         const MedialFace& f = face_at(mo, on.id, fn);
         check_triangles(f, on.id, fn);
-        double best = kInf, r = 0;
-        for (const auto& t : f.triangles) {
-          double w[3];
-          Vec3 q = closest_on_triangle(p, f.points[t[0]].p, f.points[t[1]].p, f.points[t[2]].p, w);
-          double d = dist(p, q);
-          if (d < best) {
-            best = d;
-            r = w[0] * f.points[t[0]].r + w[1] * f.points[t[1]].r + w[2] * f.points[t[2]].r;
-          }
-        }
-        if (best == kInf) {  // no triangles: the nearest point
-          for (const auto& s : f.points)
-            if (dist(p, s.p) < best) { best = dist(p, s.p); r = s.r; }
-        }
-        if (best == kInf) throw InvalidArgument("radius_at: " + ref_name(on) + " has no points");
-        report(best);
-        return r;
+        FaceProjection pr = project_on_face(f, p);
+        if (pr.distance == kInf) throw InvalidArgument("radius_at: " + ref_name(on) + " has no points");
+        report(pr.distance);
+        return face_radius(mo, f, pr);
       }
     }
     throw InvalidArgument("radius_at: bad medial entity kind");
@@ -537,8 +709,8 @@ double radius_at(const MedialObject& mo, Vec3 p, MedialRef on, double* off_dista
   }
   if (mo.dimension != 2) {
     for (std::size_t i = 0; i < mo.faces.size(); ++i) {
-      double d;
-      radius_at(mo, p, {EntityKind::Face, static_cast<int>(i)}, &d);
+      check_triangles(mo.faces[i], static_cast<int>(i), fn);
+      double d = project_on_face(mo.faces[i], p).distance;  // the radius only for the nearest
       if (d < best) { best = d; which = {EntityKind::Face, static_cast<int>(i)}; }
     }
   }
@@ -581,16 +753,50 @@ std::vector<MedialRef> medial_entities(const MedialObject& mo, ObjectRef o) {
       throw InvalidArgument("medial_entities: no object " + std::string(to_string(o.kind)) + " with id " +
                             std::to_string(o.id));
   }
+  if (mo.dimension == 3 && mo.solid) {
+    const Solid& s = *mo.solid;
+    int i = o.kind == EntityKind::Face ? s.face_index(o.id) : o.kind == EntityKind::Edge ? s.edge_index(o.id)
+                                                                                        : s.vertex_index(o.id);
+    if (i < 0)
+      throw InvalidArgument("medial_entities: the solid has no object " + std::string(to_string(o.kind)) + " with id " +
+                            std::to_string(o.id));
+  }
   auto refs = mo.medial_of(o);
   return {refs.begin(), refs.end()};
 }
 
+namespace {
+
+/// 3D touching points at q from the defining entities. \throw InvalidArgument without the solid,
+/// InternalError for a defining entity the solid lacks.
+std::vector<TouchingPoint> touching_3d(const MedialObject& mo, MedialRef m, const std::vector<ObjectRef>& defining,
+                                       Vec3 q) {
+  if (!mo.solid || !mo.solid->geometry)
+    throw InvalidArgument("touching_points: " + ref_name(m) + ": touching points need the solid and its geometry");
+  std::vector<TouchingPoint> out;
+  for (const ObjectRef& d : defining) {
+    SolidDistance sd;
+    if (!sd.resolve(*mo.solid, d))
+      throw InternalError("touching_points: " + ref_name(m) + " is defined by object " + std::string(to_string(d.kind)) +
+                          " " + std::to_string(d.id) + ", which the solid lacks");
+    out.push_back(sd.touch(q));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<TouchingPoint> touching_points(const MedialObject& mo, MedialRef m, Vec3 p) {
   const char* fn = "touching_points";
   switch (m.kind) {
-    case EntityKind::Vertex: return vertex_at(mo, m.id, fn).touching;
+    case EntityKind::Vertex: {
+      const MedialVertex& v = vertex_at(mo, m.id, fn);
+      if (!v.touching.empty() || mo.dimension != 3 || !mo.solid) return v.touching;
+      return touching_3d(mo, m, v.defining, v.point);
+    }
     case EntityKind::Edge: {
       EdgeCurve c(mo, m.id, fn);
+      if (mo.dimension == 3) return touching_3d(mo, m, c.edge().defining, c.project(p).point);
       if (!mo.face || mo.dimension != 2)
         throw InvalidArgument("touching_points: medial edge " + std::to_string(m.id) +
                               ": touching points need the object face (2D)");
@@ -609,10 +815,13 @@ std::vector<TouchingPoint> touching_points(const MedialObject& mo, MedialRef m, 
       }
       return out;
     }
-    case EntityKind::Face:
-      face_at(mo, m.id, fn);
-      throw InvalidArgument("touching_points: medial face " + std::to_string(m.id) +
-                            ": touching points on a medial face need the solid model, which is not available");
+    case EntityKind::Face: {
+      const MedialFace& f = face_at(mo, m.id, fn);
+      check_triangles(f, m.id, fn);
+      FaceProjection pr = project_on_face(f, p);
+      if (pr.distance == kInf) throw InvalidArgument("touching_points: " + ref_name(m) + " has no points");
+      return touching_3d(mo, m, f.defining, pr.point);
+    }
   }
   throw InvalidArgument(std::string(fn) + ": bad medial entity kind");
 }
@@ -673,11 +882,20 @@ double aspect_ratio(const MedialObject& mo, int edge, AspectVariant v) {
 }
 
 double object_edge_aspect_ratio(const MedialObject& mo, int object_edge_id, AspectVariant v) {
-  if (!mo.face)
-    throw InvalidArgument("object_edge_aspect_ratio: object edge " + std::to_string(object_edge_id) +
-                          ": the medial object has no object face");
-  const ObjectEdge& oe = mo.face->edges[mo.face->edge_index(object_edge_id)];
-  double olen = oe.length(*mo.face);
+  double olen = 0;
+  if (mo.dimension == 3 && mo.solid) {
+    int i = mo.solid->edge_index(object_edge_id);
+    if (i < 0)
+      throw InvalidArgument("object_edge_aspect_ratio: the solid has no object edge " + std::to_string(object_edge_id));
+    const auto& pl = mo.solid->edges[i].polyline;
+    for (std::size_t k = 1; k < pl.size(); ++k) olen += dist(pl[k - 1], pl[k]);
+  } else {
+    if (!mo.face)
+      throw InvalidArgument("object_edge_aspect_ratio: object edge " + std::to_string(object_edge_id) +
+                            ": the medial object has no object face");
+    const ObjectEdge& oe = mo.face->edges[mo.face->edge_index(object_edge_id)];
+    olen = oe.length(*mo.face);
+  }
   double integral = 0, total = 0, rmax = -kInf, rmin = kInf, rsum = 0;
   int count = 0;
   for (const MedialRef& m : mo.medial_of({EntityKind::Edge, object_edge_id})) {
@@ -719,6 +937,142 @@ Taper taper(const MedialObject& mo, int edge) {
     if (rate > t.max_rate) {
       t.max_rate = rate;
       t.max_rate_at = (fine.m[i].p + fine.m[i - 1].p) * 0.5;
+    }
+  }
+  return t;
+}
+
+// ------------------------------------------------------------------ 3D faces
+
+namespace {
+
+/// Integral of r dA and area of a face, r linear on each triangle (exact for such r).
+std::pair<double, double> radius_area_integral(const MedialFace& f) {
+  double integral = 0, area = 0;
+  for (const auto& t : f.triangles) {
+    const MedialSample &a = f.points[t[0]], &b = f.points[t[1]], &c = f.points[t[2]];
+    double ar = 0.5 * norm(cross(b.p - a.p, c.p - a.p));
+    integral += ar * (a.r + b.r + c.r) / 3;
+    area += ar;
+  }
+  return {integral, area};
+}
+
+double face_size(const MedialObject& mo, int face, FaceSize size) {
+  return size == FaceSize::SqrtArea ? std::sqrt(face_area(mo, face)) : face_extent(mo, face);
+}
+
+}  // namespace
+
+double mean_radius(const MedialObject& mo, int face) {
+  const MedialFace& f = face_at(mo, face, "mean_radius");
+  check_triangles(f, face, "mean_radius");
+  auto [integral, area] = radius_area_integral(f);
+  if (area > 0) return integral / area;
+  if (f.points.empty()) throw InvalidArgument("mean_radius: medial face " + std::to_string(face) + " has no points");
+  double sum = 0;  // no area: the mean of the nodes
+  for (const auto& s : f.points) sum += s.r;
+  return sum / static_cast<double>(f.points.size());
+}
+
+double face_extent(const MedialObject& mo, int face) {
+  const MedialFace& f = face_at(mo, face, "face_extent");
+  std::vector<Vec3> pts;
+  pts.reserve(f.points.size());
+  for (const auto& s : f.points) pts.push_back(s.p);
+  return diameter(pts);
+}
+
+double face_aspect_ratio(const MedialObject& mo, int face, FaceSize size, AspectVariant v) {
+  const MedialFace& f = face_at(mo, face, "face_aspect_ratio");
+  check_triangles(f, face, "face_aspect_ratio");
+  if (f.points.empty()) throw InvalidArgument("face_aspect_ratio: medial face " + std::to_string(face) + " has no points");
+  double r = 0;
+  switch (v) {
+    case AspectVariant::Average: r = mean_radius(mo, face); break;
+    case AspectVariant::Maximum: r = max_radius(mo, {EntityKind::Face, face}).radius; break;
+    case AspectVariant::Minimum: r = min_radius(mo, {EntityKind::Face, face}).radius; break;
+  }
+  double d = face_size(mo, face, size);
+  return d > 0 ? r / d : kInf;
+}
+
+double object_face_aspect_ratio(const MedialObject& mo, int object_face_id, FaceSize size, AspectVariant v) {
+  if (mo.dimension != 3 || !mo.solid)
+    throw InvalidArgument("object_face_aspect_ratio: object face " + std::to_string(object_face_id) +
+                          ": the medial object has no solid");
+  const Solid& solid = *mo.solid;
+  int fi = solid.face_index(object_face_id);
+  if (fi < 0)
+    throw InvalidArgument("object_face_aspect_ratio: the solid has no object face " + std::to_string(object_face_id));
+  double integral = 0, area = 0, rmax = -kInf, rmin = kInf;
+  int count = 0;
+  for (const MedialRef& m : mo.medial_of({EntityKind::Face, object_face_id})) {
+    if (m.kind != EntityKind::Face) continue;
+    const MedialFace& f = face_at(mo, m.id, "object_face_aspect_ratio");
+    check_triangles(f, m.id, "object_face_aspect_ratio");
+    if (f.points.empty()) continue;
+    auto [i, a] = radius_area_integral(f);
+    integral += i;
+    area += a;
+    rmin = std::min(rmin, min_radius(mo, m).radius);
+    rmax = std::max(rmax, max_radius(mo, m).radius);
+    ++count;
+  }
+  if (count == 0) return 0;
+  double r = 0;
+  switch (v) {
+    case AspectVariant::Average: r = area > 0 ? integral / area : 0.5 * (rmin + rmax); break;
+    case AspectVariant::Maximum: r = rmax; break;
+    case AspectVariant::Minimum: r = rmin; break;
+  }
+  double d = 0;
+  if (size == FaceSize::SqrtArea) {
+    d = std::sqrt(std::max(0.0, solid.faces[fi].area));
+  } else {
+    std::vector<Vec3> pts;
+    const BoundaryMesh& b = solid.boundary;
+    std::vector<char> used(b.nodes.size(), 0);
+    for (std::size_t t = 0; t < b.triangles.size() && t < b.triangle_face.size(); ++t)
+      if (b.triangle_face[t] == object_face_id)
+        for (int k : b.triangles[t])
+          if (k >= 0 && static_cast<std::size_t>(k) < b.nodes.size() && !used[k]) {
+            used[k] = 1;
+            pts.push_back(b.nodes[k]);
+          }
+    d = diameter(pts);
+  }
+  return d > 0 ? r / d : kInf;
+}
+
+FaceTaper face_taper(const MedialObject& mo, int face) {
+  const MedialFace& f = face_at(mo, face, "face_taper");
+  check_triangles(f, face, "face_taper");
+  if (f.points.empty()) throw InvalidArgument("face_taper: medial face " + std::to_string(face) + " has no points");
+  FaceTaper t;
+  double lo = kInf, hi = -kInf;
+  for (const auto& s : f.points) {
+    lo = std::min(lo, s.r);
+    hi = std::max(hi, s.r);
+  }
+  t.ratio = hi > 0 ? lo / hi : 1.0;
+  t.max_gradient_at = f.points.front().p;
+  for (std::size_t i = 0; i < f.triangles.size(); ++i) {
+    const auto& tr = f.triangles[i];
+    const MedialSample &a = f.points[tr[0]], &b = f.points[tr[1]], &c = f.points[tr[2]];
+    // Gradient of the linear interpolant in the triangle's plane: with e1 = b - a, e2 = c - a and
+    // the Gram matrix G, grad r = [e1 e2] G^-1 (r_b - r_a, r_c - r_a).
+    Vec3 e1 = b.p - a.p, e2 = c.p - a.p;
+    double g11 = dot(e1, e1), g12 = dot(e1, e2), g22 = dot(e2, e2);
+    double det = g11 * g22 - g12 * g12;
+    if (!(det > 1e-24 * g11 * g22)) continue;  // degenerate triangle
+    double d1 = b.r - a.r, d2 = c.r - a.r;
+    double x = (g22 * d1 - g12 * d2) / det, y = (g11 * d2 - g12 * d1) / det;
+    double g = norm(e1 * x + e2 * y);
+    if (g > t.max_gradient) {
+      t.max_gradient = g;
+      t.max_gradient_at = (a.p + b.p + c.p) / 3;
+      t.max_gradient_triangle = static_cast<int>(i);
     }
   }
   return t;

@@ -1,0 +1,99 @@
+// The 3D pipeline of the commands: read the solids of a file, compute their medial surfaces.
+// Built with MEDMESH_WITH_SOLIDS = 1 when the sources of read_solids and compute_medial_surface are
+// in the tree (CMakeLists.txt); without them the commands keep their 2D behaviour and a solid file
+// is an internal error naming what is missing.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "core/errors.hpp"
+#include "io/cad_face.hpp"
+#if MEDMESH_WITH_SOLIDS
+#include "io/solid_reader.hpp"
+#endif
+
+namespace medmesh::cli {
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+[[maybe_unused]] double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+bool solids_available() { return MEDMESH_WITH_SOLIDS != 0; }
+
+bool is_solid_input(const std::string& path, bool has_face_tag) {
+  if (!solids_available()) return false;
+  const std::string ext = lower_extension(path);
+  if (ext == ".stl") return true;
+  return !has_face_tag && is_cad_file(path);
+}
+
+SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
+#if MEDMESH_WITH_SOLIDS
+  SolidRun run;
+  const auto start = std::chrono::steady_clock::now();
+  SolidReadOptions ro;
+  ro.feature_angle = options.feature_angle;
+  std::vector<Solid> solids;
+  try {
+    solids = read_solids(path, ro);
+  } catch (const InputError& e) {
+    // A CAD file of planar faces but no solid: say how to get the medial axis of a face.
+    std::vector<int> tags;
+    if (is_cad_file(path)) {
+      try {
+        tags = planar_face_tags(path);
+      } catch (...) {
+      }
+    }
+    if (tags.empty()) throw;
+    std::ostringstream m;
+    m << e.what() << "; for the medial axis of a planar face choose it with --face TAG (planar faces: ";
+    for (std::size_t i = 0; i < tags.size(); ++i) m << (i ? ", " : "") << tags[i];
+    m << ")";
+    throw InputError(m.str());
+  }
+  if (solids.empty()) throw InputError(path + ": no solid in the file");
+  run.seconds_read = seconds_since(start);
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    auto solid = std::make_shared<const Solid>(std::move(solids[i]));
+    MedialSurfaceOptions mo;
+    mo.sample_step = options.sample_step;
+    auto printer = progress_printer(options.quiet);
+    if (printer && solids.size() > 1) {
+      const std::string prefix = "solid " + std::to_string(solid->id) + " (" + std::to_string(i + 1) + " of " +
+                                 std::to_string(solids.size()) + "): ";
+      mo.progress = [printer, prefix](const std::string& stage, double f) { printer(prefix + stage, f); };
+    } else {
+      mo.progress = printer;
+    }
+    MedialSurfaceStats stats;
+    const auto t = std::chrono::steady_clock::now();
+    MedialObject medial = compute_medial_surface(solid, mo, &stats);
+    if (mo.progress) mo.progress("done", 1.0);  // closes the last stage's line if it ran long
+    run.seconds_medial.push_back(seconds_since(t));
+    if (!medial.solid) medial.solid = solid;
+    medial.validate();
+    run.medial.push_back(std::move(medial));
+    run.stats.push_back(stats);
+  }
+  return run;
+#else
+  (void)options;
+  throw InternalError(path + ": this medmesh was built without the 3D medial surface (read_solids and "
+                      "compute_medial_surface are not in the source tree)");
+#endif
+}
+
+}  // namespace medmesh::cli
