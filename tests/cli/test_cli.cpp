@@ -321,4 +321,33 @@ TEST_F(Cli, CadFaceNeedsAFaceTag) {
   expect_one_error_line(r);
 }
 
+TEST_F(Cli, VtuOfAPlanarFaceHasTheMedialEdgesAsLines) {
+  const fs::path out = path("slot.json"), vtu = path("slot.vtu");
+  Result r = run("medial " + quote(sample("slot.json")) + " -o " + quote(out.string()) + " --vtu " +
+                 quote(vtu.string()) + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json doc = json::parse(slurp(out));
+  std::size_t segments = 0;
+  for (const json& e : doc.at("medial").at("edges")) segments += e.at("samples").size() > 0 ? 1 : 0;
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  Result py = run_program(kPython, "-c " + quote("import sys, meshio; m = meshio.read(sys.argv[1]); "
+                                                 "e = set(int(x) for a in m.cell_data['medial_edge'] for x in a); "
+                                                 "print(len(e), [c.type for c in m.cells], "
+                                                 "float(m.point_data['radius'].max()))") +
+                                       " " + quote(vtu.string()));
+  ASSERT_EQ(py.code, 0) << py.err;
+  std::istringstream s(py.out);
+  std::size_t edges = 0;
+  s >> edges;
+  EXPECT_EQ(edges, doc.at("medial").at("edges").size()) << py.out;
+  EXPECT_EQ(py.out.find("triangle"), std::string::npos) << py.out;
+  EXPECT_NE(py.out.find("line"), std::string::npos) << py.out;
+  EXPECT_GT(segments, 0u);
+  // A bad --vtu folder: exit 3 and neither file.
+  r = run("medial " + quote(sample("slot.json")) + " -o " + quote(path("a.json").string()) + " --vtu " +
+          quote(path("no/dir/a.vtu").string()));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_FALSE(fs::exists(path("a.json")));
+}
+
 }  // namespace

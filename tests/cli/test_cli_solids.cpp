@@ -67,7 +67,7 @@ TEST_F(CliSolids, BoxStlGivesTheExactSheetInJsonAndVtu) {
   const fs::path in = box();
   const fs::path out = path("box.json"), vtu = path("box.vtu");
   Result r = run("medial " + quote(in.string()) + " -o " + quote(out.string()) + " --vtu " + quote(vtu.string()) +
-                 " --summary --quiet");
+                 " --summary --quiet --sample-step 0.1");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const json summary = json::parse(r.out);
@@ -147,7 +147,7 @@ TEST_F(CliSolids, SeveralSolidsInOneFileAreHandledOneByOne) {
   if (in.empty()) GTEST_SKIP() << "cannot write a STEP file with gmsh here";
   const fs::path out = path("two.json"), vtu = path("two.vtu");
   Result r = run("medial " + quote(in.string()) + " -o " + quote(out.string()) + " --vtu " + quote(vtu.string()) +
-                 " --quiet");
+                 " --quiet --sample-step 0.1");
   ASSERT_EQ(r.code, 0) << r.err;
   const json doc = json::parse(slurp(out));
   ASSERT_EQ(doc.at("solids").size(), 2u);
