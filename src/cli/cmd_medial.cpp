@@ -94,6 +94,7 @@ nlohmann::json solid_summary(const MedialObject& mo, const MedialSurfaceStats& s
             {"delaunay", st.seconds_delaunay},
             {"grouping", st.seconds_grouping},
             {"refinement", st.seconds_refinement},
+            {"assembly", st.seconds_assembly},
             {"total", seconds}}}};
 }
 
