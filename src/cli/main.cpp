@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   cli::heap_in_huge_pages();
-  CLI::App app{"medmesh: medial objects of planar faces, and the reports and meshes built on them", "medmesh"};
+  CLI::App app{"medmesh: medial objects of planar faces and solids, and the reports and meshes built on them", "medmesh"};
   app.set_version_flag("--version", std::string("medmesh 0.1.0 (layers: core, ") +
                                         std::string(subdivide::layer_name()) + ", " +
                                         std::string(meshing::layer_name()) + ")");
