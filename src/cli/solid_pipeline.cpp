@@ -33,8 +33,10 @@ std::string lower_extension(const std::string& path) {
 bool solids_available() { return MEDMESH_WITH_SOLIDS != 0; }
 
 bool is_solid_input(const std::string& path, bool has_face_tag) {
-  if (!solids_available()) return false;
   const std::string ext = lower_extension(path);
+  if (ext == ".stl" && has_face_tag)
+    throw UsageError("--face chooses a planar face of a CAD file; " + path + " is an STL, read as a solid");
+  if (!solids_available()) return false;
   if (ext == ".stl") return true;
   return !has_face_tag && is_cad_file(path);
 }

@@ -199,6 +199,9 @@ TEST_F(CliSolids, UsageErrorsExitTwo) {
   }
   Result r = run("inspect " + quote(in.string()) + " --thin-ratio 0");
   EXPECT_EQ(r.code, 2) << r.err;
+  r = run("medial " + quote(in.string()) + " --face 1 --summary");  // --face is for CAD files
+  EXPECT_EQ(r.code, 2) << r.err;
+  expect_one_error_line(r);
   EXPECT_TRUE(work_files().empty());
 }
 
