@@ -19,6 +19,8 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)                  # two cores: edge geometry and vertices in parallel
 find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(TETGEN_LIBRARY NAMES tet REQUIRED)   # TetGen 1.5 (Debian libtet1.5-dev), meshing/tet_mesher.cpp only
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -78,9 +80,20 @@ add_library(medmesh_meshing
   meshing/quad_mesher_2d.cpp
   meshing/size_field.cpp
   meshing/mesh_svg.cpp
+  meshing/tet_mesher.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide)
+target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide ${CMAKE_DL_LIBS})
+target_compile_definitions(medmesh_meshing PRIVATE MEDMESH_TETGEN_MODULE="$<TARGET_FILE:medmesh_tetgen>")
+add_dependencies(medmesh_meshing medmesh_tetgen)
+
+# TetGen as a module opened with RTLD_DEEPBIND by meshing/tet_mesher.cpp: libgmsh carries its own,
+# different TetGen classes under the same symbol names (see meshing/detail/tetgen_call.hpp).
+add_library(medmesh_tetgen MODULE meshing/tetgen_module.cpp)
+target_include_directories(medmesh_tetgen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${TETGEN_INCLUDE_DIR})
+target_link_libraries(medmesh_tetgen PRIVATE ${TETGEN_LIBRARY})
+target_link_options(medmesh_tetgen PRIVATE -Wl,--no-undefined)
+set_target_properties(medmesh_tetgen PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ---------------------------------------------------------------- the command
 add_executable(medmesh

@@ -7,7 +7,8 @@
 // dihedral angle) and to a volume bound from the target size (`a`), with the boundary kept exactly
 // (`Y`: no Steiner point on it). The adapter follows libigl's igl::copyleft::tetgen::tetrahedralize
 // in three pieces: our mesh -> tetgenio, tetrahedralize, tetgenio -> our mesh. tetgen.h lives only in
-// tet_mesher.cpp.
+// tetgen_module.cpp, a module (libmedmesh_tetgen.so) that tet_mesher.cpp opens with RTLD_DEEPBIND:
+// libgmsh carries a different TetGen under the same symbol names (see detail/tetgen_call.hpp).
 //
 // Quad facets. TetGen meshes triangles only. Every Quad4 facet of the boundary gets one Pyramid5
 // whose base is the quad and whose apex is a new interior node placed inward along the quad's
@@ -31,8 +32,9 @@ namespace medmesh::meshing {
 
 struct TetMeshOptions {
   /// Target edge length inside the volume. 0 (default): no volume bound, the sizes grade from the
-  /// boundary facets (TetGen's quality refinement only). Otherwise every tet's volume is bounded by
-  /// that of the regular tet of this edge length (size^3 / (6 sqrt 2)).
+  /// boundary facets (TetGen's quality refinement only). Otherwise TetGen bounds the tets' volume by
+  /// that of the regular tet of this edge length (size^3 / (6 sqrt 2)); since the boundary is kept
+  /// as it is, tets at boundary facets coarser than size stay as large as the facets require.
   double size = 0;
   /// Bound on the radius-edge ratio of the tets (TetGen `q`), > 1. Default 1.5.
   double radius_edge_ratio = 1.5;
