@@ -510,7 +510,7 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
   if (options.size > 0) sw.max_volume = std::pow(options.size, 3) / (6 * std::numbers::sqrt2);
   sw.steiner_left = static_cast<int>(std::min<long>(steiner, INT_MAX));
 
-  // Pyramid apexes; if TetGen finds the surface self-intersecting and there are pyramids, try
+  // Pyramid apexes; if TetGen rejects the surface (self-intersecting) and there are pyramids, try
   // once more with lower pyramids before blaming the input.
   const std::size_t nb = boundary.nodes.size();
   TetgenResult tg;
@@ -559,7 +559,7 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
       break;
     } catch (int code) {
       tetgen_seconds += seconds_since(t1);
-      if (code == 3 && attempt == 0 && !quads.empty()) continue;
+      if (is_input_failure(code) && attempt == 0 && !quads.empty()) continue;
       if (is_input_failure(code))
         throw InputError("tet mesher: TetGen cannot mesh the boundary: " + tetgen_failure(code) + " (" +
                          std::to_string(nf) + " facets)");
