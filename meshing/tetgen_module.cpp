@@ -2,7 +2,11 @@
 // the adapter (our arrays -> tetgenio, tetrahedralize) and the copy out of tetgenio. The only file
 // that includes tetgen.h.
 #include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
 
 #include <cstdio>
 #include <exception>
@@ -100,9 +104,8 @@ void run(const TetgenInput& s, TetgenOutput& r) {
   r.tets.assign(out.tetrahedronlist, out.tetrahedronlist + 4 * static_cast<std::size_t>(out.numberoftetrahedra));
 }
 
-}  // namespace
 
-extern "C" __attribute__((visibility("default"))) void medmesh_tetgen_run(const TetgenInput& s, TetgenOutput& r) {
+void run_caught(const TetgenInput& s, TetgenOutput& r) {
   r = TetgenOutput{};
   try {
     run(s, r);
@@ -120,5 +123,82 @@ extern "C" __attribute__((visibility("default"))) void medmesh_tetgen_run(const 
     r = TetgenOutput{};
     r.code = -2;
     r.message = "unknown exception";
+  }
+}
+
+bool write_all(int fd, const void* data, std::size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t k = ::write(fd, p, n);
+    if (k <= 0) return false;
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+bool read_all(int fd, void* data, std::size_t n) {
+  char* p = static_cast<char*>(data);
+  while (n > 0) {
+    const ssize_t k = ::read(fd, p, n);
+    if (k <= 0) return false;
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+}  // namespace
+
+// TetGen runs in a child process: on some failures (e.g. a self-intersecting boundary) TetGen 1.5
+// frees its memory pools twice while unwinding and crashes; the child's crash is reported as a
+// failure instead of taking the caller down. The result comes back through a pipe.
+extern "C" __attribute__((visibility("default"))) void medmesh_tetgen_run(const TetgenInput& s, TetgenOutput& r) {
+  r = TetgenOutput{};
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    run_caught(s, r);
+    return;
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    run_caught(s, r);
+    return;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    TetgenOutput out;
+    run_caught(s, out);
+    const std::int64_t head[4] = {out.code, static_cast<std::int64_t>(out.message.size()),
+                                  static_cast<std::int64_t>(out.points.size()), static_cast<std::int64_t>(out.tets.size())};
+    bool ok = write_all(fds[1], head, sizeof head) && write_all(fds[1], out.message.data(), out.message.size()) &&
+              write_all(fds[1], out.points.data(), out.points.size() * sizeof(double)) &&
+              write_all(fds[1], out.tets.data(), out.tets.size() * sizeof(int));
+    ::close(fds[1]);
+    ::_exit(ok ? 0 : 1);
+  }
+  ::close(fds[1]);
+  std::int64_t head[4] = {0, 0, 0, 0};
+  bool ok = read_all(fds[0], head, sizeof head) && head[1] >= 0 && head[2] >= 0 && head[3] >= 0;
+  if (ok) {
+    r.code = static_cast<int>(head[0]);
+    r.message.resize(static_cast<std::size_t>(head[1]));
+    r.points.resize(static_cast<std::size_t>(head[2]));
+    r.tets.resize(static_cast<std::size_t>(head[3]));
+    ok = read_all(fds[0], r.message.data(), r.message.size()) &&
+         read_all(fds[0], r.points.data(), r.points.size() * sizeof(double)) &&
+         read_all(fds[0], r.tets.data(), r.tets.size() * sizeof(int));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!ok || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    // The child crashed: TetGen's crash paths are its failure paths (bad input), so code 3.
+    r = TetgenOutput{};
+    r.code = 3;
   }
 }
