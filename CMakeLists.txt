@@ -65,6 +65,7 @@ add_library(medmesh_subdivide
   subdivide/kernels_2d.cpp
   subdivide/medial_subdivision_2d.cpp
   subdivide/kernels_io.cpp
+  subdivide/sweep_recognition.cpp
 )
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
@@ -82,6 +83,7 @@ add_library(medmesh_meshing
   meshing/quad_mesher_2d.cpp
   meshing/size_field.cpp
   meshing/mesh_svg.cpp
+  meshing/sweep_mesher.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide)
@@ -93,6 +95,7 @@ add_executable(medmesh
   src/cli/cmd_inspect.cpp
   src/cli/cmd_subdivide.cpp
   src/cli/cmd_quad.cpp
+  src/cli/cmd_mesh.cpp
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11 OpenMP::OpenMP_CXX)
 add_dependencies(medmesh medmesh_cad)  # loaded at run time for CAD files

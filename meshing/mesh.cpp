@@ -30,6 +30,16 @@ int cell_dimension(CellType t) {
   }
 }
 
+std::string_view to_string(MeshScheme s) {
+  switch (s) {
+    case MeshScheme::Unspecified: return "unspecified";
+    case MeshScheme::Sweep: return "sweep";
+    case MeshScheme::Mapped: return "mapped";
+    case MeshScheme::Tet: return "tet";
+  }
+  return "unspecified";
+}
+
 std::string_view to_string(CellType t) {
   switch (t) {
     case CellType::Line2: return "line";

@@ -26,6 +26,11 @@ int node_count(CellType t);
 int cell_dimension(CellType t);
 std::string_view to_string(CellType t);
 
+/// How the cells of a kernel were made (3D meshes): written as the .vtu cell data `scheme`
+/// (the numeric value) and in reports (to_string).
+enum class MeshScheme : std::uint8_t { Unspecified = 0, Sweep = 1, Mapped = 2, Tet = 3 };
+std::string_view to_string(MeshScheme s);
+
 /// An unstructured mixed mesh: nodes, cells (the elements of the mesh's own dimension) and
 /// boundary facets. Connectivity is stored flat: cell c uses cell_nodes[cell_offsets[c] ..
 /// cell_offsets[c + 1]).
@@ -45,6 +50,12 @@ struct Mesh {
 
   /// Optional names: kernel_names[k] for kernel k (e.g. "kernel 3 (mapped)"); may be empty.
   std::vector<std::string> kernel_names;
+  /// Optional: kernel_schemes[k] for kernel k (Unspecified where absent).
+  std::vector<MeshScheme> kernel_schemes;
+  MeshScheme scheme_of_kernel(int k) const {
+    return k >= 0 && static_cast<std::size_t>(k) < kernel_schemes.size() ? kernel_schemes[static_cast<std::size_t>(k)]
+                                                                          : MeshScheme::Unspecified;
+  }
 
   int add_node(Vec3 p) { nodes.push_back(p); return static_cast<int>(nodes.size()) - 1; }
   /// \pre nodes.size() == node_count(t), every id a valid node.

@@ -157,6 +157,34 @@ double tet_min_dihedral_angle(std::span<const Vec3, 4> p) {
   return best;
 }
 
+double cell_volume(const Mesh& m, std::size_t c) {
+  const auto ids = m.cell(c);
+  const CellType t = m.cell_types[c];
+  if (t == CellType::Line2) throw InvalidArgument("cell_volume: a line has no volume");
+  auto P = [&](int local) { return m.nodes[static_cast<std::size_t>(ids[static_cast<std::size_t>(local)])]; };
+  if (cell_dimension(t) == 2) {
+    double a = 0;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const Vec3 p = P(static_cast<int>(i)), q = P(static_cast<int>((i + 1) % ids.size()));
+      a += p.x * q.y - q.x * p.y;
+    }
+    return a / 2;
+  }
+  // Relative to the first node, to keep the sums small.
+  const Vec3 o = P(0);
+  double v = 0;
+  for (const LocalFacet& f : local_facets(t)) {
+    Vec3 centre{};
+    for (int k = 0; k < f.n; ++k) centre = centre + (P(f.v[k]) - o);
+    centre = centre / static_cast<double>(f.n);
+    for (int k = 0; k < f.n; ++k) {
+      const Vec3 a = P(f.v[k]) - o, b = P(f.v[(k + 1) % f.n]) - o;
+      v += dot(centre, cross(a, b));
+    }
+  }
+  return v / 6;
+}
+
 double cell_scaled_jacobian(const Mesh& m, std::size_t c) {
   const auto ids = m.cell(c);
   std::array<Vec3, 8> p{};

@@ -50,6 +50,13 @@ double tet_min_dihedral_angle(std::span<const Vec3, 4> p);
 /// \throw InvalidArgument for a Line2 cell (no area/volume measure).
 double cell_scaled_jacobian(const Mesh& m, std::size_t c);
 
+/// Volume (3D cells) or area (2D cells, in the xy plane) of cell c, signed (positive for a positively
+/// oriented cell): the divergence theorem over its faces, each face split into triangles at its
+/// centroid (exact for tets, prisms and pyramids with planar faces; for hexes with non-planar faces,
+/// the volume of that polyhedron, which neighbouring cells share).
+/// \pre c < m.num_cells() \throw InvalidArgument for a Line2 cell.
+double cell_volume(const Mesh& m, std::size_t c);
+
 /// Shared edges (2D) / faces (3D) of a mesh's cells, found by sorting facet keys (O(n log n)).
 struct ConformityReport {
   std::size_t num_facets = 0;           ///< distinct edges (2D) or faces (3D) of the cells

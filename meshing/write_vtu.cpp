@@ -1,6 +1,7 @@
 // VTK XML UnstructuredGrid writer (ASCII DataArrays; VTK file format documentation, "XML File
-// Formats"). Only the cells are written (not the boundary facets), with cell data `kernel` and
-// `scaled_jacobian`.
+// Formats"). Only the cells are written (not the boundary facets), with cell data `kernel`,
+// `scheme` (MeshScheme of the cell's kernel: 0 unspecified, 1 sweep, 2 mapped, 3 tet) and the
+// quality `scaled_jacobian`.
 #include <array>
 
 #include "io/atomic_file.hpp"
@@ -63,6 +64,8 @@ void write_vtu(const std::string& path, const Mesh& m, const MeshWriteOptions& o
   out << "      <CellData Scalars=\"scaled_jacobian\">\n"
          "        <DataArray type=\"Int32\" Name=\"kernel\" format=\"ascii\">\n";
   for (int k : m.cell_kernel) out << "          " << k << '\n';
+  out << "        </DataArray>\n        <DataArray type=\"Int32\" Name=\"scheme\" format=\"ascii\">\n";
+  for (int k : m.cell_kernel) out << "          " << static_cast<int>(m.scheme_of_kernel(k)) << '\n';
   out << "        </DataArray>\n        <DataArray type=\"Float64\" Name=\"scaled_jacobian\" format=\"ascii\">\n";
   for (std::size_t c = 0; c < m.num_cells(); ++c) out << "          " << cell_scaled_jacobian(m, c) << '\n';
   out << "        </DataArray>\n      </CellData>\n"

@@ -24,6 +24,8 @@ void register_inspect(CLI::App& app);
 void register_subdivide(CLI::App& app);
 /// Adds `medmesh quad FACE ...` to `app` (cmd_quad.cpp).
 void register_quad(CLI::App& app);
+/// Adds `medmesh mesh SOLID ...` to `app` (cmd_mesh.cpp).
+void register_mesh(CLI::App& app);
 
 /// Prints "medmesh: warning: <message>" on stderr (one line).
 void print_warning(const std::string& message);

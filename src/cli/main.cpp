@@ -184,6 +184,7 @@ int main(int argc, char** argv) {
   cli::register_inspect(app);
   cli::register_subdivide(app);
   cli::register_quad(app);
+  cli::register_mesh(app);
 
   auto error = [](int code, const std::string& prefix, const std::string& message) {
     cli::print_line(prefix, message);

@@ -1,0 +1,60 @@
+// All-hex meshing of a translational sweep (issue 5, item 4): the source face is meshed with the
+// 2D medial quad mesher (quad_mesher_2d.hpp: medial axis, kernels, interval assignment, TFI and
+// midpoint subdivision) in its plane's 2D frame, and the quads are extruded in layers along the
+// sweep direction to the target face (one-to-one sweeping, Blacker 1996). Every node of layer k is
+// the source node translated by k * height / layers: the linking faces (which contain the sweep
+// direction) are met exactly, and the side quads are structured.
+#pragma once
+#include <array>
+#include <string>
+
+#include "geometry/face.hpp"
+#include "geometry/solid.hpp"
+#include "meshing/mesh.hpp"
+#include "meshing/quad_mesher_2d.hpp"
+#include "subdivide/sweep_recognition.hpp"
+
+namespace medmesh::meshing {
+
+struct SweepMeshOptions {
+  /// Target element size. \pre > 0. It also sets quad.size.
+  double size = 1.0;
+  /// Number of layers from source to target; 0 (default): max(1, round(height / size)).
+  int layers = 0;
+  /// Options of the source-face quad mesher (its `size` is replaced by `size`).
+  QuadMeshOptions quad;
+  /// Kernel id given to every hex. Default 0.
+  int kernel = 0;
+};
+
+struct SweepMeshStats {
+  int layers = 0;
+  std::size_t source_quads = 0;
+  std::size_t source_kernels = 0;   ///< 2D kernels of the source face
+  double seconds_read = 0, seconds_source = 0, seconds_extrude = 0;
+};
+
+/// Sweeps the quad mesh of `source` (a planar face in the 2D frame `frame` = origin, u axis, v axis
+/// of its plane in 3D) along `sweep`. Hex8 cells carry `options.kernel`; boundary Quad4 facets are
+/// oriented outwards and carry the source face id, the target face id, and for side quads the
+/// linking face of the source edge they sweep (sweep.linking_face_of_edge).
+/// \pre source is the source face of `sweep` in that frame.
+/// \throw InvalidArgument for a size <= 0 or layers < 0.
+/// \throw InternalError if a source boundary edge has no linking face or a hex comes out inverted.
+/// \throw IntervalInfeasible, InternalError from mesh_quads.
+Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const subdivide::SweepSpec& sweep,
+                const SweepMeshOptions& options = {}, SweepMeshStats* stats = nullptr);
+
+/// The same on a CAD solid: reads the source face from solid.source (io/cad_face.hpp, read_cad_face,
+/// whose ids are the solid's Gmsh tags).
+/// \throw InputError if the source face cannot be read as a planar face; as sweep_mesh otherwise.
+Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const SweepMeshOptions& options = {},
+                SweepMeshStats* stats = nullptr);
+
+/// The quad mesh of a planar face by the medial quad mesher (medial axis, subdivide_face,
+/// mesh_quads), subdividing again with one bisecting cut per reflex corner if the kernels admit no
+/// interval assignment (as `medmesh quad` does). `kernels` receives the number of 2D kernels.
+/// \throw InternalError if both subdivisions fail.
+Mesh mesh_face_quads(const FacePtr& face, const QuadMeshOptions& options, std::size_t* kernels = nullptr);
+
+}  // namespace medmesh::meshing

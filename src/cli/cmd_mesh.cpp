@@ -1,0 +1,369 @@
+// `medmesh mesh SOLID --size H -o out.msh [--vtu out.vtu] [--inp out.inp] [--report report.json]
+//  [--layers N] [--scheme auto|tet] [--msh-version 4.1|2.2] [--force] [--quiet]`
+//
+// Every solid of the file is meshed on its own: with --scheme auto a sweepable solid
+// (subdivide/sweep_recognition.hpp) is swept all-hex (meshing/sweep_mesher.hpp), any other solid,
+// and a solid whose sweep fails (with a warning naming it), goes to tets (meshing/tet_mesher.hpp).
+// Each solid is one kernel (the medial decomposition of issue 5 into several kernels per solid
+// plugs in here). All outputs are written at the end, all or nothing.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "core/errors.hpp"
+#include "io/solid_reader.hpp"
+#include "meshing/mesh_writers.hpp"
+#include "meshing/quality.hpp"
+#include "meshing/sweep_mesher.hpp"
+#include "subdivide/sweep_recognition.hpp"
+#if __has_include("meshing/tet_mesher.hpp")
+#include "meshing/tet_mesher.hpp"
+#define MEDMESH_HAVE_TETS 1
+#else
+#define MEDMESH_HAVE_TETS 0
+#endif
+
+namespace medmesh::cli {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
+using nlohmann::json;
+using meshing::CellType;
+
+struct MeshArgs {
+  std::string input, output, vtu, inp, report, scheme = "auto";
+  double size = 0;
+  int layers = 0;
+  double msh_version = 4.1;
+  bool force = false, quiet = false;
+  CLI::Option* vtu_opt = nullptr;
+  CLI::Option* inp_opt = nullptr;
+  CLI::Option* report_opt = nullptr;
+};
+
+constexpr double kMaxElements = 20e6;
+
+std::string lower_ext(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+// Quality of the cells of one type: min/mean/histogram of the scaled Jacobian (tets also the
+// smallest dihedral angle).
+json quality_by_type(const meshing::Mesh& m, const std::vector<double>& sj) {
+  json out = json::object();
+  for (CellType t : {CellType::Hex8, CellType::Prism6, CellType::Pyramid5, CellType::Tet4}) {
+    std::size_t n = 0, bad = 0;
+    double lo = 1e300, sum = 0, min_dihedral = 1e300;
+    std::vector<std::size_t> hist(10, 0);
+    for (std::size_t c = 0; c < m.num_cells(); ++c) {
+      if (m.cell_types[c] != t) continue;
+      const double q = sj[c];
+      ++n;
+      lo = std::min(lo, q);
+      sum += q;
+      bad += !(q > 0);
+      const int bin = std::clamp(static_cast<int>(std::floor((q + 1) / 0.2)), 0, 9);
+      ++hist[static_cast<std::size_t>(bin)];
+      if (t == CellType::Tet4) {
+        const auto ids = m.cell(c);
+        std::array<Vec3, 4> p{};
+        for (int k = 0; k < 4; ++k) p[static_cast<std::size_t>(k)] = m.nodes[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
+        min_dihedral = std::min(min_dihedral, meshing::tet_min_dihedral_angle(p));
+      }
+    }
+    if (n == 0) continue;
+    json q = {{"cells", n},
+              {"min_scaled_jacobian", lo},
+              {"mean_scaled_jacobian", sum / static_cast<double>(n)},
+              {"non_positive", bad},
+              {"histogram", {{"lo", -1.0}, {"hi", 1.0}, {"counts", hist}}}};
+    if (t == CellType::Tet4) q["min_dihedral_degrees"] = min_dihedral * 180.0 / M_PI;
+    out[std::string(meshing::to_string(t))] = q;
+  }
+  return out;
+}
+
+json cell_counts(const meshing::Mesh& m) {
+  std::map<std::string, std::size_t> n;
+  for (CellType t : m.cell_types) ++n[std::string(meshing::to_string(t))];
+  json out = json::object();
+  for (const auto& [k, v] : n) out[k] = v;
+  return out;
+}
+
+// Appends `part` to `all`, its nodes renumbered, its kernels shifted by all.num_kernels().
+void append(meshing::Mesh& all, const meshing::Mesh& part, const std::string& kernel_name, meshing::MeshScheme scheme) {
+  const int node0 = static_cast<int>(all.nodes.size());
+  const int kernel0 = static_cast<int>(all.kernel_names.size());
+  all.nodes.insert(all.nodes.end(), part.nodes.begin(), part.nodes.end());
+  std::vector<int> ids;
+  for (std::size_t c = 0; c < part.num_cells(); ++c) {
+    ids.clear();
+    for (int v : part.cell(c)) ids.push_back(v + node0);
+    all.add_cell(part.cell_types[c], ids, kernel0 + part.cell_kernel[c]);
+  }
+  for (std::size_t f = 0; f < part.num_facets(); ++f) {
+    ids.clear();
+    for (int v : part.facet(f)) ids.push_back(v + node0);
+    all.add_facet(part.facet_types[f], ids, part.facet_entity[f]);
+  }
+  const int kernels = std::max(1, part.num_kernels());
+  for (int k = 0; k < kernels; ++k) {
+    all.kernel_names.push_back(kernels == 1 ? kernel_name : kernel_name + "_" + std::to_string(k));
+    all.kernel_schemes.push_back(scheme);
+  }
+}
+
+class MeshRun {
+ public:
+  explicit MeshRun(const MeshArgs& a) : a_(a) {}
+
+  void run() {
+    const auto start = clock_type::now();
+    check_arguments();
+    auto t = clock_type::now();
+    if (!is_solid_file(a_.input))
+      throw InputError("mesh: " + a_.input + " is not a solid file (expected .step, .stp, .brep, .brp, .igs, .iges or .stl)");
+    if (!a_.quiet) print_progress("reading " + a_.input);
+    solids_ = read_solids(a_.input);
+    double total_volume = 0;
+    for (const Solid& s : solids_) total_volume += s.volume;
+    const double estimate = total_volume / (a_.size * a_.size * a_.size);
+    if (estimate > kMaxElements && !a_.force) {
+      std::ostringstream m;
+      m << "mesh: --size " << a_.size << " would give about " << static_cast<long long>(estimate)
+        << " hexes (more than 20 million); use a larger size, or --force";
+      throw InputError(m.str());
+    }
+    const double t_read = seconds_since(t);
+
+    t = clock_type::now();
+    meshing::Mesh all;
+    all.dimension = 3;
+    json solids = json::array();
+    for (std::size_t i = 0; i < solids_.size(); ++i) {
+      json info;
+      meshing::MeshScheme scheme = meshing::MeshScheme::Unspecified;
+      meshing::Mesh part = mesh_solid(i, info, scheme);
+      const std::string name = "solid_" + std::to_string(solids_[i].id) + "_" + std::string(meshing::to_string(scheme));
+      info["kernels"] = json::array({{{"id", all.kernel_names.size()}, {"name", name},
+                                      {"scheme", meshing::to_string(scheme)}}});
+      summarise(part, solids_[i], info);
+      append(all, part, name, scheme);
+      solids.push_back(info);
+    }
+    const double t_mesh = seconds_since(t);
+
+    t = clock_type::now();
+    const meshing::QualityReport q = meshing::quality_report(all);
+    if (q.non_positive > 0 || !q.conformity.conforming())
+      throw InternalError("mesh: the mesh of " + a_.input + " has " + std::to_string(q.non_positive) +
+                          " inverted or degenerate cells or is not conformal");
+    const double t_quality = seconds_since(t);
+
+    t = clock_type::now();
+    meshing::MeshWriteOptions wo;
+    wo.msh_version = a_.msh_version;
+    RunOutputs outputs;
+    outputs.write_with(a_.output, [&] { meshing::write_mesh(a_.output, all, wo); });
+    if (a_.vtu_opt->count()) outputs.write_with(a_.vtu, [&] { meshing::write_vtu(a_.vtu, all, wo); });
+    if (a_.inp_opt->count()) outputs.write_with(a_.inp, [&] { meshing::write_inp(a_.inp, all, wo); });
+    const double t_write = seconds_since(t);
+
+    double hex_volume = 0, cell_volume = 0, cad_volume = 0;
+    for (std::size_t c = 0; c < all.num_cells(); ++c) {
+      const double v = meshing::cell_volume(all, c);
+      cell_volume += v;
+      if (all.cell_types[c] == CellType::Hex8) hex_volume += v;
+    }
+    for (const Solid& s : solids_) cad_volume += s.volume;
+    if (a_.report_opt->count()) {
+      json r;
+      r["input"] = a_.input;
+      r["size"] = a_.size;
+      r["scheme"] = a_.scheme;
+      r["layers"] = a_.layers;
+      r["solids"] = solids;
+      r["nodes"] = all.nodes.size();
+      r["cells"] = cell_counts(all);
+      r["boundary_facets"] = all.num_facets();
+      r["quality"] = quality_by_type(all, q.scaled_jacobian);
+      r["conformity"] = meshing::to_json(q)["conformity"];
+      r["volume"] = {{"cad", cad_volume},
+                     {"mesh", cell_volume},
+                     {"relative_error", (cell_volume - cad_volume) / cad_volume},
+                     {"hex_share", cell_volume > 0 ? hex_volume / cell_volume : 0.0}};
+      r["seconds"] = {{"read", t_read}, {"mesh", t_mesh}, {"quality", t_quality}, {"write", t_write},
+                      {"total", seconds_since(start)}};
+      outputs.write(a_.report, r.dump(2));
+    }
+    if (!a_.quiet) {
+      std::ostringstream m;
+      m.precision(3);
+      m << all.num_cells() << " cells (" << cell_counts(all).dump() << ") in " << solids_.size() << " solid"
+        << (solids_.size() == 1 ? "" : "s") << ", " << 100 * (cell_volume > 0 ? hex_volume / cell_volume : 0)
+        << "% hex by volume, min scaled Jacobian " << q.min_scaled_jacobian << ", volume error "
+        << 100 * (cell_volume - cad_volume) / cad_volume << "%; wrote " << a_.output;
+      print_progress(m.str());
+    }
+  }
+
+ private:
+  void check_arguments() {
+    if (!(a_.size > 0) || !std::isfinite(a_.size))
+      throw InputError("mesh: --size must be a positive number (got " + std::to_string(a_.size) + ")");
+    if (a_.scheme != "auto" && a_.scheme != "tet") throw UsageError("mesh: --scheme must be auto or tet");
+    if (a_.layers < 0) throw UsageError("mesh: --layers must be >= 1 (or 0: from the size)");
+    if (a_.msh_version != 4.1 && a_.msh_version != 2.2) throw UsageError("mesh: --msh-version must be 4.1 or 2.2");
+    const std::string ext = lower_ext(a_.output);
+    if (ext != ".msh" && ext != ".vtu" && ext != ".inp")
+      throw UsageError("mesh: the output file must end in .msh, .vtu or .inp (got '" + a_.output + "')");
+    if (a_.vtu_opt->count() && lower_ext(a_.vtu) != ".vtu")
+      throw UsageError("mesh: --vtu must name a .vtu file (got '" + a_.vtu + "')");
+    if (a_.inp_opt->count() && lower_ext(a_.inp) != ".inp")
+      throw UsageError("mesh: --inp must name a .inp file (got '" + a_.inp + "')");
+    check_output_folder(a_.output);
+    if (a_.vtu_opt->count()) check_output_folder(a_.vtu);
+    if (a_.inp_opt->count()) check_output_folder(a_.inp);
+    if (a_.report_opt->count()) check_output_folder(a_.report);
+  }
+
+  std::string solid_name(std::size_t i) const {
+    return "solid " + std::to_string(i + 1) + "/" + std::to_string(solids_.size()) + " (volume " +
+           std::to_string(solids_[i].id) + ")";
+  }
+
+  meshing::Mesh mesh_solid(std::size_t i, json& info, meshing::MeshScheme& scheme) {
+    const Solid& s = solids_[i];
+    info["id"] = s.id;
+    info["cad_volume"] = s.volume;
+    json seconds = json::object();
+    if (a_.scheme == "auto") {
+      auto t = clock_type::now();
+      const subdivide::SweepRecognition rec = subdivide::recognise_sweep(s);
+      seconds["recognise"] = seconds_since(t);
+      info["sweepable"] = rec.sweepable;
+      if (rec.sweepable) {
+        const auto& sw = rec.sweep;
+        info["sweep"] = {{"source_face", sw.source_face},
+                         {"target_face", sw.target_face},
+                         {"direction", {sw.direction.x, sw.direction.y, sw.direction.z}},
+                         {"height", sw.height},
+                         {"linking_faces", sw.linking_faces}};
+        meshing::SweepMeshOptions o;
+        o.size = a_.size;
+        o.layers = a_.layers;
+        meshing::SweepMeshStats st;
+        if (!a_.quiet)
+          print_progress(solid_name(i) + ": sweepable from face " + std::to_string(sw.source_face) + " to face " +
+                         std::to_string(sw.target_face) + "; meshing the source face and sweeping");
+        try {
+          meshing::Mesh m = meshing::sweep_mesh(s, sw, o, &st);
+          info["sweep"]["layers"] = st.layers;
+          info["sweep"]["source_quads"] = st.source_quads;
+          info["sweep"]["source_kernels"] = st.source_kernels;
+          seconds["read_source"] = st.seconds_read;
+          seconds["source_quads"] = st.seconds_source;
+          seconds["extrude"] = st.seconds_extrude;
+          info["seconds"] = seconds;
+          info["scheme"] = "sweep";
+          scheme = meshing::MeshScheme::Sweep;
+          return m;
+        } catch (const UsageError&) {
+          throw;
+        } catch (const Error& e) {
+          const std::string w = solid_name(i) + ": the sweep failed (" + e.what() + "); meshing it with tets";
+          if (!a_.quiet) print_warning(w);
+          info["fallback"] = w;
+        }
+      } else {
+        info["not_sweepable"] = rec.reason;
+        if (!a_.quiet) print_progress(solid_name(i) + ": not sweepable (" + rec.reason + "); meshing it with tets");
+      }
+    }
+    auto t = clock_type::now();
+    meshing::Mesh m = mesh_tets(i, info);
+    seconds["tets"] = seconds_since(t);
+    info["seconds"] = seconds;
+    info["scheme"] = "tet";
+    scheme = meshing::MeshScheme::Tet;
+    return m;
+  }
+
+  meshing::Mesh mesh_tets(std::size_t i, json& info) {
+#if MEDMESH_HAVE_TETS
+    // The tets take the solid's boundary triangles as they are: read it again with triangles of
+    // the target size (once for the file).
+    if (fine_.empty()) {
+      double diag = 0;
+      for (const Solid& s : solids_) diag = std::max(diag, s.diagonal());
+      SolidReadOptions ro;
+      ro.mesh_size = std::clamp(a_.size / diag, 1e-3, 0.1);
+      fine_ = read_solids(a_.input, ro);
+      if (fine_.size() != solids_.size()) throw InternalError("mesh: " + a_.input + " gave a different number of solids");
+    }
+    meshing::TetMeshOptions to;
+    meshing::TetMeshStats ts;
+    meshing::Mesh m = meshing::mesh_solid_tets(fine_[i], a_.size, to, &ts);
+    info["tets"] = {{"min_dihedral_degrees", ts.min_dihedral_degrees}, {"tetgen_seconds", ts.tetgen_seconds}};
+    return m;
+#else
+    (void)info;
+    throw InternalError("mesh: " + solid_name(i) +
+                        " needs tets, and the tet mesher is not yet available in this build (branch mesh-tet)");
+#endif
+  }
+
+  static void summarise(const meshing::Mesh& part, const Solid& s, json& info) {
+    double v = 0, hex = 0;
+    for (std::size_t c = 0; c < part.num_cells(); ++c) {
+      const double cv = meshing::cell_volume(part, c);
+      v += cv;
+      if (part.cell_types[c] == CellType::Hex8) hex += cv;
+    }
+    std::vector<double> sj(part.num_cells());
+    for (std::size_t c = 0; c < part.num_cells(); ++c) sj[c] = meshing::cell_scaled_jacobian(part, c);
+    info["nodes"] = part.nodes.size();
+    info["cells"] = cell_counts(part);
+    info["mesh_volume"] = v;
+    info["volume_relative_error"] = (v - s.volume) / s.volume;
+    info["hex_share"] = v > 0 ? hex / v : 0.0;
+    info["quality"] = quality_by_type(part, sj);
+  }
+
+  const MeshArgs& a_;
+  std::vector<Solid> solids_, fine_;
+};
+
+}  // namespace
+
+void register_mesh(CLI::App& app) {
+  auto args = std::make_shared<MeshArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "mesh", "Mesh the solids of a CAD/STL file: all-hex by sweeping where a solid is sweepable, tets otherwise");
+  sub->add_option("SOLID", args->input, "Input solid: .step/.stp, .brep/.brp, .igs/.iges or .stl")->required();
+  sub->add_option("--size", args->size, "Target element size (edge length)")->required();
+  sub->add_option("-o,--output", args->output, "Mesh file: .msh (Gmsh), .vtu (VTK) or .inp (Abaqus/CalculiX)")->required();
+  args->vtu_opt = sub->add_option("--vtu", args->vtu, "Also write a VTK .vtu file (cell data kernel, scheme, scaled_jacobian)");
+  args->inp_opt = sub->add_option("--inp", args->inp, "Also write an Abaqus/CalculiX .inp file");
+  args->report_opt = sub->add_option("--report", args->report, "Write a JSON report (schemes, counts, quality, volumes, seconds)");
+  sub->add_option("--layers", args->layers, "Layers of a sweep (default: height / size, rounded)");
+  sub->add_option("--scheme", args->scheme, "auto (sweep where possible, else tets; default) or tet");
+  sub->add_option("--msh-version", args->msh_version, "Gmsh format version for .msh output: 4.1 (default) or 2.2");
+  sub->add_flag("--force", args->force, "Mesh even if more than 20 million elements are expected");
+  sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
+  sub->callback([args] { MeshRun(*args).run(); });
+}
+
+}  // namespace medmesh::cli

@@ -1,0 +1,200 @@
+// Translational sweep recognition (see sweep_recognition.hpp).
+#include "subdivide/sweep_recognition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "core/errors.hpp"
+
+namespace medmesh::subdivide {
+namespace {
+
+struct FaceData {
+  const SolidFace* face = nullptr;
+  std::vector<int> nodes;   // boundary-mesh nodes on the face
+  std::vector<Vec3> normals;  // exact outward normals there (filled lazily)
+  bool normals_done = false;
+  Vec3 plane_normal;        // planar faces: the outward unit normal
+  double plane_offset = 0;  // dot(plane_normal, x) on the plane
+};
+
+std::string face_name(int id) { return "face " + std::to_string(id); }
+
+class Recogniser {
+ public:
+  Recogniser(const Solid& s, const SweepRecognitionOptions& o) : s_(s), o_(o) {
+    faces_.resize(s.faces.size());
+    std::vector<std::vector<char>> seen(s.faces.size());
+    for (std::size_t i = 0; i < s.faces.size(); ++i) {
+      faces_[i].face = &s.faces[i];
+      seen[i].assign(s.boundary.nodes.size(), 0);
+    }
+    for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t) {
+      const int fi = s.face_index(s.boundary.triangle_face[t]);
+      if (fi < 0) continue;
+      for (int v : s.boundary.triangles[t])
+        if (!seen[fi][v]) {
+          seen[fi][v] = 1;
+          faces_[fi].nodes.push_back(v);
+        }
+    }
+    for (auto& f : faces_) {
+      if (f.face->kind != SurfaceKind::Plane || f.nodes.empty()) continue;
+      const Vec3 p = s.boundary.nodes[f.nodes.front()];
+      f.plane_normal = normalized(s.geometry->closest_point(f.face->id, p).normal);
+      f.plane_offset = dot(f.plane_normal, p);
+    }
+  }
+
+  SweepRecognition run() {
+    SweepRecognition out;
+    std::optional<SweepSpec> best;
+    std::string first_reason;
+    for (std::size_t a = 0; a < faces_.size(); ++a) {
+      if (faces_[a].face->kind != SurfaceKind::Plane || faces_[a].nodes.empty()) continue;
+      for (std::size_t b = a + 1; b < faces_.size(); ++b) {
+        if (faces_[b].face->kind != SurfaceKind::Plane || faces_[b].nodes.empty()) continue;
+        if (dot(faces_[a].plane_normal, faces_[b].plane_normal) > -1 + o_.angle_tolerance) continue;
+        ++out.candidates;
+        std::string reason;
+        std::optional<SweepSpec> spec = check_pair(a, b, reason);
+        if (!spec) {
+          if (first_reason.empty()) first_reason = reason;
+          continue;
+        }
+        const double tol_h = o_.distance_tolerance * s_.diagonal();
+        if (!best || spec->height < best->height - tol_h ||
+            (spec->height < best->height + tol_h && spec->source_area > best->source_area * (1 + 1e-9)))
+          best = std::move(spec);
+      }
+    }
+    if (best) {
+      out.sweepable = true;
+      out.sweep = std::move(*best);
+    } else if (out.candidates == 0) {
+      out.reason = "no two planar faces are parallel and opposite";
+    } else {
+      out.reason = first_reason;
+    }
+    return out;
+  }
+
+ private:
+  const std::vector<Vec3>& normals(FaceData& f) {
+    if (!f.normals_done) {
+      f.normals.reserve(f.nodes.size());
+      for (int v : f.nodes) f.normals.push_back(s_.geometry->closest_point(f.face->id, s_.boundary.nodes[v]).normal);
+      f.normals_done = true;
+    }
+    return f.normals;
+  }
+
+  // The other face across edge e from face `face_id`, or -1.
+  int other_face(const SolidEdge& e, int face_id) const {
+    for (int f : e.faces)
+      if (f != face_id) return f;
+    return -1;
+  }
+
+  std::optional<SweepSpec> check_pair(std::size_t a, std::size_t b, std::string& reason) {
+    // Source: the face with the smaller id; the direction points into the solid from it.
+    FaceData& src = faces_[a];
+    FaceData& tgt = faces_[b];
+    const Vec3 d = -src.plane_normal;
+    const double h = src.plane_offset + tgt.plane_offset;  // dot(d, x_tgt) - dot(d, x_src), n_tgt = -n_src = d
+    const double tol = o_.distance_tolerance * s_.diagonal();
+    const std::string pair = face_name(src.face->id) + " and " + face_name(tgt.face->id);
+    if (!(h > tol)) {
+      reason = pair + " are parallel but the solid does not lie between them";
+      return std::nullopt;
+    }
+    // Every other face contains the direction at every sampled point.
+    SweepSpec spec;
+    spec.source_face = src.face->id;
+    spec.target_face = tgt.face->id;
+    spec.direction = d;
+    spec.height = h;
+    spec.source_area = src.face->area;
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      if (i == a || i == b) continue;
+      FaceData& f = faces_[i];
+      const auto& n = normals(f);
+      for (std::size_t k = 0; k < n.size(); ++k)
+        if (std::fabs(dot(n[k], d)) > o_.angle_tolerance) {
+          std::ostringstream m;
+          m << "with " << pair << " as source and target, " << face_name(f.face->id)
+            << " is not a linking face (it does not contain the sweep direction: |n.d| = " << std::fabs(dot(n[k], d))
+            << ")";
+          reason = m.str();
+          return std::nullopt;
+        }
+      // A linking face runs from the source to the target: it has edges on both.
+      bool on_src = false, on_tgt = false;
+      for (int eid : f.face->edges) {
+        const int ei = s_.edge_index(eid);
+        if (ei < 0) continue;
+        for (int g : s_.edges[ei].faces) {
+          on_src |= g == src.face->id;
+          on_tgt |= g == tgt.face->id;
+        }
+      }
+      if (!on_src || !on_tgt) {
+        reason = "with " + pair + " as source and target, linking " + face_name(f.face->id) + " does not run from the " +
+                 "source to the target (it is split along the sweep direction)";
+        return std::nullopt;
+      }
+      spec.linking_faces.push_back(f.face->id);
+    }
+    for (int eid : src.face->edges) {
+      const int ei = s_.edge_index(eid);
+      if (ei < 0) throw InvalidArgument("recognise_sweep: face " + std::to_string(src.face->id) + " names missing edge " +
+                                        std::to_string(eid));
+      const int g = other_face(s_.edges[ei], src.face->id);
+      if (g < 0 || g == tgt.face->id) {
+        reason = "edge " + std::to_string(eid) + " of source " + face_name(src.face->id) + " has no linking face";
+        return std::nullopt;
+      }
+      spec.linking_face_of_edge[eid] = g;
+    }
+    // The target is the source translated by h d: same area, vertices matched one to one.
+    if (std::fabs(src.face->area - tgt.face->area) > 1e-6 * std::max(src.face->area, tgt.face->area) ||
+        src.face->vertices.size() != tgt.face->vertices.size()) {
+      reason = face_name(tgt.face->id) + " is not " + face_name(src.face->id) + " translated (areas or vertex counts differ)";
+      return std::nullopt;
+    }
+    for (int vid : src.face->vertices) {
+      const int vi = s_.vertex_index(vid);
+      if (vi < 0) continue;
+      const Vec3 q = s_.vertices[vi].point + h * d;
+      bool found = false;
+      for (int wid : tgt.face->vertices) {
+        const int wi = s_.vertex_index(wid);
+        if (wi >= 0 && dist(s_.vertices[wi].point, q) <= 10 * tol) {
+          found = true;
+          break;
+        }
+      }
+      if (!found) {
+        reason = face_name(tgt.face->id) + " is not " + face_name(src.face->id) + " translated (vertex " +
+                 std::to_string(vid) + " has no image)";
+        return std::nullopt;
+      }
+    }
+    return spec;
+  }
+
+  const Solid& s_;
+  SweepRecognitionOptions o_;
+  std::vector<FaceData> faces_;
+};
+
+}  // namespace
+
+SweepRecognition recognise_sweep(const Solid& solid, const SweepRecognitionOptions& options) {
+  if (!solid.geometry) throw InvalidArgument("recognise_sweep: the solid has no surface geometry");
+  return Recogniser(solid, options).run();
+}
+
+}  // namespace medmesh::subdivide

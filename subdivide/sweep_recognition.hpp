@@ -1,0 +1,58 @@
+// Recognition of sweepable solids (issue 5, item 1: "whole sweepable kernels"): a planar source
+// face, a planar target face that is the source translated along the sweep direction, and every
+// other face a linking face that contains the sweep direction (planar or cylindrical walls, or any
+// surface extruded along it), each linking face running from the source to the target. This is the
+// one-to-one sweep of the sweeping literature (e.g. Blacker, "The Cooper Tool", 1996; Roca & Sarrate,
+// "An automatic and general least-squares projection procedure for sweep meshing", 2010) restricted
+// to translational sweeps.
+//
+// Works on the Solid data structure only: the face kinds, the topology (Gmsh tags for CAD files), the
+// boundary triangulation and the exact surface normals of SurfaceGeometry (OpenCASCADE for CAD
+// files, through the CAD module). No Gmsh type appears here.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/vec.hpp"
+#include "geometry/solid.hpp"
+
+namespace medmesh::subdivide {
+
+struct SweepRecognitionOptions {
+  /// Angular tolerance (radians) on "parallel" and "contains the direction": |n . d| below this
+  /// at every sampled point of a linking face, and n_source = -n_target within it. Default 1e-6.
+  double angle_tolerance = 1e-6;
+  /// Distance tolerance relative to the solid's bounding-box diagonal for "the target is the
+  /// source translated" (vertex positions). Default 1e-6.
+  double distance_tolerance = 1e-6;
+};
+
+/// A translational sweep of a solid.
+struct SweepSpec {
+  int source_face = -1;      ///< object face id of the source (planar)
+  int target_face = -1;      ///< object face id of the target (planar, source + height * direction)
+  Vec3 direction;            ///< unit sweep direction: into the solid from the source face
+  double height = 0;         ///< distance from source to target along `direction` (> 0)
+  double source_area = 0;
+  std::vector<int> linking_faces;           ///< every other face of the solid
+  std::map<int, int> linking_face_of_edge;  ///< source-boundary object edge id -> its linking face
+};
+
+struct SweepRecognition {
+  bool sweepable = false;
+  SweepSpec sweep;           ///< valid when sweepable
+  /// When not sweepable: why, on one line (the reason for the most promising candidate pair,
+  /// or that the solid has no pair of parallel opposite planar faces).
+  std::string reason;
+  int candidates = 0;        ///< pairs of opposite parallel planar faces examined
+};
+
+/// Finds a translational sweep of `solid`. Among all valid (source, target) pairs it prefers the
+/// smallest height (fewest layers), then the largest source face; of the two orientations of a pair
+/// the one with the smaller source face id is the source.
+/// \pre solid.geometry set, solid.boundary tagged by face (as read_solids gives).
+/// \throw InvalidArgument if solid.geometry is null.
+SweepRecognition recognise_sweep(const Solid& solid, const SweepRecognitionOptions& options = {});
+
+}  // namespace medmesh::subdivide

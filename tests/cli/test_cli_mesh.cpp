@@ -1,0 +1,219 @@
+// End-to-end tests of `medmesh mesh`: a sweepable sample comes out all-hex, every output format is
+// read back independently (meshio, and Gmsh for .msh, under /usr/bin/python3) with every element
+// in a physical group, the report's figures, and bad input (exit 3, one line, no file).
+#include "support/cli_fixture.hpp"
+
+namespace {
+
+using namespace medmesh::testing::cli;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class CliMesh : public Cli {
+ protected:
+  Result medmesh(const std::string& args) { return Cli::run(args); }
+  Result python(const std::string& args) { return run_program(kPython, args); }
+};
+
+// Reads a 3D mesh with meshio; prints "ok <hexes> <other cells> <volume>" (volume of the hexes by
+// the divergence theorem on their faces split at face centres); checks positive hexes; for .msh
+// also that every element of dimension 2 and 3 is in a physical group (Gmsh), for .vtu the cell
+// data, for .inp the sets.
+const char* kReadBack = R"PY(
+import sys, meshio, numpy as np
+path, fmt = sys.argv[1], sys.argv[2]
+m = meshio.read(path)
+hexes = m.cells_dict.get("hexahedron", np.zeros((0, 8), dtype=int))
+others = sum(len(c.data) for c in m.cells if c.type in ("tetra", "wedge", "pyramid"))
+assert len(hexes) > 0
+P = m.points
+faces = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+vol = np.zeros(len(hexes))
+for f in faces:
+    q = P[hexes[:, f]]
+    c = q.mean(axis=1)
+    for k in range(4):
+        a, b = q[:, k], q[:, (k + 1) % 4]
+        vol += np.einsum("ij,ij->i", c, np.cross(a, b)) / 6
+assert (vol > 0).all(), "an inverted hex"
+# Jacobian at every corner positive
+for i, (a, b, c) in enumerate([(1, 3, 4), (2, 0, 5), (3, 1, 6), (0, 2, 7), (7, 5, 0), (4, 6, 1), (5, 7, 2), (6, 4, 3)]):
+    e1, e2, e3 = P[hexes[:, a]] - P[hexes[:, i]], P[hexes[:, b]] - P[hexes[:, i]], P[hexes[:, c]] - P[hexes[:, i]]
+    assert (np.einsum("ij,ij->i", e1, np.cross(e2, e3)) > 0).all(), "a corner is inverted"
+if fmt == "vtu":
+    for k in ("kernel", "scheme", "scaled_jacobian"):
+        assert k in m.cell_data, list(m.cell_data)
+    assert min(np.concatenate(m.cell_data["scaled_jacobian"])) > 0
+    assert set(np.concatenate(m.cell_data["scheme"]).tolist()) <= {1, 3}
+if fmt == "inp":
+    text = open(path).read()
+    assert "*ELSET" in text or "ELSET=KERNEL_" in text
+    assert "*NSET, NSET=FACE_" in text and "*SURFACE, TYPE=ELEMENT, NAME=FACE_" in text
+if fmt == "msh":
+    import gmsh
+    gmsh.initialize()
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.open(path)
+    tagged = 0
+    for dim, tag in gmsh.model.getPhysicalGroups():
+        for e in gmsh.model.getEntitiesForPhysicalGroup(dim, tag):
+            types, tags, _ = gmsh.model.mesh.getElements(dim, e)
+            tagged += sum(len(t) for t in tags)
+    total = sum(len(t) for dim in (2, 3) for t in gmsh.model.mesh.getElements(dim)[1])
+    assert tagged == total, (tagged, total)
+    gmsh.finalize()
+print("ok", len(hexes), others, repr(float(vol.sum())))
+)PY";
+
+// A plate 5 x 3 x 0.6 with two holes, and a sphere (not sweepable), written with Gmsh OCC.
+const char* kMakeSolids = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+occ = gmsh.model.occ
+gmsh.model.add("plate")
+b = occ.addBox(0, 0, 0, 5, 3, 0.6)
+c1 = occ.addCylinder(1.5, 1.5, -1, 0, 0, 3, 0.7)
+c2 = occ.addCylinder(3.8, 1.2, -1, 0, 0, 3, 0.4)
+occ.cut([(3, b)], [(3, c1), (3, c2)])
+occ.synchronize()
+gmsh.write(sys.argv[1] + "/plate_holes.step")
+gmsh.model.remove()
+gmsh.model.add("sphere")
+occ.addSphere(0, 0, 0, 1)
+occ.synchronize()
+gmsh.write(sys.argv[1] + "/sphere.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, SampleIsAllHexInEveryFormat) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path script = dir_ / "read_back.py";
+  spit(script, kReadBack);
+  const fs::path msh = path("b.msh"), vtu = path("b.vtu"), inp = path("b.inp"), rep = path("b.json");
+  Result r = medmesh("mesh " + quote(sample("l_bracket_holes.brep")) + " --size 0.25 -o " + quote(msh.string()) +
+                     " --vtu " + quote(vtu.string()) + " --inp " + quote(inp.string()) + " --report " +
+                     quote(rep.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("sweepable"), std::string::npos) << r.err;  // progress on stderr
+  const json report = json::parse(slurp(rep));
+  ASSERT_EQ(report.at("solids").size(), 1u);
+  const json& s = report.at("solids")[0];
+  EXPECT_EQ(s.at("scheme"), "sweep");
+  EXPECT_EQ(s.at("sweep").at("layers"), 10);  // height 2.5 / size 0.25
+  EXPECT_DOUBLE_EQ(s.at("hex_share").get<double>(), 1.0);
+  EXPECT_LT(std::fabs(report.at("volume").at("relative_error").get<double>()), 0.005);
+  EXPECT_GT(report.at("quality").at("hexahedron").at("min_scaled_jacobian").get<double>(), 0.2);
+  EXPECT_EQ(report.at("quality").at("hexahedron").at("non_positive"), 0);
+  EXPECT_TRUE(report.at("conformity").at("conforming").get<bool>());
+  for (const char* key : {"recognise", "read_source", "source_quads", "extrude"})
+    EXPECT_TRUE(s.at("seconds").contains(key)) << key;
+  const std::size_t hexes = report.at("cells").at("hexahedron").get<std::size_t>();
+  const double cad = report.at("volume").at("cad").get<double>();
+  // The exact volume of the sample: (6 + 3) * 2.5 minus two holes of radius 0.25.
+  EXPECT_NEAR(cad, (9 - 2 * M_PI * 0.0625) * 2.5, 1e-6);
+  for (const auto& [file, fmt] : std::vector<std::pair<fs::path, std::string>>{{msh, "msh"}, {vtu, "vtu"}, {inp, "inp"}}) {
+    SCOPED_TRACE(fmt);
+    Result py = python(quote(script.string()) + " " + quote(file.string()) + " " + fmt);
+    ASSERT_EQ(py.code, 0) << py.out << py.err;
+    std::istringstream words(py.out);
+    std::string ok;
+    std::size_t h = 0, others = 1;
+    double vol = 0;
+    words >> ok >> h >> others >> vol;
+    EXPECT_EQ(ok, "ok");
+    EXPECT_EQ(h, hexes);
+    EXPECT_EQ(others, 0u);
+    EXPECT_NEAR(vol, cad, 0.005 * cad);
+  }
+}
+
+TEST_F(CliMesh, PlateWithHolesMshReadBack) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make.py", script = dir_ / "read_back.py";
+  spit(make, kMakeSolids);
+  spit(script, kReadBack);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
+  const fs::path msh = path("p.msh"), rep = path("p.json");
+  Result r = medmesh("mesh " + quote((dir_ / "plate_holes.step").string()) + " --size 0.2 --layers 3 -o " +
+                     quote(msh.string()) + " --msh-version 2.2 --report " + quote(rep.string()) + " -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const json report = json::parse(slurp(rep));
+  EXPECT_EQ(report.at("solids")[0].at("sweep").at("layers"), 3);
+  const double exact = (15 - M_PI * (0.49 + 0.16)) * 0.6;
+  EXPECT_NEAR(report.at("volume").at("cad").get<double>(), exact, 1e-6 * exact);
+  Result py = python(quote(script.string()) + " " + quote(msh.string()) + " msh");
+  ASSERT_EQ(py.code, 0) << py.out << py.err;
+  std::istringstream words(py.out);
+  std::string ok;
+  std::size_t h = 0, others = 1;
+  double vol = 0;
+  words >> ok >> h >> others >> vol;
+  EXPECT_EQ(h, report.at("cells").at("hexahedron").get<std::size_t>());
+  EXPECT_NEAR(vol, exact, 0.005 * exact);
+}
+
+TEST_F(CliMesh, BadInputIsExit3WithOneLineAndNoFile) {
+  spit(path("garbage.step"), "this is not a STEP file\n");
+  spit(path("empty.brep"), "");
+  const fs::path out = path("out.msh");
+  for (const std::string& args :
+       {"mesh " + quote(path("missing.step").string()) + " --size 0.2 -o " + quote(out.string()),
+        "mesh " + quote(path("garbage.step").string()) + " --size 0.2 -o " + quote(out.string()),
+        "mesh " + quote(path("empty.brep").string()) + " --size 0.2 -o " + quote(out.string()),
+        "mesh " + quote(sample("bracket.json")) + " --size 0.2 -o " + quote(out.string()),
+        "mesh " + quote(sample("l_bracket_holes.brep")) + " --size 0 -o " + quote(out.string()),
+        "mesh " + quote(sample("l_bracket_holes.brep")) + " --size -1 -o " + quote(out.string()),
+        "mesh " + quote(sample("l_bracket_holes.brep")) + " --size 1e-4 -o " + quote(out.string()),
+        "mesh " + quote(sample("l_bracket_holes.brep")) + " --size 0.2 -o " + quote(path("no/such/out.msh").string())}) {
+    SCOPED_TRACE(args);
+    Result r = medmesh(args);
+    EXPECT_EQ(r.code, 3) << r.err;
+    expect_one_error_line(r);
+    EXPECT_TRUE(fs::is_empty(dir_ / "work") || !fs::exists(out)) << "a file was left";
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST_F(CliMesh, UsageErrorsAndHelp) {
+  const std::string in = quote(sample("l_bracket_holes.brep")), out = quote(path("o.msh").string());
+  for (const std::string& args : {"mesh " + in + " --size 0.2 -o " + quote(path("o.stl").string()),
+                                  "mesh " + in + " --size 0.2 -o " + out + " --scheme hex",
+                                  "mesh " + in + " --size 0.2 -o " + out + " --vtu " + quote(path("o.msh2").string()),
+                                  "mesh " + in + " -o " + out}) {
+    SCOPED_TRACE(args);
+    Result r = medmesh(args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_FALSE(fs::exists(path("o.msh")));
+  }
+  Result h = medmesh("mesh --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--layers"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("--scheme"), std::string::npos) << h.out;
+}
+
+TEST_F(CliMesh, NonSweepableSolidGoesToTets) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make.py";
+  spit(make, kMakeSolids);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
+  const fs::path out = path("s.msh"), rep = path("s.json");
+  Result r = medmesh("mesh " + quote((dir_ / "sphere.step").string()) + " --size 0.3 -o " + quote(out.string()) +
+                     " --report " + quote(rep.string()));
+  EXPECT_NE(r.err.find("not sweepable"), std::string::npos) << r.err;
+#if __has_include("meshing/tet_mesher.hpp")
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(slurp(rep));
+  EXPECT_EQ(report.at("solids")[0].at("scheme"), "tet");
+  EXPECT_DOUBLE_EQ(report.at("volume").at("hex_share").get<double>(), 0.0);
+  EXPECT_GT(report.at("quality").at("tetra").at("min_scaled_jacobian").get<double>(), 0.0);
+  EXPECT_TRUE(report.at("quality").at("tetra").contains("min_dihedral_degrees"));
+#else
+  // Without the tet mesher (branch mesh-tet not merged yet): an internal failure, no file.
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+#endif
+}
+
+}  // namespace

@@ -1,0 +1,271 @@
+// Sweep recognition and the sweep mesher on CAD solids written with Gmsh OCC
+// (tests/support/test_solids.hpp, plus a plate with three holes made here): all hex, no inverted
+// hex, volume within 0.5% of OpenCASCADE's, conformal (every interior face shared by exactly two
+// hexes), every boundary face of the cells given once as a boundary facet, tagged with the CAD
+// face its nodes lie on, and oriented outwards.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <gmsh.h>
+
+#include "core/errors.hpp"
+#include "io/solid_reader.hpp"
+#include "meshing/cell_topology.hpp"
+#include "meshing/quality.hpp"
+#include "meshing/sweep_mesher.hpp"
+#include "subdivide/sweep_recognition.hpp"
+#include "support/test_solids.hpp"
+
+namespace medmesh::meshing {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Signed volume enclosed by outward facets (quads split at their centroid into 4 triangles).
+double enclosed_volume(const Mesh& m, const std::vector<std::vector<int>>& faces) {
+  double v = 0;
+  for (const auto& f : faces) {
+    Vec3 c{};
+    for (int i : f) c = c + m.nodes[i];
+    c = c / static_cast<double>(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const Vec3 a = m.nodes[f[i]], b = m.nodes[f[(i + 1) % f.size()]];
+      v += dot(c, cross(a, b)) / 6.0;
+    }
+  }
+  return v;
+}
+
+double hex_volume(const Mesh& m, std::size_t c) {
+  const auto ids = m.cell(c);
+  std::vector<std::vector<int>> faces;
+  for (const LocalFacet& f : local_facets(m.cell_types[c])) {
+    std::vector<int> g;
+    for (int k = 0; k < f.n; ++k) g.push_back(ids[static_cast<std::size_t>(f.v[k])]);
+    faces.push_back(g);
+  }
+  return enclosed_volume(m, faces);
+}
+
+struct Checked {
+  double volume = 0;
+  double min_sj = 0;
+};
+
+// Every invariant of a swept mesh of `solid`.
+Checked check_sweep_mesh(const Solid& solid, const Mesh& m, double size) {
+  Checked out;
+  EXPECT_EQ(m.dimension, 3);
+  EXPECT_GT(m.num_cells(), 0u);
+  double vol = 0;
+  for (std::size_t c = 0; c < m.num_cells(); ++c) {
+    EXPECT_EQ(m.cell_types[c], CellType::Hex8);
+    EXPECT_GE(m.cell_kernel[c], 0);
+    vol += hex_volume(m, c);
+  }
+  out.volume = vol;
+  const QualityReport q = quality_report(m);
+  EXPECT_EQ(q.non_positive, 0u);
+  EXPECT_TRUE(q.conformity.conforming());
+  out.min_sj = q.min_scaled_jacobian;
+
+  // Faces of the cells: used once (boundary) or twice (interior), never more.
+  std::map<FacetKey, int> uses;
+  for (std::size_t c = 0; c < m.num_cells(); ++c) {
+    const auto ids = m.cell(c);
+    for (const LocalFacet& f : local_facets(m.cell_types[c])) {
+      std::array<int, 4> g{};
+      for (int k = 0; k < f.n; ++k) g[static_cast<std::size_t>(k)] = ids[static_cast<std::size_t>(f.v[k])];
+      ++uses[facet_key(std::span<const int>(g.data(), static_cast<std::size_t>(f.n)))];
+    }
+  }
+  std::size_t boundary = 0;
+  for (const auto& [k, n] : uses) {
+    EXPECT_LE(n, 2);
+    boundary += n == 1;
+  }
+  // Boundary facets: exactly the faces used once, each once, on their CAD face, outward.
+  EXPECT_EQ(m.num_facets(), boundary);
+  std::map<FacetKey, int> facet_seen;
+  const double tol = 1e-6 * solid.diagonal();
+  std::vector<std::vector<int>> bfaces;
+  for (std::size_t f = 0; f < m.num_facets(); ++f) {
+    EXPECT_EQ(m.facet_types[f], CellType::Quad4);
+    const auto ids = m.facet(f);
+    const FacetKey k = facet_key(ids);
+    EXPECT_EQ(uses[k], 1) << "facet " << f;
+    EXPECT_EQ(++facet_seen[k], 1) << "facet " << f << " given twice";
+    const int face = m.facet_entity[f];
+    if (solid.face_index(face) < 0) {
+      ADD_FAILURE() << "facet " << f << " tagged with unknown face " << face;
+      continue;
+    }
+    Vec3 c{};
+    for (int v : ids) {
+      // On the face's surface (normal offset; the reader's trimmed-face closest point follows the
+      // boundary polyline, so a node exactly on a circle edge may be a chord's sagitta away) and
+      // near the trimmed face itself.
+      const SurfacePoint np = solid.geometry->closest_point(face, m.nodes[v]);
+      EXPECT_LT(std::fabs(dot(m.nodes[v] - np.point, np.normal)), tol) << "facet " << f << " face " << face;
+      EXPECT_LT(np.distance, 0.01 * size) << "facet " << f << " face " << face;
+      c = c + m.nodes[v];
+    }
+    // Outward: the facet normal agrees with the CAD face's outward normal at its centre.
+    c = c / 4.0;
+    const Vec3 n = cross(m.nodes[ids[1]] - m.nodes[ids[0]], m.nodes[ids[3]] - m.nodes[ids[0]]);
+    const SurfacePoint sp = solid.geometry->closest_point(face, c);
+    EXPECT_GT(dot(n, sp.normal), 0) << "facet " << f << " on face " << face << " points inwards";
+    EXPECT_LT(sp.distance, 0.05 * size) << "facet " << f << " is off face " << face;
+    bfaces.emplace_back(ids.begin(), ids.end());
+  }
+  EXPECT_NEAR(enclosed_volume(m, bfaces), vol, 1e-9 * vol);
+  return out;
+}
+
+struct Swept {
+  Solid solid;
+  subdivide::SweepRecognition rec;
+  Mesh mesh;
+  SweepMeshStats stats;
+};
+
+Swept sweep_file(const std::string& path, double size, int layers = 0) {
+  auto solids = read_solids(path);
+  EXPECT_EQ(solids.size(), 1u);
+  Swept s{solids.at(0), {}, {}, {}};
+  s.rec = subdivide::recognise_sweep(s.solid);
+  EXPECT_TRUE(s.rec.sweepable) << path << ": " << s.rec.reason;
+  if (!s.rec.sweepable) return s;
+  SweepMeshOptions o;
+  o.size = size;
+  o.layers = layers;
+  s.mesh = sweep_mesh(s.solid, s.rec.sweep, o, &s.stats);
+  return s;
+}
+
+TEST(SweepMesher, BoxIsExact) {
+  Swept s = sweep_file(test::box_step(4, 3, 1), 0.25);
+  ASSERT_TRUE(s.rec.sweepable);
+  // Fewest layers: the sweep runs along z (height 1), the smallest extent.
+  EXPECT_NEAR(std::fabs(s.rec.sweep.direction.z), 1.0, 1e-12);
+  EXPECT_NEAR(s.rec.sweep.height, 1.0, 1e-9);
+  EXPECT_EQ(s.rec.sweep.linking_faces.size(), 4u);
+  EXPECT_EQ(s.rec.sweep.linking_face_of_edge.size(), 4u);
+  EXPECT_EQ(s.stats.layers, 4);
+  const Checked c = check_sweep_mesh(s.solid, s.mesh, 0.25);
+  EXPECT_NEAR(c.volume, 12.0, 1e-9);
+  EXPECT_NEAR(s.solid.volume, 12.0, 1e-9);
+  EXPECT_GT(c.min_sj, 0.99);  // a box meshes with boxes
+  // Layers given explicitly.
+  SweepMeshOptions o;
+  o.size = 0.25;
+  o.layers = 7;
+  SweepMeshStats st;
+  Mesh m = sweep_mesh(s.solid, s.rec.sweep, o, &st);
+  EXPECT_EQ(st.layers, 7);
+  EXPECT_EQ(m.num_cells(), st.source_quads * 7);
+}
+
+TEST(SweepMesher, PlateWithHole) {
+  Swept s = sweep_file(test::plate_with_hole_step(6, 4, 0.5, 1), 0.3);
+  ASSERT_TRUE(s.rec.sweepable);
+  EXPECT_NEAR(s.rec.sweep.height, 0.5, 1e-9);
+  EXPECT_EQ(s.rec.sweep.linking_faces.size(), 5u);  // four walls and the hole's cylinder
+  const Checked c = check_sweep_mesh(s.solid, s.mesh, 0.3);
+  const double exact = 6 * 4 * 0.5 - M_PI * 0.5;
+  EXPECT_NEAR(s.solid.volume, exact, 1e-6 * exact);
+  EXPECT_NEAR(c.volume, exact, 0.005 * exact);
+  EXPECT_GE(c.volume, exact * (1 - 1e-9));  // the hole's chords cut off less than its circle
+  EXPECT_GT(c.min_sj, 0.2);
+}
+
+TEST(SweepMesher, LBracketExtrusion) {
+  Swept s = sweep_file(test::l_bracket_step(4, 3, 0.5, 2), 0.25);
+  ASSERT_TRUE(s.rec.sweepable);
+  EXPECT_NEAR(std::fabs(s.rec.sweep.direction.y), 1.0, 1e-9);
+  EXPECT_NEAR(s.rec.sweep.height, 2.0, 1e-9);
+  const Checked c = check_sweep_mesh(s.solid, s.mesh, 0.25);
+  EXPECT_NEAR(c.volume, s.solid.volume, 1e-9 * s.solid.volume);  // straight profile: exact
+  EXPECT_GT(c.min_sj, 0.3);
+}
+
+TEST(SweepMesher, TJunctionExtrusion) {
+  Swept s = sweep_file(test::t_junction_step(), 0.2);
+  ASSERT_TRUE(s.rec.sweepable);
+  const Checked c = check_sweep_mesh(s.solid, s.mesh, 0.2);
+  EXPECT_NEAR(c.volume, s.solid.volume, 1e-9 * s.solid.volume);
+}
+
+// A plate with three holes of different radii, made here with Gmsh OCC.
+std::string plate_with_holes_step() {
+  const fs::path path = fs::path(test::solid_fixture_dir()) / "plate_three_holes.step";
+  if (fs::exists(path)) return path.string();
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::initialize(0, nullptr, false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::model::add("plate_three_holes");
+  const int plate = gmsh::model::occ::addBox(0, 0, 0, 10, 5, 0.8);
+  gmsh::vectorpair tools;
+  tools.push_back({3, gmsh::model::occ::addCylinder(2, 2.5, -1, 0, 0, 3, 1.0)});
+  tools.push_back({3, gmsh::model::occ::addCylinder(5.5, 1.8, -1, 0, 0, 3, 0.6)});
+  tools.push_back({3, gmsh::model::occ::addCylinder(8, 3, -1, 0, 0, 3, 1.2)});
+  gmsh::vectorpair out;
+  std::vector<gmsh::vectorpair> map;
+  gmsh::model::occ::cut({{3, plate}}, tools, out, map);
+  gmsh::model::occ::synchronize();
+  gmsh::write(path.string());
+  gmsh::model::remove();
+  return path.string();
+}
+
+TEST(SweepMesher, PlateWithThreeHoles) {
+  Swept s = sweep_file(plate_with_holes_step(), 0.3);
+  ASSERT_TRUE(s.rec.sweepable);
+  EXPECT_NEAR(s.rec.sweep.height, 0.8, 1e-9);
+  EXPECT_EQ(s.rec.sweep.linking_faces.size(), 7u);
+  const Checked c = check_sweep_mesh(s.solid, s.mesh, 0.3);
+  const double exact = (50 - M_PI * (1.0 + 0.36 + 1.44)) * 0.8;
+  EXPECT_NEAR(s.solid.volume, exact, 1e-6 * exact);
+  EXPECT_NEAR(c.volume, exact, 0.005 * exact);
+  EXPECT_GT(c.min_sj, 0.2);
+}
+
+TEST(SweepRecognition, NotSweepableSaysWhy) {
+  for (const std::string& path : {test::sphere_step(1), test::box_with_boss_step(), test::torus_step()}) {
+    auto solids = read_solids(path);
+    ASSERT_EQ(solids.size(), 1u);
+    const auto rec = subdivide::recognise_sweep(solids[0]);
+    EXPECT_FALSE(rec.sweepable) << path;
+    EXPECT_FALSE(rec.reason.empty()) << path;
+    EXPECT_EQ(rec.reason.find('\n'), std::string::npos);
+  }
+  // A cylinder sweeps along its axis (the lateral face contains it).
+  auto cyl = read_solids(test::cylinder_step(1, 5));
+  const auto rec = subdivide::recognise_sweep(cyl.at(0));
+  ASSERT_TRUE(rec.sweepable) << rec.reason;
+  EXPECT_NEAR(std::fabs(rec.sweep.direction.z), 1.0, 1e-9);
+  EXPECT_NEAR(rec.sweep.height, 5.0, 1e-9);
+}
+
+TEST(SweepMesher, CylinderVolume) {
+  Swept s = sweep_file(test::cylinder_step(1, 2), 0.2);
+  ASSERT_TRUE(s.rec.sweepable);
+  const Checked c = check_sweep_mesh(s.solid, s.mesh, 0.2);
+  EXPECT_NEAR(c.volume, 2 * M_PI, 0.005 * 2 * M_PI);
+  EXPECT_EQ(s.stats.layers, 10);
+}
+
+TEST(SweepMesher, BadArguments) {
+  subdivide::SweepSpec spec;
+  spec.height = 1;
+  SweepMeshOptions o;
+  o.size = 0;
+  auto solids = read_solids(test::box_step());
+  EXPECT_THROW(sweep_mesh(solids.at(0), spec, o), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace medmesh::meshing
