@@ -135,7 +135,6 @@ class MeshRun {
     auto t = clock_type::now();
     if (!is_solid_file(a_.input))
       throw InputError("mesh: " + a_.input + " is not a solid file (expected .step, .stp, .brep, .brp, .igs, .iges or .stl)");
-    if (!a_.quiet) print_progress("reading " + a_.input);
     solids_ = read_solids(a_.input);
     double total_volume = 0;
     for (const Solid& s : solids_) total_volume += s.volume;
@@ -147,6 +146,9 @@ class MeshRun {
       throw InputError(m.str());
     }
     const double t_read = seconds_since(t);
+    if (!a_.quiet)
+      print_progress("read " + std::to_string(solids_.size()) + " solid" + (solids_.size() == 1 ? "" : "s") + " from " +
+                     a_.input + " (" + std::to_string(t_read).substr(0, 4) + " s)");
 
     t = clock_type::now();
     meshing::Mesh all;
