@@ -99,6 +99,10 @@ add_executable(medmesh
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11 OpenMP::OpenMP_CXX)
 add_dependencies(medmesh medmesh_cad)  # loaded at run time for CAD files
+# `medmesh mesh` meshes non-sweepable solids with tets once the TetGen adapter is built (branch mesh-tet).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/meshing/tet_mesher.cpp)
+  target_compile_definitions(medmesh PRIVATE MEDMESH_HAVE_TETS=1)
+endif()
 
 if(MEDMESH_BUILD_TESTS)
   enable_testing()

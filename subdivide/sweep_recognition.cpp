@@ -14,6 +14,7 @@ namespace {
 struct FaceData {
   const SolidFace* face = nullptr;
   std::vector<int> nodes;   // boundary-mesh nodes on the face
+  std::vector<Vec3> triangle_normals;  // of its boundary triangles (cheap early rejection)
   std::vector<Vec3> normals;  // exact outward normals there (filled lazily)
   bool normals_done = false;
   Vec3 plane_normal;        // planar faces: the outward unit normal
@@ -34,6 +35,9 @@ class Recogniser {
     for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t) {
       const int fi = s.face_index(s.boundary.triangle_face[t]);
       if (fi < 0) continue;
+      const auto& tr = s.boundary.triangles[t];
+      faces_[fi].triangle_normals.push_back(normalized(cross(s.boundary.nodes[tr[1]] - s.boundary.nodes[tr[0]],
+                                                             s.boundary.nodes[tr[2]] - s.boundary.nodes[tr[0]])));
       for (int v : s.boundary.triangles[t])
         if (!seen[fi][v]) {
           seen[fi][v] = 1;
@@ -120,7 +124,18 @@ class Recogniser {
     for (std::size_t i = 0; i < faces_.size(); ++i) {
       if (i == a || i == b) continue;
       FaceData& f = faces_[i];
-      const auto& n = normals(f);
+      // Cheap rejection first (exact normals of free-form faces are slow): a face containing the
+      // direction has no boundary triangle nearly facing it.
+      bool facing = false;
+      for (const Vec3& tn : f.triangle_normals) facing |= std::fabs(dot(tn, d)) > 0.7;
+      if (facing) {
+        reason = "with " + pair + " as source and target, " + face_name(f.face->id) +
+                 " is not a linking face (it does not contain the sweep direction)";
+        return std::nullopt;
+      }
+      std::vector<Vec3> plane_n;
+      if (f.face->kind == SurfaceKind::Plane) plane_n.push_back(f.plane_normal);
+      const auto& n = f.face->kind == SurfaceKind::Plane ? plane_n : normals(f);
       for (std::size_t k = 0; k < n.size(); ++k)
         if (std::fabs(dot(n[k], d)) > o_.angle_tolerance) {
           std::ostringstream m;

@@ -36,6 +36,9 @@ if(MEDMESH_CLI_TESTS)
     MEDMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MEDMESH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   add_dependencies(medmesh_cli_tests medmesh)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/meshing/tet_mesher.cpp)
+    target_compile_definitions(medmesh_cli_tests PRIVATE MEDMESH_HAVE_TETS=1)
+  endif()
   gtest_discover_tests(medmesh_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
 

@@ -24,11 +24,8 @@
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
 #include "subdivide/sweep_recognition.hpp"
-#if __has_include("meshing/tet_mesher.hpp")
+#if MEDMESH_HAVE_TETS  // set by CMake when meshing/tet_mesher.cpp is built
 #include "meshing/tet_mesher.hpp"
-#define MEDMESH_HAVE_TETS 1
-#else
-#define MEDMESH_HAVE_TETS 0
 #endif
 
 namespace medmesh::cli {

@@ -202,7 +202,7 @@ TEST_F(CliMesh, NonSweepableSolidGoesToTets) {
   Result r = medmesh("mesh " + quote((dir_ / "sphere.step").string()) + " --size 0.3 -o " + quote(out.string()) +
                      " --report " + quote(rep.string()));
   EXPECT_NE(r.err.find("not sweepable"), std::string::npos) << r.err;
-#if __has_include("meshing/tet_mesher.hpp")
+#if MEDMESH_HAVE_TETS
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(slurp(rep));
   EXPECT_EQ(report.at("solids")[0].at("scheme"), "tet");
