@@ -55,7 +55,8 @@ class Recogniser {
   SweepRecognition run() {
     SweepRecognition out;
     std::optional<SweepSpec> best;
-    std::string first_reason;
+    std::string first_reason;  // of the rejected pair with the largest faces (the likeliest sweep)
+    double reason_area = -1;
     for (std::size_t a = 0; a < faces_.size(); ++a) {
       if (faces_[a].face->kind != SurfaceKind::Plane || faces_[a].nodes.empty()) continue;
       for (std::size_t b = a + 1; b < faces_.size(); ++b) {
@@ -65,7 +66,11 @@ class Recogniser {
         std::string reason;
         std::optional<SweepSpec> spec = check_pair(a, b, reason);
         if (!spec) {
-          if (first_reason.empty()) first_reason = reason;
+          const double area = faces_[a].face->area + faces_[b].face->area;
+          if (area > reason_area) {
+            first_reason = reason;
+            reason_area = area;
+          }
           continue;
         }
         const double tol_h = o_.distance_tolerance * s_.diagonal();

@@ -42,8 +42,8 @@ struct SweepSpec {
 struct SweepRecognition {
   bool sweepable = false;
   SweepSpec sweep;           ///< valid when sweepable
-  /// When not sweepable: why, on one line (the reason for the most promising candidate pair,
-  /// or that the solid has no pair of parallel opposite planar faces).
+  /// When not sweepable: why, on one line (the reason for the rejected candidate pair with the
+  /// largest faces, or that the solid has no pair of parallel opposite planar faces).
   std::string reason;
   int candidates = 0;        ///< pairs of opposite parallel planar faces examined
 };
