@@ -157,10 +157,10 @@ double tet_min_dihedral_angle(std::span<const Vec3, 4> p) {
   return best;
 }
 
-double cell_volume(const Mesh& m, std::size_t c) {
+double signed_cell_volume(const Mesh& m, std::size_t c) {
   const auto ids = m.cell(c);
   const CellType t = m.cell_types[c];
-  if (t == CellType::Line2) throw InvalidArgument("cell_volume: a line has no volume");
+  if (t == CellType::Line2) throw InvalidArgument("signed_cell_volume: a line has no volume");
   auto P = [&](int local) { return m.nodes[static_cast<std::size_t>(ids[static_cast<std::size_t>(local)])]; };
   if (cell_dimension(t) == 2) {
     double a = 0;

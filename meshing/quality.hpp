@@ -55,7 +55,7 @@ double cell_scaled_jacobian(const Mesh& m, std::size_t c);
 /// centroid (exact for tets, prisms and pyramids with planar faces; for hexes with non-planar faces,
 /// the volume of that polyhedron, which neighbouring cells share).
 /// \pre c < m.num_cells() \throw InvalidArgument for a Line2 cell.
-double cell_volume(const Mesh& m, std::size_t c);
+double signed_cell_volume(const Mesh& m, std::size_t c);
 
 /// Shared edges (2D) / faces (3D) of a mesh's cells, found by sorting facet keys (O(n log n)).
 struct ConformityReport {

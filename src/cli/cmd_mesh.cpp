@@ -182,7 +182,7 @@ class MeshRun {
 
     double hex_volume = 0, cell_volume = 0, cad_volume = 0;
     for (std::size_t c = 0; c < all.num_cells(); ++c) {
-      const double v = meshing::cell_volume(all, c);
+      const double v = meshing::signed_cell_volume(all, c);
       cell_volume += v;
       if (all.cell_types[c] == CellType::Hex8) hex_volume += v;
     }
@@ -327,7 +327,7 @@ class MeshRun {
   static void summarise(const meshing::Mesh& part, const Solid& s, json& info) {
     double v = 0, hex = 0;
     for (std::size_t c = 0; c < part.num_cells(); ++c) {
-      const double cv = meshing::cell_volume(part, c);
+      const double cv = meshing::signed_cell_volume(part, c);
       v += cv;
       if (part.cell_types[c] == CellType::Hex8) hex += cv;
     }
