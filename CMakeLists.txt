@@ -70,6 +70,7 @@ add_library(medmesh_subdivide
   subdivide/kernels_2d.cpp
   subdivide/medial_subdivision_2d.cpp
   subdivide/kernels_io.cpp
+  subdivide/sweep_recognition.cpp
 )
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
@@ -87,6 +88,7 @@ add_library(medmesh_meshing
   meshing/quad_mesher_2d.cpp
   meshing/size_field.cpp
   meshing/mesh_svg.cpp
+  meshing/sweep_mesher.cpp
   meshing/tet_mesher.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -110,6 +112,7 @@ add_executable(medmesh
   src/cli/cmd_subdivide.cpp
   src/cli/cmd_quad.cpp
   src/cli/solid_pipeline.cpp
+  src/cli/cmd_mesh.cpp
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11 OpenMP::OpenMP_CXX)
 # The solid commands (issue 4) need read_solids and compute_medial_surface; until their sources
@@ -122,6 +125,10 @@ else()
 endif()
 target_compile_definitions(medmesh PRIVATE MEDMESH_WITH_SOLIDS=${MEDMESH_WITH_SOLIDS})
 add_dependencies(medmesh medmesh_cad)  # loaded at run time for CAD files
+# `medmesh mesh` meshes non-sweepable solids with tets once the TetGen adapter is built (branch mesh-tet).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/meshing/tet_mesher.cpp)
+  target_compile_definitions(medmesh PRIVATE MEDMESH_HAVE_TETS=1)
+endif()
 
 if(MEDMESH_BUILD_TESTS)
   enable_testing()
