@@ -115,20 +115,7 @@ add_executable(medmesh
   src/cli/cmd_mesh.cpp
 )
 target_link_libraries(medmesh PRIVATE medmesh_meshing CLI11::CLI11 OpenMP::OpenMP_CXX)
-# The solid commands (issue 4) need read_solids and compute_medial_surface; until their sources
-# are in the tree, the commands keep their 2D behaviour (src/cli/solid_pipeline.cpp).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/solid_reader.cpp AND
-   EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/medial/medial_surface_3d.cpp)
-  set(MEDMESH_WITH_SOLIDS 1)
-else()
-  set(MEDMESH_WITH_SOLIDS 0)
-endif()
-target_compile_definitions(medmesh PRIVATE MEDMESH_WITH_SOLIDS=${MEDMESH_WITH_SOLIDS})
 add_dependencies(medmesh medmesh_cad)  # loaded at run time for CAD files
-# `medmesh mesh` meshes non-sweepable solids with tets once the TetGen adapter is built (branch mesh-tet).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/meshing/tet_mesher.cpp)
-  target_compile_definitions(medmesh PRIVATE MEDMESH_HAVE_TETS=1)
-endif()
 
 if(MEDMESH_BUILD_TESTS)
   enable_testing()

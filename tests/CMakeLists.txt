@@ -27,11 +27,6 @@ gtest_discover_tests(medmesh_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # End-to-end tests of the medmesh command (run the built executable, check outputs with
 # Debian's /usr/bin/python3 where an independent reader is needed).
 file(GLOB MEDMESH_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.cpp)
-# The solid commands exist only when read_solids and compute_medial_surface are built (see the
-# medmesh target in ../CMakeLists.txt).
-if(NOT MEDMESH_WITH_SOLIDS)
-  list(FILTER MEDMESH_CLI_TESTS EXCLUDE REGEX "test_cli_solids\\.cpp$")
-endif()
 if(MEDMESH_CLI_TESTS)
   add_executable(medmesh_cli_tests ${MEDMESH_CLI_TESTS} support/test_faces.cpp)
   target_include_directories(medmesh_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -41,9 +36,6 @@ if(MEDMESH_CLI_TESTS)
     MEDMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MEDMESH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   add_dependencies(medmesh_cli_tests medmesh)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/meshing/tet_mesher.cpp)
-    target_compile_definitions(medmesh_cli_tests PRIVATE MEDMESH_HAVE_TETS=1)
-  endif()
   gtest_discover_tests(medmesh_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
 

@@ -21,6 +21,17 @@
 namespace medmesh::cli {
 namespace {
 
+// The summary is known only once the document is written (its seconds include the writing), so
+// the document carries a placeholder string where the summary goes.
+constexpr const char* kSummaryPlaceholder = "@@medmesh-summary-placeholder@@";
+
+void fill_summary_slot(std::string& json_text, const std::string& placeholder, const nlohmann::json& summary) {
+  const std::string quoted = "\"" + placeholder + "\"";
+  const auto at = json_text.find(quoted);
+  if (at == std::string::npos) throw InternalError("medial: the summary slot is missing from the JSON document");
+  json_text.replace(at, quoted.size(), summary.dump());
+}
+
 using clock_type = std::chrono::steady_clock;
 double seconds_since(clock_type::time_point t) {
   return std::chrono::duration<double>(clock_type::now() - t).count();
@@ -144,7 +155,7 @@ void run_medial_solid(const MedialArgs& a, clock_type::time_point start) {
 
   // Every output is built before any is written (a failure leaves no file).
   const auto write_start = clock_type::now();
-  const std::string placeholder = "@@medmesh-summary-placeholder@@";
+  const std::string placeholder = kSummaryPlaceholder;
   std::string json_text, vtu_text;
   if (has_output) {
     MedialJsonOptions jo;
@@ -156,10 +167,7 @@ void run_medial_solid(const MedialArgs& a, clock_type::time_point start) {
   summary["seconds"]["write"] = seconds_since(write_start);
   summary["seconds"]["total"] = seconds_since(start);
   if (has_output) {
-    const std::string quoted = "\"" + placeholder + "\"";
-    const auto at = json_text.find(quoted);
-    if (at == std::string::npos) throw InternalError("medial: the summary slot is missing from the JSON document");
-    json_text.replace(at, quoted.size(), summary.dump());
+    fill_summary_slot(json_text, placeholder, summary);
   }
   RunOutputs outputs;
   if (has_output) outputs.write(a.output, json_text);
@@ -254,7 +262,7 @@ void run_medial(const MedialArgs& a) {
   std::string svg_text, json_text, vtu_text;
   if (has_svg) svg_text = medial_to_svg(mo, a.sample_step);
   if (has_vtu) vtu_text = medial_to_vtu({&mo});
-  const std::string placeholder = "@@medmesh-summary-placeholder@@";
+  const std::string placeholder = kSummaryPlaceholder;
   if (has_output) {
     MedialJsonOptions jo;
     jo.sample_step = a.sample_step;
@@ -263,10 +271,7 @@ void run_medial(const MedialArgs& a) {
   summary["seconds"]["write"] = seconds_since(write_start);
   summary["seconds"]["total"] = seconds_since(start);
   if (has_output) {
-    const std::string quoted = "\"" + placeholder + "\"";
-    const auto at = json_text.find(quoted);
-    if (at == std::string::npos) throw InternalError("medial: the summary slot is missing from the JSON document");
-    json_text.replace(at, quoted.size(), summary.dump());
+    fill_summary_slot(json_text, placeholder, summary);
   }
   RunOutputs outputs;
   if (has_output) outputs.write(a.output, json_text);

@@ -24,9 +24,7 @@
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
 #include "subdivide/sweep_recognition.hpp"
-#if MEDMESH_HAVE_TETS  // set by CMake when meshing/tet_mesher.cpp is built
 #include "meshing/tet_mesher.hpp"
-#endif
 
 namespace medmesh::cli {
 namespace {
@@ -301,7 +299,6 @@ class MeshRun {
   }
 
   meshing::Mesh mesh_tets(std::size_t i, json& info) {
-#if MEDMESH_HAVE_TETS
     // The tets take the solid's boundary triangles as they are: read it again with triangles of
     // the target size (once for the file).
     if (fine_.empty()) {
@@ -317,11 +314,6 @@ class MeshRun {
     meshing::Mesh m = meshing::mesh_solid_tets(fine_[i], a_.size, to, &ts);
     info["tets"] = {{"min_dihedral_degrees", ts.min_dihedral_degrees}, {"tetgen_seconds", ts.tetgen_seconds}};
     return m;
-#else
-    (void)info;
-    throw InternalError("mesh: " + solid_name(i) +
-                        " needs tets, and the tet mesher is not yet available in this build (branch mesh-tet)");
-#endif
   }
 
   static void summarise(const meshing::Mesh& part, const Solid& s, json& info) {

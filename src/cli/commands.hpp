@@ -57,11 +57,9 @@ void check_output_folder(const std::string& path);
 FacePtr load_face(const std::string& path, std::optional<int> face_tag, bool quiet);
 
 /// True when `path` is to be read as solids (STL always; STEP/BREP/IGES unless a planar face is
-/// chosen with --face) and this build has the 3D medial surface (solids_available()).
+/// chosen with --face).
 /// \throw UsageError for an STL with --face.
 bool is_solid_input(const std::string& path, bool has_face_tag);
-/// Whether this build links read_solids and compute_medial_surface (src/cli/solid_pipeline.cpp).
-bool solids_available();
 
 /// The medial objects of every solid of a file, computed one by one.
 struct SolidRun {

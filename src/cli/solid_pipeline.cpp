@@ -1,7 +1,4 @@
 // The 3D pipeline of the commands: read the solids of a file, compute their medial surfaces.
-// Built with MEDMESH_WITH_SOLIDS = 1 when the sources of read_solids and compute_medial_surface are
-// in the tree (CMakeLists.txt); without them the commands keep their 2D behaviour and a solid file
-// is an internal error naming what is missing.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -11,9 +8,7 @@
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
 #include "io/cad_face.hpp"
-#if MEDMESH_WITH_SOLIDS
 #include "io/solid_reader.hpp"
-#endif
 
 namespace medmesh::cli {
 namespace {
@@ -24,25 +19,21 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-[[maybe_unused]] double seconds_since(std::chrono::steady_clock::time_point t) {
+double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace
 
-bool solids_available() { return MEDMESH_WITH_SOLIDS != 0; }
-
 bool is_solid_input(const std::string& path, bool has_face_tag) {
   const std::string ext = lower_extension(path);
   if (ext == ".stl" && has_face_tag)
     throw UsageError("--face chooses a planar face of a CAD file; " + path + " is an STL, read as a solid");
-  if (!solids_available()) return false;
   if (ext == ".stl") return true;
   return !has_face_tag && is_cad_file(path);
 }
 
 SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
-#if MEDMESH_WITH_SOLIDS
   SolidRun run;
   const auto start = std::chrono::steady_clock::now();
   SolidReadOptions ro;
@@ -91,11 +82,6 @@ SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
     run.stats.push_back(stats);
   }
   return run;
-#else
-  (void)options;
-  throw InternalError(path + ": this medmesh was built without the 3D medial surface (read_solids and "
-                      "compute_medial_surface are not in the source tree)");
-#endif
 }
 
 }  // namespace medmesh::cli

@@ -202,18 +202,12 @@ TEST_F(CliMesh, NonSweepableSolidGoesToTets) {
   Result r = medmesh("mesh " + quote((dir_ / "sphere.step").string()) + " --size 0.3 -o " + quote(out.string()) +
                      " --report " + quote(rep.string()));
   EXPECT_NE(r.err.find("not sweepable"), std::string::npos) << r.err;
-#if MEDMESH_HAVE_TETS
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(slurp(rep));
   EXPECT_EQ(report.at("solids")[0].at("scheme"), "tet");
   EXPECT_DOUBLE_EQ(report.at("volume").at("hex_share").get<double>(), 0.0);
   EXPECT_GT(report.at("quality").at("tetra").at("min_scaled_jacobian").get<double>(), 0.0);
   EXPECT_TRUE(report.at("quality").at("tetra").contains("min_dihedral_degrees"));
-#else
-  // Without the tet mesher (branch mesh-tet not merged yet): an internal failure, no file.
-  EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_FALSE(fs::exists(out));
-#endif
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // End-to-end tests of `medmesh medial SOLID` and `medmesh inspect SOLID` (issue 4, item 6): exit
 // codes 0/2/3, one-line errors, no partial output, the JSON fields with the exact figures of a
-// box, the .vtu read back by meshio (Debian's /usr/bin/python3). Built only when the tree has
-// read_solids and compute_medial_surface (tests/CMakeLists.txt, MEDMESH_WITH_SOLIDS).
+// box, the .vtu read back by meshio (Debian's /usr/bin/python3).
 #include <gtest/gtest.h>
 
 #include <cmath>
