@@ -436,13 +436,8 @@ TEST(TetMesher, OpenSurfaceIsAnInputError) {
   EXPECT_NE(msg.find("open"), std::string::npos) << msg;
 }
 
-TEST(TetMesher, NonManifoldEdgeIsAnInputError) {
-  // Two cubes sharing one edge: that edge has four facets.
-  Mesh in;
-  in.dimension = 3;
-  add_box(in, {0, 0, 0}, {1, 1, 1}, 1, 0);
-  add_box(in, {1, 1, 0}, {2, 2, 1}, 1, 0);
-  // Merge the coincident nodes of the shared edge.
+// Facets of separately added boxes share nodes where the boxes touch.
+void merge_coincident_nodes(Mesh& in) {
   std::vector<int> remap(in.nodes.size());
   for (std::size_t v = 0; v < in.nodes.size(); ++v) {
     remap[v] = static_cast<int>(v);
@@ -450,6 +445,15 @@ TEST(TetMesher, NonManifoldEdgeIsAnInputError) {
       if (in.nodes[w] == in.nodes[v]) { remap[v] = static_cast<int>(w); break; }
   }
   for (int& v : in.facet_nodes) v = remap[v];
+}
+
+TEST(TetMesher, NonManifoldEdgeIsAnInputError) {
+  // Two cubes sharing one edge: that edge has four facets.
+  Mesh in;
+  in.dimension = 3;
+  add_box(in, {0, 0, 0}, {1, 1, 1}, 1, 0);
+  add_box(in, {1, 1, 0}, {2, 2, 1}, 1, 0);
+  merge_coincident_nodes(in);  // the shared edge
   const std::string msg = message_of<InputError>([&] { mesh_volume_tets(in); });
   EXPECT_NE(msg.find("non-manifold"), std::string::npos) << msg;
 }
@@ -459,13 +463,7 @@ TEST(TetMesher, NonManifoldVertexIsAnInputError) {
   in.dimension = 3;
   add_box(in, {0, 0, 0}, {1, 1, 1}, 1, 0);
   add_box(in, {1, 1, 1}, {2, 2, 2}, 1, 0);
-  std::vector<int> remap(in.nodes.size());
-  for (std::size_t v = 0; v < in.nodes.size(); ++v) {
-    remap[v] = static_cast<int>(v);
-    for (std::size_t w = 0; w < v; ++w)
-      if (in.nodes[w] == in.nodes[v]) { remap[v] = static_cast<int>(w); break; }
-  }
-  for (int& v : in.facet_nodes) v = remap[v];
+  merge_coincident_nodes(in);  // the shared vertex
   const std::string msg = message_of<InputError>([&] { mesh_volume_tets(in); });
   EXPECT_NE(msg.find("non-manifold at node"), std::string::npos) << msg;
 }
