@@ -90,11 +90,14 @@ add_library(medmesh_meshing
   meshing/mesh_svg.cpp
   meshing/sweep_mesher.cpp
   meshing/tet_mesher.cpp
+  meshing/kernel_mesher.cpp
+  meshing/mesh_assembly_check.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide ${CMAKE_DL_LIBS})
 target_compile_definitions(medmesh_meshing PRIVATE MEDMESH_TETGEN_MODULE="$<TARGET_FILE:medmesh_tetgen>")
-add_dependencies(medmesh_meshing medmesh_tetgen)
+target_compile_definitions(medmesh_meshing PRIVATE MEDMESH_GMSH_SURFACE_MODULE="$<TARGET_FILE:medmesh_gmsh_surface>")
+add_dependencies(medmesh_meshing medmesh_tetgen medmesh_gmsh_surface)
 
 # TetGen as a module opened with RTLD_DEEPBIND by meshing/tet_mesher.cpp: libgmsh carries its own,
 # different TetGen classes under the same symbol names (see meshing/detail/tetgen_call.hpp).
@@ -103,6 +106,14 @@ target_include_directories(medmesh_tetgen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${
 target_link_libraries(medmesh_tetgen PRIVATE ${TETGEN_LIBRARY})
 target_link_options(medmesh_tetgen PRIVATE -Wl,--no-undefined)
 set_target_properties(medmesh_tetgen PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Gmsh's 2D mesher on the faces of fragmented kernels (meshing/kernel_mesher.cpp), a module like
+# the CAD reader: Gmsh stays out of programs that do not mesh kernels.
+add_library(medmesh_gmsh_surface MODULE meshing/gmsh_surface_module.cpp)
+target_include_directories(medmesh_gmsh_surface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
+target_link_libraries(medmesh_gmsh_surface PRIVATE ${GMSH_LIBRARY})
+target_link_options(medmesh_gmsh_surface PRIVATE -Wl,--no-undefined)
+set_target_properties(medmesh_gmsh_surface PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ---------------------------------------------------------------- the command
 add_executable(medmesh

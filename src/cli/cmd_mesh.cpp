@@ -4,8 +4,9 @@
 // Every solid of the file is meshed on its own: with --scheme auto a sweepable solid
 // (subdivide/sweep_recognition.hpp) is swept all-hex (meshing/sweep_mesher.hpp), any other solid,
 // and a solid whose sweep fails (with a warning naming it), goes to tets (meshing/tet_mesher.hpp).
-// Each solid is one kernel (the medial decomposition of issue 5 into several kernels per solid
-// plugs in here). All outputs are written at the end, all or nothing.
+// Each solid is one kernel. The medial decomposition of issue 5 (subdivide/solid_decomposition.hpp,
+// not on main yet) plugs in at MeshRun::mesh_solid: decompose the solid into a KernelModel and
+// call mesh_kernel_model (below; meshing/kernel_mesher.hpp), which meshes the kernels conformally. All outputs are written at the end, all or nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -20,6 +21,7 @@
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
+#include "meshing/kernel_mesher.hpp"
 #include "meshing/mesh_writers.hpp"
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
@@ -241,6 +243,8 @@ class MeshRun {
            std::to_string(solids_[i].id) + ")";
   }
 
+  // Seam (issue 5): with the medial decomposition, a solid cut into several kernels goes to
+  // mesh_kernel_model(decompose_solid(...), a_.size, a_.layers, a_.scheme == "auto", a_.quiet, info).
   meshing::Mesh mesh_solid(std::size_t i, json& info, meshing::MeshScheme& scheme) {
     const Solid& s = solids_[i];
     info["id"] = s.id;
@@ -338,6 +342,42 @@ class MeshRun {
 };
 
 }  // namespace
+
+meshing::Mesh mesh_kernel_model(const subdivide::KernelModel& model, double size, int layers, bool hex, bool quiet,
+                                json& info) {
+  meshing::KernelMeshOptions o;
+  o.size = size;
+  o.layers = layers;
+  o.hex = hex;
+  if (!quiet)
+    o.progress = [](const std::string& line) {
+      if (line.rfind("warning: ", 0) == 0)
+        print_warning(line.substr(9));
+      else
+        print_progress(line);
+    };
+  meshing::KernelMeshReport r;
+  meshing::Mesh m = meshing::mesh_kernels(model, o, &r);
+  json kernels = json::array();
+  for (std::size_t k = 0; k < r.kernels.size(); ++k) {
+    const auto& o = r.kernels[k];
+    json j = {{"id", k},
+              {"volume", o.volume},
+              {"name", o.name},
+              {"requested", subdivide::to_string(o.requested)},
+              {"scheme", meshing::to_string(o.scheme)},
+              {"cells", o.cells},
+              {"cad_volume", o.cad_volume},
+              {"mesh_volume", o.mesh_volume}};
+    if (!o.fallback.empty()) j["fallback"] = o.fallback;
+    kernels.push_back(j);
+  }
+  info["kernels"] = kernels;
+  info["hex_share"] = r.hex_share;
+  info["warnings"] = r.warnings;
+  info["seconds"] = {{"hex", r.seconds_hex}, {"surfaces", r.seconds_surface}, {"tets", r.seconds_tet}};
+  return m;
+}
 
 void register_mesh(CLI::App& app) {
   auto args = std::make_shared<MeshArgs>();

@@ -1,0 +1,652 @@
+#include "meshing/kernel_mesher.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <unordered_map>
+
+#include "core/errors.hpp"
+#include "io/solid_reader.hpp"
+#include "meshing/cell_topology.hpp"
+#include "meshing/detail/gmsh_surface_call.hpp"
+#include "meshing/mesh_assembly_check.hpp"
+#include "meshing/quality.hpp"
+#include "meshing/sweep_mesher.hpp"
+#include "subdivide/sweep_recognition.hpp"
+
+#ifndef MEDMESH_GMSH_SURFACE_MODULE
+#define MEDMESH_GMSH_SURFACE_MODULE "libmedmesh_gmsh_surface.so"
+#endif
+
+namespace medmesh::meshing {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
+
+// The surface module (detail/gmsh_surface_call.hpp), opened once: next to the executable, then
+// where the build put it.
+detail::GmshSurfaceEntry surface_entry() {
+  static const detail::GmshSurfaceEntry entry = [] {
+    namespace fs = std::filesystem;
+    const fs::path built = MEDMESH_GMSH_SURFACE_MODULE;
+    std::vector<std::string> candidates;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) candidates.push_back((exe.parent_path() / built.filename()).string());
+    candidates.push_back(built.string());
+    for (const std::string& path : candidates) {
+      if (!fs::exists(path, ec)) continue;
+      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!handle) continue;
+      if (void* sym = ::dlsym(handle, detail::kGmshSurfaceEntrySymbol))
+        return reinterpret_cast<detail::GmshSurfaceEntry>(sym);
+    }
+    return static_cast<detail::GmshSurfaceEntry>(nullptr);
+  }();
+  if (!entry) throw InternalError("kernel mesher: cannot load the Gmsh surface module " + std::string(MEDMESH_GMSH_SURFACE_MODULE));
+  return entry;
+}
+
+// Merges points closer than a tolerance (grid hashing, 27 neighbouring cells).
+class PointIndex {
+ public:
+  explicit PointIndex(double tol) : tol_(tol) {}
+  int find(const std::vector<Vec3>& pts, const Vec3& p) const {
+    const auto k = key(p);
+    int best = -1;
+    double bd = tol_;
+    for (long long a = -1; a <= 1; ++a)
+      for (long long b = -1; b <= 1; ++b)
+        for (long long c = -1; c <= 1; ++c) {
+          auto it = grid_.find({k[0] + a, k[1] + b, k[2] + c});
+          if (it == grid_.end()) continue;
+          for (int i : it->second) {
+            const double d = dist(pts[static_cast<std::size_t>(i)], p);
+            if (d < bd) bd = d, best = i;
+          }
+        }
+    return best;
+  }
+  void insert(int id, const Vec3& p) { grid_[key(p)].push_back(id); }
+
+ private:
+  struct Hash {
+    std::size_t operator()(const std::array<long long, 3>& k) const {
+      return static_cast<std::size_t>(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+    }
+  };
+  std::array<long long, 3> key(const Vec3& p) const {
+    return {static_cast<long long>(std::floor(p.x / tol_)), static_cast<long long>(std::floor(p.y / tol_)),
+            static_cast<long long>(std::floor(p.z / tol_))};
+  }
+  double tol_;
+  std::unordered_map<std::array<long long, 3>, std::vector<int>, Hash> grid_;
+};
+
+double point_polyline_distance(const Vec3& p, const std::vector<Vec3>& line) {
+  double best = 1e300;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const Vec3 a = line[i], d = line[i + 1] - a;
+    const double l2 = dot(d, d);
+    const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, dist(p, a + d * t));
+  }
+  if (line.size() == 1) best = dist(p, line[0]);
+  return best;
+}
+
+// The nodes of a hex kernel on one of its curves, in order along it.
+struct CurveNodes {
+  std::vector<int> nodes;  // global ids
+  bool closed = false;
+};
+
+// Curves of a hex kernel from its boundary facets: edges between facets of two different faces,
+// chained into paths (or cycles), each named by the solid's curve between those faces nearest to it.
+std::map<int, CurveNodes> hex_curves(const Mesh& m, const std::vector<int>& global, const std::vector<Vec3>& nodes,
+                                     const Solid& s) {
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;  // local edge -> entities of its facets
+  for (std::size_t f = 0; f < m.num_facets(); ++f) {
+    const auto v = m.facet(f);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      int a = v[i], b = v[(i + 1) % v.size()];
+      if (a > b) std::swap(a, b);
+      edge_faces[{a, b}].push_back(m.facet_entity[f]);
+    }
+  }
+  std::map<std::pair<int, int>, std::map<int, std::vector<int>>> groups;  // face pair -> adjacency
+  for (const auto& [e, fs] : edge_faces) {
+    if (fs.size() != 2 || fs[0] == fs[1]) continue;
+    const std::pair<int, int> key{std::min(fs[0], fs[1]), std::max(fs[0], fs[1])};
+    groups[key][e.first].push_back(e.second);
+    groups[key][e.second].push_back(e.first);
+  }
+  std::map<int, CurveNodes> out;
+  for (auto& [pair, adj] : groups) {
+    std::set<int> seen;
+    for (const auto& [n0, nb0] : adj) {
+      if (seen.count(n0)) continue;
+      // The component of n0, walked from an end if it has one.
+      std::vector<int> comp{n0};
+      seen.insert(n0);
+      for (std::size_t i = 0; i < comp.size(); ++i)
+        for (int nb : adj[comp[i]])
+          if (seen.insert(nb).second) comp.push_back(nb);
+      int start = comp[0];
+      bool closed = true;
+      for (int n : comp)
+        if (adj[n].size() != 2) {
+          closed = false;
+          if (adj[n].size() == 1) start = n;
+        }
+      std::vector<int> path{start};
+      int prev = -1, cur = start;
+      while (path.size() < comp.size()) {
+        int next = -1;
+        for (int nb : adj[cur])
+          if (nb != prev && std::find(path.begin(), path.end(), nb) == path.end()) {
+            next = nb;
+            break;
+          }
+        if (next < 0) break;
+        path.push_back(next);
+        prev = cur, cur = next;
+      }
+      if (path.size() != comp.size()) continue;  // branching: not a curve
+      const Vec3 mid = nodes[static_cast<std::size_t>(global[static_cast<std::size_t>(path[path.size() / 2])])];
+      int curve = -1;
+      double best = 1e300;
+      for (const SolidEdge& e : s.edges) {
+        if (e.faces.size() != 2) continue;
+        if (std::minmax(e.faces[0], e.faces[1]) != std::minmax(pair.first, pair.second)) continue;
+        const double d = point_polyline_distance(mid, e.polyline);
+        if (d < best) best = d, curve = e.id;
+      }
+      if (curve < 0) continue;
+      CurveNodes cn;
+      cn.closed = closed;
+      for (int n : path) cn.nodes.push_back(global[static_cast<std::size_t>(n)]);
+      out[curve] = std::move(cn);
+    }
+  }
+  return out;
+}
+
+// Hex meshes of the kernels merged into one node numbering.
+struct HexAssembly {
+  std::vector<Vec3> nodes;
+  std::map<int, std::vector<int>> global;                 // kernel -> local node -> global
+  std::map<int, std::map<int, std::set<FacetKey>>> faces; // kernel -> face -> facet keys
+  std::map<int, std::map<int, CurveNodes>> curves;        // kernel -> curve -> nodes
+};
+
+HexAssembly assemble_hex(const std::map<int, Mesh>& hex, const std::vector<const Solid*>& solid, double tol) {
+  HexAssembly a;
+  PointIndex index(tol);
+  for (const auto& [k, m] : hex) {
+    auto& g = a.global[k];
+    for (const Vec3& p : m.nodes) {
+      int id = index.find(a.nodes, p);
+      if (id < 0) {
+        id = static_cast<int>(a.nodes.size());
+        a.nodes.push_back(p);
+        index.insert(id, p);
+      }
+      g.push_back(id);
+    }
+    std::vector<int> ids;
+    for (std::size_t f = 0; f < m.num_facets(); ++f) {
+      ids.clear();
+      for (int v : m.facet(f)) ids.push_back(g[static_cast<std::size_t>(v)]);
+      a.faces[k][m.facet_entity[f]].insert(facet_key(ids));
+    }
+    a.curves[k] = hex_curves(m, g, a.nodes, *solid[static_cast<std::size_t>(k)]);
+  }
+  return a;
+}
+
+// A pair of hex kernels whose meshes differ on a face or a curve they share.
+struct Mismatch {
+  int a = -1, b = -1;
+  std::string what;
+};
+
+std::optional<Mismatch> find_mismatch(const HexAssembly& a) {
+  std::map<int, std::pair<int, const std::set<FacetKey>*>> face_owner;
+  for (const auto& [k, fs] : a.faces)
+    for (const auto& [f, keys] : fs) {
+      auto [it, fresh] = face_owner.emplace(f, std::make_pair(k, &keys));
+      if (!fresh && *it->second.second != keys) return Mismatch{it->second.first, k, "face " + std::to_string(f)};
+    }
+  std::map<int, std::pair<int, std::set<int>>> curve_owner;
+  for (const auto& [k, cs] : a.curves)
+    for (const auto& [c, cn] : cs) {
+      std::set<int> ns(cn.nodes.begin(), cn.nodes.end());
+      auto [it, fresh] = curve_owner.emplace(c, std::make_pair(k, ns));
+      if (!fresh && it->second.second != ns) return Mismatch{it->second.first, k, "curve " + std::to_string(c)};
+    }
+  return std::nullopt;
+}
+
+// Hex node ids in the order of Gmsh's chain (by direction, and rotation for a closed curve), or
+// nothing if the counts differ.
+std::optional<std::vector<int>> match_chain(const std::vector<Vec3>& gpos, const CurveNodes& h, bool gclosed,
+                                            const std::vector<Vec3>& nodes) {
+  const std::size_t n = gpos.size();
+  if (h.nodes.size() != n || h.closed != gclosed || n == 0) return std::nullopt;
+  auto hp = [&](std::size_t i) { return nodes[static_cast<std::size_t>(h.nodes[i])]; };
+  // Hex node matched with Gmsh's i-th for a direction and (closed curves) a rotation.
+  auto index = [&](int dir, std::size_t r, std::size_t i) -> std::size_t {
+    if (!gclosed) return dir > 0 ? i : n - 1 - i;
+    return dir > 0 ? (r + i) % n : (r + n - i) % n;
+  };
+  double best = 1e300;
+  std::vector<int> out;
+  const std::size_t rotations = gclosed ? n : 1;
+  for (int dir : {1, -1})
+    for (std::size_t r = 0; r < rotations; ++r) {
+      double cost = 0;
+      for (std::size_t i = 0; i < n && cost < best; ++i) {
+        cost += dist(gpos[i], hp(index(dir, r, i)));
+      }
+      if (cost < best) {
+        best = cost;
+        out.clear();
+        for (std::size_t i = 0; i < n; ++i) {
+          out.push_back(h.nodes[index(dir, r, i)]);
+        }
+      }
+    }
+  return out;
+}
+
+// +1 if Gmsh's triangles of face f point out of solid s (compared with s's own outward
+// triangulation of f at up to 24 sample triangles), -1 if into it.
+int face_orientation(const std::vector<std::array<Vec3, 3>>& tris, const Solid& s, int f) {
+  std::vector<std::size_t> mine;
+  for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
+    if (s.boundary.triangle_face[t] == f) mine.push_back(t);
+  if (mine.empty() || tris.empty()) return 0;
+  double vote = 0;
+  const std::size_t step = std::max<std::size_t>(1, tris.size() / 24);
+  for (std::size_t i = 0; i < tris.size(); i += step) {
+    const auto& t = tris[i];
+    const Vec3 c = (t[0] + t[1] + t[2]) / 3.0;
+    const Vec3 n = cross(t[1] - t[0], t[2] - t[0]);
+    double bd = 1e300;
+    Vec3 bn;
+    for (std::size_t m : mine) {
+      const auto& tri = s.boundary.triangles[m];
+      const Vec3 a = s.boundary.nodes[static_cast<std::size_t>(tri[0])], b = s.boundary.nodes[static_cast<std::size_t>(tri[1])],
+                 d = s.boundary.nodes[static_cast<std::size_t>(tri[2])];
+      const double dd = dist(c, (a + b + d) / 3.0);
+      if (dd < bd) bd = dd, bn = cross(b - a, d - a);
+    }
+    vote += dot(n, bn) > 0 ? 1 : -1;
+  }
+  return vote >= 0 ? 1 : -1;
+}
+
+// Why the tet kernels could not be meshed with the current hex kernels, and which hex kernels to
+// give up for the next attempt.
+struct TetFailure {
+  std::string why;
+  std::set<int> hex_to_drop;
+};
+
+}  // namespace
+
+Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& options, KernelMeshReport* report) {
+  if (!(options.size > 0) || !std::isfinite(options.size)) throw InvalidArgument("mesh_kernels: the size must be positive");
+  if (options.layers < 0) throw InvalidArgument("mesh_kernels: layers must be >= 0");
+  if (model.kernels.empty()) throw InputError("mesh_kernels: " + model.brep_path + " has no kernel");
+  auto say = [&](const std::string& s) {
+    if (options.progress) options.progress(s);
+  };
+  KernelMeshReport rep;
+  const std::vector<Solid> solids = read_solids(model.brep_path);
+  const std::size_t nk = model.kernels.size();
+  std::vector<const Solid*> solid(nk, nullptr);
+  Vec3 lo = solids.front().box_lo, hi = solids.front().box_hi;
+  for (const Solid& s : solids) {
+    lo = {std::min(lo.x, s.box_lo.x), std::min(lo.y, s.box_lo.y), std::min(lo.z, s.box_lo.z)};
+    hi = {std::max(hi.x, s.box_hi.x), std::max(hi.y, s.box_hi.y), std::max(hi.z, s.box_hi.z)};
+  }
+  const double tol = 1e-6 * dist(lo, hi);
+  rep.kernels.resize(nk);
+  for (std::size_t k = 0; k < nk; ++k) {
+    const auto& sk = model.kernels[k];
+    for (const Solid& s : solids)
+      if (s.id == sk.volume) solid[k] = &s;
+    if (!solid[k])
+      throw InputError(model.brep_path + ": kernel " + std::to_string(k) + " names volume " + std::to_string(sk.volume) +
+                       ", which the file does not have");
+    auto& o = rep.kernels[k];
+    o.volume = sk.volume;
+    o.name = sk.name.empty() ? "kernel " + std::to_string(k) : sk.name;
+    o.requested = sk.scheme;
+    o.cad_volume = solid[k]->volume;
+  }
+  // Which kernels hold each face (2: an interior cut face; 1: on the solid's boundary).
+  std::map<int, std::vector<int>> face_kernels;
+  for (std::size_t k = 0; k < nk; ++k)
+    for (const SolidFace& f : solid[k]->faces) face_kernels[f.id].push_back(static_cast<int>(k));
+  for (const auto& [f, ks] : face_kernels) {
+    if (ks.size() > 2)
+      throw InputError(model.brep_path + ": face " + std::to_string(f) + " lies on " + std::to_string(ks.size()) + " kernels");
+    if (ks.size() == 1 && !model.original_face.count(f))
+      throw InputError(model.brep_path + ": face " + std::to_string(f) + " bounds only " + rep.kernels[static_cast<std::size_t>(ks[0])].name +
+                       " but has no original face");
+  }
+  auto demote = [&](int k, const std::string& why) {
+    auto& o = rep.kernels[static_cast<std::size_t>(k)];
+    o.fallback = why;
+    const std::string w = o.name + ": " + why + "; meshing it with tets";
+    rep.warnings.push_back(w);
+    say("warning: " + w);
+  };
+
+  // 1. Hex kernels.
+  auto t = clock_type::now();
+  std::map<int, Mesh> hex;
+  for (std::size_t k = 0; k < nk && options.hex; ++k) {
+    const auto& sk = model.kernels[k];
+    if (sk.scheme == subdivide::KernelScheme::Tet) continue;
+    const int ki = static_cast<int>(k);
+    // A mapped kernel (six logical sides) is a sweep between two opposite sides.
+    const subdivide::SweepRecognition rec = subdivide::recognise_sweep(*solid[k]);
+    if (!rec.sweepable) {
+      demote(ki, "not sweepable (" + rec.reason + ")");
+      continue;
+    }
+    SweepMeshOptions so;
+    so.size = options.size;
+    so.layers = options.layers;
+    so.quad = options.quad;
+    so.kernel = ki;
+    try {
+      say(rep.kernels[k].name + ": sweeping from face " + std::to_string(rec.sweep.source_face) + " to face " +
+          std::to_string(rec.sweep.target_face));
+      hex.emplace(ki, sweep_mesh(*solid[k], rec.sweep, so));
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      demote(ki, std::string("the sweep failed (") + e.what() + ")");
+    }
+  }
+  rep.seconds_hex = seconds_since(t);
+
+  const detail::GmshSurfaceOutput* surface = nullptr;
+  detail::GmshSurfaceOutput surface_store;
+  std::map<int, int> surface_face;  // face tag -> index in surface->faces
+  std::map<int, int> surface_curve;
+  Mesh out;
+  while (true) {
+    ++rep.attempts;
+    // 2. Hex kernels agree on every face and curve they share; the smaller of a pair that does not goes to tets.
+    HexAssembly ha = assemble_hex(hex, solid, tol);
+    while (auto mm = find_mismatch(ha)) {
+      const int drop = solid[static_cast<std::size_t>(mm->a)]->volume < solid[static_cast<std::size_t>(mm->b)]->volume ? mm->a : mm->b;
+      const int keep = drop == mm->a ? mm->b : mm->a;
+      demote(drop, "its hex mesh on " + mm->what + " differs from that of " + rep.kernels[static_cast<std::size_t>(keep)].name);
+      hex.erase(drop);
+      ha = assemble_hex(hex, solid, tol);
+    }
+    std::vector<int> tets;
+    for (std::size_t k = 0; k < nk; ++k)
+      if (!hex.count(static_cast<int>(k))) tets.push_back(static_cast<int>(k));
+    // The hex nodes of each curve (any hex kernel's: they agree now) and the faces with hex quads.
+    std::map<int, const CurveNodes*> curve_hex;
+    std::map<int, std::set<int>> curve_hex_kernels;
+    for (const auto& [k, cs] : ha.curves)
+      for (const auto& [c, cn] : cs) curve_hex[c] = &cn, curve_hex_kernels[c].insert(k);
+    std::map<int, int> face_hex;  // face -> a hex kernel with quads on it
+    for (const auto& [k, fs] : ha.faces)
+      for (const auto& [f, keys] : fs) face_hex[f] = k;
+
+    std::vector<Vec3> nodes = ha.nodes;
+    std::optional<TetFailure> failure;
+    std::map<int, Mesh> tet_mesh;                      // kernel -> tet mesh (local ids)
+    std::map<int, std::vector<int>> tet_global;        // kernel -> local node -> global
+    std::map<int, std::map<int, std::vector<std::vector<int>>>> tet_face_facets;  // kernel -> face -> facets (global)
+
+    if (!tets.empty()) {
+      // 3. Gmsh's surface mesh of the model with the hex curves' node counts (once, unless the hex set changed).
+      t = clock_type::now();
+      detail::GmshSurfaceInput in;
+      in.brep_path = model.brep_path;
+      in.size = options.size;
+      in.timeout_seconds = options.surface_timeout_seconds;
+      for (const auto& [c, cn] : curve_hex) {
+        in.curves.push_back(c);
+        in.curve_nodes.push_back(static_cast<int>(cn->nodes.size()));
+      }
+      say("meshing the faces of " + std::to_string(tets.size()) + " tet kernel" + (tets.size() == 1 ? "" : "s") +
+          " (Gmsh, " + std::to_string(in.curves.size()) + " curves fixed by the hex kernels)");
+      surface_store = detail::GmshSurfaceOutput{};
+      surface_entry()(in, surface_store);
+      rep.seconds_surface += seconds_since(t);
+      if (surface_store.code != 0) throw InternalError("mesh_kernels: " + model.brep_path + ": " + surface_store.message);
+      surface = &surface_store;
+      surface_face.clear();
+      surface_curve.clear();
+      for (std::size_t i = 0; i < surface->faces.size(); ++i) surface_face[surface->faces[i]] = static_cast<int>(i);
+      for (std::size_t i = 0; i < surface->curve_tags.size(); ++i) surface_curve[surface->curve_tags[i]] = static_cast<int>(i);
+      std::unordered_map<long, std::size_t> gidx;
+      for (std::size_t i = 0; i < surface->node_tags.size(); ++i) gidx[surface->node_tags[i]] = i;
+      auto gpos = [&](long tag) {
+        const auto it = gidx.find(tag);
+        if (it == gidx.end()) throw InternalError("mesh_kernels: Gmsh's mesh names a missing node");
+        return Vec3{surface->xyz[3 * it->second], surface->xyz[3 * it->second + 1], surface->xyz[3 * it->second + 2]};
+      };
+      // Gmsh's nodes on hex curves become the hex nodes, by order along the curve.
+      std::unordered_map<long, int> to_global;
+      for (const auto& [c, cn] : curve_hex) {
+        const auto it = surface_curve.find(c);
+        if (it == surface_curve.end()) continue;
+        const auto& chain = surface->curve_chain[static_cast<std::size_t>(it->second)];
+        std::vector<Vec3> gp;
+        for (long tag : chain) gp.push_back(gpos(tag));
+        const auto m = match_chain(gp, *cn, surface->curve_closed[static_cast<std::size_t>(it->second)] != 0, nodes);
+        if (!m) {
+          failure = TetFailure{"Gmsh's mesh of curve " + std::to_string(c) + " has " + std::to_string(chain.size()) +
+                                   " nodes, the hex mesh " + std::to_string(cn->nodes.size()),
+                               curve_hex_kernels[c]};
+          break;
+        }
+        for (std::size_t i = 0; i < chain.size(); ++i) to_global.emplace(chain[i], (*m)[i]);
+      }
+      // Other Gmsh nodes: a hex node at the same place (a vertex touching a hex kernel), else new.
+      PointIndex hex_index(tol);
+      for (std::size_t i = 0; i < ha.nodes.size(); ++i) hex_index.insert(static_cast<int>(i), ha.nodes[i]);
+      auto global_of = [&](long tag) {
+        auto it = to_global.find(tag);
+        if (it != to_global.end()) return it->second;
+        const Vec3 p = gpos(tag);
+        int id = hex_index.find(ha.nodes, p);
+        if (id < 0) {
+          id = static_cast<int>(nodes.size());
+          nodes.push_back(p);
+        }
+        to_global.emplace(tag, id);
+        return id;
+      };
+
+      // 4. Tets of each remaining kernel, from its faces: the hex quads where it meets a hex kernel
+      // (reversed: outward from this kernel), Gmsh's triangles (oriented outward) elsewhere.
+      t = clock_type::now();
+      for (std::size_t ti = 0; ti < tets.size() && !failure; ++ti) {
+        const int k = tets[ti];
+        const Solid& s = *solid[static_cast<std::size_t>(k)];
+        Mesh b;
+        b.dimension = 3;
+        std::map<int, int> local;  // global -> local
+        std::vector<int>& g = tet_global[k];
+        auto loc = [&](int gid) {
+          auto [it, fresh] = local.emplace(gid, static_cast<int>(b.nodes.size()));
+          if (fresh) {
+            b.add_node(nodes[static_cast<std::size_t>(gid)]);
+            g.push_back(gid);
+          }
+          return it->second;
+        };
+        std::set<int> hex_neighbours;
+        for (const SolidEdge& e : s.edges)
+          if (curve_hex_kernels.count(e.id)) hex_neighbours.insert(curve_hex_kernels[e.id].begin(), curve_hex_kernels[e.id].end());
+        for (const SolidFace& f : s.faces) {
+          auto& facets = tet_face_facets[k][f.id];
+          std::vector<int> ids;
+          if (auto hf = face_hex.find(f.id); hf != face_hex.end()) {
+            hex_neighbours.insert(hf->second);
+            const Mesh& hm = hex.at(hf->second);
+            const auto& hg = ha.global.at(hf->second);
+            for (std::size_t q = 0; q < hm.num_facets(); ++q) {
+              if (hm.facet_entity[q] != f.id) continue;
+              const auto v = hm.facet(q);
+              std::vector<int> gids;
+              for (auto it = v.rbegin(); it != v.rend(); ++it) gids.push_back(hg[static_cast<std::size_t>(*it)]);
+              ids.clear();
+              for (int x : gids) ids.push_back(loc(x));
+              b.add_facet(hm.facet_types[q], ids, f.id);
+              facets.push_back(gids);
+            }
+            continue;
+          }
+          const auto sf = surface_face.find(f.id);
+          if (sf == surface_face.end() || surface->face_triangles[static_cast<std::size_t>(sf->second)].empty()) {
+            failure = TetFailure{"Gmsh left face " + std::to_string(f.id) + " of " + rep.kernels[static_cast<std::size_t>(k)].name + " unmeshed",
+                                 hex_neighbours};
+            break;
+          }
+          const auto& tri = surface->face_triangles[static_cast<std::size_t>(sf->second)];
+          std::vector<std::array<Vec3, 3>> pos;
+          for (std::size_t i = 0; i + 2 < tri.size(); i += 3) pos.push_back({gpos(tri[i]), gpos(tri[i + 1]), gpos(tri[i + 2])});
+          const bool flip = face_orientation(pos, s, f.id) < 0;
+          for (std::size_t i = 0; i + 2 < tri.size(); i += 3) {
+            std::vector<int> gids{global_of(tri[i]), global_of(tri[i + 1]), global_of(tri[i + 2])};
+            if (flip) std::swap(gids[1], gids[2]);
+            ids.clear();
+            for (int x : gids) ids.push_back(loc(x));
+            b.add_facet(CellType::Tri3, ids, f.id);
+            facets.push_back(gids);
+          }
+        }
+        if (failure) break;
+        TetMeshOptions to = options.tet;
+        to.size = options.size;
+        to.kernel = k;
+        say(rep.kernels[static_cast<std::size_t>(k)].name + ": tets from " + std::to_string(b.num_facets()) + " boundary facets");
+        try {
+          tet_mesh.emplace(k, mesh_volume_tets(b, to));
+        } catch (const UsageError&) {
+          throw;
+        } catch (const Error& e) {
+          failure = TetFailure{rep.kernels[static_cast<std::size_t>(k)].name + ": " + e.what(), hex_neighbours};
+        }
+      }
+      rep.seconds_tet += seconds_since(t);
+    }
+    if (failure) {
+      if (failure->hex_to_drop.empty()) throw InternalError("mesh_kernels: " + failure->why);
+      for (int k : failure->hex_to_drop) {
+        demote(k, "its neighbour's tets could not be made on its mesh (" + failure->why + ")");
+        hex.erase(k);
+      }
+      continue;
+    }
+
+    // 5. Assembly.
+    out = Mesh{};
+    out.dimension = 3;
+    out.nodes = nodes;
+    for (const auto& [k, m] : hex) {
+      const auto& g = ha.global.at(k);
+      std::vector<int> ids;
+      for (std::size_t c = 0; c < m.num_cells(); ++c) {
+        ids.clear();
+        for (int v : m.cell(c)) ids.push_back(g[static_cast<std::size_t>(v)]);
+        out.add_cell(m.cell_types[c], ids, k);
+      }
+    }
+    for (auto& [k, m] : tet_mesh) {
+      auto& g = tet_global[k];
+      for (std::size_t i = g.size(); i < m.nodes.size(); ++i) {  // TetGen's and the pyramids' new nodes
+        g.push_back(static_cast<int>(out.nodes.size()));
+        out.nodes.push_back(m.nodes[i]);
+      }
+      std::vector<int> ids;
+      for (std::size_t c = 0; c < m.num_cells(); ++c) {
+        ids.clear();
+        for (int v : m.cell(c)) ids.push_back(g[static_cast<std::size_t>(v)]);
+        out.add_cell(m.cell_types[c], ids, k);
+      }
+    }
+    for (const auto& [f, ks] : face_kernels) {
+      if (ks.size() != 1) continue;  // an interior cut face
+      const int k = ks[0];
+      const int entity = model.original_face.at(f);
+      if (auto it = hex.find(k); it != hex.end()) {
+        const auto& g = ha.global.at(k);
+        std::vector<int> ids;
+        for (std::size_t q = 0; q < it->second.num_facets(); ++q) {
+          if (it->second.facet_entity[q] != f) continue;
+          ids.clear();
+          for (int v : it->second.facet(q)) ids.push_back(g[static_cast<std::size_t>(v)]);
+          out.add_facet(it->second.facet_types[q], ids, entity);
+        }
+      } else {
+        for (const auto& ids : tet_face_facets[k][f])
+          out.add_facet(ids.size() == 3 ? CellType::Tri3 : CellType::Quad4, ids, entity);
+      }
+    }
+    break;
+  }
+
+  // Nodes no cell uses (Gmsh's on faces of hex kernels are never created; hex nodes are all used),
+  // dropped all the same so that the numbering is dense.
+  {
+    std::vector<int> renum(out.nodes.size(), -1);
+    for (int v : out.cell_nodes) renum[static_cast<std::size_t>(v)] = 0;
+    std::vector<Vec3> kept;
+    for (std::size_t i = 0; i < out.nodes.size(); ++i)
+      if (renum[i] == 0) renum[i] = static_cast<int>(kept.size()), kept.push_back(out.nodes[i]);
+    out.nodes = std::move(kept);
+    for (int& v : out.cell_nodes) v = renum[static_cast<std::size_t>(v)];
+    for (int& v : out.facet_nodes) v = renum[static_cast<std::size_t>(v)];
+  }
+  out.kernel_names.resize(nk);
+  out.kernel_schemes.resize(nk);
+  for (std::size_t k = 0; k < nk; ++k) {
+    auto& o = rep.kernels[k];
+    o.scheme = hex.count(static_cast<int>(k)) ? MeshScheme::Sweep : MeshScheme::Tet;
+    out.kernel_names[k] = o.name;
+    out.kernel_schemes[k] = o.scheme;
+  }
+  for (std::size_t c = 0; c < out.num_cells(); ++c) {
+    const double v = signed_cell_volume(out, c);
+    auto& o = rep.kernels[static_cast<std::size_t>(out.cell_kernel[c])];
+    ++o.cells;
+    o.mesh_volume += v;
+    rep.mesh_volume += v;
+    if (out.cell_types[c] == CellType::Hex8) rep.hex_volume += v;
+  }
+  rep.hex_share = rep.mesh_volume > 0 ? rep.hex_volume / rep.mesh_volume : 0;
+  const AssemblyCheck check = check_assembly(out, tol);
+  if (!check.valid())
+    throw InternalError("mesh_kernels: the assembled mesh of " + model.brep_path + " is not valid (" +
+                        std::to_string(check.duplicate_nodes) + " duplicate nodes, " + std::to_string(check.non_manifold_faces) +
+                        " faces of more than two cells, " + std::to_string(check.open_faces) + " open faces, " +
+                        std::to_string(check.stray_facets) + " stray facets)");
+  if (report) *report = std::move(rep);
+  return out;
+}
+
+}  // namespace medmesh::meshing

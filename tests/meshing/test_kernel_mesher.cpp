@@ -1,0 +1,394 @@
+// The kernel mesher and assembly (meshing/kernel_mesher.hpp) on fragmented parts written here with
+// Gmsh OCC: a box with a boss cut at the plate's top plane, a thin plate next to a thick domed
+// block, an L of two boxes. Each KernelModel is filled as the decomposition would: schemes from
+// recognise_sweep on read_solids(brep), original faces found geometrically on the unfragmented
+// part. Checked: a valid conformal assembly (mesh_assembly_check.hpp), no inverted cell, volume
+// within 0.5% of the CAD part, every cell in a kernel, facets only on original faces (and on them
+// geometrically), the hex share of the sweep kernels; meshio reads the written files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <gmsh.h>
+
+#include "core/errors.hpp"
+#include "io/solid_reader.hpp"
+#include "meshing/kernel_mesher.hpp"
+#include "meshing/mesh_assembly_check.hpp"
+#include "meshing/mesh_writers.hpp"
+#include "meshing/quality.hpp"
+#include "subdivide/sweep_recognition.hpp"
+#include "support/test_solids.hpp"
+
+namespace medmesh::meshing {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Part {
+  subdivide::KernelModel model;
+  std::string original;  // the unfragmented part (BREP)
+  double min_radius = 1e300;  // of its curved faces
+};
+
+// Writes the fragmented kernels and the fused part (BREP files) made by `make`, which returns the
+// pieces as OCC volumes; fills the KernelModel from the written files.
+Part make_part(const std::string& name, double min_radius, const std::function<std::vector<int>()>& make) {
+  Part p;
+  p.min_radius = min_radius;
+  const std::string dir = test::solid_fixture_dir();
+  p.model.brep_path = dir + "/kernels_" + name + ".brep";
+  p.original = dir + "/kernels_" + name + "_part.brep";
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::initialize(0, nullptr, false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    gmsh::model::add("kernels-" + name + std::to_string(pass));
+    std::vector<int> vols = make();
+    gmsh::vectorpair obj{{3, vols[0]}}, tools, out;
+    std::vector<gmsh::vectorpair> map;
+    for (std::size_t i = 1; i < vols.size(); ++i) tools.push_back({3, vols[i]});
+    if (pass == 0)
+      gmsh::model::occ::fragment(obj, tools, out, map);
+    else
+      gmsh::model::occ::fuse(obj, tools, out, map);
+    gmsh::model::occ::synchronize();
+    gmsh::write(pass == 0 ? p.model.brep_path : p.original);
+    gmsh::model::remove();
+  }
+  // Original faces: the face of the fused part (trimmed: closest_point) each boundary face of a
+  // kernel lies on.
+  const std::vector<Solid> whole = read_solids(p.original);
+  const std::vector<Solid> kernels = read_solids(p.model.brep_path);
+  std::map<int, int> uses;
+  for (const Solid& s : kernels)
+    for (const SolidFace& f : s.faces) ++uses[f.id];
+  for (const Solid& s : kernels) {
+    for (const SolidFace& f : s.faces) {
+      if (uses[f.id] != 1) continue;
+      // A point of the kernel face: the centroid of its largest triangle.
+      std::size_t best = 0;
+      double area = -1;
+      for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t) {
+        if (s.boundary.triangle_face[t] != f.id) continue;
+        const auto& tri = s.boundary.triangles[t];
+        const double a = norm(cross(s.boundary.nodes[tri[1]] - s.boundary.nodes[tri[0]], s.boundary.nodes[tri[2]] - s.boundary.nodes[tri[0]]));
+        if (a > area) area = a, best = t;
+      }
+      const auto& tri = s.boundary.triangles[best];
+      const Vec3 c = (s.boundary.nodes[tri[0]] + s.boundary.nodes[tri[1]] + s.boundary.nodes[tri[2]]) / 3.0;
+      double bd = 1e300;
+      int bf = -1;
+      for (const SolidFace& of : whole.at(0).faces) {
+        const double dd = whole[0].geometry->closest_point(of.id, c).distance;
+        if (dd < bd) bd = dd, bf = of.id;
+      }
+      p.model.original_face[f.id] = bf;
+    }
+    subdivide::SolidKernel k;
+    k.volume = s.id;
+    k.volume_value = s.volume;
+    k.scheme = subdivide::recognise_sweep(s).sweepable ? subdivide::KernelScheme::Sweep : subdivide::KernelScheme::Tet;
+    k.name = "kernel_" + std::to_string(p.model.kernels.size()) + "_" + subdivide::to_string(k.scheme);
+    p.model.kernels.push_back(k);
+  }
+  p.model.solid_id = whole.at(0).id;
+  p.model.solid_volume = whole.at(0).volume;
+  return p;
+}
+
+const Part& boss_part() {
+  static const Part p = make_part("boss", 0.6, [] {
+    return std::vector<int>{gmsh::model::occ::addBox(0, 0, 0, 4, 3, 1), gmsh::model::occ::addCylinder(2, 1.5, 1, 0, 0, 1, 0.6)};
+  });
+  return p;
+}
+const Part& plate_block_part() {
+  static const Part p = make_part("plate_block", 0.4, [] {
+    const int thin = gmsh::model::occ::addBox(0, 0, 0, 3, 2, 0.3);
+    const int block = gmsh::model::occ::addBox(3, 0, 0, 1, 2, 1.2);
+    const int dome = gmsh::model::occ::addSphere(3.5, 1, 1.2, 0.4);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fuse({{3, block}}, {{3, dome}}, out, map);
+    return std::vector<int>{thin, out.at(0).second};
+  });
+  return p;
+}
+const Part& l_part() {
+  static const Part p = make_part("l", 1e300, [] {
+    return std::vector<int>{gmsh::model::occ::addBox(0, 0, 0, 2, 1, 1), gmsh::model::occ::addBox(0, 1, 0, 1, 1, 1)};
+  });
+  return p;
+}
+
+struct Checked {
+  KernelMeshReport report;
+  Mesh mesh;
+};
+
+// Every invariant of an assembled kernel mesh of `part`.
+Checked check_part(const Part& part, double size) {
+  Checked out;
+  KernelMeshOptions o;
+  o.size = size;
+  out.mesh = mesh_kernels(part.model, o, &out.report);
+  const Mesh& m = out.mesh;
+  const std::size_t nk = part.model.kernels.size();
+  const std::vector<Solid> whole = read_solids(part.original);
+  const double diag = whole[0].diagonal();
+
+  const AssemblyCheck a = check_assembly(m, 1e-9 * diag);
+  EXPECT_TRUE(a.valid()) << a.duplicate_nodes << " dup, " << a.unused_nodes << " unused, " << a.non_manifold_faces
+                         << " non-manifold, " << a.open_faces << " open, " << a.stray_facets << " stray";
+  EXPECT_GT(a.interior_faces, 0u);
+  EXPECT_EQ(a.boundary_faces, m.num_facets());
+
+  const QualityReport q = quality_report(m);
+  EXPECT_EQ(q.non_positive, 0u);
+
+  double volume = 0, hex = 0;
+  for (std::size_t c = 0; c < m.num_cells(); ++c) {
+    const double v = signed_cell_volume(m, c);
+    volume += v;
+    if (m.cell_types[c] == CellType::Hex8) hex += v;
+    EXPECT_GE(m.cell_kernel[c], 0);
+    EXPECT_LT(m.cell_kernel[c], static_cast<int>(nk));
+  }
+  EXPECT_NEAR(volume, part.model.solid_volume, 0.005 * part.model.solid_volume);
+  EXPECT_NEAR(out.report.mesh_volume, volume, 1e-9 * volume);
+  EXPECT_NEAR(out.report.hex_share, hex / volume, 1e-12);
+  EXPECT_EQ(m.kernel_names.size(), nk);
+  EXPECT_EQ(m.kernel_schemes.size(), nk);
+  EXPECT_EQ(out.report.kernels.size(), nk);
+
+  // Facets only on original faces, every original face covered, each facet on its face.
+  std::set<int> orig;
+  for (const SolidFace& f : whole[0].faces) orig.insert(f.id);
+  const std::vector<int> ents = m.facet_entities();
+  EXPECT_EQ(std::set<int>(ents.begin(), ents.end()), orig);
+  // Facet nodes on the face (exactly, up to the CAD queries' tolerance); facet centroids within the
+  // chord error of the size (curved faces).
+  double worst_node = 0, worst_centroid = 0;
+  for (std::size_t f = 0; f < m.num_facets(); ++f) {
+    Vec3 c{};
+    for (int v : m.facet(f)) {
+      const Vec3 p = m.nodes[static_cast<std::size_t>(v)];
+      c = c + p;
+      const double d = whole[0].geometry->closest_point(m.facet_entity[f], p).distance;
+      worst_node = std::max(worst_node, d);
+    }
+    c = c / static_cast<double>(m.facet(f).size());
+    worst_centroid = std::max(worst_centroid, whole[0].geometry->closest_point(m.facet_entity[f], c).distance);
+  }
+  // The reader's closest point trims a face by its boundary triangulation (edges of 0.02 diag by
+  // default), whose chords cut inside arcs of radius r by up to (0.02 diag)^2 / (8 r).
+  const double chord = 0.02 * diag;
+  EXPECT_LT(worst_node, 1e-5 * diag + 2 * chord * chord / (8 * part.min_radius));
+  EXPECT_LT(worst_centroid, 0.1 * size);
+  for (const std::string& w : out.report.warnings) std::cout << "  warning: " << w << "\n";
+  for (const KernelOutcome& k : out.report.kernels)
+    std::cout << "  " << k.name << ": " << to_string(k.scheme) << ", " << k.cells << " cells, volume " << k.mesh_volume
+              << " (CAD " << k.cad_volume << ")\n";
+  std::cout << "  hex share " << out.report.hex_share << ", volume " << volume << " (CAD " << part.model.solid_volume << ")\n";
+  // Hex share: the kernels meshed by sweeping, by their mesh volumes.
+  double swept = 0;
+  for (const KernelOutcome& k : out.report.kernels) {
+    if (k.scheme == MeshScheme::Sweep) swept += k.mesh_volume;
+    EXPECT_GT(k.cells, 0u) << k.name;
+    EXPECT_NEAR(k.mesh_volume, k.cad_volume, 0.01 * k.cad_volume) << k.name;
+    if (k.requested != subdivide::KernelScheme::Tet && k.scheme == MeshScheme::Tet) {
+      EXPECT_FALSE(k.fallback.empty()) << k.name;
+    }
+  }
+  EXPECT_NEAR(out.report.hex_share, swept / volume, 1e-9);
+  return out;
+}
+
+TEST(KernelMesher, BoxWithBossHexBossOnTetPlate) {
+  const Part& p = boss_part();
+  ASSERT_EQ(p.model.kernels.size(), 2u);
+  const Checked c = check_part(p, 0.2);
+  // The boss (the smaller kernel) is a sweep: all hex, with pyramids in the plate under it.
+  const int boss = p.model.kernels[0].volume_value < p.model.kernels[1].volume_value ? 0 : 1;
+  EXPECT_EQ(p.model.kernels[static_cast<std::size_t>(boss)].scheme, subdivide::KernelScheme::Sweep);
+  EXPECT_EQ(c.report.kernels[static_cast<std::size_t>(boss)].scheme, MeshScheme::Sweep);
+  std::size_t pyramids = 0;
+  for (CellType t : c.mesh.cell_types) pyramids += t == CellType::Pyramid5;
+  if (c.report.kernels[static_cast<std::size_t>(1 - boss)].scheme == MeshScheme::Tet) {
+    EXPECT_GT(pyramids, 0u);
+  }
+  EXPECT_GT(c.report.hex_share, 0.9 * p.model.kernels[static_cast<std::size_t>(boss)].volume_value / p.model.solid_volume);
+}
+
+TEST(KernelMesher, ThinPlateSweptNextToTetBlock) {
+  const Part& p = plate_block_part();
+  ASSERT_EQ(p.model.kernels.size(), 2u);
+  const Checked c = check_part(p, 0.15);
+  int thin = p.model.kernels[0].volume_value < p.model.kernels[1].volume_value ? 0 : 1;
+  EXPECT_EQ(c.report.kernels[static_cast<std::size_t>(thin)].scheme, MeshScheme::Sweep);
+  EXPECT_EQ(c.report.kernels[static_cast<std::size_t>(1 - thin)].scheme, MeshScheme::Tet);
+  EXPECT_GT(c.report.hex_share, 0.9 * p.model.kernels[static_cast<std::size_t>(thin)].volume_value / p.model.solid_volume);
+}
+
+TEST(KernelMesher, LOfTwoBoxes) {
+  const Part& p = l_part();
+  ASSERT_EQ(p.model.kernels.size(), 2u);
+  for (const auto& k : p.model.kernels) EXPECT_EQ(k.scheme, subdivide::KernelScheme::Sweep);
+  const Checked c = check_part(p, 0.25);
+  // At least the larger box stays hex; the smaller one too, or it went to tets with a reason.
+  const int big = p.model.kernels[0].volume_value > p.model.kernels[1].volume_value ? 0 : 1;
+  EXPECT_EQ(c.report.kernels[static_cast<std::size_t>(big)].scheme, MeshScheme::Sweep);
+  EXPECT_GT(c.report.hex_share, 0.99 * 2.0 / 3.0);
+}
+
+TEST(KernelMesher, AllTetsOnRequest) {
+  const Part& p = boss_part();
+  KernelMeshOptions o;
+  o.size = 0.3;
+  o.hex = false;
+  KernelMeshReport r;
+  const Mesh m = mesh_kernels(p.model, o, &r);
+  EXPECT_TRUE(check_assembly(m, 1e-9).valid());
+  EXPECT_EQ(r.hex_share, 0.0);
+  for (const auto& k : r.kernels) EXPECT_EQ(k.scheme, MeshScheme::Tet);
+  EXPECT_NEAR(r.mesh_volume, p.model.solid_volume, 0.005 * p.model.solid_volume);
+}
+
+TEST(KernelMesher, WrittenFilesReadInMeshio) {
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const Part& p = plate_block_part();
+  KernelMeshOptions o;
+  o.size = 0.3;
+  const Mesh m = mesh_kernels(p.model, o);
+  const std::string dir = test::solid_fixture_dir();
+  MeshWriteOptions wo;
+  write_mesh(dir + "/kmesh.msh", m, wo);
+  write_vtu(dir + "/kmesh.vtu", m, wo);
+  write_inp(dir + "/kmesh.inp", m, wo);
+  std::size_t volume_cells = m.num_cells();
+  const std::string script = dir + "/kmesh_read.py";
+  {
+    std::FILE* f = std::fopen(script.c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fputs(
+        "import sys, meshio\n"
+        "vol = {'tetra', 'hexahedron', 'wedge', 'pyramid'}\n"
+        "for path in sys.argv[1:]:\n"
+        "    m = meshio.read(path)\n"
+        "    print(sum(len(b.data) for b in m.cells if b.type in vol))\n",
+        f);
+    std::fclose(f);
+  }
+  const std::string cmd = "/usr/bin/python3 " + script + " " + dir + "/kmesh.msh " + dir + "/kmesh.vtu " + dir + "/kmesh.inp 2>&1";
+  std::FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_TRUE(pipe);
+  std::string text;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, pipe)) text += buf;
+  ASSERT_EQ(::pclose(pipe), 0) << text;
+  std::istringstream in(text);
+  std::size_t n = 0, lines = 0;
+  while (in >> n) {
+    ++lines;
+    // .inp writes pyramids as collapsed hexes: meshio counts them as hexahedra, still one cell each.
+    EXPECT_EQ(n, volume_cells) << text;
+  }
+  EXPECT_EQ(lines, 3u) << text;
+}
+
+// The checker itself on two hexes sharing a face.
+Mesh two_hexes() {
+  Mesh m;
+  m.dimension = 3;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) m.add_node({static_cast<double>(i), static_cast<double>(j), static_cast<double>(k)});
+  auto id = [](int i, int j, int k) { return i * 4 + j * 2 + k; };
+  for (int i = 0; i < 2; ++i) {
+    const std::array<int, 8> h{id(i, 0, 0), id(i + 1, 0, 0), id(i + 1, 1, 0), id(i, 1, 0),
+                               id(i, 0, 1), id(i + 1, 0, 1), id(i + 1, 1, 1), id(i, 1, 1)};
+    m.add_cell(CellType::Hex8, h, i);
+  }
+  // Boundary: the 10 outer quads (orientation is not checked).
+  std::vector<std::array<int, 4>> q = {{id(0, 0, 0), id(0, 1, 0), id(0, 1, 1), id(0, 0, 1)},
+                                       {id(2, 0, 0), id(2, 1, 0), id(2, 1, 1), id(2, 0, 1)}};
+  for (int i = 0; i < 2; ++i) {
+    q.push_back({id(i, 0, 0), id(i + 1, 0, 0), id(i + 1, 0, 1), id(i, 0, 1)});
+    q.push_back({id(i, 1, 0), id(i + 1, 1, 0), id(i + 1, 1, 1), id(i, 1, 1)});
+    q.push_back({id(i, 0, 0), id(i + 1, 0, 0), id(i + 1, 1, 0), id(i, 1, 0)});
+    q.push_back({id(i, 0, 1), id(i + 1, 0, 1), id(i + 1, 1, 1), id(i, 1, 1)});
+  }
+  for (const auto& f : q) m.add_facet(CellType::Quad4, f, 1);
+  return m;
+}
+
+TEST(MeshAssemblyCheck, FindsEachDefect) {
+  const Mesh good = two_hexes();
+  AssemblyCheck a = check_assembly(good, 1e-9);
+  EXPECT_TRUE(a.valid());
+  EXPECT_EQ(a.interior_faces, 1u);
+  EXPECT_EQ(a.boundary_faces, 10u);
+
+  Mesh dup = good;  // the second hex on its own copy of a shared node: a duplicate and two open faces
+  const int copy = dup.add_node(dup.nodes[4]);
+  for (std::size_t i = 8; i < 16; ++i)
+    if (dup.cell_nodes[i] == 4) dup.cell_nodes[i] = copy;
+  a = check_assembly(dup, 1e-9);
+  EXPECT_EQ(a.duplicate_nodes, 1u);
+  EXPECT_EQ(a.interior_faces, 0u);
+  EXPECT_EQ(a.open_faces, 4u);   // both sides of the split face, two faces of the second hex
+  EXPECT_EQ(a.stray_facets, 2u);  // the facets still on the original node
+  EXPECT_FALSE(a.valid());
+
+  Mesh open = good;  // a missing facet
+  open.facet_types.pop_back();
+  open.facet_offsets.pop_back();
+  open.facet_nodes.resize(open.facet_nodes.size() - 4);
+  open.facet_entity.pop_back();
+  a = check_assembly(open, 1e-9);
+  EXPECT_EQ(a.open_faces, 1u);
+  EXPECT_FALSE(a.valid());
+
+  Mesh stray = good;  // a facet on the interior face, and one given twice
+  stray.add_facet(CellType::Quad4, std::array<int, 4>{4, 6, 7, 5}, 2);
+  stray.add_facet(CellType::Quad4, std::array<int, 4>{0, 2, 3, 1}, 1);
+  a = check_assembly(stray, 1e-9);
+  EXPECT_EQ(a.stray_facets, 1u);
+  EXPECT_EQ(a.duplicate_facets, 1u);
+  EXPECT_FALSE(a.valid());
+
+  Mesh third = good;  // a third cell on the shared face, an unused node, a cell without kernel
+  third.add_cell(CellType::Pyramid5, std::array<int, 5>{4, 5, 7, 6, third.add_node({1.5, 0.5, 0.5})}, -1);
+  third.add_node({9, 9, 9});
+  a = check_assembly(third, 1e-9);
+  EXPECT_EQ(a.non_manifold_faces, 1u);
+  EXPECT_EQ(a.unused_nodes, 1u);
+  EXPECT_EQ(a.cells_without_kernel, 1u);
+}
+
+TEST(KernelMesher, BadInput) {
+  subdivide::KernelModel m = boss_part().model;
+  KernelMeshOptions o;
+  o.size = 0;
+  EXPECT_THROW(mesh_kernels(m, o), InvalidArgument);
+  o.size = 0.5;
+  m.kernels[0].volume = 99;
+  EXPECT_THROW(mesh_kernels(m, o), InputError);
+  m = boss_part().model;
+  m.original_face.clear();
+  EXPECT_THROW(mesh_kernels(m, o), InputError);
+  m = boss_part().model;
+  m.kernels.clear();
+  EXPECT_THROW(mesh_kernels(m, o), InputError);
+}
+
+}  // namespace
+}  // namespace medmesh::meshing
