@@ -129,16 +129,27 @@ const Part& l_part() {
   return p;
 }
 
+// A flat box A and a taller box B beside it: A sweeps along z (height 0.5), B along x (its side
+// facing A is split at A's top), so the face they share is meshed by A's layers in z and by B's
+// source-face nodes in z: with 3 layers they cannot agree.
+const Part& step_part() {
+  static const Part p = make_part("step", 1e300, [] {
+    return std::vector<int>{gmsh::model::occ::addBox(0, 0, 0, 2, 1, 0.5), gmsh::model::occ::addBox(0, 1, 0, 1, 1.5, 1)};
+  });
+  return p;
+}
+
 struct Checked {
   KernelMeshReport report;
   Mesh mesh;
 };
 
 // Every invariant of an assembled kernel mesh of `part`.
-Checked check_part(const Part& part, double size) {
+Checked check_part(const Part& part, double size, int layers = 0) {
   Checked out;
   KernelMeshOptions o;
   o.size = size;
+  o.layers = layers;
   out.mesh = mesh_kernels(part.model, o, &out.report);
   const Mesh& m = out.mesh;
   const std::size_t nk = part.model.kernels.size();
@@ -247,6 +258,22 @@ TEST(KernelMesher, LOfTwoBoxes) {
   const int big = p.model.kernels[0].volume_value > p.model.kernels[1].volume_value ? 0 : 1;
   EXPECT_EQ(c.report.kernels[static_cast<std::size_t>(big)].scheme, MeshScheme::Sweep);
   EXPECT_GT(c.report.hex_share, 0.99 * 2.0 / 3.0);
+}
+
+TEST(KernelMesher, HexKernelsThatDisagreeGiveUpTheSmaller) {
+  const Part& p = step_part();
+  ASSERT_EQ(p.model.kernels.size(), 2u);
+  for (const auto& k : p.model.kernels) EXPECT_EQ(k.scheme, subdivide::KernelScheme::Sweep);
+  const Checked c = check_part(p, 0.25, 3);
+  const std::size_t small = p.model.kernels[0].volume_value < p.model.kernels[1].volume_value ? 0 : 1;
+  EXPECT_EQ(c.report.kernels[small].scheme, MeshScheme::Tet);
+  EXPECT_NE(c.report.kernels[small].fallback.find(c.report.kernels[1 - small].name), std::string::npos)
+      << c.report.kernels[small].fallback;
+  EXPECT_EQ(c.report.kernels[1 - small].scheme, MeshScheme::Sweep);
+  ASSERT_EQ(c.report.warnings.size(), 1u);
+  std::size_t pyramids = 0;
+  for (CellType t : c.mesh.cell_types) pyramids += t == CellType::Pyramid5;
+  EXPECT_GT(pyramids, 0u);
 }
 
 TEST(KernelMesher, AllTetsOnRequest) {
