@@ -7,6 +7,7 @@
 // geometrically), the hex share of the sweep kernels; meshio reads the written files.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -300,35 +301,60 @@ TEST(KernelMesher, WrittenFilesReadInMeshio) {
   write_mesh(dir + "/kmesh.msh", m, wo);
   write_vtu(dir + "/kmesh.vtu", m, wo);
   write_inp(dir + "/kmesh.inp", m, wo);
-  std::size_t volume_cells = m.num_cells();
   const std::string script = dir + "/kmesh_read.py";
   {
     std::FILE* f = std::fopen(script.c_str(), "w");
     ASSERT_TRUE(f);
+    // One line per file: its volume cells, then its group names (msh: physical names; inp: element
+    // and node sets; vtu: the distinct values of the cell data kernel and scheme).
     std::fputs(
         "import sys, meshio\n"
         "vol = {'tetra', 'hexahedron', 'wedge', 'pyramid'}\n"
         "for path in sys.argv[1:]:\n"
         "    m = meshio.read(path)\n"
-        "    print(sum(len(b.data) for b in m.cells if b.type in vol))\n",
+        "    n = sum(len(b.data) for b in m.cells if b.type in vol)\n"
+        "    if path.endswith('.msh'): names = sorted(m.field_data)\n"
+        "    elif path.endswith('.inp'): names = sorted(m.cell_sets) + sorted(m.point_sets)\n"
+        "    else:\n"
+        "        ks = sorted({int(x) for b in m.cell_data['kernel'] for x in b})\n"
+        "        ss = sorted({int(x) for b in m.cell_data['scheme'] for x in b})\n"
+        "        names = ['k%d' % k for k in ks] + ['s%d' % x for x in ss]\n"
+        "    print(n, ' '.join(names))\n",
         f);
     std::fclose(f);
   }
-  const std::string cmd = "/usr/bin/python3 " + script + " " + dir + "/kmesh.msh " + dir + "/kmesh.vtu " + dir + "/kmesh.inp 2>&1";
+  const std::string cmd = "/usr/bin/python3 " + script + " " + dir + "/kmesh.msh " + dir + "/kmesh.inp " + dir + "/kmesh.vtu";
   std::FILE* pipe = ::popen(cmd.c_str(), "r");
   ASSERT_TRUE(pipe);
-  std::string text;
-  char buf[256];
-  while (std::fgets(buf, sizeof buf, pipe)) text += buf;
-  ASSERT_EQ(::pclose(pipe), 0) << text;
-  std::istringstream in(text);
-  std::size_t n = 0, lines = 0;
-  while (in >> n) {
-    ++lines;
-    // .inp writes pyramids as collapsed hexes: meshio counts them as hexahedra, still one cell each.
-    EXPECT_EQ(n, volume_cells) << text;
+  std::vector<std::string> lines;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe))  // meshio's own notes do not start with a digit
+    if (std::isdigit(static_cast<unsigned char>(buf[0]))) lines.emplace_back(buf);
+  ASSERT_EQ(::pclose(pipe), 0) << (lines.empty() ? "" : lines[0]);
+  ASSERT_EQ(lines.size(), 3u);
+  // Expected groups: one per kernel and one per original face.
+  std::set<std::string> msh, inp, vtu;
+  for (std::size_t k = 0; k < p.model.kernels.size(); ++k) {
+    msh.insert("kernel_" + std::to_string(k));
+    inp.insert("KERNEL_" + std::to_string(k));
+    vtu.insert("k" + std::to_string(k));
+    vtu.insert("s" + std::to_string(static_cast<int>(m.kernel_schemes[k])));
   }
-  EXPECT_EQ(lines, 3u) << text;
+  for (const auto& [f, orig] : p.model.original_face) {
+    msh.insert("face_" + std::to_string(orig));
+    inp.insert("FACE_" + std::to_string(orig));
+  }
+  const std::set<std::string>* want[] = {&msh, &inp, &vtu};
+  for (std::size_t i = 0; i < 3; ++i) {
+    std::istringstream in(lines[i]);
+    std::size_t n = 0;
+    in >> n;
+    // .inp writes pyramids as collapsed hexes: meshio counts them as hexahedra, still one cell each.
+    EXPECT_EQ(n, m.num_cells()) << lines[i];
+    std::set<std::string> got;
+    for (std::string w; in >> w;) got.insert(w);
+    EXPECT_EQ(got, *want[i]) << lines[i];
+  }
 }
 
 // The checker itself on two hexes sharing a face.
