@@ -49,4 +49,10 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME quad_benchmark_metrics
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/test_quad_metrics.py)
   set_tests_properties(quad_benchmark_metrics PROPERTIES TIMEOUT 120)
+  # Issue 5, item 11: CalculiX (calculix-ccx, from scripts/setup-deps) solves a cantilever meshed all-hex
+  # by `medmesh mesh`; the tip deflection must be within 3% of Euler-Bernoulli.
+  add_test(NAME calculix_cantilever
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_calculix_cantilever.py $<TARGET_FILE:medmesh>
+                   ${CMAKE_CURRENT_BINARY_DIR}/calculix_cantilever)
+  set_tests_properties(calculix_cantilever PROPERTIES TIMEOUT 300)
 endif()
