@@ -71,6 +71,7 @@ add_library(medmesh_subdivide
   subdivide/medial_subdivision_2d.cpp
   subdivide/kernels_io.cpp
   subdivide/sweep_recognition.cpp
+  subdivide/mapped_recognition.cpp
 )
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
@@ -89,6 +90,7 @@ add_library(medmesh_meshing
   meshing/size_field.cpp
   meshing/mesh_svg.cpp
   meshing/sweep_mesher.cpp
+  meshing/mapped_hex_mesher.cpp
   meshing/tet_mesher.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

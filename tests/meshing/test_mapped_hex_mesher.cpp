@@ -1,0 +1,183 @@
+// Mapped-hex recognition and meshing (transfinite interpolation on logical cubes) on CAD solids made
+// here with Gmsh OCC: a box (exact: every hex a cuboid, scaled Jacobian 1), a frustum of a square
+// pyramid (not a translational sweep), a block with a cylindrical top, and solids that are not
+// logical cubes. Every mesh must satisfy the all-hex invariants of support/hex_mesh_checks.hpp and
+// have the CAD volume within 0.5%.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include <gmsh.h>
+
+#include "core/errors.hpp"
+#include "io/solid_reader.hpp"
+#include "meshing/mapped_hex_mesher.hpp"
+#include "subdivide/mapped_recognition.hpp"
+#include "subdivide/sweep_recognition.hpp"
+#include "support/hex_mesh_checks.hpp"
+#include "support/test_solids.hpp"
+
+namespace medmesh::meshing {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::check_hex_mesh;
+using testing::Checked;
+
+// A solid made by `build` (Gmsh OCC calls), written once per process as NAME.brep.
+template <class Build>
+std::string occ_solid(const std::string& name, Build build) {
+  const fs::path path = fs::path(test::solid_fixture_dir()) / (name + ".brep");
+  if (fs::exists(path)) return path.string();
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::initialize(0, nullptr, false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::model::add(name);
+  build();
+  gmsh::model::occ::synchronize();
+  gmsh::write(path.string());
+  gmsh::model::remove();
+  return path.string();
+}
+
+// Frustum of a square pyramid: a 2 x 2 base at z = 0, a 1 x 1 top at z = 1.5 (volume 3.5).
+std::string frustum_brep() {
+  return occ_solid("frustum", [] {
+    auto square = [](double h, double z) {
+      std::vector<int> p, l;
+      for (auto [x, y] : {std::pair{-h, -h}, {h, -h}, {h, h}, {-h, h}}) p.push_back(gmsh::model::occ::addPoint(x, y, z));
+      for (int i = 0; i < 4; ++i) l.push_back(gmsh::model::occ::addLine(p[i], p[(i + 1) % 4]));
+      return gmsh::model::occ::addCurveLoop(l);
+    };
+    const int a = square(1.0, 0), b = square(0.5, 1.5);
+    gmsh::vectorpair out;
+    gmsh::model::occ::addThruSections({a, b}, out, -1, true, true);
+  });
+}
+
+// A block [0, 3] x [0, 2] with a curved top: a loft (ruled) from the profile at y = 0, whose top is a
+// spline from z = 0.7 at the sides up to 0.9 in the middle, to the profile at y = 2 rising to 1.1.
+// Not a translational sweep; its top face is a B-spline surface.
+std::string curved_top_brep() {
+  return occ_solid("curved_top_block", [] {
+    auto profile = [](double y, double mid) {
+      using gmsh::model::occ::addPoint;
+      const int p0 = addPoint(0, y, 0), p1 = addPoint(3, y, 0), p2 = addPoint(3, y, 0.7),
+                pm = addPoint(1.5, y, mid), p3 = addPoint(0, y, 0.7);
+      return gmsh::model::occ::addCurveLoop(
+          {gmsh::model::occ::addLine(p0, p1), gmsh::model::occ::addLine(p1, p2),
+           gmsh::model::occ::addSpline({p2, pm, p3}), gmsh::model::occ::addLine(p3, p0)});
+    };
+    gmsh::vectorpair out;
+    gmsh::model::occ::addThruSections({profile(0, 0.9), profile(2, 1.1)}, out, -1, true, true);
+  });
+}
+
+struct Mapped {
+  Solid solid;
+  subdivide::MappedRecognition rec;
+  Mesh mesh;
+  MappedHexStats stats;
+};
+
+Mapped map_file(const std::string& path, double size) {
+  auto solids = read_solids(path);
+  EXPECT_EQ(solids.size(), 1u);
+  Mapped m{solids.at(0), {}, {}, {}};
+  m.rec = subdivide::recognise_mapped(m.solid);
+  EXPECT_TRUE(m.rec.mappable) << path << ": " << m.rec.reason;
+  if (!m.rec.mappable) return m;
+  // The six sides are six distinct faces of the solid; the corners are its eight vertices.
+  const std::set<int> faces(m.rec.spec.faces.begin(), m.rec.spec.faces.end());
+  EXPECT_EQ(faces.size(), 6u);
+  for (int f : faces) EXPECT_GE(m.solid.face_index(f), 0);
+  const std::set<int> corners(m.rec.spec.corners.begin(), m.rec.spec.corners.end());
+  EXPECT_EQ(corners.size(), 8u);
+  MappedHexOptions o;
+  o.size = size;
+  m.mesh = mapped_hex_mesh(m.solid, m.rec.spec, o, &m.stats);
+  return m;
+}
+
+TEST(MappedHexMesher, BoxIsExact) {
+  Mapped m = map_file(test::box_step(2, 1, 1), 0.25);
+  ASSERT_TRUE(m.rec.mappable);
+  EXPECT_NEAR(m.rec.spec.worst_corner_deviation_degrees, 0, 1e-6);
+  // 8 x 4 x 4 in some order of the logical axes.
+  std::multiset<int> n(m.stats.intervals.begin(), m.stats.intervals.end());
+  EXPECT_EQ(n, (std::multiset<int>{4, 4, 8}));
+  EXPECT_EQ(m.mesh.num_cells(), 128u);
+  EXPECT_EQ(m.mesh.num_facets(), 2u * (32 + 32 + 16));
+  const Checked c = check_hex_mesh(m.solid, m.mesh, 0.25);
+  EXPECT_NEAR(c.volume, 2.0, 1e-9);
+  EXPECT_NEAR(c.min_sj, 1.0, 1e-9);
+}
+
+TEST(MappedHexMesher, FrustumIsMappedNotSwept) {
+  const std::string path = frustum_brep();
+  Mapped m = map_file(path, 0.2);
+  ASSERT_TRUE(m.rec.mappable);
+  EXPECT_FALSE(subdivide::recognise_sweep(m.solid).sweepable);
+  // Side faces lean in by atan(0.5 / 1.5): the dihedral with the base is 71.6 degrees.
+  EXPECT_NEAR(m.rec.spec.worst_corner_deviation_degrees, 90 - std::atan2(1.5, 0.5) * 180 / M_PI, 0.5);
+  const Checked c = check_hex_mesh(m.solid, m.mesh, 0.2);
+  EXPECT_NEAR(c.volume, 3.5, 1e-9 * 3.5);  // planar faces: trilinear hexes fill the frustum exactly
+  EXPECT_GT(c.min_sj, 0.8);
+}
+
+TEST(MappedHexMesher, CurvedTopBlock) {
+  Mapped m = map_file(curved_top_brep(), 0.2);
+  ASSERT_TRUE(m.rec.mappable);
+  const Checked c = check_hex_mesh(m.solid, m.mesh, 0.2);
+  EXPECT_NEAR(c.volume, m.solid.volume, 5e-3 * m.solid.volume);
+  EXPECT_GT(c.min_sj, 0.8);
+}
+
+TEST(MappedHexMesher, FixedIntervals) {
+  auto solids = read_solids(frustum_brep());
+  const auto rec = subdivide::recognise_mapped(solids.at(0));
+  ASSERT_TRUE(rec.mappable);
+  MappedHexOptions o;
+  o.intervals = {3, 5, 2};
+  MappedHexStats st;
+  const Mesh m = mapped_hex_mesh(solids[0], rec.spec, o, &st);
+  EXPECT_EQ(st.intervals, (std::array<int, 3>{3, 5, 2}));
+  EXPECT_EQ(m.num_cells(), 30u);
+  o.size = 0;
+  EXPECT_THROW(mapped_hex_mesh(solids[0], rec.spec, o), InvalidArgument);
+}
+
+TEST(MappedRecognition, RejectsWhatIsNotALogicalCube) {
+  for (const std::string& path : {test::cylinder_step(), test::l_bracket_step(), test::plate_with_hole_step()}) {
+    auto solids = read_solids(path);
+    const auto rec = subdivide::recognise_mapped(solids.at(0));
+    EXPECT_FALSE(rec.mappable) << path;
+    EXPECT_NE(rec.reason.find("not a logical cube"), std::string::npos) << path << ": " << rec.reason;
+  }
+}
+
+TEST(MappedRecognition, RejectsSharpWedges) {
+  // A wedge-like hexahedron: a cube topology whose top face is pinched to a 20-degree edge angle.
+  const std::string path = occ_solid("sharp_block", [] {
+    std::vector<int> p;
+    for (auto [x, y, z] : {std::tuple{0.0, 0.0, 0.0}, {4.0, 0.0, 0.0}, {4.0, 1.0, 0.0}, {0.0, 1.0, 0.0},
+                           {0.0, 0.0, 0.35}, {4.0, 0.0, 0.35}, {4.0, 1.0, 1.5}, {0.0, 1.0, 1.5}})
+      p.push_back(gmsh::model::occ::addPoint(x, y, z));
+    auto loop = [&](int a, int b, int c, int d) {
+      return gmsh::model::occ::addCurveLoop({gmsh::model::occ::addLine(p[a], p[b]), gmsh::model::occ::addLine(p[b], p[c]),
+                                             gmsh::model::occ::addLine(p[c], p[d]), gmsh::model::occ::addLine(p[d], p[a])});
+    };
+    // Bottom rectangle and a sloped top, joined by ThruSections (ruled): a logical cube.
+    gmsh::vectorpair out;
+    gmsh::model::occ::addThruSections({loop(0, 1, 5, 4), loop(3, 2, 6, 7)}, out, -1, true, true);
+  });
+  auto solids = read_solids(path);
+  const auto rec = subdivide::recognise_mapped(solids.at(0));
+  EXPECT_FALSE(rec.mappable);
+  EXPECT_NE(rec.reason.find("from a right angle"), std::string::npos) << rec.reason;
+}
+
+}  // namespace
+}  // namespace medmesh::meshing
