@@ -141,12 +141,12 @@ void mesh_and_collect(const GmshSurfaceInput& in, GmshSurfaceOutput& o) {
   gmsh::model::occ::synchronize();
   gmsh::option::setNumber("Mesh.MeshSizeMax", in.size);
   gmsh::option::setNumber("Mesh.MeshSizeMin", 0);
-  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", in.curvature);
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
   gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
   gmsh::option::setNumber("Mesh.RecombineAll", 0);
   gmsh::option::setNumber("Mesh.ElementOrder", 1);
-  gmsh::option::setNumber("Mesh.Algorithm", 6);
+  gmsh::option::setNumber("Mesh.Algorithm", in.algorithm);
   gmsh::option::setNumber("General.NumThreads", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads1D", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);

@@ -431,10 +431,25 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       }
       say("meshing the faces of " + std::to_string(tets.size()) + " tet kernel" + (tets.size() == 1 ? "" : "s") +
           " (Gmsh, " + std::to_string(in.curves.size()) + " curves fixed by the hex kernels)");
-      surface_store = detail::GmshSurfaceOutput{};
-      surface_entry()(in, surface_store);
+      // Gmsh 4.8's curvature sizing crashes on some faces: then without it, then other algorithms
+      // (as the solid reader does).
+      std::string first_failure;
+      for (const auto& [algorithm, curvature] : {std::pair{6, 20.0}, {6, 0.0}, {5, 0.0}, {1, 0.0}}) {
+        in.algorithm = algorithm;
+        in.curvature = curvature;
+        surface_store = detail::GmshSurfaceOutput{};
+        surface_entry()(in, surface_store);
+        for (std::size_t i = 0; i < surface_store.faces.size() && surface_store.code == 0; ++i)
+          if (surface_store.face_triangles[i].empty()) {
+            surface_store.code = 1;
+            surface_store.message = "Gmsh's surface mesher left face " + std::to_string(surface_store.faces[i]) + " empty";
+          }
+        if (surface_store.code == 0) break;
+        if (first_failure.empty()) first_failure = surface_store.message;
+        if (surface_store.message.find("did not finish") != std::string::npos) break;  // a loop: do not wait again
+      }
       rep.seconds_surface += seconds_since(t);
-      if (surface_store.code != 0) throw InternalError("mesh_kernels: " + model.brep_path + ": " + surface_store.message);
+      if (surface_store.code != 0) throw InternalError("mesh_kernels: " + model.brep_path + ": " + first_failure);
       surface = &surface_store;
       surface_face.clear();
       surface_curve.clear();

@@ -15,6 +15,8 @@ struct GmshSurfaceInput {
   double size = 1;              ///< Mesh.MeshSizeMax (absolute)
   std::vector<int> curves;      ///< curve tags with a fixed node count
   std::vector<int> curve_nodes; ///< distinct nodes on each of them, end vertices included
+  int algorithm = 6;             ///< Mesh.Algorithm (6 Frontal-Delaunay, 5 Delaunay, 1 MeshAdapt)
+  double curvature = 20;         ///< Mesh.MeshSizeFromCurvature: elements per 2 pi (0: off)
   double timeout_seconds = 120;
 };
 

@@ -4,9 +4,12 @@
 // Every solid of the file is meshed on its own: with --scheme auto a sweepable solid
 // (subdivide/sweep_recognition.hpp) is swept all-hex (meshing/sweep_mesher.hpp), any other solid,
 // and a solid whose sweep fails (with a warning naming it), goes to tets (meshing/tet_mesher.hpp).
-// Each solid is one kernel. The medial decomposition of issue 5 (subdivide/solid_decomposition.hpp,
-// not on main yet) plugs in at MeshRun::mesh_solid: decompose the solid into a KernelModel and
-// call mesh_kernel_model (below; meshing/kernel_mesher.hpp), which meshes the kernels conformally. All outputs are written at the end, all or nothing.
+// Each solid is one kernel. A file whose solids share faces (fragmented volumes, e.g. a part
+// already cut into kernels) is meshed as the kernels of one part through mesh_kernel_model
+// (meshing/kernel_mesher.hpp): conformal across the shared faces, which carry no boundary facet.
+// The medial decomposition of issue 5 (subdivide/solid_decomposition.hpp, not on main yet) plugs
+// in at MeshRun::mesh_solid: decompose the solid into a KernelModel, call mesh_kernel_model.
+// All outputs are written at the end, all or nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -16,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -151,7 +155,17 @@ class MeshRun {
     meshing::Mesh all;
     all.dimension = 3;
     json solids = json::array();
-    for (std::size_t i = 0; i < solids_.size(); ++i) {
+    const bool conformal = shares_faces();
+    if (conformal) {
+      // The solids are the kernels of one part, fragmented so that they share faces: one
+      // conformal mesh (one node on each shared node, no facet on a shared face).
+      if (!a_.quiet)
+        print_progress("the solids of " + a_.input + " share faces: meshing them as the kernels of one part, conformally");
+      json info;
+      all = mesh_kernel_model(kernel_model(), a_.size, a_.layers, a_.scheme == "auto", a_.quiet, info);
+      solids.push_back(info);
+    }
+    for (std::size_t i = 0; i < solids_.size() && !conformal; ++i) {
       json info;
       meshing::MeshScheme scheme = meshing::MeshScheme::Unspecified;
       meshing::Mesh part = mesh_solid(i, info, scheme);
@@ -236,6 +250,38 @@ class MeshRun {
     if (a_.vtu_opt->count()) check_output_folder(a_.vtu);
     if (a_.inp_opt->count()) check_output_folder(a_.inp);
     if (a_.report_opt->count()) check_output_folder(a_.report);
+  }
+
+  // True when two solids of the file have a face in common (a fragmented multi-volume file).
+  bool shares_faces() const {
+    std::set<int> seen;
+    for (const Solid& s : solids_)
+      for (const SolidFace& f : s.faces)
+        if (!seen.insert(f.id).second) return true;
+    return false;
+  }
+
+  // The solids of a fragmented file as kernels: sweep where recognised, each face of one solid its
+  // own original face.
+  subdivide::KernelModel kernel_model() const {
+    subdivide::KernelModel m;
+    m.brep_path = a_.input;
+    std::map<int, int> uses;
+    for (const Solid& s : solids_)
+      for (const SolidFace& f : s.faces) ++uses[f.id];
+    for (const Solid& s : solids_) {
+      subdivide::SolidKernel k;
+      k.volume = s.id;
+      k.volume_value = s.volume;
+      k.scheme = a_.scheme == "auto" && subdivide::recognise_sweep(s).sweepable ? subdivide::KernelScheme::Sweep
+                                                                                : subdivide::KernelScheme::Tet;
+      k.name = "solid_" + std::to_string(s.id) + "_" + subdivide::to_string(k.scheme);
+      m.kernels.push_back(k);
+      m.solid_volume += s.volume;
+      for (const SolidFace& f : s.faces)
+        if (uses[f.id] == 1) m.original_face[f.id] = f.id;
+    }
+    return m;
   }
 
   std::string solid_name(std::size_t i) const {

@@ -3,6 +3,8 @@
 // in a physical group, the report's figures, and bad input (exit 3, one line, no file).
 #include "support/cli_fixture.hpp"
 
+#include <set>
+
 namespace {
 
 using namespace medmesh::testing::cli;
@@ -208,6 +210,66 @@ TEST_F(CliMesh, NonSweepableSolidGoesToTets) {
   EXPECT_DOUBLE_EQ(report.at("volume").at("hex_share").get<double>(), 0.0);
   EXPECT_GT(report.at("quality").at("tetra").at("min_scaled_jacobian").get<double>(), 0.0);
   EXPECT_TRUE(report.at("quality").at("tetra").contains("min_dihedral_degrees"));
+}
+
+// A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;
+// Gmsh's STEP export writes each volume with its own faces).
+const char* kMakeFragmented = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+occ = gmsh.model.occ
+b = occ.addBox(0, 0, 0, 4, 3, 1)
+c = occ.addCylinder(2, 1.5, 1, 0, 0, 1, 0.6)
+occ.fragment([(3, b)], [(3, c)])
+occ.synchronize()
+gmsh.write(sys.argv[1] + "/boss_kernels.brep")
+gmsh.finalize()
+)PY";
+
+// Node positions of a mesh file that are repeated (a non-conformal assembly repeats the nodes of
+// shared faces), and the number of points.
+const char* kDuplicates = R"PY(
+import sys, meshio, numpy as np
+m = meshio.read(sys.argv[1])
+used = np.unique(np.concatenate([c.data.ravel() for c in m.cells]))
+p = np.round(m.points[used] / 1e-9).astype(np.int64)
+print(len(used) - len(np.unique(p, axis=0)), len(used))
+)PY";
+
+TEST_F(CliMesh, SolidsSharingFacesAreMeshedConformally) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make_fragmented.py", dups = dir_ / "dups.py", script = dir_ / "read_back.py";
+  spit(make, kMakeFragmented);
+  spit(dups, kDuplicates);
+  spit(script, kReadBack);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
+  const fs::path out = path("k.msh"), rep = path("k.json");
+  Result r = medmesh("mesh " + quote((dir_ / "boss_kernels.brep").string()) + " --size 0.25 -o " + quote(out.string()) +
+                     " --report " + quote(rep.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("share faces"), std::string::npos) << r.err;
+  const json report = json::parse(slurp(rep));
+  const json& kernels = report.at("solids").at(0).at("kernels");
+  ASSERT_EQ(kernels.size(), 2u);
+  std::set<std::string> schemes;
+  for (const json& k : kernels) {
+    schemes.insert(k.at("scheme").get<std::string>());
+    EXPECT_GT(k.at("cells").get<int>(), 0);
+  }
+  EXPECT_TRUE(schemes.count("sweep")) << report.dump();  // the boss
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.0);
+  EXPECT_LT(std::fabs(report.at("volume").at("relative_error").get<double>()), 0.005);
+  EXPECT_TRUE(report.at("conformity").at("conforming").get<bool>());
+  Result d = python(quote(dups.string()) + " " + quote(out.string()));
+  ASSERT_EQ(d.code, 0) << d.err;
+  std::istringstream words(d.out);
+  std::size_t repeated = 1, points = 0;
+  words >> repeated >> points;
+  EXPECT_EQ(repeated, 0u) << d.out;
+  EXPECT_EQ(points, report.at("nodes").get<std::size_t>());
+  Result py = python(quote(script.string()) + " " + quote(out.string()) + " msh");
+  ASSERT_EQ(py.code, 0) << py.out << py.err;
 }
 
 }  // namespace
