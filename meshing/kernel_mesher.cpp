@@ -302,6 +302,60 @@ struct TetFailure {
   std::set<int> hex_to_drop;
 };
 
+// Last resort when Gmsh's surface mesher fails on the model: every kernel with tets on the solid
+// reader's triangulation (one Gmsh mesh of the whole model, so a shared face has the same triangles
+// in both kernels), nodes merged by position.
+Mesh tets_on_reader_surfaces(const subdivide::KernelModel& model, const std::vector<const Solid*>& solid,
+                             const std::map<int, std::vector<int>>& face_kernels, const KernelMeshOptions& options,
+                             double tol) {
+  Mesh out;
+  out.dimension = 3;
+  PointIndex index(tol);
+  auto global_of = [&](const Vec3& p) {
+    int id = index.find(out.nodes, p);
+    if (id < 0) {
+      id = out.add_node(p);
+      index.insert(id, p);
+    }
+    return id;
+  };
+  for (std::size_t k = 0; k < solid.size(); ++k) {
+    const BoundaryMesh& bm = solid[k]->boundary;
+    Mesh b;
+    b.dimension = 3;
+    b.nodes = bm.nodes;
+    for (std::size_t t = 0; t < bm.triangles.size(); ++t) b.add_facet(CellType::Tri3, bm.triangles[t], bm.triangle_face[t]);
+    TetMeshOptions to = options.tet;
+    to.size = options.size;
+    to.kernel = static_cast<int>(k);
+    Mesh m;
+    try {
+      m = mesh_volume_tets(b, to);
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      throw InternalError("mesh_kernels: " + model.brep_path + ": volume " + std::to_string(solid[k]->id) + ": " + e.what());
+    }
+    std::vector<int> g;
+    for (std::size_t i = 0; i < m.nodes.size(); ++i)  // boundary nodes first: merged; TetGen's: new
+      g.push_back(i < bm.nodes.size() ? global_of(m.nodes[i]) : out.add_node(m.nodes[i]));
+    std::vector<int> ids;
+    for (std::size_t c = 0; c < m.num_cells(); ++c) {
+      ids.clear();
+      for (int v : m.cell(c)) ids.push_back(g[static_cast<std::size_t>(v)]);
+      out.add_cell(m.cell_types[c], ids, static_cast<int>(k));
+    }
+    for (std::size_t t = 0; t < bm.triangles.size(); ++t) {
+      const int f = bm.triangle_face[t];
+      if (face_kernels.at(f).size() != 1) continue;
+      ids.clear();
+      for (int v : bm.triangles[t]) ids.push_back(g[static_cast<std::size_t>(v)]);
+      out.add_facet(CellType::Tri3, ids, model.original_face.at(f));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& options, KernelMeshReport* report) {
@@ -449,7 +503,17 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
         if (surface_store.message.find("did not finish") != std::string::npos) break;  // a loop: do not wait again
       }
       rep.seconds_surface += seconds_since(t);
-      if (surface_store.code != 0) throw InternalError("mesh_kernels: " + model.brep_path + ": " + first_failure);
+      if (surface_store.code != 0) {
+        const std::string why = "Gmsh's surface mesher failed on the model (" + first_failure + ")";
+        for (const auto& [k, m] : hex) demote(k, why);
+        rep.warnings.push_back(why + ": every kernel meshed with tets on the solid reader's triangulation");
+        say("warning: " + rep.warnings.back());
+        hex.clear();
+        t = clock_type::now();
+        out = tets_on_reader_surfaces(model, solid, face_kernels, options, tol);
+        rep.seconds_tet += seconds_since(t);
+        break;
+      }
       surface = &surface_store;
       surface_face.clear();
       surface_curve.clear();

@@ -17,7 +17,9 @@
 //    nodes matched by order along the curve, so the match is topological even where positions
 //    differ slightly. A face shared by a tet and a hex kernel takes the hex quads (pyramids there).
 //  - If the tets of a kernel cannot be made on that boundary, its hex neighbours are meshed with
-//    tets too (warning) and the model is meshed again, so a valid mesh always comes out.
+//    tets too (warning) and the model is meshed again. If Gmsh's surface mesher fails on the model
+//    (after attempts without curvature sizing and with other algorithms), every kernel is meshed
+//    with tets on the triangulation the solid reader made of the whole model (warning).
 //
 // Assembly: one node numbering; cells carry the kernel index (position in model.kernels);
 // boundary facets only on faces of one kernel, tagged with the ORIGINAL face of the input solid
@@ -79,8 +81,8 @@ struct KernelMeshReport {
 /// \throw InvalidArgument for a size <= 0 or layers < 0.
 /// \throw InputError for an unreadable BREP, a kernel volume missing from it, a face of one kernel
 ///        with no original face, or a face of more than two kernels.
-/// \throw InternalError when Gmsh's surface mesher or TetGen fails on a kernel with no hex
-///        neighbour left to give up, or when the assembled mesh fails its checks.
+/// \throw InternalError when TetGen fails on a kernel with no hex neighbour left to give up (or
+///        on the reader's triangulation), or when the assembled mesh fails its checks.
 Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& options = {},
                   KernelMeshReport* report = nullptr);
 

@@ -277,6 +277,31 @@ TEST(KernelMesher, HexKernelsThatDisagreeGiveUpTheSmaller) {
   EXPECT_GT(pyramids, 0u);
 }
 
+TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
+  // A surface mesher that cannot finish (no time at all): the sweep kernel falls back with a
+  // warning, and every kernel is meshed with tets on the triangulation read with the kernels.
+  const Part& p = boss_part();
+  KernelMeshOptions o;
+  o.size = 0.3;
+  o.surface_timeout_seconds = 1e-9;
+  KernelMeshReport r;
+  const Mesh m = mesh_kernels(p.model, o, &r);
+  const AssemblyCheck a = check_assembly(m, 1e-9);
+  EXPECT_TRUE(a.valid());
+  EXPECT_GT(a.interior_faces, 0u);
+  EXPECT_EQ(a.boundary_faces, m.num_facets());
+  EXPECT_EQ(quality_report(m).non_positive, 0u);
+  EXPECT_EQ(r.hex_share, 0.0);
+  for (const auto& k : r.kernels) EXPECT_EQ(k.scheme, MeshScheme::Tet);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.back().find("surface mesher"), std::string::npos) << r.warnings.back();
+  EXPECT_NEAR(r.mesh_volume, p.model.solid_volume, 0.005 * p.model.solid_volume);
+  std::set<int> orig;
+  for (const auto& [f, o2] : p.model.original_face) orig.insert(o2);
+  const std::vector<int> ents = m.facet_entities();
+  EXPECT_EQ(std::set<int>(ents.begin(), ents.end()), orig);
+}
+
 TEST(KernelMesher, AllTetsOnRequest) {
   const Part& p = boss_part();
   KernelMeshOptions o;
