@@ -16,6 +16,7 @@
 #include "io/solid_reader.hpp"
 #include "meshing/cell_topology.hpp"
 #include "meshing/detail/gmsh_surface_call.hpp"
+#include "meshing/mapped_mesher.hpp"
 #include "meshing/mesh_assembly_check.hpp"
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
@@ -411,30 +412,51 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   // 1. Hex kernels.
   auto t = clock_type::now();
   std::map<int, Mesh> hex;
+  std::set<int> mapped;  // hex kernels meshed by transfinite interpolation (the others swept)
   for (std::size_t k = 0; k < nk && options.hex; ++k) {
     const auto& sk = model.kernels[k];
     if (sk.scheme == subdivide::KernelScheme::Tet) continue;
     const int ki = static_cast<int>(k);
-    // A mapped kernel (six logical sides) is a sweep between two opposite sides.
+    // A sweep where the kernel is one; else transfinite interpolation where it is a logical cube.
+    std::string why;
     const subdivide::SweepRecognition rec = subdivide::recognise_sweep(*solid[k]);
-    if (!rec.sweepable) {
-      demote(ki, "not sweepable (" + rec.reason + ")");
-      continue;
+    if (rec.sweepable) {
+      SweepMeshOptions so;
+      so.size = options.size;
+      so.layers = options.layers;
+      so.quad = options.quad;
+      so.kernel = ki;
+      try {
+        say(rep.kernels[k].name + ": sweeping from face " + std::to_string(rec.sweep.source_face) + " to face " +
+            std::to_string(rec.sweep.target_face));
+        hex.emplace(ki, sweep_mesh(*solid[k], rec.sweep, so));
+        continue;
+      } catch (const UsageError&) {
+        throw;
+      } catch (const Error& e) {
+        why = std::string("the sweep failed (") + e.what() + ")";
+      }
+    } else {
+      why = "not sweepable (" + rec.reason + ")";
     }
-    SweepMeshOptions so;
-    so.size = options.size;
-    so.layers = options.layers;
-    so.quad = options.quad;
-    so.kernel = ki;
-    try {
-      say(rep.kernels[k].name + ": sweeping from face " + std::to_string(rec.sweep.source_face) + " to face " +
-          std::to_string(rec.sweep.target_face));
-      hex.emplace(ki, sweep_mesh(*solid[k], rec.sweep, so));
-    } catch (const UsageError&) {
-      throw;
-    } catch (const Error& e) {
-      demote(ki, std::string("the sweep failed (") + e.what() + ")");
+    if (const std::string cube = logical_cube_problem(*solid[k]); cube.empty()) {
+      MappedMeshOptions mo;
+      mo.size = options.size;
+      mo.kernel = ki;
+      try {
+        say(rep.kernels[k].name + ": " + why + "; a logical cube: mapped hexes");
+        hex.emplace(ki, mapped_mesh(*solid[k], mo));
+        mapped.insert(ki);
+        continue;
+      } catch (const UsageError&) {
+        throw;
+      } catch (const Error& e) {
+        why += std::string("; mapped meshing failed (") + e.what() + ")";
+      }
+    } else {
+      why += "; not a logical cube (" + cube + ")";
     }
+    demote(ki, why);
   }
   rep.seconds_hex = seconds_since(t);
 
@@ -705,7 +727,9 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   out.kernel_schemes.resize(nk);
   for (std::size_t k = 0; k < nk; ++k) {
     auto& o = rep.kernels[k];
-    o.scheme = hex.count(static_cast<int>(k)) ? MeshScheme::Sweep : MeshScheme::Tet;
+    o.scheme = !hex.count(static_cast<int>(k)) ? MeshScheme::Tet
+               : mapped.count(static_cast<int>(k)) ? MeshScheme::Mapped
+                                                   : MeshScheme::Sweep;
     out.kernel_names[k] = o.name;
     out.kernel_schemes[k] = o.scheme;
   }

@@ -140,6 +140,20 @@ const Part& step_part() {
   return p;
 }
 
+// A unit box with a spherical top (not sweepable: the sphere contains no direction; a logical
+// cube) standing on a plain unit box.
+const Part& domed_cube_part() {
+  static const Part p = make_part("domed_cube", 5.5, [] {
+    const int box = gmsh::model::occ::addBox(0, 0, 0, 1, 1, 2);
+    const int ball = gmsh::model::occ::addSphere(3, 3, -3, 5.5);  // pole and seam outside the box
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::intersect({{3, box}}, {{3, ball}}, out, map);
+    return std::vector<int>{out.at(0).second, gmsh::model::occ::addBox(0, 0, -1, 1, 1, 1)};
+  });
+  return p;
+}
+
 struct Checked {
   KernelMeshReport report;
   Mesh mesh;
@@ -210,10 +224,10 @@ Checked check_part(const Part& part, double size, int layers = 0) {
     std::cout << "  " << k.name << ": " << to_string(k.scheme) << ", " << k.cells << " cells, volume " << k.mesh_volume
               << " (CAD " << k.cad_volume << ")\n";
   std::cout << "  hex share " << out.report.hex_share << ", volume " << volume << " (CAD " << part.model.solid_volume << ")\n";
-  // Hex share: the kernels meshed by sweeping, by their mesh volumes.
+  // Hex share: the kernels meshed by sweeping or mapping, by their mesh volumes.
   double swept = 0;
   for (const KernelOutcome& k : out.report.kernels) {
-    if (k.scheme == MeshScheme::Sweep) swept += k.mesh_volume;
+    if (k.scheme == MeshScheme::Sweep || k.scheme == MeshScheme::Mapped) swept += k.mesh_volume;
     EXPECT_GT(k.cells, 0u) << k.name;
     EXPECT_NEAR(k.mesh_volume, k.cad_volume, 0.01 * k.cad_volume) << k.name;
     if (k.requested != subdivide::KernelScheme::Tet && k.scheme == MeshScheme::Tet) {
@@ -300,6 +314,20 @@ TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
   for (const auto& [f, o2] : p.model.original_face) orig.insert(o2);
   const std::vector<int> ents = m.facet_entities();
   EXPECT_EQ(std::set<int>(ents.begin(), ents.end()), orig);
+}
+
+TEST(KernelMesher, LogicalCubeThatIsNoSweepGetsMappedHexes) {
+  const Part& p = domed_cube_part();
+  ASSERT_EQ(p.model.kernels.size(), 2u);
+  const std::size_t dome = p.model.kernels[0].scheme == subdivide::KernelScheme::Tet ? 0 : 1;
+  EXPECT_EQ(p.model.kernels[dome].scheme, subdivide::KernelScheme::Tet);  // not sweepable
+  EXPECT_EQ(p.model.kernels[1 - dome].scheme, subdivide::KernelScheme::Sweep);
+  // As the decomposition would hint it: mapped.
+  Part q = p;
+  q.model.kernels[dome].scheme = subdivide::KernelScheme::Mapped;
+  const Checked c = check_part(q, 0.2);
+  EXPECT_EQ(c.report.kernels[dome].scheme, MeshScheme::Mapped);
+  EXPECT_GT(c.report.hex_share, 0.99 * p.model.kernels[dome].volume_value / p.model.solid_volume);
 }
 
 TEST(KernelMesher, AllTetsOnRequest) {
