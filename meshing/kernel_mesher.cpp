@@ -413,39 +413,61 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   auto t = clock_type::now();
   std::map<int, Mesh> hex;
   std::set<int> mapped;  // hex kernels meshed by transfinite interpolation (the others swept)
+  // Sweeps first, where a kernel is one.
+  std::map<int, std::string> not_swept;  // hex candidates that are no sweep, and why
   for (std::size_t k = 0; k < nk && options.hex; ++k) {
-    const auto& sk = model.kernels[k];
-    if (sk.scheme == subdivide::KernelScheme::Tet) continue;
+    if (model.kernels[k].scheme == subdivide::KernelScheme::Tet) continue;
     const int ki = static_cast<int>(k);
-    // A sweep where the kernel is one; else transfinite interpolation where it is a logical cube.
-    std::string why;
     const subdivide::SweepRecognition rec = subdivide::recognise_sweep(*solid[k]);
-    if (rec.sweepable) {
-      SweepMeshOptions so;
-      so.size = options.size;
-      so.layers = options.layers;
-      so.quad = options.quad;
-      so.kernel = ki;
-      try {
-        say(rep.kernels[k].name + ": sweeping from face " + std::to_string(rec.sweep.source_face) + " to face " +
-            std::to_string(rec.sweep.target_face));
-        hex.emplace(ki, sweep_mesh(*solid[k], rec.sweep, so));
-        continue;
-      } catch (const UsageError&) {
-        throw;
-      } catch (const Error& e) {
-        why = std::string("the sweep failed (") + e.what() + ")";
-      }
-    } else {
-      why = "not sweepable (" + rec.reason + ")";
+    if (!rec.sweepable) {
+      not_swept[ki] = "not sweepable (" + rec.reason + ")";
+      continue;
     }
-    if (const std::string cube = logical_cube_problem(*solid[k]); cube.empty()) {
+    SweepMeshOptions so;
+    so.size = options.size;
+    so.layers = options.layers;
+    so.quad = options.quad;
+    so.kernel = ki;
+    try {
+      say(rep.kernels[k].name + ": sweeping from face " + std::to_string(rec.sweep.source_face) + " to face " +
+          std::to_string(rec.sweep.target_face));
+      hex.emplace(ki, sweep_mesh(*solid[k], rec.sweep, so));
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      not_swept[ki] = std::string("the sweep failed (") + e.what() + ")";
+    }
+  }
+  // Then transfinite interpolation where a kernel is a logical cube, taking the nodes the hex
+  // kernels meshed so far have on its edges (so that shared faces can agree).
+  for (const auto& [ki, swept_why] : not_swept) {
+    const Solid& s = *solid[static_cast<std::size_t>(ki)];
+    std::string why = swept_why;
+    if (const std::string cube = logical_cube_problem(s); cube.empty()) {
       MappedMeshOptions mo;
       mo.size = options.size;
       mo.kernel = ki;
+      std::set<int> edges;
+      for (const SolidEdge& e : s.edges) edges.insert(e.id);
+      for (const auto& [hk, hm] : hex) {
+        std::vector<int> identity(hm.nodes.size());
+        for (std::size_t i = 0; i < identity.size(); ++i) identity[i] = static_cast<int>(i);
+        for (const auto& [c, cn] : hex_curves(hm, identity, hm.nodes, *solid[static_cast<std::size_t>(hk)])) {
+          const int ei = s.edge_index(c);
+          if (!edges.count(c) || cn.closed || ei < 0) continue;
+          const SolidEdge& e = s.edges[static_cast<std::size_t>(ei)];
+          const int v0 = s.vertex_index(e.v0);
+          if (v0 < 0) continue;
+          std::vector<Vec3> pts;
+          for (int v : cn.nodes) pts.push_back(hm.nodes[static_cast<std::size_t>(v)]);
+          const Vec3 p0 = s.vertices[static_cast<std::size_t>(v0)].point;
+          if (dist(pts.back(), p0) < dist(pts.front(), p0)) std::reverse(pts.begin(), pts.end());
+          mo.edge_nodes.emplace(c, std::move(pts));
+        }
+      }
       try {
-        say(rep.kernels[k].name + ": " + why + "; a logical cube: mapped hexes");
-        hex.emplace(ki, mapped_mesh(*solid[k], mo));
+        say(rep.kernels[static_cast<std::size_t>(ki)].name + ": " + why + "; a logical cube: mapped hexes");
+        hex.emplace(ki, mapped_mesh(s, mo));
         mapped.insert(ki);
         continue;
       } catch (const UsageError&) {

@@ -106,9 +106,23 @@ Mesh mapped_mesh(const Solid& solid, const MappedMeshOptions& options) {
     for (std::size_t i = 0; i + 1 < p.size(); ++i) l += dist(p[i], p[i + 1]);
     return l;
   };
-  // Interval counts: the same on the 4 parallel edges of a direction, from the longest.
+  // Interval counts: the same on the 4 parallel edges of a direction, from the longest, or from
+  // an edge with given nodes.
   std::array<int, 3> n{};
+  auto given = [&](const SolidEdge& e) -> const std::vector<Vec3>* {
+    const auto it = options.edge_nodes.find(e.id);
+    return it != options.edge_nodes.end() && it->second.size() >= 2 ? &it->second : nullptr;
+  };
   for (int d = 0; d < 3; ++d) {
+    int fixed = 0;
+    for (int a = 0; a < 8 && !fixed; ++a)
+      if (!(a & (1 << d)))
+        if (const auto* g = given(*edge_between(solid, cube.corner[static_cast<std::size_t>(a)], cube.corner[static_cast<std::size_t>(a | (1 << d))])))
+          fixed = static_cast<int>(g->size()) - 1;
+    if (fixed > 0) {
+      n[static_cast<std::size_t>(d)] = fixed;
+      continue;
+    }
     double longest = 0;
     for (int a = 0; a < 8; ++a)
       if (!(a & (1 << d)))
@@ -136,13 +150,17 @@ Mesh mapped_mesh(const Solid& solid, const MappedMeshOptions& options) {
       const int m = n[static_cast<std::size_t>(d)];
       std::array<int, 3> ijk{a & 1, (a >> 1) & 1, (a >> 2) & 1};
       for (int& x : ijk) x = x ? n[static_cast<std::size_t>(&x - ijk.data())] : 0;
+      const std::vector<Vec3>* g = given(e);
+      if (g && static_cast<int>(g->size()) != m + 1) g = nullptr;  // another count: even spacing
       std::size_t seg = 0;
       double done = 0;
       for (int t = 0; t <= m; ++t) {
         std::array<int, 3> q = ijk;
         q[static_cast<std::size_t>(d)] = t;
         Vec3 x;
-        if (t == 0) {
+        if (g) {
+          x = (*g)[e.v0 == va ? static_cast<std::size_t>(t) : static_cast<std::size_t>(m - t)];
+        } else if (t == 0) {
           x = vertex_point(solid, va);
         } else if (t == m) {
           x = vertex_point(solid, vb);

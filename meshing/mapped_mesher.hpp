@@ -9,6 +9,10 @@
 // "Construction of curvilinear co-ordinate systems and applications to mesh generation", IJNME
 // 7, 1973: the Boolean sum of the face projectors).
 #pragma once
+#include <map>
+#include <string>
+#include <vector>
+
 #include "geometry/solid.hpp"
 #include "meshing/mesh.hpp"
 
@@ -19,6 +23,10 @@ struct MappedMeshOptions {
   double size = 1.0;
   /// Kernel id of every hex. Default 0.
   int kernel = 0;
+  /// Nodes to put on given edges (edge id -> points from the edge's v0 to its v1, ends included),
+  /// e.g. those of a neighbouring kernel's mesh, so that shared faces can agree: the logical
+  /// direction of such an edge takes its interval count. Empty (default): even spacing everywhere.
+  std::map<int, std::vector<Vec3>> edge_nodes;
 };
 
 /// Why `solid` is not a logical cube, or empty if it is.

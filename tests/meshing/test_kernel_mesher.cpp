@@ -327,7 +327,11 @@ TEST(KernelMesher, LogicalCubeThatIsNoSweepGetsMappedHexes) {
   q.model.kernels[dome].scheme = subdivide::KernelScheme::Mapped;
   const Checked c = check_part(q, 0.2);
   EXPECT_EQ(c.report.kernels[dome].scheme, MeshScheme::Mapped);
-  EXPECT_GT(c.report.hex_share, 0.99 * p.model.kernels[dome].volume_value / p.model.solid_volume);
+  // The mapped kernel takes the sweep's nodes on their common edges, so their shared square agrees
+  // (the sweep's source is a square: a structured grid): all hex, no fallback.
+  EXPECT_EQ(c.report.kernels[1 - dome].scheme, MeshScheme::Sweep);
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
 }
 
 TEST(KernelMesher, AllTetsOnRequest) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include <gmsh.h>
@@ -47,6 +48,34 @@ TEST(MappedMesher, BoxExactCountsAndVolume) {
   for (std::size_t f = 0; f < m.num_facets(); ++f)
     for (int v : m.facet(f))
       EXPECT_LT(s[0].geometry->closest_point(m.facet_entity[f], m.nodes[static_cast<std::size_t>(v)]).distance, 1e-9);
+}
+
+TEST(MappedMesher, GivenEdgeNodesAreUsedAndSetTheCount) {
+  const std::vector<Solid> s = read_solids(test::box_step(4, 3, 1));
+  // The edge along x at y = z = 0 with 5 unevenly spaced intervals.
+  const SolidEdge* along_x = nullptr;
+  for (const SolidEdge& e : s[0].edges) {
+    const Vec3 a = s[0].vertices[static_cast<std::size_t>(s[0].vertex_index(e.v0))].point;
+    const Vec3 b = s[0].vertices[static_cast<std::size_t>(s[0].vertex_index(e.v1))].point;
+    if (std::fabs(a.y) + std::fabs(b.y) + std::fabs(a.z) + std::fabs(b.z) < 1e-12 && std::fabs(std::fabs(a.x - b.x) - 4) < 1e-12) along_x = &e;
+  }
+  ASSERT_TRUE(along_x);
+  const Vec3 a = s[0].vertices[static_cast<std::size_t>(s[0].vertex_index(along_x->v0))].point;
+  const Vec3 b = s[0].vertices[static_cast<std::size_t>(s[0].vertex_index(along_x->v1))].point;
+  std::vector<Vec3> pts;
+  for (double t : {0.0, 0.1, 0.3, 0.6, 0.8, 1.0}) pts.push_back(a + (b - a) * t);
+  MappedMeshOptions o;
+  o.size = 0.5;
+  o.edge_nodes[along_x->id] = pts;
+  const Mesh m = mapped_mesh(s[0], o);
+  EXPECT_EQ(m.num_cells(), 5u * 6u * 2u);  // 5 along x (given), 6 along y, 2 along z
+  for (const Vec3& p : pts) {
+    double nearest = 1e300;
+    for (const Vec3& q : m.nodes) nearest = std::min(nearest, dist(p, q));
+    EXPECT_LT(nearest, 1e-12);
+  }
+  EXPECT_NEAR(mesh_volume(m), 12.0, 1e-9);
+  EXPECT_TRUE(check_assembly(m, 1e-9).valid());
 }
 
 TEST(MappedMesher, CurvedTopBlock) {
