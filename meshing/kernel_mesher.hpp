@@ -2,7 +2,9 @@
 //
 // Input: a subdivide::KernelModel, the kernels of one solid fragmented so that neighbours share
 // faces. Every sweep (or mapped) kernel that is a translational sweep is meshed all-hex by
-// sweep_mesh (one-to-one sweeping, Blacker 1996); every other kernel by TetGen (mesh_volume_tets)
+// sweep_mesh (one-to-one sweeping, Blacker 1996); one that is no sweep but a logical cube by
+// mapped_mesh (transfinite interpolation, taking the nodes the sweeps put on its edges, so that
+// their shared faces can agree); every other kernel by TetGen (mesh_volume_tets)
 // with pyramids on the hex quads it touches, so that hex-dominant meshes stay conformal
 // (the "pyramid transition" of Owen, Canann & Saigal, "Pyramid elements for maintaining
 // tetrahedra to hexahedra conformability", 1997).
