@@ -26,6 +26,7 @@
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
 #include "meshing/kernel_mesher.hpp"
+#include "meshing/mapped_mesher.hpp"
 #include "meshing/mesh_writers.hpp"
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
@@ -261,8 +262,8 @@ class MeshRun {
     return false;
   }
 
-  // The solids of a fragmented file as kernels: sweep where recognised, each face of one solid its
-  // own original face.
+  // The solids of a fragmented file as kernels: sweep where recognised, else mapped where a logical
+  // cube, else tet; each face of one solid its own original face.
   subdivide::KernelModel kernel_model() const {
     subdivide::KernelModel m;
     m.brep_path = a_.input;
@@ -273,8 +274,10 @@ class MeshRun {
       subdivide::SolidKernel k;
       k.volume = s.id;
       k.volume_value = s.volume;
-      k.scheme = a_.scheme == "auto" && subdivide::recognise_sweep(s).sweepable ? subdivide::KernelScheme::Sweep
-                                                                                : subdivide::KernelScheme::Tet;
+      k.scheme = a_.scheme != "auto"                        ? subdivide::KernelScheme::Tet
+                 : subdivide::recognise_sweep(s).sweepable      ? subdivide::KernelScheme::Sweep
+                 : meshing::logical_cube_problem(s).empty()     ? subdivide::KernelScheme::Mapped
+                                                                : subdivide::KernelScheme::Tet;
       k.name = "solid_" + std::to_string(s.id) + "_" + subdivide::to_string(k.scheme);
       m.kernels.push_back(k);
       m.solid_volume += s.volume;
