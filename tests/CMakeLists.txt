@@ -55,4 +55,10 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_calculix_cantilever.py $<TARGET_FILE:medmesh>
                    ${CMAKE_CURRENT_BINARY_DIR}/calculix_cantilever)
   set_tests_properties(calculix_cantilever PROPERTIES TIMEOUT 300)
+  # Issue 5, item 10: generated parts and every shared model meshed, each output checked independently
+  # (meshio, numpy, Gmsh's reader): conformal, no inverted element, volume within 0.5%, physical groups.
+  add_test(NAME mesh_parts
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mesh_parts.py $<TARGET_FILE:medmesh>
+                   ${CMAKE_CURRENT_BINARY_DIR}/mesh_parts ${PROJECT_SOURCE_DIR}/../shared/models)
+  set_tests_properties(mesh_parts PROPERTIES TIMEOUT 900)
 endif()
