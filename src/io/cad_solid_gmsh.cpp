@@ -1116,9 +1116,9 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
 }
 
 /// Mesh sizes at the model's points from the curvature of the faces around them (an analytic
-/// model's radii, else Gmsh's principal curvatures on a grid): 2 pi R / 20, between
+/// model's radii, else Gmsh's principal curvatures on a grid): 2 pi R / per_circle, between
 /// size_max / 50 and size_max. Gmsh 4.8's own curvature sizing crashes on some STEP faces.
-void set_curvature_point_sizes(double size_max, double fit_tolerance) {
+void set_curvature_point_sizes(double size_max, double fit_tolerance, double per_circle) {
   gmsh::vectorpair faces;
   gmsh::model::getEntities(faces, 2);
   std::map<int, double> face_size;
@@ -1158,7 +1158,7 @@ void set_curvature_point_sizes(double size_max, double fit_tolerance) {
         if (k > 0) radius = 1 / k;
       }
     }
-    face_size[f] = std::clamp(2 * kPi * radius / 20, size_max / 50, size_max);
+    face_size[f] = std::clamp(2 * kPi * radius / per_circle, size_max / 50, size_max);
   }
   gmsh::vectorpair points;
   gmsh::model::getEntities(points, 0);
@@ -1181,6 +1181,8 @@ void set_curvature_point_sizes(double size_max, double fit_tolerance) {
 std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptions& options) {
   if (!(options.mesh_size > 0) || !std::isfinite(options.mesh_size))
     throw InvalidArgument("read_solids: mesh_size must be positive");
+  if (!(options.elements_per_circle >= 3) || !std::isfinite(options.elements_per_circle))
+    throw InvalidArgument("read_solids: elements_per_circle must be at least 3");
   std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   check_file(path);
   const std::string model = "medmesh-solids-" + std::to_string(++g_model_counter);
@@ -1220,8 +1222,8 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
       double size;       // relative to options.mesh_size
       bool point_sizes;  // our curvature sizes at the points
     };
-    const Attempt attempts[] = {{6, 0, 1, true}, {6, 20, 1, false}, {6, 0, 0.5, false}, {5, 0, 1, true}, {1, 0, 1, false}};
-    set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal);
+    const Attempt attempts[] = {{6, 0, 1, true}, {6, options.elements_per_circle, 1, false}, {6, 0, 0.5, false}, {5, 0, 1, true}, {1, 0, 1, false}};
+    set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal, options.elements_per_circle);
     std::string failure;
     for (const Attempt& a : attempts) {
       mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal, a.point_sizes);

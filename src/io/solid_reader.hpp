@@ -16,6 +16,11 @@ struct SolidReadOptions {
   /// Target edge length of the boundary triangulation (CAD files), relative to the bounding-box
   /// diagonal. Default 0.02; Gmsh also refines it by curvature.
   double mesh_size = 0.02;
+  /// CAD files: elements per full circle on curved faces (the boundary triangulation's size there is
+  /// 2 pi R / this, R the face's smallest radius of curvature, but at least mesh_size / 50). Default
+  /// 20. Tet meshes take the triangles as they are: their chords on a hole of radius R cut the
+  /// hole's cross-section by about (2 pi^2 / 3) / n^2, so meshing asks for more.
+  double elements_per_circle = 20;
   /// CAD files: free-form faces (B-splines, surfaces of revolution, ...) answer closest points
   /// from a sampled bicubic Hermite surface checked against Gmsh within 1e-6 of the diagonal
   /// (thread-parallel, ~20 us a query). false: ask Gmsh (OpenCASCADE's projection) under a lock
