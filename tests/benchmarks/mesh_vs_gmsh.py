@@ -9,6 +9,10 @@ diagonal / --divisions, default 25, as scripts/bench-mesh) three meshes are made
   at size 2 * size (the split halves the edges back to about `size`);
 * medmesh: `MEDMESH mesh MODEL --size SIZE -o OUT.msh`, timed as a subprocess (wall clock).
 
+The time ratio is given twice: against Gmsh's seconds inside its process (import to write: no process
+start, no loading of Gmsh's libraries, which medmesh's figure includes), and against the wall clock of
+the whole Gmsh process (Python start, `import gmsh`, meshing, writing: the equal footing of two commands).
+
 Each Gmsh run is its own subprocess (this script with --gmsh-run), so that a crash or a hang is recorded
 as a failure, not fatal; its seconds are measured inside that process from importing the model to
 writing the .msh file. The three .msh files are then measured by the same code here (meshio reader,
@@ -112,14 +116,17 @@ def measure(path):
 
 
 def run_gmsh(model, size, mode, out, timeout):
+    """(seconds inside the process, wall seconds of the whole process, error)."""
+    t0 = time.perf_counter()
     try:
         r = subprocess.run([sys.executable, __file__, "--gmsh-run", model, str(size), mode, out],
                            capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
-        return None, "timeout"
+        return None, None, "timeout"
+    wall = time.perf_counter() - t0
     if r.returncode != 0 or not os.path.exists(out):
-        return None, "exit %d" % r.returncode
-    return float(r.stdout.strip().splitlines()[-1]), None
+        return None, None, "exit %d" % r.returncode
+    return float(r.stdout.strip().splitlines()[-1]), wall, None
 
 
 def run_medmesh(medmesh, model, size, out, report, timeout):
@@ -163,7 +170,7 @@ def main():
     for who in ("medmesh", "Gmsh tets", "Gmsh all-hex (split)"):
         head += [who + " hex share", who + " min / mean hex SJ", who + " elements", who + " inverted",
                  who + " s"]
-    head += ["time medmesh / Gmsh tets"]
+    head += ["time medmesh / Gmsh tets (in-process / whole process)"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     summary = []
     for model in models:
@@ -171,16 +178,16 @@ def main():
         size = float("%.3g" % (diagonal(model) / a.divisions))
         base = os.path.join(a.work, name)
         ms, merr = run_medmesh(a.medmesh, model, size, base + "-medmesh.msh", base + "-medmesh.json", a.timeout)
-        ts, terr = run_gmsh(model, size, "tet", base + "-gmsh-tet.msh", a.timeout)
-        hs, herr = run_gmsh(model, size, "hex", base + "-gmsh-hex.msh", a.timeout)
+        ts, twall, terr = run_gmsh(model, size, "tet", base + "-gmsh-tet.msh", a.timeout)
+        hs, _, herr = run_gmsh(model, size, "hex", base + "-gmsh-hex.msh", a.timeout)
         mm = measure(base + "-medmesh.msh") if not merr else None
         tm = measure(base + "-gmsh-tet.msh") if not terr else None
         hm = measure(base + "-gmsh-hex.msh") if not herr else None
-        ratio = "%.2fx" % (ms / ts) if ms and ts else "-"
+        ratio = "%.2fx / %.2fx" % (ms / ts, ms / twall) if ms and ts else "-"
         rows.append("| " + " | ".join([name, "%g" % size] + cell(mm, ms, merr) + cell(tm, ts, terr) +
                                      cell(hm, hs, herr) + [ratio]) + " |")
         summary.append({"model": name, "size": size, "medmesh": mm, "medmesh_seconds": ms, "gmsh_tet": tm,
-                        "gmsh_tet_seconds": ts, "gmsh_hex": hm, "gmsh_hex_seconds": hs})
+                        "gmsh_tet_seconds": ts, "gmsh_tet_process_seconds": twall, "gmsh_hex": hm, "gmsh_hex_seconds": hs})
         print(rows[-1], flush=True)
     open(a.out, "w").write("\n".join(rows) + "\n")
     json.dump(summary, open(os.path.splitext(a.out)[0] + ".json", "w"), indent=1)
