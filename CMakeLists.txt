@@ -93,7 +93,6 @@ add_library(medmesh_meshing
   meshing/mapped_hex_mesher.cpp
   meshing/tet_mesher.cpp
   meshing/kernel_mesher.cpp
-  meshing/mapped_mesher.cpp
   meshing/mesh_assembly_check.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -16,7 +16,8 @@
 #include "io/solid_reader.hpp"
 #include "meshing/cell_topology.hpp"
 #include "meshing/detail/gmsh_surface_call.hpp"
-#include "meshing/mapped_mesher.hpp"
+#include "meshing/mapped_hex_mesher.hpp"
+#include "subdivide/mapped_recognition.hpp"
 #include "meshing/mesh_assembly_check.hpp"
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
@@ -443,8 +444,8 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   for (const auto& [ki, swept_why] : not_swept) {
     const Solid& s = *solid[static_cast<std::size_t>(ki)];
     std::string why = swept_why;
-    if (const std::string cube = logical_cube_problem(s); cube.empty()) {
-      MappedMeshOptions mo;
+    if (const subdivide::MappedRecognition cube = subdivide::recognise_mapped(s); cube.mappable) {
+      MappedHexOptions mo;
       mo.size = options.size;
       mo.kernel = ki;
       std::set<int> edges;
@@ -467,7 +468,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       }
       try {
         say(rep.kernels[static_cast<std::size_t>(ki)].name + ": " + why + "; a logical cube: mapped hexes");
-        hex.emplace(ki, mapped_mesh(s, mo));
+        hex.emplace(ki, mapped_hex_mesh(s, cube.spec, mo));
         mapped.insert(ki);
         continue;
       } catch (const UsageError&) {
@@ -476,7 +477,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
         why += std::string("; mapped meshing failed (") + e.what() + ")";
       }
     } else {
-      why += "; not a logical cube (" + cube + ")";
+      why += "; not mappable (" + cube.reason + ")";
     }
     demote(ki, why);
   }

@@ -82,8 +82,22 @@ Mesh mapped_hex_mesh(const Solid& solid, const subdivide::MappedSpec& spec, cons
     if (se.v0 != spec.corners[static_cast<std::size_t>(kEdgeCorners[e][0])]) std::reverse(p.begin(), p.end());
     edge_points[static_cast<std::size_t>(e)] = std::move(p);
   }
-  // Intervals per direction: the mean length of its four edges over the size.
+  // Intervals per direction: given edge nodes fix it; else the mean length of its four edges over
+  // the size.
   std::array<int, 3> n = options.intervals;
+  std::array<const std::vector<Vec3>*, 12> given{};
+  for (int e = 0; e < 12; ++e) {
+    const auto it = options.edge_nodes.find(spec.edges[static_cast<std::size_t>(e)]);
+    if (it == options.edge_nodes.end()) continue;
+    if (it->second.size() < 2)
+      throw InputError("mapped hex mesher: fewer than 2 nodes given on edge " + std::to_string(it->first));
+    given[static_cast<std::size_t>(e)] = &it->second;
+    const int d = e / 4, count = static_cast<int>(it->second.size()) - 1;
+    if (n[static_cast<std::size_t>(d)] > 0 && n[static_cast<std::size_t>(d)] != count)
+      throw InputError("mapped hex mesher: edge " + std::to_string(it->first) + " has " + std::to_string(count) +
+                       " intervals given, its logical direction " + std::to_string(n[static_cast<std::size_t>(d)]));
+    n[static_cast<std::size_t>(d)] = count;
+  }
   for (int d = 0; d < 3; ++d) {
     if (n[static_cast<std::size_t>(d)] > 0) continue;
     double mean = 0;
@@ -98,7 +112,15 @@ Mesh mapped_hex_mesh(const Solid& solid, const subdivide::MappedSpec& spec, cons
   for (int e = 0; e < 12; ++e) {
     const int d = e / 4, which = e % 4;
     const int count = n[static_cast<std::size_t>(d)];
-    const std::vector<Vec3> pts = resample(edge_points[static_cast<std::size_t>(e)], count);
+    std::vector<Vec3> pts;
+    if (const std::vector<Vec3>* g0 = given[static_cast<std::size_t>(e)]) {
+      pts = *g0;  // from the edge's v0 to v1; ours run from the logical edge's first corner
+      const int idx = solid.edge_index(spec.edges[static_cast<std::size_t>(e)]);
+      if (solid.edges[static_cast<std::size_t>(idx)].v0 != spec.corners[static_cast<std::size_t>(kEdgeCorners[e][0])])
+        std::reverse(pts.begin(), pts.end());
+    } else {
+      pts = resample(edge_points[static_cast<std::size_t>(e)], count);
+    }
     const int a = which & 1, b = (which >> 1) & 1;  // the two other logical coordinates (0 or max)
     for (int m = 0; m <= count; ++m) {
       const Vec3 p = pts[static_cast<std::size_t>(m)];

@@ -7,6 +7,8 @@
 // mesh generation", IJNME 7, 1973; Thompson, Soni & Weatherill, "Handbook of grid generation", ch. 3).
 #pragma once
 #include <array>
+#include <map>
+#include <vector>
 
 #include "geometry/solid.hpp"
 #include "meshing/mesh.hpp"
@@ -22,6 +24,10 @@ struct MappedHexOptions {
   std::array<int, 3> intervals{0, 0, 0};
   /// Kernel id given to every hex. Default 0.
   int kernel = 0;
+  /// Nodes given on some edges (object edge id -> points from the edge's v0 to its v1, ends
+  /// included), e.g. those a neighbouring kernel's mesh has there, so that a shared face can agree:
+  /// they are used as they are and set the interval count of their logical direction. Default none.
+  std::map<int, std::vector<Vec3>> edge_nodes;
 };
 
 struct MappedHexStats {
@@ -33,6 +39,8 @@ struct MappedHexStats {
 /// Quad4 facets, oriented outwards, carry the object face they lie on.
 /// \pre spec = recognise_mapped(solid).spec with mappable true; solid.geometry set.
 /// \throw InvalidArgument for size <= 0 or a negative interval count.
+/// \throw InputError if given edge nodes (or intervals) of one logical direction disagree on its
+///        interval count, or give fewer than 2 points.
 /// \throw InternalError if a hex comes out inverted (the caller falls back to tets).
 Mesh mapped_hex_mesh(const Solid& solid, const subdivide::MappedSpec& spec, const MappedHexOptions& options = {},
                      MappedHexStats* stats = nullptr);

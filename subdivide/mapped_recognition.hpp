@@ -16,8 +16,8 @@ namespace medmesh::subdivide {
 
 struct MappedRecognitionOptions {
   /// Largest deviation from 90 degrees allowed for the angle between two edges at a corner and for
-  /// the dihedral angle along an edge, in degrees. Default 40 (corners between 50 and 130 degrees).
-  double max_corner_deviation_degrees = 40;
+  /// the dihedral angle along an edge, in degrees. Default 45 (corners between 45 and 135 degrees).
+  double max_corner_deviation_degrees = 45;
 };
 
 /// The logical cube of a mappable solid. Corners are numbered as the nodes of a Gmsh hex: corner

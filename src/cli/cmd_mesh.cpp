@@ -26,10 +26,10 @@
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
 #include "meshing/kernel_mesher.hpp"
-#include "meshing/mapped_mesher.hpp"
 #include "meshing/mesh_writers.hpp"
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
+#include "subdivide/mapped_recognition.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "meshing/tet_mesher.hpp"
 
@@ -276,7 +276,7 @@ class MeshRun {
       k.volume_value = s.volume;
       k.scheme = a_.scheme != "auto"                        ? subdivide::KernelScheme::Tet
                  : subdivide::recognise_sweep(s).sweepable      ? subdivide::KernelScheme::Sweep
-                 : meshing::logical_cube_problem(s).empty()     ? subdivide::KernelScheme::Mapped
+                 : subdivide::recognise_mapped(s).mappable     ? subdivide::KernelScheme::Mapped
                                                                 : subdivide::KernelScheme::Tet;
       k.name = "solid_" + std::to_string(s.id) + "_" + subdivide::to_string(k.scheme);
       m.kernels.push_back(k);

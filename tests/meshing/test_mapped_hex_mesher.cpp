@@ -149,6 +149,41 @@ TEST(MappedHexMesher, FixedIntervals) {
   EXPECT_THROW(mapped_hex_mesh(solids[0], rec.spec, o), InvalidArgument);
 }
 
+TEST(MappedHexMesher, GivenEdgeNodesAreKept) {
+  // Nodes graded along one edge (as a neighbouring kernel might have them) are used as they are,
+  // set the count of their direction, and the mesh stays valid; a second edge of the same direction
+  // with another count is refused.
+  auto solids = read_solids(test::box_step(2, 1, 1));
+  const Solid& s = solids.at(0);
+  const auto rec = subdivide::recognise_mapped(s);
+  ASSERT_TRUE(rec.mappable);
+  const int e0 = rec.spec.edges[0];
+  const SolidEdge& edge = s.edges[static_cast<std::size_t>(s.edge_index(e0))];
+  const Vec3 a = s.vertices[static_cast<std::size_t>(s.vertex_index(edge.v0))].point;
+  const Vec3 b = s.vertices[static_cast<std::size_t>(s.vertex_index(edge.v1))].point;
+  std::vector<Vec3> pts;
+  for (double t : {0.0, 0.1, 0.25, 0.45, 0.7, 1.0}) pts.push_back(a * (1 - t) + b * t);
+  MappedHexOptions o;
+  o.size = 0.25;
+  o.edge_nodes[e0] = pts;
+  MappedHexStats st;
+  const Mesh m = mapped_hex_mesh(s, rec.spec, o, &st);
+  EXPECT_EQ(st.intervals[0], 5);
+  for (const Vec3& p : pts) {
+    double best = INFINITY;
+    for (const Vec3& q : m.nodes) best = std::min(best, dist(p, q));
+    EXPECT_LT(best, 1e-12);
+  }
+  const Checked c = check_hex_mesh(s, m, 0.25);
+  EXPECT_NEAR(c.volume, 2.0, 1e-9);
+  const int e1 = rec.spec.edges[1];
+  const SolidEdge& other = s.edges[static_cast<std::size_t>(s.edge_index(e1))];
+  const Vec3 c0 = s.vertices[static_cast<std::size_t>(s.vertex_index(other.v0))].point;
+  const Vec3 c1 = s.vertices[static_cast<std::size_t>(s.vertex_index(other.v1))].point;
+  o.edge_nodes[e1] = {c0, (c0 + c1) * 0.5, c1};
+  EXPECT_THROW(mapped_hex_mesh(s, rec.spec, o), InputError);
+}
+
 TEST(MappedRecognition, RejectsWhatIsNotALogicalCube) {
   for (const std::string& path : {test::cylinder_step(), test::l_bracket_step(), test::plate_with_hole_step()}) {
     auto solids = read_solids(path);
