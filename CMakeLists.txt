@@ -71,9 +71,21 @@ add_library(medmesh_subdivide
   subdivide/medial_subdivision_2d.cpp
   subdivide/kernels_io.cpp
   subdivide/sweep_recognition.cpp
+  subdivide/solid_decomposition.cpp
+  subdivide/occ_cuts.cpp
 )
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
+target_link_libraries(medmesh_subdivide PUBLIC medmesh_core ${CMAKE_DL_LIBS} PRIVATE Boost::headers)
+target_compile_definitions(medmesh_subdivide PRIVATE MEDMESH_OCC_MODULE="$<TARGET_FILE:medmesh_occ>")
+add_dependencies(medmesh_subdivide medmesh_occ)
+
+# The OCC cuts of the solid decomposition (occ::fragment, STEP export): a Gmsh module loaded by
+# subdivide/occ_cuts.cpp, like the CAD reader.
+add_library(medmesh_occ MODULE subdivide/occ_cuts_gmsh.cpp)
+target_include_directories(medmesh_occ PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
+target_link_libraries(medmesh_occ PRIVATE medmesh_core ${GMSH_LIBRARY})
+target_link_options(medmesh_occ PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(medmesh_occ PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ---------------------------------------------------------------- meshers and writers (meshing/)
 add_library(medmesh_meshing

@@ -1,8 +1,11 @@
 // `medmesh subdivide FACE -o kernels.json [--svg kernels.svg] [--face TAG] [--quiet]`
+// `medmesh subdivide SOLID -o kernels.step [--report report.json] [--thin-ratio R] [--sample-step S] [--quiet]`
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
@@ -10,6 +13,8 @@
 #include "medial/medial_axis_2d.hpp"
 #include "subdivide/kernels_io.hpp"
 #include "subdivide/medial_subdivision_2d.hpp"
+#include "subdivide/occ_cuts.hpp"
+#include "subdivide/solid_decomposition.hpp"
 
 namespace medmesh::cli {
 namespace {
@@ -21,9 +26,119 @@ struct SubdivideArgs {
   std::string reflex = "normal";
   CLI::Option* svg_opt = nullptr;
   CLI::Option* face_opt = nullptr;
+  // solids
+  std::string report;
+  double thin_ratio = subdivide::DecompositionOptions{}.thin_ratio;
+  double sample_step = 0;
+  CLI::Option* report_opt = nullptr;
+  CLI::Option* thin_opt = nullptr;
+  CLI::Option* step_opt = nullptr;
 };
 
+std::string lower_ext(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+nlohmann::json region_json(const subdivide::ExtrudedRegion& r) {
+  return {{"medial_faces", r.medial_faces}, {"faces", {r.face_a, r.face_b}}, {"aspect_ratio", r.aspect_ratio},
+          {"taper", r.taper},           {"thickness", r.thickness},         {"thin", r.thin},
+          {"planar_parallel", r.planar_parallel}, {"junction_edges", r.junction_edges},
+          {"end_edges", r.end_edges},   {"cuts", r.cuts},                   {"note", r.note}};
+}
+
+// The kernels of one solid as a STEP file of named solids, and the report.
+void run_subdivide_solid(const SubdivideArgs& a) {
+  if (a.svg_opt->count() > 0) throw UsageError("subdivide: --svg draws the kernels of a planar face, not of a solid");
+  const std::string ext = lower_ext(a.output);
+  if (ext != ".step" && ext != ".stp")
+    throw UsageError("subdivide: the kernels of a solid are written as STEP: -o must end in .step or .stp");
+  const bool has_report = a.report_opt->count() > 0;
+  if (has_report && a.report.empty()) throw UsageError("subdivide: --report needs a file name");
+  if (!(a.thin_ratio >= 0) || !std::isfinite(a.thin_ratio)) throw UsageError("subdivide: --thin-ratio must be >= 0");
+  if (a.step_opt->count() > 0 && !(a.sample_step > 0 && std::isfinite(a.sample_step)))
+    throw UsageError("subdivide: --sample-step must be a positive number");
+  check_output_folder(a.output);
+  if (has_report) check_output_folder(a.report);
+  if (lower_ext(a.input) == ".stl")
+    throw InputError(a.input + ": subdivide needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
+  SolidRunOptions ro;
+  ro.sample_step = a.sample_step;
+  ro.quiet = a.quiet;
+  SolidRun run = run_solids(a.input, ro);
+  if (run.medial.size() != 1)
+    throw InputError(a.input + ": the file has " + std::to_string(run.medial.size()) +
+                     " solids; subdivide cuts one solid (write each to its own file)");
+  const MedialObject& mo = run.medial.front();
+  subdivide::DecompositionOptions opt;
+  opt.thin_ratio = a.thin_ratio;
+  opt.sample_step = a.sample_step;
+  subdivide::DecompositionReport rep;
+  subdivide::KernelModel km = subdivide::decompose_solid(*mo.solid, mo, opt, &rep);
+  struct Cleanup {
+    std::string path;
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+    }
+  } cleanup{km.brep_path};
+  std::vector<std::pair<int, std::string>> names;
+  double hex_volume = 0, total = 0;
+  nlohmann::json kernels = nlohmann::json::array();
+  for (const auto& k : km.kernels) {
+    names.push_back({k.volume, k.name});
+    total += k.volume_value;
+    if (k.scheme != subdivide::KernelScheme::Tet) hex_volume += k.volume_value;
+    kernels.push_back({{"name", k.name},           {"volume_tag", k.volume},          {"scheme", to_string(k.scheme)},
+                       {"volume", k.volume_value}, {"medial_face", k.medial_face},    {"source_face", k.source_face},
+                       {"target_face", k.target_face}});
+  }
+  const std::string step = subdivide::named_step_text(km.brep_path, names);
+  nlohmann::json regions = nlohmann::json::array();
+  int thin = 0;
+  for (const auto& r : rep.regions) {
+    regions.push_back(region_json(r));
+    thin += r.thin ? 1 : 0;
+  }
+  nlohmann::json j = {{"input", a.input},
+                      {"solid", km.solid_id},
+                      {"solid_volume", km.solid_volume},
+                      {"kernels", kernels},
+                      {"kernel_volume_sum", total},
+                      {"volume_error", rep.volume_error},
+                      {"hex_share", total > 0 ? hex_volume / total : 0.0},
+                      {"whole_sweep", rep.whole_sweep},
+                      {"candidate_medial_faces", rep.candidate_faces},
+                      {"thin_regions", thin},
+                      {"regions", regions},
+                      {"cuts", {{"planned", rep.cuts_planned}, {"applied", rep.cuts_applied},
+                                {"dropped", rep.cuts_dropped}, {"straight", rep.straight_cuts},
+                                {"curved", rep.curved_cuts}, {"closed", rep.closed_cuts}}},
+                      {"fallback_reason", rep.fallback_reason},
+                      {"thin_ratio", a.thin_ratio},
+                      {"seconds", {{"read", run.seconds_read}, {"medial", run.seconds_medial.front()},
+                                   {"decomposition", rep.seconds}}}};
+  RunOutputs outputs;
+  outputs.write(a.output, step);
+  if (has_report) outputs.write(a.report, j.dump(1));
+  if (!rep.fallback_reason.empty() && !a.quiet) print_warning("one tet kernel: " + rep.fallback_reason);
+  if (!a.quiet) {
+    int sweeps = 0;
+    for (const auto& k : km.kernels) sweeps += k.scheme == subdivide::KernelScheme::Sweep ? 1 : 0;
+    char share[32];
+    std::snprintf(share, sizeof share, "%.1f%%", total > 0 ? 100 * hex_volume / total : 0.0);
+    print_progress(std::to_string(km.kernels.size()) + " kernels (" + std::to_string(sweeps) + " sweep), " +
+                   std::to_string(rep.cuts_applied) + " cuts, hex share " + share + " of the volume; wrote " + a.output +
+                   (has_report ? " and " + a.report : std::string()));
+  }
+}
+
 void run_subdivide(const SubdivideArgs& a) {
+  if (a.output.empty()) throw UsageError("subdivide: -o needs a file name");
+  if (is_solid_input(a.input, a.face_opt->count() > 0)) return run_subdivide_solid(a);
+  if (a.report_opt->count() > 0 || a.thin_opt->count() > 0)
+    throw UsageError("subdivide: --report and --thin-ratio are for solids; " + a.input + " is read as a face");
   if (a.output.empty()) throw UsageError("subdivide: -o needs a file name");
   const bool has_svg = a.svg_opt->count() > 0;
   if (has_svg && a.svg.empty()) throw UsageError("subdivide: --svg needs a file name");
@@ -57,9 +172,23 @@ void run_subdivide(const SubdivideArgs& a) {
 
 void register_subdivide(CLI::App& app) {
   auto args = std::make_shared<SubdivideArgs>();
-  CLI::App* sub = app.add_subcommand("subdivide", "Cut a planar face into meshable kernels from its medial axis");
-  sub->add_option("FACE", args->input, "Input face: a .json face file, or a CAD file with --face")->required();
-  sub->add_option("-o,--output", args->output, "Write the kernels as JSON to this file")->required();
+  CLI::App* sub = app.add_subcommand(
+      "subdivide",
+      "Cut a planar face (medial axis) or a solid (medial surface: thin extruded regions isolated) into meshable kernels");
+  sub->add_option("INPUT", args->input,
+                  "A .json face file or a CAD file with --face (face); a STEP/BREP/IGES file without --face (solid)")
+      ->required();
+  sub->add_option("-o,--output", args->output,
+                  "Write the kernels: JSON for a face; STEP for a solid (one named solid per kernel: "
+                  "'kernel N (sweep|mapped|tet)')")
+      ->required();
+  args->report_opt = sub->add_option("--report", args->report,
+                                     "Solids: write a JSON report (kernels, schemes, volumes, hex share, regions, cuts)");
+  args->thin_opt = sub->add_option("--thin-ratio", args->thin_ratio,
+                                   "Solids: an extruded region is thin when its medial face's radius / sqrt(area) is "
+                                   "below this (0 = every extruded region; default 0.25)");
+  args->step_opt = sub->add_option("--sample-step", args->sample_step,
+                                   "Solids: medial surface sample step (default: 1% of the bounding-box diagonal)");
   args->svg_opt = sub->add_option("--svg", args->svg, "Also write an SVG picture of the kernels");
   args->face_opt = sub->add_option("--face", args->face_tag, "Surface tag of the planar face in a CAD file");
   sub->add_option("--reflex-cuts", args->reflex,

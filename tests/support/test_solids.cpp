@@ -176,6 +176,39 @@ std::string box_with_boss_step() {
   });
 }
 
+namespace {
+void fuse_boxes(const std::vector<std::array<double, 6>>& boxes) {
+  std::vector<std::pair<int, int>> tools;
+  int first = -1;
+  for (const auto& b : boxes) {
+    int t = gmsh::model::occ::addBox(b[0], b[1], b[2], b[3], b[4], b[5]);
+    if (first < 0) first = t;
+    else tools.push_back({3, t});
+  }
+  gmsh::vectorpair out;
+  std::vector<gmsh::vectorpair> map;
+  gmsh::model::occ::fuse({{3, first}}, tools, out, map);
+}
+}  // namespace
+
+std::string thin_plate_with_boss_step() {
+  return generate("thin_plate_with_boss.step", [] {
+    int plate = gmsh::model::occ::addBox(0, 0, 0, 8, 6, 0.5);
+    int boss = gmsh::model::occ::addCylinder(4, 3, 0.5, 0, 0, 1.5, 1);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fuse({{3, plate}}, {{3, boss}}, out, map);
+  });
+}
+
+std::string short_web_t_junction_step() {
+  return generate("short_web_t_junction.step", [] { fuse_boxes({{0, 0, 0, 6, 4, 0.6}, {2.8, 1, 0.6, 0.4, 2, 2.4}}); });
+}
+
+std::string two_thickness_l_step() {
+  return generate("two_thickness_l.step", [] { fuse_boxes({{0, 0, 0, 6, 4, 0.5}, {0, 0, 0.5, 1, 2.5, 4}}); });
+}
+
 std::string loft_step() {
   return generate("loft.step", [] {
     int c0 = gmsh::model::occ::addCircle(0, 0, 0, 1);

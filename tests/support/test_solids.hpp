@@ -32,6 +32,15 @@ std::string l_bracket_step(double a = 4, double b = 3, double t = 0.5, double w 
 std::string t_junction_step(double a = 4, double t = 0.5, double t2 = 0.4, double h = 2, double w = 2);
 /// Box [0, 4] x [0, 3] x [0, 1] fused with a cylindrical boss of radius 0.6, height 1 on its top.
 std::string box_with_boss_step();
+/// Thin plate [0, 8] x [0, 6] x [0, 0.5] fused with a cylindrical boss of radius 1, height 1.5 on
+/// its top at (4, 3).
+std::string thin_plate_with_boss_step();
+/// T-junction whose upright is shorter than the base: base [0, 6] x [0, 4] x [0, 0.6], upright
+/// x in [2.8, 3.2], y in [1, 3], z in [0.6, 3] (not one extrusion).
+std::string short_web_t_junction_step();
+/// L of two plates of different thickness and width: base [0, 6] x [0, 4] x [0, 0.5], upright
+/// x in [0, 1], y in [0, 2.5], z in [0.5, 4.5] (not one extrusion).
+std::string two_thickness_l_step();
 /// A loft from a circle (radius 1, z = 0) to an ellipse (semi-axes 1.5, 0.8, z = 2): a solid
 /// whose lateral face is a B-spline surface.
 std::string loft_step();

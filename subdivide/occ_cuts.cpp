@@ -1,0 +1,123 @@
+// Loads the Gmsh module medmesh_occ (occ_cuts_gmsh.cpp) on the first call, as io/cad_face.cpp
+// loads the CAD reader: next to the running executable, then where the build put it
+// (MEDMESH_OCC_MODULE). Names the solids of the STEP text (OCC's writer in Gmsh 4.8 writes no
+// entity names: the product names are set here).
+#include "subdivide/occ_cuts.hpp"
+
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+#include "core/errors.hpp"
+#include "subdivide/occ_backend.hpp"
+
+#ifndef MEDMESH_OCC_MODULE
+#define MEDMESH_OCC_MODULE "libmedmesh_occ.so"
+#endif
+
+namespace medmesh::subdivide {
+namespace {
+
+struct Loaded {
+  const detail::OccBackend* backend = nullptr;
+  std::string error;
+};
+
+Loaded load() {
+  namespace fs = std::filesystem;
+  const fs::path built = MEDMESH_OCC_MODULE;
+  std::vector<std::string> candidates;
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back((exe.parent_path() / built.filename()).string());
+  candidates.push_back(built.string());
+  Loaded out;
+  for (const std::string& path : candidates) {
+    if (!fs::exists(path, ec)) continue;
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = ::dlerror();
+      out.error = why ? why : path;
+      continue;
+    }
+    using Entry = const detail::OccBackend* (*)();
+    auto entry = reinterpret_cast<Entry>(::dlsym(handle, detail::kOccBackendSymbol));
+    if (!entry) {
+      out.error = path + " has no " + detail::kOccBackendSymbol;
+      continue;
+    }
+    out.backend = entry();
+    return out;
+  }
+  if (out.error.empty()) out.error = "not found (looked for " + built.filename().string() + " next to the program and at " + built.string() + ")";
+  return out;
+}
+
+const detail::OccBackend& backend() {
+  static const Loaded loaded = load();
+  if (!loaded.backend) throw InternalError("cannot load the OCC cutting module (Gmsh): " + loaded.error);
+  return *loaded.backend;
+}
+
+// STEP strings: a quote is doubled; only printable ASCII is safe everywhere.
+std::string step_string(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '\'') out += "''";
+    else if (c >= 32 && c < 127) out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+FragmentResult fragment_solid(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
+                              const std::string& brep_out) {
+  for (const CutSheet& c : cuts)
+    if (c.directrix.size() < 2 || !(norm(c.extrusion) > 0))
+      throw InvalidArgument("fragment_solid: a cut needs two directrix points and a non-zero extrusion");
+  return backend().fragment_solid(cad_path, volume, cuts, brep_out);
+}
+
+std::string named_step_text(const std::string& brep_path, const std::vector<std::pair<int, std::string>>& names) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path() / ("medmesh-kernels-" + std::to_string(::getpid()) + "-" +
+                                                    std::to_string(reinterpret_cast<std::uintptr_t>(&names)) + ".step");
+  std::vector<int> order = backend().write_step(brep_path, tmp.string());
+  std::string text;
+  {
+    std::ifstream in(tmp, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  if (text.empty()) throw InternalError("OpenCASCADE wrote an empty STEP file");
+  std::map<int, std::string> by_tag(names.begin(), names.end());
+  // PRODUCT('<translator> 1.k','<translator> 1.k',...): the k-th solid. The root product
+  // ('<translator> 1') is the assembly.
+  static const std::regex product(R"(PRODUCT\('([^']*) 1\.([0-9]+)','[^']*')");
+  std::string out;
+  std::size_t last = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), product); it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    const std::size_t k = std::stoul(m[2].str());
+    out.append(text, last, static_cast<std::size_t>(m.position(0)) - last);
+    std::string name;
+    if (k >= 1 && k <= order.size() && by_tag.count(order[k - 1])) name = step_string(by_tag[order[k - 1]]);
+    if (name.empty()) out += m.str(0);
+    else out += "PRODUCT('" + name + "','" + name + "'";
+    last = static_cast<std::size_t>(m.position(0) + m.length(0));
+  }
+  out.append(text, last, std::string::npos);
+  return out;
+}
+
+}  // namespace medmesh::subdivide

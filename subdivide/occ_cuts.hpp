@@ -1,0 +1,45 @@
+// Cutting a CAD solid into kernels with OpenCASCADE (issue 5, item 2): the cut surfaces are built
+// as OCC faces (a directrix curve extruded along a vector) and applied with occ::fragment, so that
+// the kernels share their faces conformally. The Gmsh/OCC code lives in the module medmesh_occ
+// (subdivide/occ_cuts_gmsh.cpp), loaded with dlopen on the first call; no Gmsh type appears here.
+#pragma once
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace medmesh::subdivide {
+
+/// One cut surface: the directrix swept by `extrusion`.
+struct CutSheet {
+  std::vector<Vec3> directrix;  ///< >= 2 points (straight: the segment front-back; else a spline through them)
+  bool straight = false;
+  bool closed = false;          ///< a periodic spline through the points (front and back distinct)
+  Vec3 extrusion;               ///< the directrix is translated along this to make the face
+};
+
+struct FragmentResult {
+  int volumes = 0;                 ///< kernels written
+  std::vector<int> dropped_cuts;   ///< indices of cuts left out: they did not split the solid where
+                                   ///< they entered it (a piece of the face stayed inside a kernel)
+  std::vector<int> applied_cuts;   ///< indices of cuts that split the solid
+};
+
+/// Fragments volume `volume` of the CAD file `cad_path` with `cuts` and writes the resulting volumes
+/// (only them: pieces of the cut faces outside the solid are removed) to the BREP file `brep_out`.
+/// A cut that leaves a piece of face inside a kernel (it does not split the solid there) is dropped
+/// and the fragment redone without it. With no cuts the solid alone is written.
+/// \pre cad_path is a STEP/BREP/IGES file read_solids reads; `volume` is one of its volume tags.
+/// \throw InputError if the file cannot be read or has no such volume; InternalError if OCC fails
+///        or the module cannot be loaded.
+FragmentResult fragment_solid(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
+                              const std::string& brep_out);
+
+/// The volumes of the BREP file `brep_path` as one STEP file's text, each solid (product) named:
+/// `names` maps volume tag -> name (volumes without a name keep OCC's). Readers that keep product
+/// names (Gmsh, FreeCAD, ...) show them as the solids' names.
+/// \throw InternalError if OCC cannot write the file or the solids cannot be matched to the names.
+std::string named_step_text(const std::string& brep_path, const std::vector<std::pair<int, std::string>>& names);
+
+}  // namespace medmesh::subdivide

@@ -1,0 +1,611 @@
+// Medial decomposition of a solid into kernels (see solid_decomposition.hpp).
+#include "subdivide/solid_decomposition.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/polygon.hpp>
+#include <boost/geometry/geometries/multi_polygon.hpp>
+
+#include "core/errors.hpp"
+#include "geometry/triangle_bvh.hpp"
+#include "io/solid_reader.hpp"
+#include "medial/medial_surface_3d.hpp"
+#include "subdivide/occ_cuts.hpp"
+#include "subdivide/sweep_recognition.hpp"
+#include "toolkit/toolkit.hpp"
+
+namespace medmesh::subdivide {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Generalised winding number of the closed boundary triangulation at p (van Oosterom &
+// Strackee's solid angle per triangle): ~1 inside, ~0 outside, robust near the surface.
+bool inside_solid(const Solid& s, const Vec3& p) {
+  double sum = 0;
+  const auto& N = s.boundary.nodes;
+  for (const auto& t : s.boundary.triangles) {
+    const Vec3 a = N[t[0]] - p, b = N[t[1]] - p, c = N[t[2]] - p;
+    const double la = norm(a), lb = norm(b), lc = norm(c);
+    const double num = dot(a, cross(b, c));
+    const double den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+    sum += 2 * std::atan2(num, den);
+  }
+  return sum / (4 * kPi) > 0.5;
+}
+
+struct Plane {
+  Vec3 n;         // outward unit normal of the object face
+  double offset;  // dot(n, x) on the face
+};
+
+// One cut-out region under construction.
+struct Region {
+  ExtrudedRegion info;
+  Plane a{}, b{};
+  std::set<int> faces;
+};
+
+// Taper across a medial face from its node radii, robustly: the 5th over the 95th percentile
+// (toolkit::face_taper's min / max is thrown off by the few nodes at a sheet's rim that the
+// medial surface places off the sheet).
+double robust_taper(const MedialFace& f) {
+  std::vector<double> r;
+  for (const auto& p : f.points) r.push_back(p.r);
+  if (r.empty()) return 0;
+  std::sort(r.begin(), r.end());
+  const double lo = r[static_cast<std::size_t>(0.05 * (r.size() - 1))];
+  const double hi = r[static_cast<std::size_t>(0.95 * (r.size() - 1))];
+  return hi > 0 ? lo / hi : 0;
+}
+
+bool is_face_pair(const std::vector<ObjectRef>& d) {
+  return d.size() == 2 && d[0].kind == EntityKind::Face && d[1].kind == EntityKind::Face && d[0].id != d[1].id;
+}
+
+class Decomposer {
+ public:
+  Decomposer(const Solid& s, const MedialObject& mo, const DecompositionOptions& o, DecompositionReport& r)
+      : s_(s), mo_(mo), o_(o), r_(r) {
+    diag_ = s.diagonal();
+  }
+
+  std::vector<CutSheet> plan() {
+    find_regions();
+    std::vector<CutSheet> cuts;
+    for (Region& reg : regions_) {
+      if (reg.info.thin && reg.info.planar_parallel) plan_region(reg, cuts);
+      r_.regions.push_back(reg.info);
+    }
+    return cuts;
+  }
+
+ private:
+  Plane plane_of(int face, const Vec3& near) const {
+    SurfacePoint sp = s_.geometry->closest_point(face, near);
+    Plane p;
+    p.n = normalized(sp.normal);
+    p.offset = dot(p.n, sp.point);
+    return p;
+  }
+
+  void find_regions() {
+    std::map<std::pair<int, int>, int> index;
+    for (std::size_t f = 0; f < mo_.faces.size(); ++f) {
+      const MedialFace& mf = mo_.faces[f];
+      std::vector<ObjectRef> d = toolkit::defining_entities(mo_, {EntityKind::Face, static_cast<int>(f)});
+      if (!is_face_pair(d) || mf.points.empty() || mf.triangles.empty()) continue;
+      ++r_.candidate_faces;
+      if (!mf.primary) continue;  // a flap: the faces meet at a convex edge, no extruded region
+      auto key = std::minmax(d[0].id, d[1].id);
+      auto [it, fresh] = index.try_emplace({key.first, key.second}, static_cast<int>(regions_.size()));
+      if (fresh) {
+        Region reg;
+        reg.info.face_a = key.first;
+        reg.info.face_b = key.second;
+        regions_.push_back(std::move(reg));
+      }
+      Region& reg = regions_[it->second];
+      reg.info.medial_faces.push_back(static_cast<int>(f));
+      reg.faces.insert(static_cast<int>(f));
+    }
+    for (Region& reg : regions_) {
+      // Aspect and taper of the region's largest medial face (small pieces beside it are noise).
+      double best_area = -1;
+      for (int f : reg.info.medial_faces) {
+        const double area = toolkit::face_area(mo_, f);
+        if (area > best_area) {
+          best_area = area;
+          reg.info.aspect_ratio = toolkit::face_aspect_ratio(mo_, f);
+          reg.info.taper = robust_taper(mo_.faces[f]);
+        }
+      }
+      reg.info.thin = reg.info.taper >= o_.min_taper && (o_.thin_ratio <= 0 || reg.info.aspect_ratio < o_.thin_ratio);
+      if (!reg.info.thin) {
+        reg.info.note = reg.info.taper < o_.min_taper ? "tapered" : "not thin";
+        continue;
+      }
+      const int fa = s_.face_index(reg.info.face_a), fb = s_.face_index(reg.info.face_b);
+      const Vec3 near = mo_.faces[reg.info.medial_faces.front()].points.front().p;
+      if (fa < 0 || fb < 0 || s_.faces[fa].kind != SurfaceKind::Plane || s_.faces[fb].kind != SurfaceKind::Plane) {
+        reg.info.note = "defining faces not planar: not cut";
+        continue;
+      }
+      reg.a = plane_of(reg.info.face_a, near);
+      reg.b = plane_of(reg.info.face_b, near);
+      if (dot(reg.a.n, reg.b.n) > -std::cos(o_.parallel_tolerance)) {
+        reg.info.note = "defining faces not parallel: not cut";
+        continue;
+      }
+      reg.info.planar_parallel = true;
+      reg.info.thickness = std::abs(reg.a.offset + reg.b.offset);  // n_b = -n_a
+    }
+  }
+
+  // Extends `end` along `dir` (in the mid-plane) until it is out of the solid, plus a margin.
+  // Returns false if it never leaves within the diagonal.
+  bool extend_out(Vec3& end, const Vec3& dir, double step) const {
+    if (!inside_solid(s_, end)) return true;
+    for (double t = step; t <= diag_ + step; t += step) {
+      const Vec3 p = end + dir * t;
+      if (!inside_solid(s_, p)) {
+        end = end + dir * (t + step);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // The rim of a region: the boundary loops of the union of its medial faces' triangulations
+  // (they follow the bounding medial edges, and exist where the medial edges were not found).
+  struct Rim {
+    std::vector<Vec3> p;
+    std::vector<char> vertex;  // p[i] is a vertex of the faces' edge polylines (on the exact curve)
+    bool closed = false;
+  };
+  // The closed boundary loops of a planar face, from its edges' polylines.
+  std::vector<std::vector<Vec3>> face_loops(int face_id) const {
+    std::vector<std::vector<Vec3>> loops;
+    const int fi = s_.face_index(face_id);
+    if (fi < 0) return loops;
+    std::vector<const SolidEdge*> edges;
+    for (int e : s_.faces[fi].edges) {
+      const int ei = s_.edge_index(e);
+      if (ei >= 0 && s_.edges[ei].polyline.size() >= 2) edges.push_back(&s_.edges[ei]);
+    }
+    std::vector<char> used(edges.size(), 0);
+    for (std::size_t k = 0; k < edges.size(); ++k) {
+      if (used[k]) continue;
+      used[k] = 1;
+      std::vector<Vec3> loop = edges[k]->polyline;
+      const int start = edges[k]->v0;
+      int at = edges[k]->v1;
+      while (at != start && at >= 0) {
+        bool found = false;
+        for (std::size_t j = 0; j < edges.size() && !found; ++j) {
+          if (used[j]) continue;
+          if (edges[j]->v0 == at || edges[j]->v1 == at) {
+            used[j] = 1;
+            found = true;
+            std::vector<Vec3> pl = edges[j]->polyline;
+            if (edges[j]->v0 != at) std::reverse(pl.begin(), pl.end());
+            loop.insert(loop.end(), pl.begin() + 1, pl.end());
+            at = edges[j]->v0 == at ? edges[j]->v1 : edges[j]->v0;
+          }
+        }
+        if (!found) break;
+      }
+      if (loop.size() >= 3) loops.push_back(std::move(loop));
+    }
+    return loops;
+  }
+
+  // The rim of a region between two planar parallel faces: the boundary of the overlap of the two
+  // faces seen along their normal. This is where the region's bounding medial edges lie at its
+  // junctions (under the re-entrant edges where other material meets the faces); the medial face's
+  // own triangulation is too ragged at its rim for cut curves.
+  std::vector<Rim> rims(const Region& reg, double step) const {
+    namespace bg = boost::geometry;
+    using P2 = bg::model::d2::point_xy<double>;
+    using Poly = bg::model::polygon<P2>;
+    using Multi = bg::model::multi_polygon<Poly>;
+    const Vec3 n = reg.a.n;
+    const Vec3 u = normalized(std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
+    const Vec3 v = cross(n, u);
+    const double mid = 0.5 * (reg.a.offset - reg.b.offset);
+    auto face_poly = [&](int face) {
+      Multi out;
+      std::vector<std::vector<Vec3>> loops = face_loops(face);
+      if (loops.empty()) return out;
+      std::vector<bg::model::ring<P2>> rings;
+      std::vector<double> areas;
+      for (const auto& l : loops) {
+        bg::model::ring<P2> r;
+        for (const Vec3& p : l) r.push_back(P2(dot(p, u), dot(p, v)));
+        if (!(r.front().x() == r.back().x() && r.front().y() == r.back().y())) r.push_back(r.front());
+        areas.push_back(std::abs(bg::area(r)));
+        rings.push_back(std::move(r));
+      }
+      const std::size_t outer = std::max_element(areas.begin(), areas.end()) - areas.begin();
+      Poly poly;
+      poly.outer() = rings[outer];
+      for (std::size_t i = 0; i < rings.size(); ++i)
+        if (i != outer) poly.inners().push_back(rings[i]);
+      bg::correct(poly);
+      out.push_back(poly);
+      return out;
+    };
+    Multi a = face_poly(reg.info.face_a), b = face_poly(reg.info.face_b), both;
+    std::vector<Rim> out;
+    if (a.empty() || b.empty()) return out;
+    bg::intersection(a, b, both);
+    auto add = [&](const bg::model::ring<P2>& ring) {
+      Rim r;
+      r.closed = true;
+      for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+        const Vec3 p = u * ring[i].x() + v * ring[i].y() + n * mid;
+        const Vec3 q = u * ring[i + 1].x() + v * ring[i + 1].y() + n * mid;
+        const int k = std::max(1, static_cast<int>(std::ceil(dist(p, q) / step)));
+        for (int j = 0; j < k; ++j) {
+          r.p.push_back(p + (q - p) * (static_cast<double>(j) / k));
+          r.vertex.push_back(j == 0);
+        }
+      }
+      if (r.p.size() >= 3) out.push_back(std::move(r));
+    };
+    for (const Poly& p : both) {
+      add(p.outer());
+      for (const auto& h : p.inners()) add(h);
+    }
+    return out;
+  }
+
+  // Douglas-Peucker split of a polyline into pieces within `tol`; returns the vertex indices.
+  static void split(const std::vector<Vec3>& q, std::size_t a, std::size_t b, double tol, std::vector<std::size_t>& cut) {
+    const Vec3 d = normalized(q[b] - q[a]);
+    double worst = -1;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const Vec3 v = q[i] - q[a];
+      const double dev = norm(v - d * dot(v, d));
+      if (dev > worst) worst = dev, at = i;
+    }
+    if (worst > tol) {
+      split(q, a, at, tol, cut);
+      cut.push_back(at);
+      split(q, at, b, tol, cut);
+    }
+  }
+
+  // Straight pieces of the offset curve (index ranges), if it is a polygon of a few sides meeting
+  // at real corners; empty if it is a curve.
+  static std::vector<std::pair<std::size_t, std::size_t>> straight_pieces(const std::vector<Vec3>& q, bool closed,
+                                                                          double tol) {
+    std::vector<std::size_t> v{0};
+    if (q.size() < 2) return {};
+    std::vector<Vec3> w = q;
+    if (closed) w.push_back(q.front());
+    split(w, 0, w.size() - 1, tol, v);
+    v.push_back(w.size() - 1);
+    std::vector<std::pair<std::size_t, std::size_t>> pieces;
+    for (std::size_t i = 0; i + 1 < v.size(); ++i) pieces.push_back({v[i], v[i + 1]});
+    if (pieces.size() > 16) return {};
+    auto dir = [&](const std::pair<std::size_t, std::size_t>& p) { return normalized(w[p.second] - w[p.first]); };
+    const double corner = std::cos(25.0 * kPi / 180.0);
+    for (std::size_t i = 0; i + 1 < pieces.size(); ++i)
+      if (dot(dir(pieces[i]), dir(pieces[i + 1])) > corner) return {};  // a gentle turn: a curve
+    if (closed && pieces.size() > 1 && dot(dir(pieces.back()), dir(pieces.front())) > corner) return {};
+    if (closed && pieces.size() < 3) return {};
+    return pieces;
+  }
+
+  void plan_region(Region& reg, std::vector<CutSheet>& cuts) {
+    const double t = reg.info.thickness, r = 0.5 * t;  // the radius on a sheet between parallel planes
+    const Vec3 n = reg.a.n;
+    const double mid = 0.5 * (reg.a.offset - reg.b.offset);  // dot(n, x) on the mid-plane
+    auto to_mid = [&](Vec3 p) { return p - n * (dot(n, p) - mid); };
+    const double eps = std::max(o_.overshoot * t, 1e-6 * diag_);
+    // The directrix lies on face b's plane, moved out by eps; the extrusion crosses to eps beyond a.
+    auto to_b = [&](Vec3 p) { return p - reg.b.n * (dot(reg.b.n, p) - reg.b.offset) + reg.b.n * eps; };
+    const Vec3 extrusion = -reg.b.n * (t + 2 * eps);
+    const double step = std::clamp(0.25 * t, 1e-3 * diag_, 0.01 * diag_);
+    const int before = static_cast<int>(cuts.size());
+    for (Rim& rim : rims(reg, step)) {
+      std::vector<Vec3> P;
+      for (const Vec3& p : rim.p) P.push_back(to_mid(p));
+      double length = 0;
+      for (std::size_t i = 1; i < P.size(); ++i) length += dist(P[i - 1], P[i]);
+      if (P.size() < 3 || length < t) continue;  // a speck of the triangulation
+      const std::size_t m = P.size();
+      // Per node: the direction into the sheet, and whether the solid goes on beyond the rim
+      // (a junction: cut) or ends there (the region ends at the solid's boundary: no cut).
+      std::vector<Vec3> in(m);
+      std::vector<char> junction(m);
+      for (std::size_t i = 0; i < m; ++i) {
+        const std::size_t a = rim.closed ? (i + m - 1) % m : (i == 0 ? 0 : i - 1);
+        const std::size_t b = rim.closed ? (i + 1) % m : std::min(i + 1, m - 1);
+        // The rims are oriented with the overlap on their right (Boost.Geometry's clockwise outer
+        // rings, counter-clockwise holes, seen from +n).
+        in[i] = normalized(cross(P[b] - P[a], n));
+        // Just beyond the rim: material (a junction) or not (a wall or a hole: an end).
+        junction[i] = inside_solid(s_, P[i] - in[i] * (0.25 * r)) ? 1 : 0;
+      }
+      for (std::size_t i = 0; i < m; ++i) {  // a lone node unlike both neighbours is noise
+        const std::size_t a = rim.closed ? (i + m - 1) % m : (i == 0 ? 1 : i - 1);
+        const std::size_t b = rim.closed ? (i + 1) % m : (i + 1 < m ? i + 1 : m - 2);
+        if (junction[a] == junction[b] && junction[i] != junction[a]) junction[i] = junction[a];
+      }
+      std::size_t ends = 0;
+      for (char j : junction) ends += j ? 0 : 1;
+      reg.info.end_edges += ends > 0 ? 1 : 0;
+      if (ends == m) continue;
+      // Runs of junction nodes (the whole rim if it is closed and all junction).
+      std::vector<std::pair<std::vector<std::size_t>, bool>> runs;
+      if (ends == 0 && rim.closed) {
+        std::vector<std::size_t> all(m);
+        for (std::size_t i = 0; i < m; ++i) all[i] = i;
+        runs.push_back({all, true});
+      } else {
+        std::size_t first = 0;
+        if (rim.closed)
+          while (junction[first]) ++first;  // start at an end node so runs do not wrap
+        std::vector<std::size_t> cur;
+        for (std::size_t k = 0; k < m; ++k) {
+          const std::size_t i = rim.closed ? (first + k) % m : k;
+          if (junction[i]) cur.push_back(i);
+          else if (!cur.empty()) runs.push_back({std::move(cur), false}), cur.clear();
+        }
+        if (!cur.empty()) runs.push_back({std::move(cur), false});
+      }
+      for (auto& [idx, closed] : runs) {
+        ++reg.info.junction_edges;
+        if (closed) {  // start a closed run at its sharpest corner, so no straight side wraps round
+          std::size_t best = 0;
+          double sharpest = 2;
+          for (std::size_t k = 0; k < idx.size(); ++k) {
+            const Vec3 a = P[idx[(k + idx.size() - 1) % idx.size()]], b = P[idx[k]], c = P[idx[(k + 1) % idx.size()]];
+            const double cosine = dot(normalized(b - a), normalized(c - b));
+            if (cosine < sharpest) sharpest = cosine, best = k;
+          }
+          std::rotate(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(best), idx.end());
+        }
+        std::vector<Vec3> R, Q;
+        for (std::size_t i : idx) R.push_back(P[i]), Q.push_back(P[i] + in[i] * r);
+        double len = 0;
+        for (std::size_t i = 1; i < Q.size(); ++i) len += dist(Q[i - 1], Q[i]);
+        if (Q.size() < 2 || len < 0.5 * t) continue;
+        const double tol = std::max({0.05 * t, 2 * mo_.tolerance, 1e-6 * diag_});
+        // Straight sides of the rim (exact where the faces' edges are lines): each side's line moved
+        // one radius into the region.
+        auto pieces = straight_pieces(R, closed, tol);
+        if (!pieces.empty()) {
+          std::vector<Vec3> W = R;
+          if (closed) W.push_back(R.front());
+          for (auto [a, b] : pieces) {
+            if (dist(W[a], W[b]) < 0.5 * t) continue;  // a speck between two corners
+            const Vec3 dir = normalized(W[b] - W[a]);
+            const Vec3 into = normalized(cross(dir, n));
+            Vec3 q0 = W[a] + into * r, q1 = W[b] + into * r;
+            if (!inside_solid(s_, 0.5 * (q0 + q1))) continue;  // the offset left the solid: too narrow
+            if (!extend_out(q0, -dir, step) || !extend_out(q1, dir, step)) continue;
+            CutSheet cs;
+            cs.directrix = {to_b(q0), to_b(q1)};
+            cs.straight = true;
+            cs.extrusion = extrusion;
+            cuts.push_back(std::move(cs));
+            ++r_.straight_cuts;
+          }
+          continue;
+        }
+        // A curve: a spline through at most ~48 of the offset points, taken at the vertices of the
+        // edge polylines (on the exact curve; the points between them lie on chords, and a spline
+        // through both wiggles).
+        std::vector<std::size_t> on_curve;
+        for (std::size_t k = 0; k < idx.size(); ++k)
+          if (rim.vertex[idx[k]]) on_curve.push_back(k);
+        if (on_curve.size() < (closed ? 8u : 4u)) {
+          on_curve.resize(Q.size());
+          for (std::size_t k = 0; k < Q.size(); ++k) on_curve[k] = k;
+        }
+        std::vector<Vec3> pts;
+        const std::size_t qm = on_curve.size(), keep = std::min<std::size_t>(qm, 48);
+        for (std::size_t k = 0; k < keep; ++k) {
+          std::size_t i = closed ? k * qm / keep : (keep == 1 ? 0 : k * (qm - 1) / (keep - 1));
+          i = on_curve[i];
+          if (pts.empty() || dist(pts.back(), Q[i]) > 1e-6 * diag_) pts.push_back(Q[i]);
+        }
+        if (!closed && dist(pts.back(), Q.back()) > 1e-6 * diag_) pts.push_back(Q.back());
+        if (!closed && dist(pts.front(), Q.front()) > 1e-6 * diag_) pts.insert(pts.begin(), Q.front());
+        std::size_t inside = 0;
+        for (const Vec3& p : pts) inside += inside_solid(s_, p) ? 1 : 0;
+        if (pts.size() < (closed ? 3u : 2u) || inside * 2 < pts.size()) continue;
+        if (!closed) {
+          Vec3 a = pts.front(), b = pts.back();
+          const Vec3 da = normalized(pts[0] - pts[1]), db = normalized(pts.back() - pts[pts.size() - 2]);
+          if (!extend_out(a, da, step) || !extend_out(b, db, step)) continue;
+          if (dist(a, pts.front()) > 1e-9 * diag_) pts.insert(pts.begin(), a);
+          if (dist(b, pts.back()) > 1e-9 * diag_) pts.push_back(b);
+        }
+        CutSheet cs;
+        for (const Vec3& p : pts) cs.directrix.push_back(to_b(p));
+        cs.closed = closed;
+        cs.extrusion = extrusion;
+        cuts.push_back(std::move(cs));
+        ++(closed ? r_.closed_cuts : r_.curved_cuts);
+      }
+    }
+    reg.info.cuts = static_cast<int>(cuts.size()) - before;
+    if (reg.info.junction_edges == 0) reg.info.note = "ends at the solid's boundary all round: no cut";
+    else if (reg.info.cuts == 0) reg.info.note = "no cut could be placed inside the region";
+  }
+
+  const Solid& s_;
+  const MedialObject& mo_;
+  const DecompositionOptions& o_;
+  DecompositionReport& r_;
+  double diag_ = 0;
+  std::vector<Region> regions_;
+};
+
+std::string new_brep_path(const DecompositionOptions& o) {
+  namespace fs = std::filesystem;
+  static std::atomic<int> counter{0};
+  const fs::path dir = o.work_dir.empty() ? fs::temp_directory_path() : fs::path(o.work_dir);
+  return (dir / ("medmesh-kernels-" + std::to_string(::getpid()) + "-" + std::to_string(++counter) + ".brep")).string();
+}
+
+// The kernels of the BREP file: volumes, schemes and the face map back to the input solid.
+void fill_kernels(const Solid& solid, KernelModel& km) {
+  std::vector<Solid> kernels = read_solids(km.brep_path);
+  const double tol = 1e-5 * solid.diagonal();
+  km.kernels.clear();
+  km.original_face.clear();
+  for (const Solid& k : kernels) {
+    SolidKernel sk;
+    sk.volume = k.id;
+    sk.volume_value = k.volume;
+    // Each face: a point inside it (the centroid of its largest boundary triangle, put onto the
+    // face), matched to the input face it lies on.
+    std::map<int, std::pair<double, Vec3>> best;  // face -> (area, centroid)
+    for (std::size_t t = 0; t < k.boundary.triangles.size(); ++t) {
+      const auto& tr = k.boundary.triangles[t];
+      const Vec3 a = k.boundary.nodes[tr[0]], b = k.boundary.nodes[tr[1]], c = k.boundary.nodes[tr[2]];
+      const double area = 0.5 * norm(cross(b - a, c - a));
+      auto& slot = best[k.boundary.triangle_face[t]];
+      if (area > slot.first) slot = {area, (a + b + c) / 3.0};
+    }
+    for (const auto& [f, ac] : best) {
+      if (km.original_face.count(f)) continue;
+      const Vec3 p = k.geometry->closest_point(f, ac.second).point;
+      int match = -1;
+      double d_best = tol;
+      for (const SolidFace& of : solid.faces) {
+        const double d = solid.geometry->closest_point(of.id, p).distance;
+        if (d < d_best) d_best = d, match = of.id;
+      }
+      if (match >= 0) km.original_face[f] = match;
+    }
+    SweepRecognition sw = recognise_sweep(k);
+    if (sw.sweepable) {
+      sk.scheme = KernelScheme::Sweep;
+      auto src = km.original_face.find(sw.sweep.source_face), dst = km.original_face.find(sw.sweep.target_face);
+      sk.source_face = src == km.original_face.end() ? -1 : src->second;
+      sk.target_face = dst == km.original_face.end() ? -1 : dst->second;
+    }
+    km.kernels.push_back(sk);
+  }
+}
+
+void name_kernels(KernelModel& km) {
+  for (std::size_t i = 0; i < km.kernels.size(); ++i)
+    km.kernels[i].name = "kernel " + std::to_string(i + 1) + " (" + to_string(km.kernels[i].scheme) + ")";
+}
+
+double volume_error(const KernelModel& km) {
+  double sum = 0;
+  for (const auto& k : km.kernels) sum += k.volume_value;
+  return std::abs(sum - km.solid_volume) / km.solid_volume;
+}
+
+}  // namespace
+
+KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, const DecompositionOptions& options,
+                            DecompositionReport* report) {
+  if (medial.dimension != 3) throw InvalidArgument("decompose_solid: the medial object is not a medial surface");
+  if (!(options.thin_ratio >= 0) || !(options.min_taper >= 0 && options.min_taper <= 1) ||
+      !(options.parallel_tolerance >= 0) || !(options.overshoot > 0 && options.overshoot < 1))
+    throw InvalidArgument("decompose_solid: thin_ratio >= 0, min_taper in [0, 1], overshoot in (0, 1)");
+  if (!solid.geometry) throw InvalidArgument("decompose_solid: the solid has no surface geometry");
+  if (!is_solid_file(solid.source) || std::filesystem::path(solid.source).extension() == ".stl" ||
+      std::filesystem::path(solid.source).extension() == ".STL")
+    throw InputError(solid.source + ": subdivide needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
+  const auto start = std::chrono::steady_clock::now();
+  DecompositionReport local;
+  DecompositionReport& rep = report ? *report : local;
+  rep = DecompositionReport{};
+  KernelModel km;
+  km.solid_id = solid.id;
+  km.solid_volume = solid.volume;
+  km.brep_path = new_brep_path(options);
+
+  auto whole = [&](KernelScheme scheme, const std::string& why) {
+    fragment_solid(solid.source, solid.id, {}, km.brep_path);
+    fill_kernels(solid, km);
+    for (auto& k : km.kernels) {
+      if (scheme == KernelScheme::Tet) {
+        k.scheme = KernelScheme::Tet;
+        k.source_face = k.target_face = -1;
+      }
+    }
+    if (!why.empty()) rep.fallback_reason = why;
+  };
+
+  const SweepRecognition sweep = recognise_sweep(solid);
+  if (sweep.sweepable) {
+    rep.whole_sweep = true;
+    whole(KernelScheme::Sweep, "");
+  } else {
+    std::string why;
+    try {
+      Decomposer d(solid, medial, options, rep);
+      std::vector<CutSheet> cuts = d.plan();
+      rep.cuts_planned = static_cast<int>(cuts.size());
+      FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
+      rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
+      rep.cuts_dropped = static_cast<int>(fr.dropped_cuts.size());
+      fill_kernels(solid, km);
+      if (km.kernels.empty()) why = "the cut solid has no volume";
+      else if (volume_error(km) > 1e-6) {
+        std::ostringstream m;
+        m << "the kernels' volumes differ from the solid's by " << volume_error(km) << " (relative)";
+        why = m.str();
+      }
+    } catch (const Error& e) {
+      why = std::string("cutting failed: ") + e.what();
+    } catch (const std::exception& e) {
+      why = std::string("cutting failed: ") + e.what();
+    }
+    if (!why.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(km.brep_path, ec);
+      km.kernels.clear();
+      km.original_face.clear();
+      whole(KernelScheme::Tet, why);
+    }
+  }
+  // Thin regions the kernels were cut around: a sweep kernel between the two faces of a region.
+  for (auto& k : km.kernels) {
+    if (k.scheme != KernelScheme::Sweep) continue;
+    for (const ExtrudedRegion& r : rep.regions)
+      if (r.thin && ((k.source_face == r.face_a && k.target_face == r.face_b) ||
+                     (k.source_face == r.face_b && k.target_face == r.face_a)))
+        k.medial_face = r.medial_faces.front();
+  }
+  name_kernels(km);
+  rep.volume_error = km.kernels.empty() ? 0 : volume_error(km);
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return km;
+}
+
+KernelModel decompose_solid(const Solid& solid, const DecompositionOptions& options, DecompositionReport* report) {
+  auto copy = std::make_shared<const Solid>(solid);
+  MedialSurfaceOptions mo;
+  mo.sample_step = options.sample_step;
+  MedialObject medial = compute_medial_surface(copy, mo);
+  if (!medial.solid) medial.solid = copy;
+  return decompose_solid(*copy, medial, options, report);
+}
+
+}  // namespace medmesh::subdivide

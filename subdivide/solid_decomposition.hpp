@@ -1,0 +1,89 @@
+// Decomposition of a solid into kernels from its medial surface (issue 5, items 1-2), after the
+// "Isolation of extruded regions" of Price, Stops & Butlin, "A medial object toolkit for meshing
+// and other applications" (IMR 1995):
+//  - candidate medial faces are those whose two defining entities (toolkit function 4) are object
+//    faces; a candidate with taper (across the face) near 1 and aspect ratio (mean radius over the
+//    square root of its area, intermediate function 2) under `thin_ratio` marks a thin extruded
+//    region between its two faces (0 = every extruded region);
+//  - the region is cut out one radius inside its bounding medial edges (radius from the bounding
+//    medial vertices and samples along the edges, low-level function 1); a cut spans from one
+//    defining face to the other: for two planar parallel faces the offset curve extruded along
+//    their normal, slightly beyond both (a plane where the edge is straight, a spline through the
+//    offset samples otherwise);
+//  - no cut where the region ends at the solid's own boundary (the paper's end regions): a bounding
+//    medial edge that leads only to flaps, or whose other defining faces meet both defining faces
+//    of the region at convex object edges;
+//  - an open cut curve is extended along its end tangents until it leaves the solid, so it splits it;
+//  - the cuts are applied with occ::fragment (occ_cuts.hpp): the kernels share their faces.
+// A solid that is one translational sweep as a whole (sweep_recognition.hpp) is not cut.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "geometry/solid.hpp"
+#include "medial/medial_object.hpp"
+#include "subdivide/kernel_model.hpp"
+
+namespace medmesh::subdivide {
+
+struct DecompositionOptions {
+  /// A candidate region is thin when its medial face's aspect ratio (area-weighted mean radius /
+  /// sqrt(area)) is below this. 0 = every extruded region, whatever its aspect. Default 0.25.
+  double thin_ratio = 0.25;
+  /// Taper across the medial face at least this counts as "near 1". The taper is the 5th over the
+  /// 95th percentile of its node radii (robust against the few rim nodes off the sheet). Default 0.8.
+  double min_taper = 0.8;
+  /// Two planar defining faces are parallel when their outward normals are opposite within this
+  /// angle (radians). Default 1e-3.
+  double parallel_tolerance = 1e-3;
+  /// The cut faces reach beyond both defining faces by this fraction of the region's thickness.
+  /// Default 0.05.
+  double overshoot = 0.05;
+  /// The convenience overload: medial surface sample step (0 = 1% of the diagonal, its default).
+  double sample_step = 0;
+  /// Folder of the kernels' BREP file. Empty = the system's temporary folder.
+  std::string work_dir;
+};
+
+/// One candidate extruded region: medial faces with the same pair of defining object faces.
+struct ExtrudedRegion {
+  std::vector<int> medial_faces;
+  int face_a = -1, face_b = -1;   ///< the defining object faces
+  double aspect_ratio = 0;        ///< of its largest medial face
+  double taper = 1;               ///< taper of its largest medial face (see DecompositionOptions::min_taper)
+  double thickness = 0;           ///< distance between the planes (planar parallel faces), else 2 r
+  bool thin = false;              ///< passed the taper and aspect tests
+  bool planar_parallel = false;
+  int junction_edges = 0;         ///< bounding medial edges that get a cut
+  int end_edges = 0;              ///< bounding medial edges at an end region (no cut)
+  int cuts = 0;                   ///< cut sheets planned around it
+  std::string note;               ///< why it was not isolated, if it was not
+};
+
+struct DecompositionReport {
+  bool whole_sweep = false;       ///< the solid is one sweep: not cut
+  int candidate_faces = 0;        ///< medial faces defined by two object faces
+  std::vector<ExtrudedRegion> regions;
+  int cuts_planned = 0, cuts_applied = 0, cuts_dropped = 0;
+  int straight_cuts = 0, curved_cuts = 0, closed_cuts = 0;
+  /// Set when the decomposition fell back to one tet kernel: why.
+  std::string fallback_reason;
+  double volume_error = 0;        ///< |sum of kernel volumes - solid volume| / solid volume
+  double seconds = 0;
+};
+
+/// Cuts `solid` into kernels from its medial object. The kernels' BREP is written to a new file in
+/// options.work_dir (the caller owns it). Never throws for a valid CAD solid: if the cutting fails,
+/// the result is one Tet kernel (the whole solid) and report->fallback_reason says why.
+/// \pre medial is the medial surface of `solid` (compute_medial_surface); `solid` was read by
+///      read_solids from a STEP/BREP/IGES file (solid.source, volume solid.id).
+/// \throw InputError if the solid is not from a CAD file (an STL has no BREP to cut) or its file
+///        cannot be read again; InvalidArgument for a 2D medial object or bad options.
+KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, const DecompositionOptions& options = {},
+                            DecompositionReport* report = nullptr);
+
+/// The same, computing the medial surface first (options.sample_step).
+KernelModel decompose_solid(const Solid& solid, const DecompositionOptions& options = {},
+                            DecompositionReport* report = nullptr);
+
+}  // namespace medmesh::subdivide

@@ -1,0 +1,117 @@
+// End-to-end tests of `medmesh subdivide SOLID -o kernels.step --report report.json` (issue 5,
+// item 3): the STEP file read back by Gmsh's Python API holds the kernels as named solids whose
+// volumes match the report and sum to the part's; exit codes 2 and 3 with one line and no file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "support/cli_fixture.hpp"
+
+namespace {
+
+using namespace medmesh::testing::cli;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class CliSubdivideSolid : public Cli {
+ protected:
+  // A STEP file made with Gmsh's Python API; empty path if that is not possible here.
+  fs::path step(const std::string& name, const std::string& shapes) {
+    const fs::path p = dir_ / name, script = dir_ / (name + ".py");
+    spit(script, "import sys, gmsh\n"
+                 "gmsh.initialize(['', '-v', '0'])\n"
+                 "gmsh.model.add('m')\n" +
+                     shapes +
+                     "gmsh.model.occ.synchronize()\n"
+                     "gmsh.write(sys.argv[1])\n"
+                     "gmsh.finalize()\n");
+    Result py = run_program(kPython, quote(script.string()) + " " + quote(p.string()));
+    if (py.code != 0 || !fs::exists(p)) return {};
+    return p;
+  }
+  fs::path plate_with_boss() {
+    return step("boss.step",
+                "p = gmsh.model.occ.addBox(0, 0, 0, 8, 6, 0.5)\n"
+                "b = gmsh.model.occ.addCylinder(4, 3, 0.5, 0, 0, 1.5, 1)\n"
+                "gmsh.model.occ.fuse([(3, p)], [(3, b)])\n");
+  }
+};
+
+TEST_F(CliSubdivideSolid, KernelsAreNamedSolidsOfTheStepFile) {
+  const fs::path in = plate_with_boss();
+  if (in.empty()) GTEST_SKIP() << "cannot write a STEP file with gmsh here";
+  const fs::path out = path("kernels.step"), rep = path("report.json");
+  Result r = run("subdivide " + quote(in.string()) + " -o " + quote(out.string()) + " --report " + quote(rep.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(slurp(rep));
+  const auto& kernels = j.at("kernels");
+  ASSERT_GE(kernels.size(), 2u);
+  const double volume = j.at("solid_volume").get<double>();
+  EXPECT_NEAR(volume, 8 * 6 * 0.5 + M_PI * 1.5, 1e-6 * volume);
+  EXPECT_LE(j.at("volume_error").get<double>(), 1e-6);
+  EXPECT_GT(j.at("hex_share").get<double>(), 0);
+  EXPECT_LE(j.at("hex_share").get<double>(), 1);
+  EXPECT_GE(j.at("cuts").at("applied").get<int>(), 1);
+  // Read back with Gmsh: one volume per kernel, the names of the report, the volumes of the report.
+  const fs::path script = dir_ / "names.py";
+  spit(script, "import sys, gmsh\n"
+               "gmsh.initialize(['', '-v', '0'])\n"
+               "gmsh.model.occ.importShapes(sys.argv[1])\n"
+               "gmsh.model.occ.synchronize()\n"
+               "for d, t in gmsh.model.getEntities(3):\n"
+               "    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))\n"
+               "gmsh.finalize()\n");
+  Result py = run_program(kPython, quote(script.string()) + " " + quote(out.string()));
+  ASSERT_EQ(py.code, 0) << py.err;
+  std::istringstream lines_in(py.out);
+  std::string line;
+  std::size_t n = 0;
+  double sum = 0;
+  while (std::getline(lines_in, line)) {
+    const auto bar = line.find('|');
+    ASSERT_NE(bar, std::string::npos) << line;
+    const double v = std::stod(line.substr(0, bar));
+    const std::string name = line.substr(bar + 1);
+    sum += v;
+    bool found = false;
+    for (const auto& k : kernels) {
+      const std::string kn = k.at("name").get<std::string>();
+      if (name.size() >= kn.size() && name.compare(name.size() - kn.size(), kn.size(), kn) == 0) {
+        found = true;
+        EXPECT_NEAR(v, k.at("volume").get<double>(), 1e-6 * volume) << kn;
+      }
+    }
+    EXPECT_TRUE(found) << "no kernel named like " << name;
+    ++n;
+  }
+  EXPECT_EQ(n, kernels.size());
+  EXPECT_NEAR(sum, volume, 1e-6 * volume);
+}
+
+TEST_F(CliSubdivideSolid, BadInputExitsThreeUsageTwoAndNoFile) {
+  const fs::path garbage = dir_ / "garbage.step", stl = dir_ / "part.stl";
+  spit(garbage, "ISO-10303-21;\nthis is not a STEP file\n");
+  spit(stl, "solid x\nendsolid x\n");
+  const std::string o = " -o " + quote(path("k.step").string()) + " --report " + quote(path("r.json").string());
+  for (const fs::path& in : {garbage, stl, dir_ / "missing.step"}) {
+    Result r = run("subdivide " + quote(in.string()) + o);
+    EXPECT_EQ(r.code, 3) << in << "\n" << r.err;
+    expect_one_error_line(r);
+    EXPECT_TRUE(work_files().empty());
+  }
+  const fs::path in = plate_with_boss();
+  if (in.empty()) GTEST_SKIP() << "cannot write a STEP file with gmsh here";
+  for (const std::string extra : {"-o " + quote(path("k.json").string()), o + " --thin-ratio -1",
+                                  o + " --sample-step 0", o + " --svg " + quote(path("k.svg").string())}) {
+    Result r = run("subdivide " + quote(in.string()) + " " + extra);
+    EXPECT_EQ(r.code, 2) << extra << "\n" << r.err;
+    expect_one_error_line(r);
+    EXPECT_TRUE(work_files().empty());
+  }
+}
+
+}  // namespace

@@ -1,0 +1,233 @@
+// The medial decomposition of solids into kernels (issue 5, items 1-2; subdivide/solid_decomposition.hpp)
+// on parts generated with Gmsh's OCC API and on the shared models: the invariants of a KernelModel
+// (volumes sum to the solid's, every input face is covered by the kernel faces mapped to it, every
+// cut face is shared by exactly two kernels) and the regions isolated on each part.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "io/solid_reader.hpp"
+#include "subdivide/solid_decomposition.hpp"
+#include "support/test_solids.hpp"
+
+namespace {
+
+using namespace medmesh;
+using namespace medmesh::subdivide;
+namespace fs = std::filesystem;
+
+Solid read_one(const std::string& path) {
+  std::vector<Solid> s = read_solids(path);
+  EXPECT_EQ(s.size(), 1u);
+  return std::move(s.front());
+}
+
+// The planar face of `s` all of whose boundary nodes have coordinate `axis` equal to `value`;
+// -1 if none or several.
+int face_on_plane(const Solid& s, int axis, double value) {
+  std::map<int, bool> all_on;
+  for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t) {
+    const int f = s.boundary.triangle_face[t];
+    bool on = true;
+    for (int v : s.boundary.triangles[t]) {
+      const Vec3& p = s.boundary.nodes[v];
+      const double c = axis == 0 ? p.x : axis == 1 ? p.y : p.z;
+      on = on && std::abs(c - value) < 1e-9;
+    }
+    auto it = all_on.find(f);
+    all_on[f] = (it == all_on.end() ? true : it->second) && on;
+  }
+  int found = -1;
+  for (const auto& [f, on] : all_on)
+    if (on) {
+      if (found >= 0) return -1;
+      found = f;
+    }
+  return found;
+}
+
+// The invariants every KernelModel must satisfy; returns the kernels read back.
+std::vector<Solid> check_model(const Solid& solid, const KernelModel& km) {
+  EXPECT_FALSE(km.kernels.empty());
+  EXPECT_EQ(km.solid_id, solid.id);
+  EXPECT_NEAR(km.solid_volume, solid.volume, 1e-12 * solid.volume);
+  double sum = 0;
+  for (const auto& k : km.kernels) {
+    EXPECT_GT(k.volume_value, 0);
+    sum += k.volume_value;
+  }
+  EXPECT_NEAR(sum, solid.volume, 1e-6 * solid.volume);
+  std::vector<Solid> ks = read_solids(km.brep_path);
+  EXPECT_EQ(ks.size(), km.kernels.size());
+  std::map<int, int> uses;                // kernel face -> number of kernels it bounds
+  std::map<int, double> area;             // kernel face -> area
+  for (std::size_t i = 0; i < ks.size() && i < km.kernels.size(); ++i) {
+    EXPECT_EQ(ks[i].id, km.kernels[i].volume);
+    EXPECT_NEAR(ks[i].volume, km.kernels[i].volume_value, 1e-9 * solid.volume);
+    for (const SolidFace& f : ks[i].faces) {
+      ++uses[f.id];
+      area[f.id] = f.area;
+    }
+  }
+  std::map<int, double> covered;  // input face -> area of the kernel faces on it
+  for (const auto& [f, n] : uses) {
+    auto it = km.original_face.find(f);
+    if (it == km.original_face.end()) {
+      EXPECT_EQ(n, 2) << "cut face " << f << " bounds " << n << " kernels";
+    } else {
+      EXPECT_EQ(n, 1) << "face " << f << " on input face " << it->second << " bounds " << n << " kernels";
+      covered[it->second] += area[f];
+    }
+  }
+  for (const SolidFace& f : solid.faces) EXPECT_NEAR(covered[f.id], f.area, 1e-6 * f.area) << "input face " << f.id;
+  return ks;
+}
+
+double hex_share(const KernelModel& km) {
+  double hex = 0, all = 0;
+  for (const auto& k : km.kernels) {
+    all += k.volume_value;
+    if (k.scheme != KernelScheme::Tet) hex += k.volume_value;
+  }
+  return hex / all;
+}
+
+bool has_sweep_between(const KernelModel& km, int a, int b) {
+  for (const auto& k : km.kernels)
+    if (k.scheme == KernelScheme::Sweep &&
+        ((k.source_face == a && k.target_face == b) || (k.source_face == b && k.target_face == a)))
+      return true;
+  return false;
+}
+
+struct Cleanup {
+  std::string path;
+  ~Cleanup() {
+    std::error_code ec;
+    fs::remove(path, ec);
+  }
+};
+
+TEST(SolidDecomposition, PlateIsOneSweepKernelWithoutCuts) {
+  const Solid s = read_one(test::box_step(4, 3, 0.5));
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_TRUE(rep.whole_sweep);
+  EXPECT_EQ(rep.cuts_planned, 0);
+  ASSERT_EQ(km.kernels.size(), 1u);
+  EXPECT_EQ(km.kernels[0].scheme, KernelScheme::Sweep);
+  EXPECT_EQ(km.kernels[0].name, "kernel 1 (sweep)");
+  EXPECT_EQ(km.original_face.size(), 6u);
+  EXPECT_TRUE(rep.fallback_reason.empty());
+}
+
+TEST(SolidDecomposition, PlateWithBossHasItsThinRegionIsolated) {
+  const Solid s = read_one(test::thin_plate_with_boss_step());
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_FALSE(rep.whole_sweep);
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  const int bottom = face_on_plane(s, 2, 0), top = face_on_plane(s, 2, 0.5);
+  ASSERT_GE(bottom, 0);
+  ASSERT_GE(top, 0);
+  bool thin = false;
+  for (const auto& r : rep.regions)
+    if (std::set<int>{r.face_a, r.face_b} == std::set<int>{bottom, top}) {
+      thin = r.thin;
+      EXPECT_GT(r.cuts, 0);
+      EXPECT_NEAR(r.thickness, 0.5, 1e-9);
+    }
+  EXPECT_TRUE(thin);
+  EXPECT_GE(km.kernels.size(), 2u);
+  EXPECT_GE(rep.cuts_applied, 1);
+  ASSERT_TRUE(has_sweep_between(km, bottom, top));
+  // The plate kernel lies around the boss: its volume is the plate's less a disc around the boss.
+  const double plate = 8 * 6 * 0.5, boss = M_PI * 1.5;
+  for (const auto& k : km.kernels)
+    if (k.scheme == KernelScheme::Sweep && k.source_face >= 0) {
+      EXPECT_LT(k.volume_value, plate - M_PI * 0.5);
+      EXPECT_GT(k.volume_value, 0.5 * plate);
+      EXPECT_GE(k.medial_face, 0);
+    }
+  double rest = 0;
+  for (const auto& k : km.kernels)
+    if (k.scheme == KernelScheme::Tet) rest += k.volume_value;
+  EXPECT_GT(rest, boss);  // the boss and its foot
+}
+
+TEST(SolidDecomposition, TJunctionWithShortUprightIsCutIntoSweeps) {
+  const Solid s = read_one(test::short_web_t_junction_step());
+  DecompositionReport rep;
+  DecompositionOptions o;
+  o.thin_ratio = 0;  // every extruded region
+  KernelModel km = decompose_solid(s, o, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_FALSE(rep.whole_sweep);
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  const int w0 = face_on_plane(s, 0, 2.8), w1 = face_on_plane(s, 0, 3.2);
+  const int bottom = face_on_plane(s, 2, 0), top = face_on_plane(s, 2, 0.6);
+  ASSERT_GE(w0, 0);
+  ASSERT_GE(w1, 0);
+  ASSERT_GE(bottom, 0);
+  ASSERT_GE(top, 0);
+  EXPECT_TRUE(has_sweep_between(km, w0, w1)) << "the upright is not isolated";
+  EXPECT_TRUE(has_sweep_between(km, bottom, top)) << "the base is not isolated";
+  EXPECT_GE(km.kernels.size(), 3u);
+  EXPECT_GT(hex_share(km), 0.5);
+}
+
+TEST(SolidDecomposition, LOfTwoThicknessesIsCutIntoSweeps) {
+  const Solid s = read_one(test::two_thickness_l_step());
+  DecompositionReport rep;
+  DecompositionOptions o;
+  o.thin_ratio = 0;
+  KernelModel km = decompose_solid(s, o, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  const int u0 = face_on_plane(s, 0, 0), u1 = face_on_plane(s, 0, 1);
+  const int bottom = face_on_plane(s, 2, 0), top = face_on_plane(s, 2, 0.5);
+  ASSERT_GE(u1, 0);
+  ASSERT_GE(bottom, 0);
+  ASSERT_GE(top, 0);
+  (void)u0;  // x = 0 holds the upright's outer wall and the base's end: one face
+  EXPECT_TRUE(has_sweep_between(km, bottom, top)) << "the base is not isolated";
+  EXPECT_GE(km.kernels.size(), 2u);
+  EXPECT_GT(hex_share(km), 0.5);
+}
+
+TEST(SolidDecomposition, StlIsRefusedAsInputError) {
+  Solid s = read_one(test::box_step(4, 3, 0.5));
+  s.source = "part.stl";
+  EXPECT_THROW(decompose_solid(s), InputError);
+}
+
+// Shared models: a subset here (the smallest), all of them in scripts/decompose_models.sh.
+TEST(SolidDecomposition, SharedModelsDecomposeWithVolumesSumming) {
+  const fs::path dir = fs::path(MEDMESH_SHARED_DIR) / "models";
+  if (!fs::exists(dir)) GTEST_SKIP() << "no shared models";
+  for (const char* name : {"s11o_cube_cyl.step", "i10o_simp.step"}) {
+    const fs::path p = dir / name;
+    if (!fs::exists(p)) continue;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const Solid& s : read_solids(p.string())) {
+      DecompositionReport rep;
+      KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+      Cleanup c{km.brep_path};
+      check_model(s, km);
+      EXPECT_LE(rep.volume_error, 1e-6) << name;
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60) << name;
+  }
+}
+
+}  // namespace
