@@ -103,7 +103,7 @@ std::string named_step_text(const std::string& brep_path, const std::vector<std:
   std::map<int, std::string> by_tag(names.begin(), names.end());
   // PRODUCT('<translator> 1.k','<translator> 1.k',...): the k-th solid. The root product
   // ('<translator> 1') is the assembly.
-  static const std::regex product(R"(PRODUCT\('([^']*) 1\.([0-9]+)','[^']*')");
+  static const std::regex product(R"(PRODUCT\('([^']*) 1\.([0-9]+)',\s*'[^']*')");
   std::string out;
   std::size_t last = 0;
   for (auto it = std::sregex_iterator(text.begin(), text.end(), product); it != std::sregex_iterator(); ++it) {
@@ -117,7 +117,9 @@ std::string named_step_text(const std::string& brep_path, const std::vector<std:
     last = static_cast<std::size_t>(m.position(0) + m.length(0));
   }
   out.append(text, last, std::string::npos);
-  return out;
+  // The assembly: the file's own name for the set of kernels.
+  static const std::regex root(R"(PRODUCT\('([^']*) 1',\s*'[^']*')");
+  return std::regex_replace(out, root, "PRODUCT('medmesh kernels','medmesh kernels'", std::regex_constants::format_first_only);
 }
 
 }  // namespace medmesh::subdivide

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -519,6 +520,13 @@ double volume_error(const KernelModel& km) {
   return std::abs(sum - km.solid_volume) / km.solid_volume;
 }
 
+void check_cad_source(const Solid& solid) {
+  std::string ext = std::filesystem::path(solid.source).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (!is_solid_file(solid.source) || ext == ".stl")
+    throw InputError(solid.source + ": subdivide needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
+}
+
 }  // namespace
 
 KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, const DecompositionOptions& options,
@@ -528,9 +536,7 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       !(options.parallel_tolerance >= 0) || !(options.overshoot > 0 && options.overshoot < 1))
     throw InvalidArgument("decompose_solid: thin_ratio >= 0, min_taper in [0, 1], overshoot in (0, 1)");
   if (!solid.geometry) throw InvalidArgument("decompose_solid: the solid has no surface geometry");
-  if (!is_solid_file(solid.source) || std::filesystem::path(solid.source).extension() == ".stl" ||
-      std::filesystem::path(solid.source).extension() == ".STL")
-    throw InputError(solid.source + ": subdivide needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
+  check_cad_source(solid);
   const auto start = std::chrono::steady_clock::now();
   DecompositionReport local;
   DecompositionReport& rep = report ? *report : local;
@@ -600,6 +606,7 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
 }
 
 KernelModel decompose_solid(const Solid& solid, const DecompositionOptions& options, DecompositionReport* report) {
+  check_cad_source(solid);
   auto copy = std::make_shared<const Solid>(solid);
   MedialSurfaceOptions mo;
   mo.sample_step = options.sample_step;

@@ -5,16 +5,20 @@
 //    faces; a candidate with taper (across the face) near 1 and aspect ratio (mean radius over the
 //    square root of its area, intermediate function 2) under `thin_ratio` marks a thin extruded
 //    region between its two faces (0 = every extruded region);
-//  - the region is cut out one radius inside its bounding medial edges (radius from the bounding
-//    medial vertices and samples along the edges, low-level function 1); a cut spans from one
-//    defining face to the other: for two planar parallel faces the offset curve extruded along
-//    their normal, slightly beyond both (a plane where the edge is straight, a spline through the
-//    offset samples otherwise);
-//  - no cut where the region ends at the solid's own boundary (the paper's end regions): a bounding
-//    medial edge that leads only to flaps, or whose other defining faces meet both defining faces
-//    of the region at convex object edges;
-//  - an open cut curve is extended along its end tangents until it leaves the solid, so it splits it;
+//  - the region is cut out one radius inside its bounding medial edges; between two planar parallel
+//    faces the radius is half their distance everywhere on the sheet, and the bounding edges at a
+//    junction lie under the re-entrant edges where other material meets the faces, i.e. on the rim
+//    of the overlap of the two faces seen along their normal. The rim is taken from the faces'
+//    edges (exact) rather than the medial face's triangulation, whose rim is ragged. A cut spans
+//    from one defining face to the other: the offset rim curve extruded along the normal, slightly
+//    beyond both faces (a plane along each straight side of the rim, a B-spline through the offset
+//    points of the edge polylines' vertices where the rim is curved);
+//  - no cut where the region ends at the solid's own boundary (the paper's end regions): where the
+//    solid does not go on just beyond the rim (a wall closing the region, a hole through it);
+//  - an open cut curve is extended along its end tangents until it leaves the solid, so it splits
+//    it; a cut that still leaves a face inside a kernel is dropped (occ_cuts.hpp);
 //  - the cuts are applied with occ::fragment (occ_cuts.hpp): the kernels share their faces.
+// Thin regions between other faces (coaxial cylinders, tapered walls) are reported but not cut.
 // A solid that is one translational sweep as a whole (sweep_recognition.hpp) is not cut.
 #pragma once
 #include <string>
@@ -54,8 +58,8 @@ struct ExtrudedRegion {
   double thickness = 0;           ///< distance between the planes (planar parallel faces), else 2 r
   bool thin = false;              ///< passed the taper and aspect tests
   bool planar_parallel = false;
-  int junction_edges = 0;         ///< bounding medial edges that get a cut
-  int end_edges = 0;              ///< bounding medial edges at an end region (no cut)
+  int junction_edges = 0;         ///< runs of its rim at a junction (they get cuts)
+  int end_edges = 0;              ///< rim loops with a part at an end region (no cut there)
   int cuts = 0;                   ///< cut sheets planned around it
   std::string note;               ///< why it was not isolated, if it was not
 };

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "core/errors.hpp"
 #include "io/solid_reader.hpp"
 #include "subdivide/solid_decomposition.hpp"
 #include "support/test_solids.hpp"
