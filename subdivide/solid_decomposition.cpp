@@ -563,31 +563,68 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     rep.whole_sweep = true;
     whole(KernelScheme::Sweep, "");
   } else {
+    // One try with a set of cuts: fragment, read the kernels back, check the volumes; "" when it holds.
+    auto attempt = [&](const std::vector<CutSheet>& cuts) -> std::string {
+      std::string why;
+      try {
+        km.kernels.clear();
+        km.original_face.clear();
+        FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
+        rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
+        rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
+        fill_kernels(solid, km);
+        if (km.kernels.empty()) why = "the cut solid has no volume";
+        else if (volume_error(km) > 1e-6) {
+          std::ostringstream m;
+          m << "the kernels' volumes differ from the solid's by " << volume_error(km) << " (relative)";
+          why = m.str();
+        }
+      } catch (const Error& e) {
+        why = std::string("cutting failed: ") + e.what();
+      } catch (const std::exception& e) {
+        why = std::string("cutting failed: ") + e.what();
+      }
+      if (!why.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(km.brep_path, ec);
+        km.kernels.clear();
+        km.original_face.clear();
+      }
+      return why;
+    };
     std::string why;
+    std::vector<CutSheet> cuts;
     try {
       Decomposer d(solid, medial, options, rep);
-      std::vector<CutSheet> cuts = d.plan();
-      rep.cuts_planned = static_cast<int>(cuts.size());
-      FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
-      rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
-      rep.cuts_dropped = static_cast<int>(fr.dropped_cuts.size());
-      fill_kernels(solid, km);
-      if (km.kernels.empty()) why = "the cut solid has no volume";
-      else if (volume_error(km) > 1e-6) {
-        std::ostringstream m;
-        m << "the kernels' volumes differ from the solid's by " << volume_error(km) << " (relative)";
-        why = m.str();
-      }
+      cuts = d.plan();
     } catch (const Error& e) {
-      why = std::string("cutting failed: ") + e.what();
-    } catch (const std::exception& e) {
-      why = std::string("cutting failed: ") + e.what();
+      why = std::string("planning the cuts failed: ") + e.what();
+    }
+    rep.cuts_planned = static_cast<int>(cuts.size());
+    if (why.empty()) why = attempt(cuts);
+    // All cuts together failed (a sliver face OCC or the mesher cannot take): keep the cuts one by
+    // one, each only if the kernels with it still hold (a few cuts only: each try re-reads the part).
+    if (!why.empty() && cuts.size() > 1 && cuts.size() <= 12) {
+      std::vector<CutSheet> kept;
+      int applied = 0;
+      for (const CutSheet& c : cuts) {
+        kept.push_back(c);
+        if (attempt(kept).empty() && rep.cuts_applied > applied) applied = rep.cuts_applied;
+        else kept.pop_back();  // it fails, or it splits nothing
+      }
+      if (!kept.empty()) {
+        const std::string first = why;
+        why = attempt(kept);
+        if (why.empty()) {
+          rep.cuts_dropped = static_cast<int>(cuts.size()) - rep.cuts_applied;
+          rep.notes.push_back(std::to_string(kept.size()) + " of " + std::to_string(cuts.size()) +
+                              " cuts kept one by one (all together: " + first + ")");
+        }
+      }
     }
     if (!why.empty()) {
-      std::error_code ec;
-      std::filesystem::remove(km.brep_path, ec);
-      km.kernels.clear();
-      km.original_face.clear();
+      rep.cuts_applied = 0;
+      rep.cuts_dropped = rep.cuts_planned;
       whole(KernelScheme::Tet, why);
     }
   }

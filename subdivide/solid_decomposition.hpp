@@ -70,6 +70,8 @@ struct DecompositionReport {
   std::vector<ExtrudedRegion> regions;
   int cuts_planned = 0, cuts_applied = 0, cuts_dropped = 0;
   int straight_cuts = 0, curved_cuts = 0, closed_cuts = 0;
+  /// Remarks on the run (cuts left out and why).
+  std::vector<std::string> notes;
   /// Set when the decomposition fell back to one tet kernel: why.
   std::string fallback_reason;
   double volume_error = 0;        ///< |sum of kernel volumes - solid volume| / solid volume

@@ -116,6 +116,7 @@ void run_subdivide_solid(const SubdivideArgs& a) {
                                 {"dropped", rep.cuts_dropped}, {"straight", rep.straight_cuts},
                                 {"curved", rep.curved_cuts}, {"closed", rep.closed_cuts}}},
                       {"fallback_reason", rep.fallback_reason},
+                      {"notes", rep.notes},
                       {"thin_ratio", a.thin_ratio},
                       {"seconds", {{"read", run.seconds_read}, {"medial", run.seconds_medial.front()},
                                    {"decomposition", rep.seconds}}}};
