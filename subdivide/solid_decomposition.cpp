@@ -469,7 +469,14 @@ std::string new_brep_path(const DecompositionOptions& o) {
 
 // The kernels of the BREP file: volumes, schemes and the face map back to the input solid.
 void fill_kernels(const Solid& solid, KernelModel& km) {
-  std::vector<Solid> kernels = read_solids(km.brep_path);
+  std::vector<Solid> kernels;
+  try {
+    kernels = read_solids(km.brep_path);
+  } catch (const InputError& e) {  // our own temporary file: name the kernel, not the file
+    std::string why = e.what();
+    if (why.rfind(km.brep_path + ": ", 0) == 0) why = why.substr(km.brep_path.size() + 2);
+    throw InternalError("the kernels could not be read back (" + why + ")");
+  }
   const double tol = 1e-5 * solid.diagonal();
   km.kernels.clear();
   km.original_face.clear();
