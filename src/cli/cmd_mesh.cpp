@@ -1,14 +1,15 @@
-// `medmesh mesh SOLID --size H -o out.msh [--vtu out.vtu] [--inp out.inp] [--report report.json]
-//  [--layers N] [--scheme auto|tet] [--msh-version 4.1|2.2] [--force] [--quiet]`
+// `medmesh mesh SOLID --size H -o out.msh [--vtu out.vtu] [--inp out.inp] [--kernels kernels.step]
+//  [--report report.json] [--layers N] [--scheme auto|tet] [--thin-ratio R] [--sample-step S]
+//  [--msh-version 4.1|2.2] [--force] [--quiet]`
 //
-// Every solid of the file is meshed on its own: with --scheme auto a sweepable solid
-// (subdivide/sweep_recognition.hpp) is swept all-hex (meshing/sweep_mesher.hpp), any other solid,
-// and a solid whose sweep fails (with a warning naming it), goes to tets (meshing/tet_mesher.hpp).
-// Each solid is one kernel. A file whose solids share faces (fragmented volumes, e.g. a part
-// already cut into kernels) is meshed as the kernels of one part through mesh_kernel_model
-// (meshing/kernel_mesher.hpp): conformal across the shared faces, which carry no boundary facet.
-// The medial decomposition of issue 5 (subdivide/solid_decomposition.hpp, not on main yet) plugs
-// in at MeshRun::mesh_solid: decompose the solid into a KernelModel, call mesh_kernel_model.
+// Every solid of the file is meshed on its own. With --scheme auto: a sweepable solid
+// (subdivide/sweep_recognition.hpp) is swept all-hex (meshing/sweep_mesher.hpp); else a logical
+// cube is mapped (meshing/mapped_hex_mesher.hpp); else its medial surface cuts it into kernels
+// (subdivide/solid_decomposition.hpp: thin extruded regions cut out) that are meshed conformally
+// (meshing/kernel_mesher.hpp: sweeps, mapped, tets with pyramids on the hex quads); a solid that
+// stays one kernel, and any solid whose hex meshing fails (with a warning naming it), goes to tets
+// (meshing/tet_mesher.hpp). A file whose solids share faces (fragmented volumes, e.g. a part
+// already cut into kernels) is meshed as the kernels of one part through mesh_kernel_model.
 // All outputs are written at the end, all or nothing.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -26,10 +27,14 @@
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
 #include "meshing/kernel_mesher.hpp"
+#include "medial/medial_surface_3d.hpp"
+#include "meshing/mapped_hex_mesher.hpp"
 #include "meshing/mesh_writers.hpp"
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
 #include "subdivide/mapped_recognition.hpp"
+#include "subdivide/occ_cuts.hpp"
+#include "subdivide/solid_decomposition.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "meshing/tet_mesher.hpp"
 
@@ -42,14 +47,16 @@ using nlohmann::json;
 using meshing::CellType;
 
 struct MeshArgs {
-  std::string input, output, vtu, inp, report, scheme = "auto";
+  std::string input, output, vtu, inp, report, kernels, scheme = "auto";
   double size = 0;
+  double thin_ratio = 0.25, sample_step = 0;
   int layers = 0;
   double msh_version = 4.1;
   bool force = false, quiet = false;
   CLI::Option* vtu_opt = nullptr;
   CLI::Option* inp_opt = nullptr;
   CLI::Option* report_opt = nullptr;
+  CLI::Option* kernels_opt = nullptr;
 };
 
 constexpr double kMaxElements = 20e6;
@@ -122,6 +129,13 @@ void append(meshing::Mesh& all, const meshing::Mesh& part, const std::string& ke
   }
   const int kernels = std::max(1, part.num_kernels());
   for (int k = 0; k < kernels; ++k) {
+    if (kernels > 1 && static_cast<std::size_t>(k) < part.kernel_schemes.size()) {
+      // The kernels of a decomposed solid: named after the solid, their index and the scheme taken.
+      all.kernel_names.push_back(kernel_name + "_kernel_" + std::to_string(k) + "_" +
+                                 std::string(meshing::to_string(part.scheme_of_kernel(k))));
+      all.kernel_schemes.push_back(part.scheme_of_kernel(k));
+      continue;
+    }
     all.kernel_names.push_back(kernels == 1 ? kernel_name : kernel_name + "_" + std::to_string(k));
     all.kernel_schemes.push_back(scheme);
   }
@@ -148,6 +162,11 @@ class MeshRun {
       throw InputError(m.str());
     }
     const double t_read = seconds_since(t);
+    if (a_.kernels_opt->count() && solids_.size() != 1)
+      throw InputError("mesh: " + a_.input + " has " + std::to_string(solids_.size()) +
+                       " solids; --kernels writes the kernels of one solid (write each solid to its own file)");
+    if (a_.kernels_opt->count() && lower_ext(a_.input) == ".stl")
+      throw InputError("mesh: " + a_.input + ": --kernels needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
     if (!a_.quiet)
       print_progress("read " + std::to_string(solids_.size()) + " solid" + (solids_.size() == 1 ? "" : "s") + " from " +
                      a_.input + " (" + std::to_string(t_read).substr(0, 4) + " s)");
@@ -170,9 +189,12 @@ class MeshRun {
       json info;
       meshing::MeshScheme scheme = meshing::MeshScheme::Unspecified;
       meshing::Mesh part = mesh_solid(i, info, scheme);
-      const std::string name = "solid_" + std::to_string(solids_[i].id) + "_" + std::string(meshing::to_string(scheme));
-      info["kernels"] = json::array({{{"id", all.kernel_names.size()}, {"name", name},
-                                      {"scheme", meshing::to_string(scheme)}}});
+      const bool decomposed = part.num_kernels() > 1;  // cut into kernels: info["kernels"] is set
+      const std::string name = "solid_" + std::to_string(solids_[i].id) +
+                               (decomposed ? "" : "_" + std::string(meshing::to_string(scheme)));
+      if (!decomposed)
+        info["kernels"] = json::array({{{"id", all.kernel_names.size()}, {"name", name},
+                                        {"scheme", meshing::to_string(scheme)}}});
       summarise(part, solids_[i], info);
       append(all, part, name, scheme);
       solids.push_back(info);
@@ -193,6 +215,13 @@ class MeshRun {
     outputs.write_with(a_.output, [&] { meshing::write_mesh(a_.output, all, wo); });
     if (a_.vtu_opt->count()) outputs.write_with(a_.vtu, [&] { meshing::write_vtu(a_.vtu, all, wo); });
     if (a_.inp_opt->count()) outputs.write_with(a_.inp, [&] { meshing::write_inp(a_.inp, all, wo); });
+    if (a_.kernels_opt->count()) {
+      // A solid that was not cut is one kernel, named with the scheme it took.
+      if (kernels_step_.empty())
+        kernels_step_ = subdivide::named_step_text(
+            a_.input, {{solids_.front().id, "kernel 0 (" + solids.front().value("scheme", std::string("tet")) + ")"}});
+      outputs.write(a_.kernels, kernels_step_);
+    }
     const double t_write = seconds_since(t);
 
     double hex_volume = 0, cell_volume = 0, cad_volume = 0;
@@ -251,6 +280,13 @@ class MeshRun {
     if (a_.vtu_opt->count()) check_output_folder(a_.vtu);
     if (a_.inp_opt->count()) check_output_folder(a_.inp);
     if (a_.report_opt->count()) check_output_folder(a_.report);
+    if (a_.kernels_opt->count()) {
+      const std::string ke = lower_ext(a_.kernels);
+      if (ke != ".step" && ke != ".stp") throw UsageError("mesh: --kernels must name a .step or .stp file (got '" + a_.kernels + "')");
+      check_output_folder(a_.kernels);
+    }
+    if (!(a_.thin_ratio >= 0) || !std::isfinite(a_.thin_ratio)) throw UsageError("mesh: --thin-ratio must be >= 0");
+    if (!(a_.sample_step >= 0) || !std::isfinite(a_.sample_step)) throw UsageError("mesh: --sample-step must be > 0");
   }
 
   // True when two solids of the file have a face in common (a fragmented multi-volume file).
@@ -339,15 +375,129 @@ class MeshRun {
         }
       } else {
         info["not_sweepable"] = rec.reason;
-        if (!a_.quiet) print_progress(solid_name(i) + ": not sweepable (" + rec.reason + "); meshing it with tets");
+        if (!a_.quiet) print_progress(solid_name(i) + ": not sweepable (" + rec.reason + ")");
+      }
+      if (!rec.sweepable) {
+        if (std::optional<meshing::Mesh> m = mesh_mapped(i, info, seconds)) {
+          scheme = meshing::MeshScheme::Mapped;
+          return std::move(*m);
+        }
+        if (std::optional<meshing::Mesh> m = mesh_decomposed(i, info, seconds)) {
+          scheme = meshing::MeshScheme::Unspecified;  // several kernels, each with its scheme
+          return std::move(*m);
+        }
       }
     }
+    if (!a_.quiet) print_progress(solid_name(i) + ": meshing it with tets");
     auto t = clock_type::now();
     meshing::Mesh m = mesh_tets(i, info);
     seconds["tets"] = seconds_since(t);
     info["seconds"] = seconds;
     info["scheme"] = "tet";
     scheme = meshing::MeshScheme::Tet;
+    return m;
+  }
+
+  // The whole solid as one logical cube (transfinite interpolation), if it is one.
+  std::optional<meshing::Mesh> mesh_mapped(std::size_t i, json& info, json& seconds) {
+    const Solid& s = solids_[i];
+    auto t = clock_type::now();
+    const subdivide::MappedRecognition rec = subdivide::recognise_mapped(s);
+    info["mappable"] = rec.mappable;
+    if (!rec.mappable) {
+      info["not_mappable"] = rec.reason;
+      return std::nullopt;
+    }
+    if (!a_.quiet) print_progress(solid_name(i) + ": a logical cube; mapped hexes");
+    meshing::MappedHexOptions o;
+    o.size = a_.size;
+    try {
+      meshing::MappedHexStats st;
+      meshing::Mesh m = meshing::mapped_hex_mesh(s, rec.spec, o, &st);
+      info["mapped"] = {{"intervals", st.intervals}, {"faces", rec.spec.faces}};
+      seconds["mapped"] = seconds_since(t);
+      info["seconds"] = seconds;
+      info["scheme"] = "mapped";
+      return m;
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      const std::string w = solid_name(i) + ": mapped meshing failed (" + e.what() + ")";
+      if (!a_.quiet) print_warning(w);
+      info["fallback"] = w;
+      return std::nullopt;
+    }
+  }
+
+  // The medial decomposition (subdivide/solid_decomposition.hpp): the solid's medial surface, its
+  // thin extruded regions cut out, the kernels meshed conformally (mesh_kernel_model). Nothing when
+  // the solid stays one kernel (then it gets tets) or is not from a CAD file.
+  std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, json& info, json& seconds) {
+    const Solid& s = solids_[i];
+    if (lower_ext(s.source) == ".stl") return std::nullopt;
+    if (!a_.quiet) print_progress(solid_name(i) + ": computing the medial surface and cutting it into kernels");
+    auto t = clock_type::now();
+    subdivide::DecompositionOptions o;
+    o.thin_ratio = a_.thin_ratio;
+    o.sample_step = a_.sample_step;
+    subdivide::DecompositionReport rep;
+    subdivide::KernelModel km;
+    try {
+      MedialSurfaceOptions mo;
+      mo.sample_step = a_.sample_step;
+      const MedialObject medial = compute_medial_surface(std::make_shared<Solid>(s), mo);
+      seconds["medial"] = seconds_since(t);
+      t = clock_type::now();
+      km = subdivide::decompose_solid(s, medial, o, &rep);
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      const std::string w = solid_name(i) + ": the medial decomposition failed (" + e.what() + ")";
+      if (!a_.quiet) print_warning(w);
+      info["fallback"] = w;
+      return std::nullopt;
+    }
+    seconds["decomposition"] = seconds_since(t);
+    struct Cleanup {
+      std::string path;
+      ~Cleanup() {
+        std::error_code ec;
+        if (!path.empty()) std::filesystem::remove(path, ec);
+      }
+    } cleanup{km.brep_path};
+    int thin = 0;
+    for (const auto& r : rep.regions) thin += r.thin ? 1 : 0;
+    info["decomposition"] = {{"kernels", km.kernels.size()},       {"thin_regions", thin},
+                             {"cuts_applied", rep.cuts_applied},   {"cuts_planned", rep.cuts_planned},
+                             {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
+                             {"notes", rep.notes}};
+    if (a_.kernels_opt->count()) {
+      std::vector<std::pair<int, std::string>> names;
+      for (const auto& k : km.kernels) names.push_back({k.volume, k.name});
+      kernels_step_ = subdivide::named_step_text(km.brep_path, names);
+    }
+    if (km.kernels.size() < 2) {
+      if (!a_.quiet)
+        print_progress(solid_name(i) + ": no thin extruded region to cut out" +
+                       (rep.fallback_reason.empty() ? std::string() : " (" + rep.fallback_reason + ")"));
+      info["seconds"] = seconds;
+      return std::nullopt;
+    }
+    if (!a_.quiet)
+      print_progress(solid_name(i) + ": " + std::to_string(km.kernels.size()) + " kernels; meshing them conformally");
+    t = clock_type::now();
+    json kinfo;
+    meshing::Mesh m = mesh_kernel_model(km, a_.size, a_.layers, true, a_.quiet, kinfo);
+    for (auto it = kinfo.begin(); it != kinfo.end(); ++it) {
+      if (it.key() == "seconds") {
+        for (auto st = it->begin(); st != it->end(); ++st) seconds["kernels_" + st.key()] = *st;
+      } else {
+        info[it.key()] = *it;
+      }
+    }
+    seconds["kernels"] = seconds_since(t);
+    info["seconds"] = seconds;
+    info["scheme"] = "kernels";
     return m;
   }
 
@@ -389,6 +539,7 @@ class MeshRun {
 
   const MeshArgs& a_;
   std::vector<Solid> solids_, fine_;
+  std::string kernels_step_;  // --kernels: the STEP text of the kernels (one solid)
 };
 
 }  // namespace
@@ -432,7 +583,8 @@ meshing::Mesh mesh_kernel_model(const subdivide::KernelModel& model, double size
 void register_mesh(CLI::App& app) {
   auto args = std::make_shared<MeshArgs>();
   CLI::App* sub = app.add_subcommand(
-      "mesh", "Mesh the solids of a CAD/STL file: all-hex by sweeping where a solid is sweepable, tets otherwise");
+      "mesh", "Mesh the solids of a CAD/STL file: a sweepable solid all-hex by sweeping, a logical cube by mapping, any "
+      "other cut into kernels from its medial surface (thin extruded regions swept, the rest tets), conformally");
   sub->add_option("SOLID", args->input, "Input solid: .step/.stp, .brep/.brp, .igs/.iges or .stl")->required();
   sub->add_option("--size", args->size, "Target element size (edge length)")->required();
   sub->add_option("-o,--output", args->output, "Mesh file: .msh (Gmsh), .vtu (VTK) or .inp (Abaqus/CalculiX)")->required();
@@ -440,7 +592,14 @@ void register_mesh(CLI::App& app) {
   args->inp_opt = sub->add_option("--inp", args->inp, "Also write an Abaqus/CalculiX .inp file");
   args->report_opt = sub->add_option("--report", args->report, "Write a JSON report (schemes, counts, quality, volumes, seconds)");
   sub->add_option("--layers", args->layers, "Layers of a sweep (default: height / size, rounded)");
-  sub->add_option("--scheme", args->scheme, "auto (sweep where possible, else tets; default) or tet");
+  args->kernels_opt = sub->add_option("--kernels", args->kernels,
+                                      "Also write the kernels as solids of a STEP file, each named with its scheme");
+  sub->add_option("--thin-ratio", args->thin_ratio,
+                  "Medial decomposition: a region is thin when its medial face's radius / sqrt(area) is below this "
+                  "(default 0.25; 0 = every extruded region)");
+  sub->add_option("--sample-step", args->sample_step,
+                  "Medial decomposition: medial surface sample step (default: 1% of the bounding-box diagonal)");
+  sub->add_option("--scheme", args->scheme, "auto (sweep, mapped or kernels where possible, else tets; default) or tet");
   sub->add_option("--msh-version", args->msh_version, "Gmsh format version for .msh output: 4.1 (default) or 2.2");
   sub->add_flag("--force", args->force, "Mesh even if more than 20 million elements are expected");
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
