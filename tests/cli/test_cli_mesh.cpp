@@ -273,3 +273,82 @@ TEST_F(CliMesh, SolidsSharingFacesAreMeshedConformally) {
 }
 
 }  // namespace
+
+namespace {
+
+// A base plate 6 x 4 x 0.5 with an upright plate 0.4 x 2 x 2.5 standing on it, shorter than the base
+// in both directions (not one extrusion), written as STEP.
+const char* kMakeShortT = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+occ = gmsh.model.occ
+b = occ.addBox(0, 0, 0, 6, 4, 0.5)
+occ.fuse([(3, b)], [(3, occ.addBox(2.8, 1, 0.5, 0.4, 2, 2.5))])
+occ.synchronize()
+gmsh.write(sys.argv[1])
+gmsh.finalize()
+)PY";
+
+// Reads a STEP file with Gmsh; prints the number of volumes, then each volume's name on its own line.
+const char* kStepNames = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+gmsh.model.occ.importShapes(sys.argv[1])
+gmsh.model.occ.synchronize()
+vols = gmsh.model.getEntities(3)
+print(len(vols))
+for d, t in vols:
+    print(gmsh.model.getEntityName(d, t))
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, MainJobCutsAPartIntoKernelsAndMeshesThemConformally) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make_t.py", names = dir_ / "names.py", script = dir_ / "read_back.py";
+  spit(make, kMakeShortT);
+  spit(names, kStepNames);
+  spit(script, kReadBack);
+  const fs::path part = dir_ / "t_short.step";
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(part.string())).code, 0);
+  const fs::path out = path("t.msh"), rep = path("t.json"), kernels = path("t-kernels.step");
+  Result r = medmesh("mesh " + quote(part.string()) + " --size 0.125 -o " + quote(out.string()) + " --report " +
+                     quote(rep.string()) + " --kernels " + quote(kernels.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("medial surface"), std::string::npos) << r.err;  // progress names the stages
+  const json report = json::parse(slurp(rep));
+  const json& solid = report.at("solids").at(0);
+  EXPECT_EQ(solid.at("scheme"), "kernels");
+  const json& ks = solid.at("kernels");
+  ASSERT_GE(ks.size(), 3u) << solid.dump();
+  std::size_t hex_kernels = 0;
+  for (const json& k : ks) {
+    EXPECT_GT(k.at("cells").get<int>(), 0);
+    hex_kernels += k.at("scheme") == "sweep" || k.at("scheme") == "mapped";
+  }
+  EXPECT_GE(hex_kernels, 2u);
+  // Hex-dominant (the thin plates are isolated and swept), conformal, volume kept.
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.5) << solid.dump();
+  EXPECT_LT(std::fabs(report.at("volume").at("relative_error").get<double>()), 0.005);
+  EXPECT_TRUE(report.at("conformity").at("conforming").get<bool>());
+  EXPECT_GT(report.at("quality").at("hexahedron").at("min_scaled_jacobian").get<double>(), 0.2);
+  EXPECT_GT(report.at("quality").at("pyramid").at("cells").get<int>(), 0);  // hex-tet interfaces
+  Result py = python(quote(script.string()) + " " + quote(out.string()) + " msh");
+  ASSERT_EQ(py.code, 0) << py.out << py.err;
+  // The kernels' STEP: one named solid per kernel.
+  Result n = python(quote(names.string()) + " " + quote(kernels.string()));
+  ASSERT_EQ(n.code, 0) << n.err;
+  std::istringstream lines(n.out);
+  std::size_t count = 0;
+  lines >> count;
+  EXPECT_EQ(count, ks.size()) << n.out;
+  EXPECT_NE(n.out.find("(sweep)"), std::string::npos) << n.out;
+  // --kernels must name a STEP file.
+  Result bad = medmesh("mesh " + quote(fs::path(MEDMESH_SOURCE_DIR "/samples/l_bracket_holes.brep").string()) +
+                       " --size 0.5 -o " + quote(path("x.msh").string()) + " --kernels " + quote(path("x.txt").string()));
+  EXPECT_EQ(bad.code, 2) << bad.err;  // not a .step name: usage
+  EXPECT_FALSE(fs::exists(path("x.msh")));
+}
+
+}  // namespace
