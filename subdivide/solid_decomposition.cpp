@@ -394,6 +394,40 @@ class Decomposer {
         if (!pieces.empty()) {
           std::vector<Vec3> W = R;
           if (closed) W.push_back(R.front());
+          // A closed polygonal rim, a junction all round (under a rib or a flat-sided boss): the
+          // sides moved one radius in meet at corners, and cutting each side from corner to corner
+          // walls the junction in. Extending each side until it leaves the solid would instead cut
+          // the rest of the region into strips, whose sweeps need not agree on their shared faces.
+          if (closed && pieces.size() >= 3) {
+            std::vector<Vec3> q, d;
+            for (auto [a, b] : pieces) {
+              d.push_back(normalized(W[b] - W[a]));
+              q.push_back(W[a] + normalized(cross(d.back(), n)) * r);
+            }
+            const std::size_t m = pieces.size();
+            std::vector<Vec3> corner(m);
+            bool ok = true;
+            for (std::size_t k = 0; k < m && ok; ++k) {
+              // Side k-1 and side k: q1 + s d1 = q2 + u d2 (coplanar lines), s from the cross products.
+              const std::size_t j = (k + m - 1) % m;
+              const Vec3 c = cross(d[j], d[k]);
+              if (norm(c) < 1e-3) ok = false;  // two sides in line: no corner to meet at
+              else corner[k] = q[j] + d[j] * (dot(cross(q[k] - q[j], d[k]), c) / dot(c, c));
+              ok = ok && inside_solid(s_, corner[k]);
+            }
+            for (std::size_t k = 0; k < m && ok; ++k) ok = dist(corner[k], corner[(k + 1) % m]) > 0.5 * t;
+            if (ok) {
+              for (std::size_t k = 0; k < m; ++k) {
+                CutSheet cs;
+                cs.directrix = {to_b(corner[k]), to_b(corner[(k + 1) % m])};
+                cs.straight = true;
+                cs.extrusion = extrusion;
+                cuts.push_back(std::move(cs));
+                ++r_.straight_cuts;
+              }
+              continue;
+            }
+          }
           for (auto [a, b] : pieces) {
             if (dist(W[a], W[b]) < 0.5 * t) continue;  // a speck between two corners
             const Vec3 dir = normalized(W[b] - W[a]);
