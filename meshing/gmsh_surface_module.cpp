@@ -130,6 +130,50 @@ bool chain(const std::vector<std::size_t>& seg, std::vector<long>& out, int& clo
   return out.size() == adj.size();
 }
 
+// Mesh sizes at the points: 2 pi R / per_circle, R the smallest radius of curvature of the faces
+// around the point (Gmsh's principal curvatures on a 7 x 7 grid of each face), between size / 50 and
+// size. Chords on holes and fillets then keep the volume within the tet kernels' budget.
+void set_curvature_point_sizes(double size, double per_circle) {
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::vectorpair faces;
+  gmsh::model::getEntities(faces, 2);
+  std::map<int, double> face_size;
+  for (const auto& [dim, f] : faces) {
+    std::vector<double> lo, hi, uv, kmax, kmin, dmax, dmin;
+    double k = 0;
+    try {
+      gmsh::model::getParametrizationBounds(2, f, lo, hi);
+      if (lo.size() >= 2 && hi.size() >= 2) {
+        for (int i = 0; i < 7; ++i)
+          for (int j = 0; j < 7; ++j)
+            uv.insert(uv.end(), {lo[0] + (hi[0] - lo[0]) * (i + 0.5) / 7, lo[1] + (hi[1] - lo[1]) * (j + 0.5) / 7});
+        gmsh::model::getPrincipalCurvatures(f, uv, kmax, kmin, dmax, dmin);
+      }
+    } catch (...) {
+    }
+    for (double x : kmax)
+      if (std::isfinite(x)) k = std::max(k, std::fabs(x));
+    for (double x : kmin)
+      if (std::isfinite(x)) k = std::max(k, std::fabs(x));
+    face_size[f] = k > 0 ? std::clamp(2 * 3.14159265358979 / (k * per_circle), size / 50, size) : size;
+  }
+  gmsh::vectorpair points;
+  gmsh::model::getEntities(points, 0);
+  for (const auto& [dim, p] : points) {
+    double sz = size;
+    std::vector<int> up, down;
+    gmsh::model::getAdjacencies(0, p, up, down);
+    for (int c : up) {
+      std::vector<int> fs, d2;
+      gmsh::model::getAdjacencies(1, c, fs, d2);
+      for (int f : fs)
+        if (face_size.count(f)) sz = std::min(sz, face_size[f]);
+    }
+    gmsh::model::mesh::setSize({{0, p}}, sz);
+  }
+}
+
 void mesh_and_collect(const GmshSurfaceInput& in, GmshSurfaceOutput& o) {
   gmsh::option::setNumber("General.Terminal", 0);
   gmsh::initialize(0, nullptr, false);
@@ -151,6 +195,7 @@ void mesh_and_collect(const GmshSurfaceInput& in, GmshSurfaceOutput& o) {
   gmsh::option::setNumber("Mesh.MaxNumThreads1D", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
   gmsh::option::setNumber("General.AbortOnError", 0);
+  if (in.points_per_circle > 0) set_curvature_point_sizes(in.size, in.points_per_circle);
   gmsh::vectorpair curves;
   gmsh::model::getEntities(curves, 1);
   for (std::size_t i = 0; i < in.curves.size(); ++i) {

@@ -530,12 +530,18 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       }
       say("meshing the faces of " + std::to_string(tets.size()) + " tet kernel" + (tets.size() == 1 ? "" : "s") +
           " (Gmsh, " + std::to_string(in.curves.size()) + " curves fixed by the hex kernels)");
-      // Gmsh 4.8's curvature sizing crashes on some faces: then without it, then other algorithms
-      // (as the solid reader does).
+      // Our curvature sizes at the points first (26 per circle: the chords on holes and fillets
+      // keep the volume within 0.5%, as for whole tet solids); Gmsh 4.8's own curvature sizing
+      // crashes on some faces: then uniform sizes, then other algorithms (as the solid reader does).
       std::string first_failure;
-      for (const auto& [algorithm, curvature] : {std::pair{6, 20.0}, {6, 0.0}, {5, 0.0}, {1, 0.0}}) {
-        in.algorithm = algorithm;
-        in.curvature = curvature;
+      struct Attempt {
+        int algorithm;
+        double curvature, per_circle;
+      };
+      for (const Attempt& a : {Attempt{6, 0, 26}, Attempt{6, 20, 0}, Attempt{6, 0, 0}, Attempt{5, 0, 0}, Attempt{1, 0, 0}}) {
+        in.algorithm = a.algorithm;
+        in.curvature = a.curvature;
+        in.points_per_circle = a.per_circle;
         surface_store = detail::GmshSurfaceOutput{};
         surface_entry()(in, surface_store);
         for (std::size_t i = 0; i < surface_store.faces.size() && surface_store.code == 0; ++i)

@@ -17,6 +17,10 @@ struct GmshSurfaceInput {
   std::vector<int> curve_nodes; ///< distinct nodes on each of them, end vertices included
   int algorithm = 6;             ///< Mesh.Algorithm (6 Frontal-Delaunay, 5 Delaunay, 1 MeshAdapt)
   double curvature = 20;         ///< Mesh.MeshSizeFromCurvature: elements per 2 pi (0: off)
+  /// > 0: sizes at the model's points from the curvature of the faces around them, 2 pi R / this
+  /// (R from Gmsh's principal curvatures on a grid of each face; at least size / 50), used with
+  /// Mesh.MeshSizeFromPoints. 0: off. (Gmsh 4.8's own curvature sizing crashes on some faces.)
+  double points_per_circle = 0;
   double timeout_seconds = 120;
 };
 

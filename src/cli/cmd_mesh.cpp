@@ -483,6 +483,14 @@ class MeshRun {
       info["seconds"] = seconds;
       return std::nullopt;
     }
+    std::size_t hex_kernels = 0;
+    for (const auto& k : km.kernels) hex_kernels += k.scheme != subdivide::KernelScheme::Tet;
+    if (hex_kernels == 0) {
+      // Only tet kernels: the cuts would only add faces to mesh; the whole solid gets tets.
+      if (!a_.quiet) print_progress(solid_name(i) + ": " + std::to_string(km.kernels.size()) + " kernels, none of them a sweep");
+      info["seconds"] = seconds;
+      return std::nullopt;
+    }
     if (!a_.quiet)
       print_progress(solid_name(i) + ": " + std::to_string(km.kernels.size()) + " kernels; meshing them conformally");
     t = clock_type::now();
