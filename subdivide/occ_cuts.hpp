@@ -16,6 +16,7 @@ struct CutSheet {
   std::vector<Vec3> directrix;  ///< >= 2 points (straight: the segment front-back; else a spline through them)
   bool straight = false;
   bool closed = false;          ///< a periodic spline through the points (front and back distinct)
+  bool polyline = false;        ///< line segments between the points instead of a spline
   Vec3 extrusion;               ///< the directrix is translated along this to make the face
 };
 

@@ -71,7 +71,14 @@ int add_point(const Vec3& p) { return gmsh::model::occ::addPoint(p.x, p.y, p.z);
 // The cut face of one sheet: its directrix as a line or spline, extruded.
 gmsh::vectorpair build_cut(const CutSheet& c) {
   int curve = -1;
-  if (c.straight || c.directrix.size() == 2) {
+  gmsh::vectorpair curves;
+  if (c.polyline && !c.straight) {
+    std::vector<int> pts;
+    for (const Vec3& p : c.directrix) pts.push_back(add_point(p));
+    const std::size_t n = pts.size();
+    for (std::size_t i = 0; i + 1 < n + (c.closed ? 1 : 0); ++i)
+      curves.push_back({1, gmsh::model::occ::addLine(pts[i], pts[(i + 1) % n])});
+  } else if (c.straight || c.directrix.size() == 2) {
     curve = gmsh::model::occ::addLine(add_point(c.directrix.front()), add_point(c.directrix.back()));
   } else {
     std::vector<int> pts;
@@ -80,7 +87,8 @@ gmsh::vectorpair build_cut(const CutSheet& c) {
     curve = gmsh::model::occ::addSpline(pts);
   }
   gmsh::vectorpair out, faces;
-  gmsh::model::occ::extrude({{1, curve}}, c.extrusion.x, c.extrusion.y, c.extrusion.z, out);
+  if (curves.empty()) curves.push_back({1, curve});
+  gmsh::model::occ::extrude(curves, c.extrusion.x, c.extrusion.y, c.extrusion.z, out);
   for (const auto& e : out)
     if (e.first == 2) faces.push_back(e);
   return faces;

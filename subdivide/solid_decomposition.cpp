@@ -175,7 +175,43 @@ class Decomposer {
     std::vector<Vec3> p;
     std::vector<char> vertex;  // p[i] is a vertex of the faces' edge polylines (on the exact curve)
     bool closed = false;
+    bool hole = false;         // an inner ring of the overlap (the region lies outside it)
   };
+  // Axes of the plane with normal n (u x v = n).
+  static std::pair<Vec3, Vec3> frame(const Vec3& n) {
+    const Vec3 u = normalized(std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
+    return {u, cross(n, u)};
+  }
+
+  // A closed rim moved by `by` into the region: Boost.Geometry's buffer of the ring (mitred
+  // corners), which does not fold at concave corners as moving each point would. Points on the
+  // mid-plane; empty if the buffer fails or vanishes.
+  std::vector<Vec3> offset_ring(const std::vector<Vec3>& ring, const Vec3& n, double mid, double by, bool hole) const {
+    namespace bg = boost::geometry;
+    using P2 = bg::model::d2::point_xy<double>;
+    using Poly = bg::model::polygon<P2>;
+    const auto [u, v] = frame(n);
+    Poly poly;
+    for (const Vec3& p : ring) poly.outer().push_back(P2(dot(p, u), dot(p, v)));
+    poly.outer().push_back(poly.outer().front());
+    bg::correct(poly);
+    bg::model::multi_polygon<Poly> out;
+    bg::strategy::buffer::distance_symmetric<double> distance(hole ? by : -by);
+    bg::strategy::buffer::side_straight side;
+    bg::strategy::buffer::join_miter join;
+    bg::strategy::buffer::end_flat end;
+    bg::strategy::buffer::point_square point;
+    bg::buffer(poly, out, distance, side, join, end, point);
+    std::vector<Vec3> q;
+    if (out.empty()) return q;
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < out.size(); ++i)
+      if (bg::area(out[i]) > bg::area(out[best])) best = i;
+    const auto& r = out[best].outer();
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) q.push_back(u * r[i].x() + v * r[i].y() + n * mid);
+    return q;
+  }
+
   // The closed boundary loops of a planar face, from its edges' polylines.
   std::vector<std::vector<Vec3>> face_loops(int face_id) const {
     std::vector<std::vector<Vec3>> loops;
@@ -223,8 +259,7 @@ class Decomposer {
     using Poly = bg::model::polygon<P2>;
     using Multi = bg::model::multi_polygon<Poly>;
     const Vec3 n = reg.a.n;
-    const Vec3 u = normalized(std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
-    const Vec3 v = cross(n, u);
+    const auto [u, v] = frame(n);
     const double mid = 0.5 * (reg.a.offset - reg.b.offset);
     auto face_poly = [&](int face) {
       Multi out;
@@ -252,9 +287,10 @@ class Decomposer {
     std::vector<Rim> out;
     if (a.empty() || b.empty()) return out;
     bg::intersection(a, b, both);
-    auto add = [&](const bg::model::ring<P2>& ring) {
+    auto add = [&](const bg::model::ring<P2>& ring, bool hole) {
       Rim r;
       r.closed = true;
+      r.hole = hole;
       for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
         const Vec3 p = u * ring[i].x() + v * ring[i].y() + n * mid;
         const Vec3 q = u * ring[i + 1].x() + v * ring[i + 1].y() + n * mid;
@@ -267,8 +303,8 @@ class Decomposer {
       if (r.p.size() >= 3) out.push_back(std::move(r));
     };
     for (const Poly& p : both) {
-      add(p.outer());
-      for (const auto& h : p.inners()) add(h);
+      add(p.outer(), false);
+      for (const auto& h : p.inners()) add(h, true);
     }
     return out;
   }
@@ -421,14 +457,35 @@ class Decomposer {
           for (std::size_t k = 0; k < Q.size(); ++k) on_curve[k] = k;
         }
         std::vector<Vec3> pts;
-        const std::size_t qm = on_curve.size(), keep = std::min<std::size_t>(qm, 48);
-        for (std::size_t k = 0; k < keep; ++k) {
-          std::size_t i = closed ? k * qm / keep : (keep == 1 ? 0 : k * (qm - 1) / (keep - 1));
-          i = on_curve[i];
-          if (pts.empty() || dist(pts.back(), Q[i]) > 1e-6 * diag_) pts.push_back(Q[i]);
+        {
+          const std::size_t qm = on_curve.size(), keep = std::min<std::size_t>(qm, 48);
+          for (std::size_t k = 0; k < keep; ++k) {
+            std::size_t i = closed ? k * qm / keep : (keep == 1 ? 0 : k * (qm - 1) / (keep - 1));
+            i = on_curve[i];
+            if (pts.empty() || dist(pts.back(), Q[i]) > 1e-6 * diag_) pts.push_back(Q[i]);
+          }
+          if (!closed && dist(pts.back(), Q.back()) > 1e-6 * diag_) pts.push_back(Q.back());
+          if (!closed && dist(pts.front(), Q.front()) > 1e-6 * diag_) pts.insert(pts.begin(), Q.front());
         }
-        if (!closed && dist(pts.back(), Q.back()) > 1e-6 * diag_) pts.push_back(Q.back());
-        if (!closed && dist(pts.front(), Q.front()) > 1e-6 * diag_) pts.insert(pts.begin(), Q.front());
+        // Corners (turns over 30 degrees, e.g. where a rib meets a boss): moving each point folds
+        // the curve at a concave corner and a spline through a corner overshoots, so the cut follows
+        // the rim's buffer (Boost.Geometry) as a polyline of planar pieces instead.
+        auto has_corner = [&](const std::vector<Vec3>& c) {
+          for (std::size_t k = 0; k < c.size() && c.size() >= 3; ++k) {
+            if (!closed && (k == 0 || k + 1 == c.size())) continue;
+            const Vec3 a = c[(k + c.size() - 1) % c.size()], b = c[k], d = c[(k + 1) % c.size()];
+            if (dot(normalized(b - a), normalized(d - b)) < std::cos(30.0 * kPi / 180.0)) return true;
+          }
+          return false;
+        };
+        const bool sharp = has_corner(pts);
+        if (sharp && closed) {
+          std::vector<Vec3> ring;
+          for (const Vec3& p : offset_ring(R, n, mid, r, rim.hole))
+            if (ring.empty() || dist(ring.back(), p) > 1e-6 * diag_) ring.push_back(p);
+          if (ring.size() > 2 && dist(ring.front(), ring.back()) <= 1e-6 * diag_) ring.pop_back();
+          if (ring.size() >= 3) pts = std::move(ring);
+        }
         std::size_t inside = 0;
         for (const Vec3& p : pts) inside += inside_solid(s_, p) ? 1 : 0;
         if (pts.size() < (closed ? 3u : 2u) || inside * 2 < pts.size()) continue;
@@ -442,6 +499,7 @@ class Decomposer {
         CutSheet cs;
         for (const Vec3& p : pts) cs.directrix.push_back(to_b(p));
         cs.closed = closed;
+        cs.polyline = sharp;
         cs.extrusion = extrusion;
         cuts.push_back(std::move(cs));
         ++(closed ? r_.closed_cuts : r_.curved_cuts);
@@ -615,6 +673,8 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       std::vector<CutSheet> kept;
       int applied = 0;
       for (const CutSheet& c : cuts) {
+        // Each try re-reads the kernels: give up on the rest after two minutes.
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > 120) break;
         kept.push_back(c);
         if (attempt(kept).empty() && rep.cuts_applied > applied) applied = rep.cuts_applied;
         else kept.pop_back();  // it fails, or it splits nothing

@@ -206,6 +206,27 @@ TEST(SolidDecomposition, LOfTwoThicknessesIsCutIntoSweeps) {
   EXPECT_GT(hex_share(km), 0.5);
 }
 
+TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRib) {
+  const Solid s = read_one(test::ribbed_plate_step());
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  const int bottom = face_on_plane(s, 2, 0), top = face_on_plane(s, 2, 0.6);
+  ASSERT_GE(bottom, 0);
+  ASSERT_GE(top, 0);
+  ASSERT_TRUE(has_sweep_between(km, bottom, top));
+  // The plate kernel keeps the through hole (an end: no cut around it) and leaves the bosses and
+  // the rib with their feet: less than the plate's volume without hole, more than half of it.
+  const double plate = 12 * 8 * 0.6 - M_PI * 0.25 * 0.6;
+  for (const auto& k : km.kernels)
+    if (k.source_face >= 0 && std::set<int>{k.source_face, k.target_face} == std::set<int>{bottom, top}) {
+      EXPECT_LT(k.volume_value, plate - 2 * M_PI * 0.64 * 0.6);
+      EXPECT_GT(k.volume_value, 0.5 * plate);
+    }
+}
+
 TEST(SolidDecomposition, StlIsRefusedAsInputError) {
   Solid s = read_one(test::box_step(4, 3, 0.5));
   s.source = "part.stl";

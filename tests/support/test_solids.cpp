@@ -201,6 +201,20 @@ std::string thin_plate_with_boss_step() {
   });
 }
 
+std::string ribbed_plate_step() {
+  return generate("ribbed_plate.step", [] {
+    namespace occ = gmsh::model::occ;
+    int plate = occ::addBox(0, 0, 0, 12, 8, 0.6);
+    int b1 = occ::addCylinder(3, 4, 0.6, 0, 0, 1.2, 0.8), b2 = occ::addCylinder(9, 4, 0.6, 0, 0, 1.2, 0.8);
+    int rib = occ::addBox(3, 3.85, 0.6, 6, 0.3, 0.8);
+    gmsh::vectorpair out, cut;
+    std::vector<gmsh::vectorpair> map;
+    occ::fuse({{3, plate}}, {{3, b1}, {3, b2}, {3, rib}}, out, map);
+    int hole = occ::addCylinder(6, 1.5, -1, 0, 0, 3, 0.5);
+    occ::cut(out, {{3, hole}}, cut, map);
+  });
+}
+
 std::string short_web_t_junction_step() {
   return generate("short_web_t_junction.step", [] { fuse_boxes({{0, 0, 0, 6, 4, 0.6}, {2.8, 1, 0.6, 0.4, 2, 2.4}}); });
 }
