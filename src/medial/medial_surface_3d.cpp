@@ -36,6 +36,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include <omp.h>
+
 #include "core/errors.hpp"
 
 namespace medmesh {
@@ -163,10 +165,10 @@ double hash_unit(std::uint64_t i) {
 /// Snaps the samples onto the exact faces (parallel; closest_point is thread-safe), after a small
 /// reproducible jitter: regular grids on opposite faces give cospherical sample sets whose nearly
 /// flat tetrahedra have unstable circumcentres.
-void snap_samples(const Solid& solid, std::vector<Sample>& samples, const std::vector<double>& spacing) {
+void snap_samples(const Solid& solid, std::vector<Sample>& samples, const std::vector<double>& spacing, int threads) {
   std::exception_ptr failure;
   const long n = static_cast<long>(samples.size());
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     try {
       const double j = 0.15 * spacing[samples[i].tri];
@@ -211,7 +213,7 @@ void build_triangulation(const std::vector<Sample>& samples, Triangulation& T) {
   T.dt = DT(pts.begin(), pts.end());  // one range: CGAL sorts it spatially
 }
 
-void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const Solid& solid) {
+void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const Solid& solid, int threads) {
   for (auto c : T.dt.all_cell_handles()) c->info() = -1;
   T.cells.clear();
   for (auto c : T.dt.finite_cell_handles()) {
@@ -221,7 +223,7 @@ void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const 
   T.cell.assign(T.cells.size(), Cell{});
   const double diag = solid.diagonal();
   const long n = static_cast<long>(T.cells.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     auto ch = T.cells[i];
     Cell& C = T.cell[i];
@@ -281,15 +283,18 @@ struct Refiner {
         }
         return true;
       }
-      Eigen::Matrix<double, 3, Eigen::Dynamic> Jt(3, k - 1);
-      Eigen::VectorXd F(k - 1);
+      // At most 3 x 3: fixed maximum sizes keep the heap out of this inner loop.
+      using Jac = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3>;
+      using Sq = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+      Jac Jt(3, k - 1);
+      Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> F(k - 1);
       for (int j = 1; j < k; ++j) {
         Vec3 row = g[j] - g[0];
         Jt.col(j - 1) << row.x, row.y, row.z;
         F(j - 1) = d[j] - d[0];
       }
-      Eigen::MatrixXd JJt = Jt.transpose() * Jt;
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(JJt);
+      Sq JJt = Jt.transpose() * Jt;
+      Eigen::LDLT<Sq> ldlt(JJt);
       if (ldlt.info() != Eigen::Success || std::fabs(JJt.determinant()) < 1e-12) return false;
       Eigen::Vector3d step = -Jt * ldlt.solve(F);
       x = x + Vec3{step(0), step(1), step(2)};
@@ -371,10 +376,149 @@ std::uint64_t pair_key(int a, int b) {
          static_cast<std::uint32_t>(std::max(a, b));
 }
 
+/// Coarsens a sheet's triangulation, whose nodes (the refined Voronoi vertices) lie much closer
+/// than the step, by collapsing edges shorter than half the step onto one of their ends: the
+/// nodes that stay are exact medial points and no new edge is longer than the step. Only interior
+/// nodes move, along edges that pass the link condition (the sheet stays a manifold), and only if
+/// no triangle turns by more than 45 degrees or degenerates. (Edge-collapse simplification with a
+/// length criterion, as in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
+void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
+  const int np = static_cast<int>(mf.points.size());
+  auto& tris = mf.triangles;
+  std::vector<std::vector<int>> tris_of(np);
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    for (int v : tris[t]) tris_of[v].push_back(static_cast<int>(t));
+  std::vector<char> alive(tris.size(), 1), gone(np, 0), fixed(np, 0);
+  {
+    // Border nodes (an edge with one triangle, or with more than two) stay.
+    std::vector<std::pair<std::uint64_t, int>> et;
+    et.reserve(3 * tris.size());
+    for (const auto& t : tris)
+      for (int k = 0; k < 3; ++k) et.push_back({pair_key(t[k], t[(k + 1) % 3]), 0});
+    std::sort(et.begin(), et.end());
+    for (std::size_t i = 0; i < et.size();) {
+      std::size_t j = i;
+      while (j < et.size() && et[j].first == et[i].first) ++j;
+      if (j - i != 2) {
+        fixed[static_cast<int>(et[i].first >> 32)] = 1;
+        fixed[static_cast<int>(et[i].first & 0xFFFFFFFFu)] = 1;
+      }
+      i = j;
+    }
+  }
+  auto P = [&](int v) -> const Vec3& { return mf.points[v].p; };
+  auto normal = [&](const std::array<int, 3>& t) { return cross(P(t[1]) - P(t[0]), P(t[2]) - P(t[0])); };
+  const double cos_max_turn = std::cos(3.14159265358979323846 / 4);
+  std::vector<int> nb_a, nb_b, opposite;
+  auto neighbours = [&](int v, std::vector<int>& out) {
+    out.clear();
+    for (int t : tris_of[v])
+      if (alive[t])
+        for (int w : tris[t])
+          if (w != v) out.push_back(w);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  };
+  // Moves node b onto node a if that keeps the sheet valid.
+  auto collapse = [&](int b, int a) {
+    if (fixed[b] || gone[a] || gone[b]) return false;
+    opposite.clear();
+    for (int t : tris_of[b]) {
+      if (!alive[t]) continue;
+      const auto& tr = tris[t];
+      const bool has_a = tr[0] == a || tr[1] == a || tr[2] == a;
+      if (has_a) {
+        for (int w : tr)
+          if (w != a && w != b) opposite.push_back(w);
+        continue;
+      }
+      std::array<int, 3> nt = tr;
+      for (int& w : nt)
+        if (w == b) w = a;
+      Vec3 n0 = normal(tr), n1 = normal(nt);
+      double l0 = norm(n0), l1 = norm(n1);
+      if (!(l1 > 1e-12 * step * step) || dot(n0, n1) < cos_max_turn * l0 * l1) return false;
+      for (int w : nt)
+        if (w != a && dist(P(w), P(a)) > step) return false;
+    }
+    if (opposite.size() != 2) return false;  // an edge of two triangles
+    neighbours(a, nb_a);
+    neighbours(b, nb_b);
+    int common = 0;
+    for (int w : nb_b)
+      if (std::binary_search(nb_a.begin(), nb_a.end(), w)) ++common;
+    if (common != 2) return false;  // link condition
+    for (int t : tris_of[b]) {
+      if (!alive[t]) continue;
+      auto& tr = tris[t];
+      if (tr[0] == a || tr[1] == a || tr[2] == a) {
+        alive[t] = 0;
+        continue;
+      }
+      for (int& w : tr)
+        if (w == b) w = a;
+      tris_of[a].push_back(t);
+    }
+    gone[b] = 1;
+    return true;
+  };
+  for (int pass = 0; pass < 2; ++pass) {  // a third pass collapses a few per mille more
+    // The short edges, shortest first (ties by key: the result does not depend on the order
+    // the triangles came in).
+    std::vector<std::pair<double, std::uint64_t>> edges;
+    for (std::size_t t = 0; t < tris.size(); ++t) {
+      if (!alive[t]) continue;
+      for (int k = 0; k < 3; ++k) {
+        int a = tris[t][k], b = tris[t][(k + 1) % 3];
+        double l = dist(P(a), P(b));
+        if (l < 0.5 * step && !(fixed[a] && fixed[b])) edges.push_back({l, pair_key(a, b)});
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    int done = 0;
+    for (const auto& [l, key] : edges) {
+      int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xFFFFFFFFu);
+      if (gone[a] || gone[b]) continue;
+      if (collapse(b, a) || collapse(a, b)) ++done;
+    }
+    if (done == 0) break;
+  }
+  // Compact.
+  std::vector<int> new_id(np, -1);
+  std::vector<MedialSample> pts;
+  std::vector<int> anc;
+  for (int v = 0; v < np; ++v)
+    if (!gone[v]) {
+      new_id[v] = static_cast<int>(pts.size());
+      pts.push_back(mf.points[v]);
+      anc.push_back(anchor[v]);
+    }
+  std::vector<std::array<int, 3>> kept;
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    if (alive[t]) kept.push_back({new_id[tris[t][0]], new_id[tris[t][1]], new_id[tris[t][2]]});
+  // Nodes no triangle uses any more are dropped too.
+  std::vector<int> used(pts.size(), 0);
+  for (const auto& t : kept)
+    for (int v : t) used[v] = 1;
+  std::vector<int> id2(pts.size(), -1);
+  mf.points.clear();
+  anchor.clear();
+  for (std::size_t v = 0; v < pts.size(); ++v)
+    if (used[v]) {
+      id2[v] = static_cast<int>(mf.points.size());
+      mf.points.push_back(pts[v]);
+      anchor.push_back(anc[v]);
+    }
+  for (auto& t : kept)
+    for (int& v : t) v = id2[v];
+  tris = std::move(kept);
+}
+
 template <class F>
-void parallel_for(long n, F&& f) {
+void parallel_for(int threads, long n, F&& f) {
   std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 64)
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     try {
       f(i);
@@ -394,6 +538,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   if (!solid_ptr) throw InvalidArgument("compute_medial_surface: null solid");
   if (!solid_ptr->geometry) throw InvalidArgument("compute_medial_surface: solid without surface geometry");
   if (options.sample_step < 0) throw InvalidArgument("compute_medial_surface: negative sample_step");
+  if (options.threads < 0) throw InvalidArgument("compute_medial_surface: negative threads");
   const Solid& solid = *solid_ptr;
   const BoundaryMesh& mesh = solid.boundary;
   if (mesh.triangles.empty() || mesh.triangle_face.size() != mesh.triangles.size())
@@ -403,6 +548,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   const double diag = solid.diagonal();
   const double step = options.sample_step > 0 ? options.sample_step : 0.01 * diag;
   const double tol = 1e-9 * diag;
+  // Every parallel loop writes only its own items: the result does not depend on the count.
+  const int threads = options.threads > 0 ? options.threads : std::max(1, omp_get_max_threads());
   auto progress = [&](const char* stage, double f) {
     if (options.progress) options.progress(stage, f);
   };
@@ -415,11 +562,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   const std::size_t nt = mesh.triangles.size();
   std::vector<double> spacing(nt, 2 * step);
   std::vector<Sample> samples = sample_boundary(solid, spacing);
-  snap_samples(solid, samples, spacing);
+  snap_samples(solid, samples, spacing, threads);
   {
     Triangulation coarse;
     build_triangulation(samples, coarse);
-    classify_cells(samples, coarse, solid);
+    classify_cells(samples, coarse, solid, threads);
     std::vector<double> pole(samples.size(), 0);
     for (std::size_t i = 0; i < coarse.cells.size(); ++i) {
       if (!coarse.cell[i].inner) continue;
@@ -465,7 +612,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (auto [k, n] : hist) std::fprintf(stderr, "spacing %.2f step: %d triangles\n", k / 4.0, n);
   }
   samples = sample_boundary(solid, spacing);
-  snap_samples(solid, samples, spacing);
+  snap_samples(solid, samples, spacing, threads);
   st.boundary_samples = static_cast<long>(samples.size());
   if (options.samples_out) {
     options.samples_out->clear();
@@ -483,7 +630,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // 3. Inner Voronoi vertices and their defining faces.
   t0 = Clock::now();
   progress("grouping", 0);
-  classify_cells(samples, T, solid);
+  classify_cells(samples, T, solid, threads);
   const long ncell = static_cast<long>(T.cells.size());
   // One-face cells whose samples face each other (normals more than 120 degrees apart): the ball
   // touches that face around a curve or at a circle (a cylinder's axis, a sphere's centre).
@@ -529,6 +676,35 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     adjacent[a].push_back(b);
     adjacent[b].push_back(a);
   }
+  // The sample nearest x by a greedy walk on the Delaunay graph from `start` (greedy routing on a
+  // Delaunay graph always reaches the nearest site).
+  auto nearest_sample = [&](const Vec3& x, int start) {
+    int cur = start;
+    double dc = dist(samples[cur].p, x);
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (int nb : adjacent[cur]) {
+        double d = dist(samples[nb].p, x);
+        if (d < dc) dc = d, cur = nb, moved = true;
+      }
+    }
+    return cur;
+  };
+  // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
+  // around the one nearest x (a face nearer than r passes within a spacing of one of them).
+  auto ball_is_empty = [&](const Vec3& x, double r, int start) {
+    int s = nearest_sample(x, start);
+    int checked[24], n = 0;
+    auto check = [&](int face) {
+      if (std::find(checked, checked + n, face) != checked + n) return true;
+      if (n < 24) checked[n++] = face;
+      return solid.geometry->closest_point(face, x).distance >= r - 1e-6 * diag;
+    };
+    if (!check(samples[s].face)) return false;
+    for (int nb : adjacent[s])
+      if (!check(samples[nb].face)) return false;
+    return true;
+  };
   // The refined ball must be empty of samples: a sample of another face inside it (among the
   // neighbours of the cell's samples) means that face is one of its defining faces too (refine
   // again with it), or that the point is not medial (drop it).
@@ -538,19 +714,26 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     const Cell& C = T.cell[i];
     const int* lb = C.labels.data();
     int checked[16], nchecked = 0;
+    auto intrudes = [&](int nb) {
+      const Sample& s = samples[nb];
+      if (dist(s.p, C.x) >= C.r + 0.5 * step) return false;
+      if (std::find(lb, lb + C.nlabels, s.face) != lb + C.nlabels) return false;
+      if (std::find(checked, checked + nchecked, s.face) != checked + nchecked) return false;
+      if (nchecked < 16) checked[nchecked++] = s.face;
+      return solid.geometry->closest_point(s.face, C.x).distance < C.r * (1 - 1e-4) - tol;
+    };
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent[T.cells[i]->vertex(k)->info()]) {
-        const Sample& s = samples[nb];
-        if (dist(s.p, C.x) >= C.r + 0.5 * step) continue;
-        if (std::find(lb, lb + C.nlabels, s.face) != lb + C.nlabels) continue;
-        if (std::find(checked, checked + nchecked, s.face) != checked + nchecked) continue;
-        if (nchecked < 16) checked[nchecked++] = s.face;
-        if (solid.geometry->closest_point(s.face, C.x).distance >= C.r * (1 - 1e-4) - tol) continue;
-        return s.face;
-      }
+      for (int nb : adjacent[T.cells[i]->vertex(k)->info()])
+        if (intrudes(nb)) return samples[nb].face;
+    // The refined point may have moved away from the cell's samples: the samples around the one
+    // nearest it too.
+    const int near = nearest_sample(C.x, T.cells[i]->vertex(0)->info());
+    if (intrudes(near)) return samples[near].face;
+    for (int nb : adjacent[near])
+      if (intrudes(nb)) return samples[nb].face;
     return -1;
   };
-  parallel_for(ncell, [&](long i) {
+  parallel_for(threads, ncell, [&](long i) {
     Cell& C = T.cell[i];
     if (!C.inner) return;
     Refiner local = ref;
@@ -641,6 +824,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
   std::vector<int> sheet_of_facet(facets.size(), -1);
+  std::vector<std::vector<int>> point_anchor;  // per sheet point, a sample near it (walk starts)
   {
     std::unordered_map<int, int> sheet_of_root;
     std::vector<std::unordered_map<int, int>> node_of_cell;
@@ -652,13 +836,17 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         mf.defining = {{EntityKind::Face, facets[f].a}, {EntityKind::Face, facets[f].b}};
         mo.faces.push_back(std::move(mf));
         node_of_cell.emplace_back();
+        point_anchor.emplace_back();
       }
       int s = it->second;
       sheet_of_facet[f] = s;
       MedialFace& mf = mo.faces[s];
       auto node = [&](int c) {
         auto [nit, nfresh] = node_of_cell[s].try_emplace(c, static_cast<int>(mf.points.size()));
-        if (nfresh) mf.points.push_back({T.cell[c].x, T.cell[c].r});
+        if (nfresh) {
+          mf.points.push_back({T.cell[c].x, T.cell[c].r});
+          point_anchor[s].push_back(T.cells[c]->vertex(0)->info());
+        }
         return nit->second;
       };
       const auto& cs = facets[f].cells;
@@ -675,6 +863,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   {
     std::vector<int> new_id(mo.faces.size(), -1);
     std::vector<MedialFace> kept;
+    std::vector<std::vector<int>> kept_anchor;
     for (std::size_t f = 0; f < mo.faces.size(); ++f) {
       const MedialFace& mf = mo.faces[f];
       double area = 0;
@@ -683,22 +872,23 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (area < 0.5 * step * step) continue;
       new_id[f] = static_cast<int>(kept.size());
       kept.push_back(mf);
+      kept_anchor.push_back(std::move(point_anchor[f]));
     }
     mo.faces = std::move(kept);
+    point_anchor = std::move(kept_anchor);
     for (int& s : sheet_of_facet) s = s >= 0 ? new_id[s] : -1;
   }
 
-  // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet.
-  parallel_for(static_cast<long>(mo.faces.size()), [&](long fi) {
+  // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet;
+  // then collapse the short ones.
+  parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
     MedialFace& mf = mo.faces[fi];
+    std::vector<int>& anchor = point_anchor[fi];
     int def[2] = {mf.defining[0].id, mf.defining[1].id};
     Refiner local = ref;
     local.max_move = step;
-    for (int round = 0; round < (std::getenv("MEDMESH_NOSPLIT") ? 0 : 12); ++round) {
-      bool any = false;
-      for (const auto& t : mf.triangles)
-        for (int k = 0; k < 3 && !any; ++k) any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step;
-      if (!any) break;
+    std::vector<std::uint64_t> unsplittable;  // long edges whose midpoint is off the sheet
+    for (int round = 0; round < 12; ++round) {
       // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
       std::vector<std::pair<std::uint64_t, int>> et;
       et.reserve(3 * mf.triangles.size());
@@ -717,9 +907,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         while (j < et.size() && et[j].first == et[i].first) ++j;
         int a = static_cast<int>(et[i].first >> 32), b = static_cast<int>(et[i].first & 0xFFFFFFFFu);
         double l = dist(mf.points[a].p, mf.points[b].p);
-        if (l > step) long_edges.push_back({l, et[i].first, i, j - i});
+        if (l > step && std::find(unsplittable.begin(), unsplittable.end(), et[i].first) == unsplittable.end())
+          long_edges.push_back({l, et[i].first, i, j - i});
         i = j;
       }
+      if (long_edges.empty()) break;
       std::sort(long_edges.begin(), long_edges.end(), [](const LongEdge& x, const LongEdge& y) { return x.length > y.length; });
       std::vector<char> touched(mf.triangles.size(), 0);
       for (const LongEdge& le : long_edges) {
@@ -731,12 +923,18 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         if (!free) continue;
         int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
         Vec3 m = (mf.points[a].p + mf.points[b].p) * 0.5;
-        MedialSample ms{m, 0.5 * (mf.points[a].r + mf.points[b].r)};
         Vec3 x;
         double r;
-        if (local.equidistant(def, 2, m, x, r, nullptr)) ms = {x, r};
+        // A midpoint off the sheet (refinement fails, or its ball holds a third face: the edge
+        // cuts across the sheet's border) is not added; the edge stays long.
+        if (!local.equidistant(def, 2, m, x, r, nullptr) || !ball_is_empty(x, r, anchor[a])) {
+          unsplittable.push_back(k);
+          continue;
+        }
+        MedialSample ms{x, r};
         int mid = static_cast<int>(mf.points.size());
         mf.points.push_back(ms);
+        anchor.push_back(anchor[a]);
         for (int t : ts) {
           touched[t] = 1;
           auto tri = mf.triangles[t];
@@ -756,6 +954,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         }
       }
     }
+    // Then no finer than the step either (the Voronoi vertices are several times denser).
+    coarsen_sheet(mf, anchor, step);
   });
 
   // 5b. Medial edges: chains of Voronoi edges dual to Delaunay triangles with three faces.
@@ -765,26 +965,29 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     std::array<int, 3> triple;
     std::array<int, 3> sheets;  // sheet of each Delaunay edge of the triangle (or -1)
   };
+  // Facets by cell index, each once (from its lower-index cell): CGAL's facet iterator orders
+  // them by handle address, which differs between runs and made the chains run-dependent.
   std::vector<Link> links;
-  for (auto f : T.dt.finite_facets()) {
-    auto ch = f.first;
-    int i = f.second;
-    auto nb = ch->neighbor(i);
-    int c0 = ch->info(), c1 = nb->info();
-    if (c0 < 0 || c1 < 0 || !T.cell[c0].ok || !T.cell[c1].ok) continue;
-    int s[3], k = 0;
-    for (int j = 0; j < 4; ++j)
-      if (j != i) s[k++] = ch->vertex(j)->info();
-    std::array<int, 3> l{samples[s[0]].face, samples[s[1]].face, samples[s[2]].face};
-    if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) continue;
-    std::array<int, 3> sorted = l;
-    std::sort(sorted.begin(), sorted.end());
-    Link L{c0, c1, sorted, {-1, -1, -1}};
-    for (int j = 0; j < 3; ++j) {
-      auto it = facet_of_edge.find(pair_key(s[j], s[(j + 1) % 3]));
-      if (it != facet_of_edge.end()) L.sheets[j] = sheet_of_facet[it->second];
+  for (int c0 = 0; c0 < static_cast<int>(ncell); ++c0) {
+    if (!T.cell[c0].ok) continue;
+    auto ch = T.cells[c0];
+    for (int i = 0; i < 4; ++i) {
+      const int c1 = ch->neighbor(i)->info();
+      if (c1 <= c0 || !T.cell[c1].ok) continue;
+      int s[3], k = 0;
+      for (int j = 0; j < 4; ++j)
+        if (j != i) s[k++] = ch->vertex(j)->info();
+      std::array<int, 3> l{samples[s[0]].face, samples[s[1]].face, samples[s[2]].face};
+      if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) continue;
+      std::array<int, 3> sorted = l;
+      std::sort(sorted.begin(), sorted.end());
+      Link L{c0, c1, sorted, {-1, -1, -1}};
+      for (int j = 0; j < 3; ++j) {
+        auto it = facet_of_edge.find(pair_key(s[j], s[(j + 1) % 3]));
+        if (it != facet_of_edge.end()) L.sheets[j] = sheet_of_facet[it->second];
+      }
+      links.push_back(L);
     }
-    links.push_back(L);
   }
   // Cell -> its links, per triple.
   std::vector<std::vector<int>> links_of_cell(ncell);
@@ -858,16 +1061,6 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     MedialEdge me;
     me.kind = BisectorKind::Sampled;
     int triple_faces[3];
-    {
-      // The triple of the chain: the first link's (all links of a chain share it).
-      const auto& t = links[links_of_cell[cells[0]][0]].triple;
-      (void)t;
-    }
-    for (int c : cells) {
-      const MedialSample s{T.cell[c].x, T.cell[c].r};
-      if (!me.geometry.empty() && dist(me.geometry.back().p, s.p) < merge_tol) continue;
-      me.geometry.push_back(s);
-    }
     // The defining faces: those the middle cells share (the triple).
     std::vector<int> common;
     const Cell& mid = T.cell[cells[cells.size() / 2]];
@@ -883,6 +1076,22 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
     if (common.size() != 3) continue;
     std::copy(common.begin(), common.end(), triple_faces);
+    // A sample near the chain, to start the nearest-sample walks from.
+    const int anchor = T.cells[cells[cells.size() / 2]]->vertex(0)->info();
+    // The chain's points; inner ones whose ball holds another face are off the medial edge (the
+    // refinement slid along the locus past a face it did not know): dropped.
+    std::vector<int> kept_cells;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const int c = cells[i];
+      const bool end = i == 0 || i + 1 == cells.size();
+      if (!end && !ball_is_empty(T.cell[c].x, T.cell[c].r, T.cells[c]->vertex(0)->info())) {
+        continue;
+      }
+      const MedialSample s{T.cell[c].x, T.cell[c].r};
+      if (!me.geometry.empty() && dist(me.geometry.back().p, s.p) < merge_tol && !end) continue;
+      if (!me.geometry.empty() && dist(me.geometry.back().p, s.p) < merge_tol) me.geometry.pop_back();
+      me.geometry.push_back(s);
+    }
     // Drop back-steps (a sampling zig-zag after refinement onto the curve).
     for (bool changed = true; changed && me.geometry.size() > 2;) {
       changed = false;
@@ -895,21 +1104,28 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         }
       }
     }
-    // Samples at most a step apart, refined onto the curve.
-    std::vector<MedialSample> dense;
     Refiner local = ref;
     local.max_move = step;
+    // A point between two samples, refined onto the curve and checked; false if either fails
+    // (it is left out: the polyline keeps only points of the medial edge).
+    auto refined_point = [&](const Vec3& guess, MedialSample& out) {
+      Vec3 x;
+      double r;
+      if (!local.equidistant(triple_faces, 3, guess, x, r, nullptr)) return false;
+      if (!ball_is_empty(x, r, anchor)) return false;
+      out = {x, r};
+      return true;
+    };
+    // Samples at most a step apart, refined onto the curve.
+    std::vector<MedialSample> dense;
     for (std::size_t i = 0; i < me.geometry.size(); ++i) {
       if (i > 0) {
         const auto &a = me.geometry[i - 1], &b = me.geometry[i];
         int n = static_cast<int>(std::ceil(dist(a.p, b.p) / step - 1e-9));
         for (int j = 1; j < n; ++j) {
           double t = static_cast<double>(j) / n;
-          MedialSample s{a.p * (1 - t) + b.p * t, a.r * (1 - t) + b.r * t};
-          Vec3 x;
-          double r;
-          if (local.equidistant(triple_faces, 3, s.p, x, r, nullptr)) s = {x, r};
-          dense.push_back(s);
+          MedialSample s;
+          if (refined_point(a.p * (1 - t) + b.p * t, s)) dense.push_back(s);
         }
       }
       dense.push_back(me.geometry[i]);
@@ -919,15 +1135,26 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     me.v0 = vertex_at_cell(cells.front());
     me.v1 = vertex_at_cell(cells.back());
     // A chain that fades out (radius near zero) runs into a convex corner of the solid: end it
-    // there, at radius 0, when an object vertex of its three faces is that near.
+    // there, at radius 0, when an object vertex of all its three faces is that near (one end
+    // only: the locus of three faces ends once at a corner they share).
+    int corner_used = -1;
     for (int end = 0; end < 2; ++end) {
       const MedialSample& last = end == 0 ? me.geometry.front() : me.geometry.back();
       if (T.cell[end == 0 ? cells.front() : cells.back()].nlabels != 3 || last.r > 2 * step) continue;
       const SolidVertex* best = nullptr;
-      for (const SolidVertex& sv : solid.vertices)
-        if (dist(sv.point, last.p) < 3 * last.r + step && (!best || dist(sv.point, last.p) < dist(best->point, last.p)))
-          best = &sv;
+      for (const SolidVertex& sv : solid.vertices) {
+        if (sv.id == corner_used || !(dist(sv.point, last.p) < 3 * last.r + step)) continue;
+        bool shared = true;
+        for (int f : triple_faces) {
+          int fi = solid.face_index(f);
+          shared = shared && fi >= 0 &&
+                   std::find(solid.faces[fi].vertices.begin(), solid.faces[fi].vertices.end(), sv.id) !=
+                       solid.faces[fi].vertices.end();
+        }
+        if (shared && (!best || dist(sv.point, last.p) < dist(best->point, last.p))) best = &sv;
+      }
       if (!best) continue;
+      corner_used = best->id;
       MedialVertex v;
       v.point = best->point;
       v.radius = 0;
@@ -939,10 +1166,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       const MedialSample from = last;
       int n = static_cast<int>(std::ceil(dist(from.p, corner.p) / step - 1e-9));
       std::vector<MedialSample> ext;
-      for (int j = 1; j <= n; ++j) {
+      for (int j = 1; j < n; ++j) {
         double t = static_cast<double>(j) / n;
-        ext.push_back({from.p * (1 - t) + corner.p * t, from.r * (1 - t)});
+        MedialSample s;
+        if (refined_point(from.p * (1 - t) + corner.p * t, s)) ext.push_back(s);
       }
+      ext.push_back(corner);
       if (end == 0) {
         std::reverse(ext.begin(), ext.end());
         me.geometry.insert(me.geometry.begin(), ext.begin(), ext.end());
@@ -1064,8 +1293,6 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       std::vector<MedialSample> geo{pts.front()};
       for (std::size_t i = 1; i < pts.size(); ++i)
         if (dist(pts[i].p, geo.back().p) >= 0.5 * step || i + 1 == pts.size()) geo.push_back(pts[i]);
-      Refiner local = ref;
-      local.max_move = step;
       if (!closed) {
         // Extend each end to where another face is as near as this one (a cone's apex).
         std::vector<int> others;

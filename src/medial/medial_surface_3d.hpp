@@ -17,7 +17,7 @@ struct MedialSurfaceOptions {
   /// Largest spacing of medial edge samples and edge length of medial face triangles, absolute.
   /// 0 = 1% of the solid's bounding-box diagonal (the default).
   double sample_step = 0;
-  /// Number of threads (0 = all cores).
+  /// Number of threads (0 = all cores). The result does not depend on it (nor on the run).
   int threads = 0;
   /// Called with a stage name and a fraction in [0, 1] on long runs (may be empty).
   std::function<void(const std::string& stage, double fraction)> progress;
@@ -40,6 +40,7 @@ struct MedialSurfaceStats {
 /// medial edges as polylines with radii, medial vertices with touching points; flaps to convex
 /// edges marked primary = false. The result keeps `solid` for the toolkit.
 /// \pre solid was produced by read_solids (closed, outward-oriented boundary, volume > 0).
+/// \throw InvalidArgument on a null solid, a negative sample_step or threads.
 /// \throw InternalError if the construction breaks down.
 MedialObject compute_medial_surface(SolidPtr solid, const MedialSurfaceOptions& options = {},
                                     MedialSurfaceStats* stats = nullptr);

@@ -57,7 +57,8 @@ struct InvariantReport {
   int bad_sheets = 0;          // sheets without exactly two distinct defining faces
 };
 
-/// Checks `n` random medial samples and `m` random interior points.
+/// Checks every medial edge and vertex sample, `n` random medial face samples and `m` random
+/// interior points.
 inline InvariantReport check_invariants(const MedialObject& mo, double step, int n = 300, int m = 200,
                                         unsigned seed = 1) {
   const Solid& s = *mo.solid;
@@ -67,10 +68,12 @@ inline InvariantReport check_invariants(const MedialObject& mo, double step, int
     if (f.defining.size() != 2 || f.defining[0] == f.defining[1]) ++rep.bad_sheets;
   std::vector<MedialSample3D> all = all_samples(mo);
   std::mt19937 rng(seed);
-  std::vector<std::size_t> pick(all.size());
-  for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = i;
-  std::shuffle(pick.begin(), pick.end(), rng);
-  if (pick.size() > static_cast<std::size_t>(n)) pick.resize(n);
+  // Edge and vertex samples are few and where the construction is most fragile: all of them.
+  std::vector<std::size_t> pick, face_pick;
+  for (std::size_t i = 0; i < all.size(); ++i) (all[i].face < 0 ? pick : face_pick).push_back(i);
+  std::shuffle(face_pick.begin(), face_pick.end(), rng);
+  if (face_pick.size() > static_cast<std::size_t>(n)) face_pick.resize(n);
+  pick.insert(pick.end(), face_pick.begin(), face_pick.end());
   for (std::size_t k : pick) {
     const auto& q = all[k];
     ++rep.checked;

@@ -324,11 +324,7 @@ TEST(MedialSurface3DCad, SharedModelsInvariants) {
       auto rep = test::check_invariants(mo, opt.sample_step, 80, 40);
       SCOPED_TRACE(entry.path().filename().string());
       EXPECT_EQ(rep.outside, 0);
-      // Issue 4 item 8 asks for 1e-3 of the diagonal. Not met yet: in some runs of this test (not
-      // of `medmesh medial` on one model, which is reproducible) a few samples of i02o_m2, i11o_s1
-      // or i18o_s22 are off by 1.2e-3 to 1.8e-2 of the diagonal (a ball that is not empty: a face
-      // missed by the refinement). The bound below is what holds on every run seen; see the README.
-      EXPECT_LT(rep.worst_radius, 2.5e-2);
+      EXPECT_LT(rep.worst_radius, 1e-3);  // every edge and vertex sample, 80 face samples
       EXPECT_LT(rep.worst_sheet, 1e-3);
       EXPECT_LE(rep.worst_cover, 1.0);
       EXPECT_EQ(rep.bad_sheets, 0);
@@ -338,4 +334,57 @@ TEST(MedialSurface3DCad, SharedModelsInvariants) {
     }
   }
   EXPECT_GT(models, 0);
+}
+
+namespace {
+
+/// Exact equality of two medial objects' geometry and topology.
+void expect_identical(const MedialObject& a, const MedialObject& b, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  ASSERT_EQ(a.edges.size(), b.edges.size());
+  ASSERT_EQ(a.faces.size(), b.faces.size());
+  for (std::size_t v = 0; v < a.vertices.size(); ++v) {
+    EXPECT_EQ(a.vertices[v].point.x, b.vertices[v].point.x);
+    EXPECT_EQ(a.vertices[v].point.y, b.vertices[v].point.y);
+    EXPECT_EQ(a.vertices[v].point.z, b.vertices[v].point.z);
+    EXPECT_EQ(a.vertices[v].edges, b.vertices[v].edges);
+  }
+  for (std::size_t e = 0; e < a.edges.size(); ++e) {
+    EXPECT_EQ(a.edges[e].v0, b.edges[e].v0);
+    EXPECT_EQ(a.edges[e].v1, b.edges[e].v1);
+    EXPECT_EQ(a.edges[e].faces, b.edges[e].faces);
+    ASSERT_EQ(a.edges[e].geometry.size(), b.edges[e].geometry.size()) << "edge " << e;
+    for (std::size_t i = 0; i < a.edges[e].geometry.size(); ++i) {
+      EXPECT_EQ(a.edges[e].geometry[i].p.x, b.edges[e].geometry[i].p.x);
+      EXPECT_EQ(a.edges[e].geometry[i].r, b.edges[e].geometry[i].r);
+    }
+  }
+  for (std::size_t f = 0; f < a.faces.size(); ++f) {
+    ASSERT_EQ(a.faces[f].points.size(), b.faces[f].points.size()) << "face " << f;
+    EXPECT_EQ(a.faces[f].triangles, b.faces[f].triangles);
+    for (std::size_t i = 0; i < a.faces[f].points.size(); ++i) EXPECT_EQ(a.faces[f].points[i].p.y, b.faces[f].points[i].p.y);
+  }
+}
+
+}  // namespace
+
+TEST(MedialSurface3DCad, SameInputSameOutputAnyThreadCount) {
+  // Issue 4 item 8: the construction is deterministic: two calls in one process, and one or two
+  // threads, give the same medial object (the medial edges used to depend on handle addresses).
+  const std::filesystem::path file = MEDMESH_SHARED_DIR "/models/i02o_m2.step";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no " << file;
+  auto solids = read_solids(file.string());
+  ASSERT_FALSE(solids.empty());
+  auto solid = std::make_shared<Solid>(std::move(solids[0]));
+  MedialSurfaceOptions opt;
+  opt.sample_step = 0.04 * solid->diagonal();
+  opt.threads = 2;
+  MedialObject first = compute_medial_surface(solid, opt);
+  MedialObject second = compute_medial_surface(solid, opt);
+  opt.threads = 1;
+  MedialObject single = compute_medial_surface(solid, opt);
+  EXPECT_GT(first.edges.size(), 10u);
+  expect_identical(first, second, "second call");
+  expect_identical(first, single, "one thread");
 }
