@@ -660,16 +660,33 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     std::int8_t i, j;
     bool operator<(const EdgeRef& o) const { return key < o.key || (key == o.key && cell < o.cell); }
   };
+  // Bucketed by the lower sample (a counting sort), then sorted within each small bucket: the
+  // same order as one global sort, several times faster.
   std::vector<EdgeRef> dedges;
-  dedges.reserve(6 * T.cells.size());
-  for (std::size_t c = 0; c < T.cells.size(); ++c)
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j)
-        dedges.push_back({pair_key(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info()), static_cast<int>(c),
-                          static_cast<std::int8_t>(i), static_cast<std::int8_t>(j)});
-  std::sort(dedges.begin(), dedges.end());
-  dedges.erase(std::unique(dedges.begin(), dedges.end(), [](const EdgeRef& a, const EdgeRef& b) { return a.key == b.key; }),
-               dedges.end());
+  {
+    const std::size_t ns = samples.size();
+    std::vector<std::size_t> start(ns + 1, 0);
+    auto lower = [&](std::size_t c, int i, int j) {
+      return std::min(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info());
+    };
+    for (std::size_t c = 0; c < T.cells.size(); ++c)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) ++start[lower(c, i, j) + 1];
+    for (std::size_t v = 0; v < ns; ++v) start[v + 1] += start[v];
+    std::vector<EdgeRef> all(start[ns]);
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t c = 0; c < T.cells.size(); ++c)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          all[fill[lower(c, i, j)]++] = {pair_key(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info()),
+                                         static_cast<int>(c), static_cast<std::int8_t>(i), static_cast<std::int8_t>(j)};
+    dedges.reserve(all.size() / 4);
+    for (std::size_t v = 0; v < ns; ++v) {
+      std::sort(all.begin() + static_cast<long>(start[v]), all.begin() + static_cast<long>(start[v + 1]));
+      for (std::size_t k = start[v]; k < start[v + 1]; ++k)
+        if (dedges.empty() || dedges.back().key != all[k].key) dedges.push_back(all[k]);
+    }
+  }
   std::vector<std::vector<int>> adjacent(samples.size());
   for (const EdgeRef& e : dedges) {
     int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
@@ -889,6 +906,10 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     local.max_move = step;
     std::vector<std::uint64_t> unsplittable;  // long edges whose midpoint is off the sheet
     for (int round = 0; round < 12; ++round) {
+      bool any = false;  // cheap test first: most sheets have no long edge
+      for (const auto& t : mf.triangles)
+        for (int k = 0; k < 3 && !any; ++k) any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step;
+      if (!any) break;
       // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
       std::vector<std::pair<std::uint64_t, int>> et;
       et.reserve(3 * mf.triangles.size());

@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -30,6 +31,56 @@ inline double boundary_distance(const Solid& s, const Vec3& p) {
   for (const auto& f : s.faces) best = std::min(best, s.geometry->closest_point(f.id, p).distance);
   return best;
 }
+
+/// The same distance, faster over many points: faces are tried nearest bounding box first and
+/// the search stops at boxes farther than the best distance. Boxes come from the boundary mesh,
+/// grown by 1% of the diagonal (curved faces bulge past their mesh by far less).
+class BoundaryDistance {
+ public:
+  explicit BoundaryDistance(const Solid& s) : s_(s), margin_(0.01 * s.diagonal()) {
+    for (const auto& f : s.faces) index_[f.id] = static_cast<int>(ids_.size()), ids_.push_back(f.id);
+    lo_.assign(ids_.size(), Vec3{INFINITY, INFINITY, INFINITY});
+    hi_.assign(ids_.size(), Vec3{-INFINITY, -INFINITY, -INFINITY});
+    for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t) {
+      auto it = index_.find(s.boundary.triangle_face[t]);
+      if (it == index_.end()) continue;
+      for (int v : s.boundary.triangles[t]) {
+        const Vec3& q = s.boundary.nodes[v];
+        Vec3& lo = lo_[it->second];
+        Vec3& hi = hi_[it->second];
+        lo = {std::min(lo.x, q.x), std::min(lo.y, q.y), std::min(lo.z, q.z)};
+        hi = {std::max(hi.x, q.x), std::max(hi.y, q.y), std::max(hi.z, q.z)};
+      }
+    }
+  }
+  double operator()(const Vec3& p) const {
+    std::vector<std::pair<double, int>> order;
+    for (std::size_t k = 0; k < ids_.size(); ++k) {
+      if (!(lo_[k].x <= hi_[k].x)) {  // a face without triangles: always tried
+        order.push_back({0, static_cast<int>(k)});
+        continue;
+      }
+      double dx = std::max({lo_[k].x - p.x, 0.0, p.x - hi_[k].x});
+      double dy = std::max({lo_[k].y - p.y, 0.0, p.y - hi_[k].y});
+      double dz = std::max({lo_[k].z - p.z, 0.0, p.z - hi_[k].z});
+      order.push_back({std::max(0.0, std::sqrt(dx * dx + dy * dy + dz * dz) - margin_), static_cast<int>(k)});
+    }
+    std::sort(order.begin(), order.end());
+    double best = INFINITY;
+    for (const auto& [lower, k] : order) {
+      if (lower >= best) break;
+      best = std::min(best, s_.geometry->closest_point(ids_[k], p).distance);
+    }
+    return best;
+  }
+
+ private:
+  const Solid& s_;
+  double margin_;
+  std::vector<int> ids_;
+  std::map<int, int> index_;
+  std::vector<Vec3> lo_, hi_;
+};
 
 struct MedialSample3D {
   Vec3 p;
@@ -64,6 +115,7 @@ inline InvariantReport check_invariants(const MedialObject& mo, double step, int
   const Solid& s = *mo.solid;
   const double diag = s.diagonal();
   InvariantReport rep;
+  const BoundaryDistance distance(s);
   for (const auto& f : mo.faces)
     if (f.defining.size() != 2 || f.defining[0] == f.defining[1]) ++rep.bad_sheets;
   std::vector<MedialSample3D> all = all_samples(mo);
@@ -80,7 +132,7 @@ inline InvariantReport check_invariants(const MedialObject& mo, double step, int
     // Inside: the boundary mesh approximates curved faces, so points within 1e-3 of the diagonal
     // of the boundary count as on it.
     if (q.r > 1e-3 * diag && winding_number(s.boundary, q.p) < 0.5) ++rep.outside;
-    rep.worst_radius = std::max(rep.worst_radius, std::fabs(boundary_distance(s, q.p) - q.r) / diag);
+    rep.worst_radius = std::max(rep.worst_radius, std::fabs(distance(q.p) - q.r) / diag);
     if (q.face >= 0)
       for (const auto& d : mo.faces[q.face].defining)
         rep.worst_sheet =
