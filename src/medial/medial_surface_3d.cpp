@@ -644,6 +644,21 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         lo = std::min(lo, dot(samples[T.cells[i]->vertex(a)->info()].n, samples[T.cells[i]->vertex(b)->info()].n));
     degenerate[i] = lo < -0.5;
   }
+  // Degenerate cells crowd along an axis or at a centre, and 5c below keeps about one point per
+  // half step of them: only the first cell of each cube of a quarter step (by circumcentre, per
+  // face) is refined; the others are its followers (their neighbours still count in 5c).
+  std::vector<int> leader(ncell, -1);
+  {
+    std::map<std::array<long long, 4>, int> first;
+    const double h = 0.25 * step;
+    for (long i = 0; i < ncell; ++i) {
+      if (!degenerate[i]) continue;
+      const Vec3& c = T.cell[i].c;
+      std::array<long long, 4> key{static_cast<long long>(std::floor(c.x / h)), static_cast<long long>(std::floor(c.y / h)),
+                                   static_cast<long long>(std::floor(c.z / h)), T.cell[i].labels[0]};
+      leader[i] = first.try_emplace(key, static_cast<int>(i)).first->second;
+    }
+  }
   st.seconds_grouping = seconds_since(t0);
 
   // 4. Refinement (parallel).
@@ -768,7 +783,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         std::sort(C.labels.begin(), C.labels.begin() + C.nlabels);
         C.ok = local.equidistant(C.labels.data(), C.nlabels, C.c, C.x, C.r, &C.touch);
       }
-    } else if (degenerate[i]) {
+    } else if (degenerate[i] && leader[i] == i) {
       std::vector<Vec3> hints;
       for (int k = 0; k < 4; ++k) hints.push_back(samples[T.cells[i]->vertex(k)->info()].p);
       C.ok = local.degenerate(C.labels[0], hints, C.c, C.x, C.r, &C.touch);
@@ -1218,6 +1233,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     std::vector<int> dcells;
     for (long i = 0; i < ncell; ++i)
       if (degenerate[i] && T.cell[i].ok) dcells.push_back(static_cast<int>(i));
+    std::unordered_map<int, std::vector<int>> followers;  // leader -> the cells it stands for
+    for (long i = 0; i < ncell; ++i)
+      if (leader[i] >= 0) followers[leader[i]].push_back(static_cast<int>(i));
     std::unordered_map<int, int> pos;
     for (std::size_t k = 0; k < dcells.size(); ++k) pos[dcells[k]] = static_cast<int>(k);
     // Components by proximity of the refined points (the cells along an axis are interleaved
@@ -1317,13 +1335,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (!closed) {
         // Extend each end to where another face is as near as this one (a cone's apex).
         std::vector<int> others;
-        for (int c : cs)
-          for (int j = 0; j < 4; ++j) {
-            int nb = T.cells[c]->neighbor(j)->info();
-            if (nb < 0) continue;
-            for (int l = 0; l < T.cell[nb].nlabels; ++l)
-              if (T.cell[nb].labels[l] != face) others.push_back(T.cell[nb].labels[l]);
-          }
+        for (int lead : cs)
+          for (int c : followers[lead])
+            for (int j = 0; j < 4; ++j) {
+              int nb = T.cells[c]->neighbor(j)->info();
+              if (nb < 0) continue;
+              for (int l = 0; l < T.cell[nb].nlabels; ++l)
+                if (T.cell[nb].labels[l] != face) others.push_back(T.cell[nb].labels[l]);
+            }
         std::sort(others.begin(), others.end());
         others.erase(std::unique(others.begin(), others.end()), others.end());
         auto gap = [&](const Vec3& x, int* who) {

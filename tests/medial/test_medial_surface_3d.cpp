@@ -2,7 +2,9 @@
 // cylinder, sphere, torus) and the invariants.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/errors.hpp"
 #include "medial/medial3d_checks.hpp"
@@ -81,6 +83,13 @@ TEST(MedialSurface3D, BoxSheetFlapsAndInvariants) {
   for (const auto& t : main->triangles)
     for (int k = 0; k < 3; ++k) longest = std::max(longest, dist(main->points[t[k]].p, main->points[t[(k + 1) % 3]].p));
   EXPECT_LE(longest, step * (1 + 1e-9));
+  // ... and no finer than the step either (issue 4 item 6: the Voronoi vertices the sheet is made
+  // of lie several times closer): the median edge is over half the step.
+  std::vector<double> edges;
+  for (const auto& t : main->triangles)
+    for (int k = 0; k < 3; ++k) edges.push_back(dist(main->points[t[k]].p, main->points[t[(k + 1) % 3]].p));
+  std::nth_element(edges.begin(), edges.begin() + static_cast<long>(edges.size() / 2), edges.end());
+  EXPECT_GT(edges[edges.size() / 2], 0.5 * step);
   // A flap to each of the 12 convex edges, not primary.
   for (const auto& e : solid->edges) {
     const MedialFace* flap = sheet_between(mo, e.faces[0], e.faces[1]);
