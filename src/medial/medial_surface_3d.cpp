@@ -577,25 +577,44 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
     // Radius at each triangle: the smallest pole among the samples nearest its corners and centroid
     // and their neighbours.
+    // Each corner is shared by about six triangles: the nearest sample of each mesh node and the
+    // poles around each sample are looked up once.
+    std::vector<DT::Vertex_handle> handle(samples.size());
+    for (auto v : coarse.dt.finite_vertex_handles()) handle[v->info()] = v;
+    std::vector<std::vector<double>> ring_poles(samples.size());
+    std::vector<char> ring_done(samples.size(), 0);
+    std::vector<int> node_nearest(mesh.nodes.size(), -2);  // -2: not looked up, -1: none
     DT::Vertex_handle hint;
     std::vector<DT::Vertex_handle> ring;
+    auto nearest = [&](const Vec3& p) {
+      hint = coarse.dt.nearest_vertex(to_cgal(p), hint == DT::Vertex_handle() ? DT::Cell_handle() : hint->cell());
+      return hint == DT::Vertex_handle() || coarse.dt.is_infinite(hint) ? -1 : hint->info();
+    };
+    std::vector<double> near;
     for (std::size_t t = 0; t < nt; ++t) {
-      std::vector<double> near;
+      near.clear();
       const auto& tr = mesh.triangles[t];
-      Vec3 q[4] = {mesh.nodes[tr[0]], mesh.nodes[tr[1]], mesh.nodes[tr[2]],
-                   (mesh.nodes[tr[0]] + mesh.nodes[tr[1]] + mesh.nodes[tr[2]]) / 3.0};
-      for (const Vec3& p : q) {
-        hint = coarse.dt.nearest_vertex(to_cgal(p), hint == DT::Vertex_handle() ? DT::Cell_handle() : hint->cell());
-        if (hint == DT::Vertex_handle() || coarse.dt.is_infinite(hint)) continue;
-        auto consider = [&](DT::Vertex_handle v) {
-          if (coarse.dt.is_infinite(v)) return;
-          double pr = pole[v->info()];
-          if (pr > 0) near.push_back(pr);
-        };
-        consider(hint);
-        ring.clear();
-        coarse.dt.finite_adjacent_vertices(hint, std::back_inserter(ring));
-        for (auto v : ring) consider(v);
+      int found[4];
+      for (int k = 0; k < 3; ++k) {
+        if (node_nearest[tr[k]] == -2) node_nearest[tr[k]] = nearest(mesh.nodes[tr[k]]);
+        found[k] = node_nearest[tr[k]];
+      }
+      found[3] = nearest((mesh.nodes[tr[0]] + mesh.nodes[tr[1]] + mesh.nodes[tr[2]]) / 3.0);
+      for (int s : found) {
+        if (s < 0) continue;
+        if (!ring_done[s]) {
+          ring_done[s] = 1;
+          auto consider = [&](DT::Vertex_handle v) {
+            if (coarse.dt.is_infinite(v)) return;
+            double pr = pole[v->info()];
+            if (pr > 0) ring_poles[s].push_back(pr);
+          };
+          consider(handle[s]);
+          ring.clear();
+          coarse.dt.finite_adjacent_vertices(handle[s], std::back_inserter(ring));
+          for (auto v : ring) consider(v);
+        }
+        near.insert(near.end(), ring_poles[s].begin(), ring_poles[s].end());
       }
       // The lower quartile: robust to the odd shallow pole next to an edge.
       double rho = INFINITY;
