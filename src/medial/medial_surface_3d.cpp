@@ -515,10 +515,11 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
   tris = std::move(kept);
 }
 
+/// f(0) ... f(n - 1) on `threads` threads, handed out `chunk` at a time (1 for a few big items).
 template <class F>
-void parallel_for(int threads, long n, F&& f) {
+void parallel_for(int threads, long n, F&& f, int chunk = 64) {
   std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, chunk) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     try {
       f(i);
@@ -858,10 +859,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   UnionFind uf(facets.size());
   {
     // (cell, facet) pairs sorted by cell: facets of the same face pair at one cell are united.
-    std::vector<std::pair<int, int>> cf;
+    // A counting sort by cell (facets in increasing order within each cell, as a full sort).
+    std::vector<std::size_t> start(ncell + 1, 0);
+    for (const Facet& F : facets)
+      for (int c : F.cells) ++start[c + 1];
+    for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
+    std::vector<std::pair<int, int>> cf(start[ncell]);
     for (std::size_t f = 0; f < facets.size(); ++f)
-      for (int c : facets[f].cells) cf.push_back({c, static_cast<int>(f)});
-    std::sort(cf.begin(), cf.end());
+      for (int c : facets[f].cells) cf[start[c]++] = {c, static_cast<int>(f)};
     for (std::size_t i = 0; i < cf.size();) {
       std::size_t j = i;
       while (j < cf.size() && cf[j].first == cf[i].first) ++j;
@@ -1011,7 +1016,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
     // Then no finer than the step either (the Voronoi vertices are several times denser).
     coarsen_sheet(mf, anchor, step);
-  });
+  }, 1);
 
   // 5b. Medial edges: chains of Voronoi edges dual to Delaunay triangles with three faces.
   // Chain graph per face triple; four-face cells are vertices.
