@@ -71,9 +71,22 @@ add_library(medmesh_subdivide
   subdivide/medial_subdivision_2d.cpp
   subdivide/kernels_io.cpp
   subdivide/sweep_recognition.cpp
+  subdivide/mapped_recognition.cpp
+  subdivide/solid_decomposition.cpp
+  subdivide/occ_cuts.cpp
 )
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(medmesh_subdivide PUBLIC medmesh_core)
+target_link_libraries(medmesh_subdivide PUBLIC medmesh_core ${CMAKE_DL_LIBS} PRIVATE Boost::headers)
+target_compile_definitions(medmesh_subdivide PRIVATE MEDMESH_OCC_MODULE="$<TARGET_FILE:medmesh_occ>")
+add_dependencies(medmesh_subdivide medmesh_occ)
+
+# The OCC cuts of the solid decomposition (occ::fragment, STEP export): a Gmsh module loaded by
+# subdivide/occ_cuts.cpp, like the CAD reader.
+add_library(medmesh_occ MODULE subdivide/occ_cuts_gmsh.cpp)
+target_include_directories(medmesh_occ PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
+target_link_libraries(medmesh_occ PRIVATE medmesh_core ${GMSH_LIBRARY})
+target_link_options(medmesh_occ PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(medmesh_occ PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ---------------------------------------------------------------- meshers and writers (meshing/)
 add_library(medmesh_meshing
@@ -89,12 +102,16 @@ add_library(medmesh_meshing
   meshing/size_field.cpp
   meshing/mesh_svg.cpp
   meshing/sweep_mesher.cpp
+  meshing/mapped_hex_mesher.cpp
   meshing/tet_mesher.cpp
+  meshing/kernel_mesher.cpp
+  meshing/mesh_assembly_check.cpp
 )
 target_include_directories(medmesh_meshing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(medmesh_meshing PUBLIC medmesh_subdivide ${CMAKE_DL_LIBS})
 target_compile_definitions(medmesh_meshing PRIVATE MEDMESH_TETGEN_MODULE="$<TARGET_FILE:medmesh_tetgen>")
-add_dependencies(medmesh_meshing medmesh_tetgen)
+target_compile_definitions(medmesh_meshing PRIVATE MEDMESH_GMSH_SURFACE_MODULE="$<TARGET_FILE:medmesh_gmsh_surface>")
+add_dependencies(medmesh_meshing medmesh_tetgen medmesh_gmsh_surface)
 
 # TetGen as a module opened with RTLD_DEEPBIND by meshing/tet_mesher.cpp: libgmsh carries its own,
 # different TetGen classes under the same symbol names (see meshing/detail/tetgen_call.hpp).
@@ -103,6 +120,14 @@ target_include_directories(medmesh_tetgen PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${
 target_link_libraries(medmesh_tetgen PRIVATE ${TETGEN_LIBRARY})
 target_link_options(medmesh_tetgen PRIVATE -Wl,--no-undefined)
 set_target_properties(medmesh_tetgen PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Gmsh's 2D mesher on the faces of fragmented kernels (meshing/kernel_mesher.cpp), a module like
+# the CAD reader: Gmsh stays out of programs that do not mesh kernels.
+add_library(medmesh_gmsh_surface MODULE meshing/gmsh_surface_module.cpp)
+target_include_directories(medmesh_gmsh_surface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
+target_link_libraries(medmesh_gmsh_surface PRIVATE ${GMSH_LIBRARY})
+target_link_options(medmesh_gmsh_surface PRIVATE -Wl,--no-undefined)
+set_target_properties(medmesh_gmsh_surface PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ---------------------------------------------------------------- the command
 add_executable(medmesh

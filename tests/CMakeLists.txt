@@ -49,4 +49,16 @@ if(EXISTS /usr/bin/python3)
   add_test(NAME quad_benchmark_metrics
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/test_quad_metrics.py)
   set_tests_properties(quad_benchmark_metrics PROPERTIES TIMEOUT 120)
+  # Issue 5, item 11: CalculiX (calculix-ccx, from scripts/setup-deps) solves a cantilever meshed all-hex
+  # by `medmesh mesh`; the tip deflection must be within 3% of Euler-Bernoulli.
+  add_test(NAME calculix_cantilever
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_calculix_cantilever.py $<TARGET_FILE:medmesh>
+                   ${CMAKE_CURRENT_BINARY_DIR}/calculix_cantilever)
+  set_tests_properties(calculix_cantilever PROPERTIES TIMEOUT 300)
+  # Issue 5, item 10: generated parts and every shared model meshed, each output checked independently
+  # (meshio, numpy, Gmsh's reader): conformal, no inverted element, volume within 0.5%, physical groups.
+  add_test(NAME mesh_parts
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_mesh_parts.py $<TARGET_FILE:medmesh>
+                   ${CMAKE_CURRENT_BINARY_DIR}/mesh_parts ${PROJECT_SOURCE_DIR}/../shared/models)
+  set_tests_properties(mesh_parts PROPERTIES TIMEOUT 900)
 endif()
