@@ -673,7 +673,9 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
         fill_kernels(solid, km);
         if (km.kernels.empty()) why = "the cut solid has no volume";
-        else if (volume_error(km) > 1e-6) {
+        // A lost or doubled piece shows far above this; OpenCASCADE's volume integration on
+        // curved faces alone differs by about 1e-6 (a plate with a cylindrical boss: 1.24e-6).
+        else if (volume_error(km) > 1e-5) {
           std::ostringstream m;
           m << "the kernels' volumes differ from the solid's by " << volume_error(km) << " (relative)";
           why = m.str();
