@@ -25,6 +25,8 @@ model, medmesh's time at most 2x Gmsh's tet meshing time.
 
 Run with Debian's interpreter:
     /usr/bin/python3 tests/benchmarks/mesh_vs_gmsh.py --medmesh build/medmesh --out out/bench-mesh-vs-gmsh.md
+(the .md gets the full table and the README's compact one; `--table-from OUT.json` prints the compact one
+again from the JSON summary.)
 """
 import argparse
 import glob
@@ -150,7 +152,29 @@ def cell(meas, secs, err):
             "%d" % meas["inverted"], "%.2f" % secs]
 
 
+def compact_table(summary):
+    """The README's table: one row per model, the figures the goals are about."""
+    def sj(m):
+        return "%.3f / %.3f" % tuple(m["hex_sj"]) if m and "hex_sj" in m else "-"
+    rows = ["| model | size | medmesh hex share | medmesh min / mean hex SJ | medmesh elements | medmesh s | "
+            "Gmsh tets elements | Gmsh tets s (in-process / process) | Gmsh split hex min / mean SJ | "
+            "Gmsh split inverted | medmesh / Gmsh tets time |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in summary:
+        m, t, h = r["medmesh"], r["gmsh_tet"], r["gmsh_hex"]
+        ms, ts, tw = r["medmesh_seconds"], r["gmsh_tet_seconds"], r.get("gmsh_tet_process_seconds")
+        rows.append("| %s | %g | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["model"], r["size"], "%.1f%%" % (100 * m["hex_share"]) if m else "failed", sj(m),
+            m["elements"] if m else "-", "%.2f" % ms if ms else "-", t["elements"] if t else "failed",
+            "%.2f / %.2f" % (ts, tw) if ts and tw else "-", sj(h), h["inverted"] if h else "-",
+            "%.1fx / %.1fx" % (ms / ts, ms / tw) if ms and ts and tw else "-"))
+    return "\n".join(rows)
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--table-from":
+        print(compact_table(json.load(open(sys.argv[2]))))
+        return 0
     if len(sys.argv) > 1 and sys.argv[1] == "--gmsh-run":
         gmsh_run(sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5])
         return 0
@@ -189,7 +213,7 @@ def main():
         summary.append({"model": name, "size": size, "medmesh": mm, "medmesh_seconds": ms, "gmsh_tet": tm,
                         "gmsh_tet_seconds": ts, "gmsh_tet_process_seconds": twall, "gmsh_hex": hm, "gmsh_hex_seconds": hs})
         print(rows[-1], flush=True)
-    open(a.out, "w").write("\n".join(rows) + "\n")
+    open(a.out, "w").write("\n".join(rows) + "\n\n" + compact_table(summary) + "\n")
     json.dump(summary, open(os.path.splitext(a.out)[0] + ".json", "w"), indent=1)
     print("\n".join(rows))
     return 0
