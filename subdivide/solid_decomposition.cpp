@@ -745,6 +745,47 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
   return km;
 }
 
+bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& options) {
+  if (!(options.thin_ratio > 0)) return true;
+  // Planar faces: area-weighted normal and centroid from the boundary triangles.
+  struct Plane {
+    Vec3 normal, centroid;
+    double area = 0;
+  };
+  std::map<int, Plane> planes;
+  for (const SolidFace& f : solid.faces)
+    if (f.kind == SurfaceKind::Plane) planes[f.id];
+  const auto& b = solid.boundary;
+  for (std::size_t t = 0; t < b.triangles.size(); ++t) {
+    const auto it = planes.find(b.triangle_face[t]);
+    if (it == planes.end()) continue;
+    const Vec3 p0 = b.nodes[static_cast<std::size_t>(b.triangles[t][0])];
+    const Vec3 p1 = b.nodes[static_cast<std::size_t>(b.triangles[t][1])];
+    const Vec3 p2 = b.nodes[static_cast<std::size_t>(b.triangles[t][2])];
+    const Vec3 n = cross(p1 - p0, p2 - p0) * 0.5;
+    const double a = norm(n);
+    it->second.normal = it->second.normal + n;
+    it->second.centroid = it->second.centroid + (p0 + p1 + p2) * (a / 3);
+    it->second.area += a;
+  }
+  std::vector<Plane> list;
+  for (auto& [id, p] : planes) {
+    if (!(p.area > 0) || !(norm(p.normal) > 0)) continue;
+    p.centroid = p.centroid / p.area;
+    p.normal = normalized(p.normal);
+    list.push_back(p);
+  }
+  for (std::size_t i = 0; i < list.size(); ++i)
+    for (std::size_t j = i + 1; j < list.size(); ++j) {
+      const Plane &a = list[i], &c = list[j];
+      if (dot(a.normal, c.normal) > -std::cos(options.parallel_tolerance)) continue;  // not opposite
+      const double t = -dot(c.centroid - a.centroid, a.normal);  // > 0: facing each other across material
+      if (!(t > 0)) continue;
+      if (0.5 * t / std::sqrt(std::min(a.area, c.area)) < options.thin_ratio) return true;
+    }
+  return false;
+}
+
 KernelModel decompose_solid(const Solid& solid, const DecompositionOptions& options, DecompositionReport* report) {
   check_cad_source(solid);
   auto copy = std::make_shared<const Solid>(solid);

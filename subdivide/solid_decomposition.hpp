@@ -88,6 +88,15 @@ struct DecompositionReport {
 KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, const DecompositionOptions& options = {},
                             DecompositionReport* report = nullptr);
 
+/// False when no thin extruded region can be isolated in `solid`, decided without its medial surface
+/// (to skip that cost): between two planar parallel faces facing each other across a thickness t the
+/// sheet's radius is t / 2 and its area at most the smaller face's area A, so its aspect ratio is at
+/// least (t / 2) / sqrt(A); when that reaches options.thin_ratio for every such pair, no region is thin.
+/// Always true for thin_ratio 0. Only planar parallel regions are cut (see above), so false means
+/// decompose_solid would leave the solid whole.
+/// \pre solid.boundary tagged by face (as read_solids gives).
+bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& options = {});
+
 /// The same, computing the medial surface first (options.sample_step).
 KernelModel decompose_solid(const Solid& solid, const DecompositionOptions& options = {},
                             DecompositionReport* report = nullptr);

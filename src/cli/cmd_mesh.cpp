@@ -435,11 +435,18 @@ class MeshRun {
   std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, json& info, json& seconds) {
     const Solid& s = solids_[i];
     if (lower_ext(s.source) == ".stl") return std::nullopt;
-    if (!a_.quiet) print_progress(solid_name(i) + ": computing the medial surface and cutting it into kernels");
-    auto t = clock_type::now();
     subdivide::DecompositionOptions o;
     o.thin_ratio = a_.thin_ratio;
     o.sample_step = a_.sample_step;
+    if (!subdivide::may_have_thin_regions(s, o)) {
+      // No pair of planar parallel faces close enough for a thin region: the medial surface would
+      // find nothing to cut out.
+      if (!a_.quiet) print_progress(solid_name(i) + ": no thin extruded region possible (no close planar parallel faces)");
+      info["decomposition"] = {{"kernels", 1}, {"skipped", "no planar parallel faces within --thin-ratio"}};
+      return std::nullopt;
+    }
+    if (!a_.quiet) print_progress(solid_name(i) + ": computing the medial surface and cutting it into kernels");
+    auto t = clock_type::now();
     subdivide::DecompositionReport rep;
     subdivide::KernelModel km;
     try {

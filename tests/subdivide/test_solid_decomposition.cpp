@@ -253,3 +253,32 @@ TEST(SolidDecomposition, SharedModelsDecomposeWithVolumesSumming) {
 }
 
 }  // namespace
+
+namespace medmesh::subdivide {
+namespace {
+
+TEST(SolidDecomposition, ThinRegionPrefilterIsALowerBoundOfTheAspect) {
+  // A thin plate with a boss can have a thin region; a cube and a box 4 x 3 x 2 cannot at the
+  // default thin ratio (0.25): (t / 2) / sqrt(A) is 0.5 and >= 1 / sqrt(12) for their face pairs.
+  // Whatever the prefilter says "no" to, decompose_solid leaves whole.
+  for (const auto& [path, expected] : {std::pair{test::thin_plate_with_boss_step(), true},
+                                       std::pair{test::box_step(1, 1, 1), false},
+                                       std::pair{test::box_step(4, 3, 2), false}}) {
+    auto solids = read_solids(path);
+    ASSERT_EQ(solids.size(), 1u);
+    EXPECT_EQ(may_have_thin_regions(solids[0]), expected) << path;
+    DecompositionOptions every;
+    every.thin_ratio = 0;
+    EXPECT_TRUE(may_have_thin_regions(solids[0], every)) << path;
+    if (!expected) {
+      DecompositionReport rep;
+      const KernelModel km = decompose_solid(solids[0], {}, &rep);
+      EXPECT_EQ(km.kernels.size(), 1u) << path;
+      std::error_code ec;
+      std::filesystem::remove(km.brep_path, ec);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace medmesh::subdivide
