@@ -38,6 +38,7 @@ add_library(medmesh_core
   src/io/solid_reader.cpp
   src/io/stl_solid.cpp
   src/io/atomic_file.cpp
+  src/core/module_loader.cpp
   src/io/medial_json.cpp
   src/io/medial_svg.cpp
   src/io/medial_vtu.cpp

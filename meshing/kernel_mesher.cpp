@@ -1,6 +1,7 @@
 #include "meshing/kernel_mesher.hpp"
 
-#include <dlfcn.h>
+#include "core/module_loader.hpp"
+
 
 #include <algorithm>
 #include <array>
@@ -36,25 +37,9 @@ double seconds_since(clock_type::time_point t) { return std::chrono::duration<do
 // The surface module (detail/gmsh_surface_call.hpp), opened once: next to the executable, then
 // where the build put it.
 detail::GmshSurfaceEntry surface_entry() {
-  static const detail::GmshSurfaceEntry entry = [] {
-    namespace fs = std::filesystem;
-    const fs::path built = MEDMESH_GMSH_SURFACE_MODULE;
-    std::vector<std::string> candidates;
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) candidates.push_back((exe.parent_path() / built.filename()).string());
-    candidates.push_back(built.string());
-    for (const std::string& path : candidates) {
-      if (!fs::exists(path, ec)) continue;
-      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-      if (!handle) continue;
-      if (void* sym = ::dlsym(handle, detail::kGmshSurfaceEntrySymbol))
-        return reinterpret_cast<detail::GmshSurfaceEntry>(sym);
-    }
-    return static_cast<detail::GmshSurfaceEntry>(nullptr);
-  }();
-  if (!entry) throw InternalError("kernel mesher: cannot load the Gmsh surface module " + std::string(MEDMESH_GMSH_SURFACE_MODULE));
-  return entry;
+  static const ModuleSymbol m = load_module_symbol(MEDMESH_GMSH_SURFACE_MODULE, detail::kGmshSurfaceEntrySymbol);
+  if (!m.symbol) throw InternalError("kernel mesher: cannot load the Gmsh surface module: " + m.error);
+  return reinterpret_cast<detail::GmshSurfaceEntry>(m.symbol);
 }
 
 // Merges points closer than a tolerance (grid hashing, 27 neighbouring cells).

@@ -2,7 +2,8 @@
 // convert out) as libigl's tetgen wrapper does, and a check of the result. See tet_mesher.hpp.
 #include "meshing/tet_mesher.hpp"
 
-#include <dlfcn.h>
+#include "core/module_loader.hpp"
+
 
 #include <algorithm>
 #include <array>
@@ -317,30 +318,10 @@ Vec3 place_apex(const Mesh& m, std::size_t f, const std::map<std::pair<int, int>
 // The TetGen module (see detail/tetgen_call.hpp), opened once: next to the running executable,
 // then where the build put it.
 detail::TetgenEntry tetgen_entry() {
-  static const detail::TetgenEntry entry = [] {
-    namespace fs = std::filesystem;
-    const fs::path built = MEDMESH_TETGEN_MODULE;
-    std::vector<std::string> candidates;
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) candidates.push_back((exe.parent_path() / built.filename()).string());
-    candidates.push_back(built.string());
-    std::string why = "not found";
-    for (const std::string& path : candidates) {
-      if (!fs::exists(path, ec)) continue;
-      void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_DEEPBIND);
-      if (!handle) {
-        const char* e = ::dlerror();
-        why = e ? e : path;
-        continue;
-      }
-      if (void* sym = ::dlsym(handle, detail::kTetgenEntrySymbol)) return reinterpret_cast<detail::TetgenEntry>(sym);
-      why = path + " has no " + detail::kTetgenEntrySymbol;
-    }
-    return static_cast<detail::TetgenEntry>(nullptr);
-  }();
-  if (!entry) throw InternalError("tet mesher: cannot load the TetGen module " + std::string(MEDMESH_TETGEN_MODULE));
-  return entry;
+  // RTLD_DEEPBIND: libgmsh carries a different TetGen under the same symbol names.
+  static const ModuleSymbol m = load_module_symbol(MEDMESH_TETGEN_MODULE, detail::kTetgenEntrySymbol, true);
+  if (!m.symbol) throw InternalError("tet mesher: cannot load the TetGen module: " + m.error);
+  return reinterpret_cast<detail::TetgenEntry>(m.symbol);
 }
 
 struct TetgenResult {

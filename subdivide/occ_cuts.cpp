@@ -4,7 +4,8 @@
 // entity names: the product names are set here).
 #include "subdivide/occ_cuts.hpp"
 
-#include <dlfcn.h>
+#include "core/module_loader.hpp"
+
 
 #include <filesystem>
 #include <fstream>
@@ -30,32 +31,11 @@ struct Loaded {
 };
 
 Loaded load() {
-  namespace fs = std::filesystem;
-  const fs::path built = MEDMESH_OCC_MODULE;
-  std::vector<std::string> candidates;
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back((exe.parent_path() / built.filename()).string());
-  candidates.push_back(built.string());
+  using Entry = const detail::OccBackend* (*)();
+  const ModuleSymbol m = load_module_symbol(MEDMESH_OCC_MODULE, detail::kOccBackendSymbol);
   Loaded out;
-  for (const std::string& path : candidates) {
-    if (!fs::exists(path, ec)) continue;
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      const char* why = ::dlerror();
-      out.error = why ? why : path;
-      continue;
-    }
-    using Entry = const detail::OccBackend* (*)();
-    auto entry = reinterpret_cast<Entry>(::dlsym(handle, detail::kOccBackendSymbol));
-    if (!entry) {
-      out.error = path + " has no " + detail::kOccBackendSymbol;
-      continue;
-    }
-    out.backend = entry();
-    return out;
-  }
-  if (out.error.empty()) out.error = "not found (looked for " + built.filename().string() + " next to the program and at " + built.string() + ")";
+  if (m.symbol) out.backend = reinterpret_cast<Entry>(m.symbol)();
+  else out.error = m.error;
   return out;
 }
 

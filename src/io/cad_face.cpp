@@ -6,7 +6,8 @@
 // where the build put it (MEDMESH_CAD_MODULE).
 #include "io/cad_face.hpp"
 
-#include <dlfcn.h>
+#include "core/module_loader.hpp"
+
 
 #include <algorithm>
 #include <cctype>
@@ -36,32 +37,12 @@ struct LoadedBackend {
 };
 
 LoadedBackend load_backend() {
-  namespace fs = std::filesystem;
-  const fs::path built = MEDMESH_CAD_MODULE;
-  std::vector<std::string> candidates;
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back((exe.parent_path() / built.filename()).string());
-  candidates.push_back(built.string());
+  // The module's entry point returns the table of functions.
+  using Entry = const detail::CadBackend* (*)();
+  const ModuleSymbol m = load_module_symbol(MEDMESH_CAD_MODULE, detail::kCadBackendSymbol);
   LoadedBackend out;
-  for (const std::string& path : candidates) {
-    if (!fs::exists(path, ec)) continue;
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      const char* why = ::dlerror();
-      out.error = why ? why : path;
-      continue;
-    }
-    using Entry = const detail::CadBackend* (*)();
-    auto entry = reinterpret_cast<Entry>(::dlsym(handle, detail::kCadBackendSymbol));
-    if (!entry) {
-      out.error = path + " has no " + detail::kCadBackendSymbol;
-      continue;
-    }
-    out.backend = entry();
-    return out;
-  }
-  if (out.error.empty()) out.error = "not found (looked for " + built.filename().string() + " next to the program and at " + built.string() + ")";
+  if (m.symbol) out.backend = reinterpret_cast<Entry>(m.symbol)();
+  else out.error = m.error;
   return out;
 }
 
