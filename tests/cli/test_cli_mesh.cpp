@@ -1,6 +1,8 @@
 // End-to-end tests of `medmesh mesh`: a sweepable sample comes out all-hex, every output format is
 // read back independently (meshio, and Gmsh for .msh, under /usr/bin/python3) with every element
 // in a physical group, the report's figures, and bad input (exit 3, one line, no file).
+#include <algorithm>
+
 #include "support/cli_fixture.hpp"
 
 #include <set>
@@ -349,6 +351,34 @@ TEST_F(CliMesh, MainJobCutsAPartIntoKernelsAndMeshesThemConformally) {
                        " --size 0.5 -o " + quote(path("x.msh").string()) + " --kernels " + quote(path("x.txt").string()));
   EXPECT_EQ(bad.code, 2) << bad.err;  // not a .step name: usage
   EXPECT_FALSE(fs::exists(path("x.msh")));
+}
+
+// A file of two solids with --kernels (which writes the kernels of one solid): exit 3, one line
+// naming the file, no output file.
+const char* kMakeTwoBoxes = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+gmsh.model.occ.addBox(0, 0, 0, 1, 1, 1)
+gmsh.model.occ.addBox(3, 0, 0, 1, 1, 1)
+gmsh.model.occ.synchronize()
+gmsh.write(sys.argv[1])
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, KernelsOfAFileOfTwoSolidsIsExit3) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make_two.py", two = dir_ / "two.step";
+  spit(make, kMakeTwoBoxes);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(two.string())).code, 0);
+  const fs::path out = path("two.msh"), kernels = path("two-kernels.step");
+  Result r = medmesh("mesh " + quote(two.string()) + " --size 0.5 -o " + quote(out.string()) + " --kernels " +
+                     quote(kernels.string()));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("2 solids"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(kernels));
 }
 
 }  // namespace
