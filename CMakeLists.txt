@@ -39,6 +39,7 @@ add_library(medmesh_core
   src/io/stl_solid.cpp
   src/io/atomic_file.cpp
   src/core/module_loader.cpp
+  src/core/child_process.cpp
   src/io/medial_json.cpp
   src/io/medial_svg.cpp
   src/io/medial_vtu.cpp
@@ -126,8 +127,8 @@ set_target_properties(medmesh_tetgen PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE
 # the CAD reader: Gmsh stays out of programs that do not mesh kernels.
 add_library(medmesh_gmsh_surface MODULE meshing/gmsh_surface_module.cpp)
 target_include_directories(medmesh_gmsh_surface PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
-target_link_libraries(medmesh_gmsh_surface PRIVATE ${GMSH_LIBRARY})
-target_link_options(medmesh_gmsh_surface PRIVATE -Wl,--no-undefined)
+target_link_libraries(medmesh_gmsh_surface PRIVATE medmesh_core ${GMSH_LIBRARY})
+target_link_options(medmesh_gmsh_surface PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 set_target_properties(medmesh_gmsh_surface PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # ---------------------------------------------------------------- the command

@@ -1,13 +1,8 @@
 // The Gmsh surface-mesh module (libmedmesh_gmsh_surface.so, see meshing/detail/gmsh_surface_call.hpp):
 // the faces of a fragmented BREP meshed in 2D by Gmsh with transfinite node counts on given curves.
-// The only meshing/ file that includes gmsh.h. Gmsh runs in a forked child (the pattern of
+// The only meshing/ file that includes gmsh.h. Gmsh runs in a forked child (core/child_process.hpp, as in
 // src/io/cad_solid_gmsh.cpp): a crash or a hang of its mesher becomes an error code, and the model
 // the parent's Gmsh holds (read_solids' geometry) is not touched.
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -22,6 +17,7 @@
 
 #include <gmsh.h>
 
+#include "core/child_process.hpp"
 #include "meshing/detail/gmsh_surface_call.hpp"
 
 namespace {
@@ -233,79 +229,15 @@ void mesh_and_collect(const GmshSurfaceInput& in, GmshSurfaceOutput& o) {
 }
 
 void run(const GmshSurfaceInput& in, GmshSurfaceOutput& out) {
-  int fds[2];
-  if (::pipe(fds) != 0) {
-    out.code = 1, out.message = "cannot create a pipe";
-    return;
-  }
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    out.code = 1, out.message = "cannot fork";
-    return;
-  }
-  if (pid == 0) {  // child: mesh, send, _exit (no destructors, no atexit handlers)
-    ::close(fds[0]);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) ::dup2(null, 1), ::dup2(null, 2);
-    int status = 0;
-    try {
-      GmshSurfaceOutput o;
-      mesh_and_collect(in, o);
-      const std::string bytes = encode(o);
-      std::size_t done = 0;
-      while (done < bytes.size()) {
-        const ssize_t w = ::write(fds[1], bytes.data() + done, bytes.size() - done);
-        if (w <= 0) {
-          status = 3;
-          break;
-        }
-        done += static_cast<std::size_t>(w);
-      }
-    } catch (...) {
-      status = 2;
-    }
-    ::close(fds[1]);
-    ::_exit(status);
-  }
-  ::close(fds[1]);
-  std::string bytes;
-  bool timed_out = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(in.timeout_seconds);
-  char buf[1 << 16];
-  while (true) {
-    const auto left =
-        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
-    if (r < 0 && errno == EINTR) continue;
-    if (r < 0) break;
-    if (r == 0) continue;
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // EOF: the child is done
-    bytes.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
-  if (timed_out) ::kill(pid, SIGKILL);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (timed_out) {
-    out.code = 1, out.message = "Gmsh's surface mesher did not finish in " + std::to_string(static_cast<int>(in.timeout_seconds)) + " s";
-  } else if (WIFSIGNALED(status)) {
-    out.code = 1, out.message = "Gmsh's surface mesher crashed (signal " + std::to_string(WTERMSIG(status)) + ")";
-  } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    out.code = 1, out.message = "Gmsh's surface mesher failed on " + in.brep_path;
-  } else if (!decode(bytes, out)) {
+  const medmesh::ChildResult r = medmesh::run_in_child([&] {
+    GmshSurfaceOutput o;
+    mesh_and_collect(in, o);
+    return encode(o);
+  }, in.timeout_seconds);
+  if (!r.ok) {
+    out.code = 1;
+    out.message = r.why == "failed" ? "Gmsh's surface mesher failed on " + in.brep_path : "Gmsh's surface mesher " + r.why;
+  } else if (!decode(r.bytes, out)) {
     out = GmshSurfaceOutput{};
     out.code = 1, out.message = "Gmsh's surface mesher's output was incomplete";
   }

@@ -11,9 +11,6 @@
 // face's triangles (bounding-volume hierarchy) is snapped onto the exact surface. Other faces
 // (B-splines, surfaces of revolution, faces whose fit failed) ask Gmsh under the module's mutex,
 // re-importing the file into its own named model if another caller has replaced it.
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <atomic>
@@ -32,6 +29,7 @@
 #include "geometry/closed_surface.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/triangle_bvh.hpp"
+#include "core/child_process.hpp"
 #include "io/gmsh_session.hpp"
 
 namespace medmesh::gmsh_io {
@@ -780,86 +778,16 @@ bool decode(const std::string& b, MeshData& m) {
 /// on some STEP faces, aborts from exceptions inside its OpenMP regions) or loop, and a bad
 /// file must not take the program down. Returns false if the child failed or timed out.
 bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why, bool& timed_out) {
-  int fds[2];
-  if (::pipe(fds) != 0) {
-    why = "cannot create a pipe";
+  const ChildResult r = run_in_child([] {
+    gmsh::model::mesh::generate(2);
+    return encode(collect_mesh());
+  }, timeout_seconds);
+  timed_out = r.timed_out;
+  if (!r.ok) {
+    why = "the mesher " + r.why;
     return false;
   }
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);
-  pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    why = "cannot fork";
-    return false;
-  }
-  if (pid == 0) {  // child: mesh, send, _exit (no destructors, no atexit handlers)
-    ::close(fds[0]);
-    int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-    }
-    int status = 0;
-    try {
-      gmsh::model::mesh::generate(2);
-      std::string bytes = encode(collect_mesh());
-      std::size_t done = 0;
-      while (done < bytes.size()) {
-        ssize_t w = ::write(fds[1], bytes.data() + done, bytes.size() - done);
-        if (w <= 0) {
-          status = 3;
-          break;
-        }
-        done += static_cast<std::size_t>(w);
-      }
-    } catch (...) {
-      status = 2;
-    }
-    ::close(fds[1]);
-    ::_exit(status);
-  }
-  ::close(fds[1]);
-  std::string bytes;
-  timed_out = false;
-  auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
-  char buf[1 << 16];
-  while (true) {
-    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
-    if (r < 0 && errno == EINTR) continue;
-    if (r < 0) break;
-    if (r == 0) continue;
-    ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // EOF: the child is done
-    bytes.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
-  if (timed_out) ::kill(pid, SIGKILL);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (timed_out) {
-    why = "the mesher did not finish in " + std::to_string(static_cast<int>(timeout_seconds)) + " s";
-    return false;
-  }
-  if (WIFSIGNALED(status)) {
-    why = "the mesher crashed (signal " + std::to_string(WTERMSIG(status)) + ")";
-    return false;
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    why = "the mesher failed";
-    return false;
-  }
-  if (!decode(bytes, out)) {
+  if (!decode(r.bytes, out)) {
     why = "the mesher's output was incomplete";
     return false;
   }

@@ -1,0 +1,23 @@
+// Running a step that may crash or hang (Gmsh's surface mesher: segmentation faults in its curvature
+// sizing on some STEP faces, aborts from exceptions inside its OpenMP regions, loops) in a forked
+// child process, so that a bad file cannot take the program down: the child does the work and sends
+// its result back through a pipe; the parent waits at most a timeout.
+#pragma once
+#include <functional>
+#include <string>
+
+namespace medmesh {
+
+struct ChildResult {
+  bool ok = false;          ///< the child exited normally with its whole result sent
+  bool timed_out = false;   ///< killed at the timeout
+  std::string bytes;        ///< what the child sent (valid when ok)
+  std::string why;          ///< when not ok, without a subject: "crashed (signal 11)", "did not finish in 120 s", "failed"
+};
+
+/// Forks; the child runs `work` with stdout and stderr sent to /dev/null, writes the bytes it returns
+/// to the pipe and leaves with _exit (no destructors, no atexit handlers); an exception from `work`
+/// makes it fail. The parent collects the bytes for at most `timeout_seconds`, then kills the child.
+ChildResult run_in_child(const std::function<std::string()>& work, double timeout_seconds);
+
+}  // namespace medmesh
