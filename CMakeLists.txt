@@ -101,6 +101,7 @@ add_library(medmesh_meshing
   meshing/write_inp.cpp
   meshing/interval_assignment.cpp
   meshing/quad_mesher_2d.cpp
+  meshing/kernel_intervals.cpp
   meshing/size_field.cpp
   meshing/mesh_svg.cpp
   meshing/sweep_mesher.cpp

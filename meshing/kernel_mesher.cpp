@@ -17,6 +17,7 @@
 #include "io/solid_reader.hpp"
 #include "meshing/cell_topology.hpp"
 #include "meshing/detail/gmsh_surface_call.hpp"
+#include "meshing/kernel_intervals.hpp"
 #include "meshing/mapped_hex_mesher.hpp"
 #include "subdivide/mapped_recognition.hpp"
 #include "meshing/mesh_assembly_check.hpp"
@@ -77,18 +78,6 @@ class PointIndex {
   double tol_;
   std::unordered_map<std::array<long long, 3>, std::vector<int>, Hash> grid_;
 };
-
-double point_polyline_distance(const Vec3& p, const std::vector<Vec3>& line) {
-  double best = 1e300;
-  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-    const Vec3 a = line[i], d = line[i + 1] - a;
-    const double l2 = dot(d, d);
-    const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
-    best = std::min(best, dist(p, a + d * t));
-  }
-  if (line.size() == 1) best = dist(p, line[0]);
-  return best;
-}
 
 // The nodes of a hex kernel on one of its curves, in order along it.
 struct CurveNodes {
@@ -154,7 +143,7 @@ std::map<int, CurveNodes> hex_curves(const Mesh& m, const std::vector<int>& glob
       for (const SolidEdge& e : s.edges) {
         if (e.faces.size() != 2) continue;
         if (std::minmax(e.faces[0], e.faces[1]) != std::minmax(pair.first, pair.second)) continue;
-        const double d = point_polyline_distance(mid, e.polyline);
+        const double d = distance_to_polyline(mid, e.polyline);
         if (d < best) best = d, curve = e.id;
       }
       if (curve < 0) continue;
@@ -401,27 +390,82 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   std::set<int> mapped;  // hex kernels meshed by transfinite interpolation (the others swept)
   // Sweeps first, where a kernel is one.
   std::map<int, std::string> not_swept;  // hex candidates that are no sweep, and why
+  std::map<int, subdivide::SweepSpec> sweeps;
+  std::map<int, subdivide::MappedSpec> cubes;
   for (std::size_t k = 0; k < nk && options.hex; ++k) {
     if (model.kernels[k].scheme == subdivide::KernelScheme::Tet) continue;
     const int ki = static_cast<int>(k);
     const subdivide::SweepRecognition rec = subdivide::recognise_sweep(*solid[k]);
-    if (!rec.sweepable) {
-      not_swept[ki] = "not sweepable (" + rec.reason + ")";
+    if (rec.sweepable) {
+      sweeps[ki] = rec.sweep;
       continue;
     }
+    not_swept[ki] = "not sweepable (" + rec.reason + ")";
+    if (const subdivide::MappedRecognition cube = subdivide::recognise_mapped(*solid[k]); cube.mappable)
+      cubes[ki] = cube.spec;
+    else
+      not_swept[ki] += "; not mappable (" + cube.reason + ")";
+  }
+  // Interval assignment over all of them, so that shared curves get one count (kernel_intervals.hpp).
+  KernelIntervals iv;
+  if (options.assign_intervals && sweeps.size() + cubes.size() > 1) {
+    std::vector<HexKernelIntervals> in;
+    for (const auto& [ki, sw] : sweeps) {
+      HexKernelIntervals h;
+      h.kernel = ki;
+      h.solid = solid[static_cast<std::size_t>(ki)];
+      h.sweep_spec = sw;
+      in.push_back(h);
+    }
+    for (const auto& [ki, cube] : cubes) {
+      HexKernelIntervals h;
+      h.kernel = ki;
+      h.solid = solid[static_cast<std::size_t>(ki)];
+      h.sweep = false;
+      h.cube = cube;
+      in.push_back(h);
+    }
+    KernelIntervalOptions io;
+    io.size = options.size;
+    io.layers = options.layers;
+    io.quad = options.quad;
+    try {
+      iv = assign_kernel_intervals(in, io);
+      rep.intervals_assigned = true;
+      rep.interval_notes = iv.notes;
+      say("interval assignment over " + std::to_string(in.size()) + " hex kernels: " + std::to_string(iv.edge_intervals.size()) +
+          " curves" + (iv.with_source_faces ? "" : " (without the source faces' rows)"));
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      const std::string w = std::string("interval assignment over the hex kernels failed (") + e.what() +
+                            "); meshing each hex kernel on its own";
+      rep.warnings.push_back(w);
+      say("warning: " + w);
+    }
+    rep.seconds_intervals = iv.seconds;
+  }
+  for (const auto& [ki, sw] : sweeps) {
     SweepMeshOptions so;
     so.size = options.size;
     so.layers = options.layers;
     so.quad = options.quad;
     so.kernel = ki;
+    if (auto it = iv.layers.find(ki); it != iv.layers.end()) {
+      so.layers = it->second;
+      so.quad.edge_intervals = iv.edge_intervals;
+    }
     try {
-      say(rep.kernels[k].name + ": sweeping from face " + std::to_string(rec.sweep.source_face) + " to face " +
-          std::to_string(rec.sweep.target_face));
-      hex.emplace(ki, sweep_mesh(*solid[k], rec.sweep, so));
+      say(rep.kernels[static_cast<std::size_t>(ki)].name + ": sweeping from face " + std::to_string(sw.source_face) +
+          " to face " + std::to_string(sw.target_face) +
+          (so.layers > 0 ? " in " + std::to_string(so.layers) + " layers" : std::string()));
+      hex.emplace(ki, sweep_mesh(*solid[static_cast<std::size_t>(ki)], sw, so));
     } catch (const UsageError&) {
       throw;
     } catch (const Error& e) {
       not_swept[ki] = std::string("the sweep failed (") + e.what() + ")";
+      if (const subdivide::MappedRecognition cube = subdivide::recognise_mapped(*solid[static_cast<std::size_t>(ki)]); cube.mappable)
+        cubes[ki] = cube.spec;
     }
   }
   // Then transfinite interpolation where a kernel is a logical cube, taking the nodes the hex
@@ -429,10 +473,11 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   for (const auto& [ki, swept_why] : not_swept) {
     const Solid& s = *solid[static_cast<std::size_t>(ki)];
     std::string why = swept_why;
-    if (const subdivide::MappedRecognition cube = subdivide::recognise_mapped(s); cube.mappable) {
+    if (auto cube = cubes.find(ki); cube != cubes.end()) {
       MappedHexOptions mo;
       mo.size = options.size;
       mo.kernel = ki;
+      if (auto it = iv.mapped.find(ki); it != iv.mapped.end()) mo.intervals = it->second;
       std::set<int> edges;
       for (const SolidEdge& e : s.edges) edges.insert(e.id);
       for (const auto& [hk, hm] : hex) {
@@ -453,7 +498,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       }
       try {
         say(rep.kernels[static_cast<std::size_t>(ki)].name + ": " + why + "; a logical cube: mapped hexes");
-        hex.emplace(ki, mapped_hex_mesh(s, cube.spec, mo));
+        hex.emplace(ki, mapped_hex_mesh(s, cube->second, mo));
         mapped.insert(ki);
         continue;
       } catch (const UsageError&) {
@@ -461,8 +506,6 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       } catch (const Error& e) {
         why += std::string("; mapped meshing failed (") + e.what() + ")";
       }
-    } else {
-      why += "; not mappable (" + cube.reason + ")";
     }
     demote(ki, why);
   }

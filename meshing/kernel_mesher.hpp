@@ -10,9 +10,12 @@
 // tetrahedra to hexahedra conformability", 1997).
 //
 // Conformity across kernels:
-//  - Two hex kernels sharing a face or a curve must have the same nodes there (their source meshes
-//    and layers are made independently). Where they differ, the smaller kernel (by volume) is
-//    meshed with tets instead, with a warning naming it.
+//  - Two hex kernels sharing a face or a curve must have the same nodes there. The node counts of
+//    every curve, the layers of every sweep and the intervals of every logical cube are chosen
+//    together first (interval assignment over the hex kernels, kernel_intervals.hpp); the sweeps'
+//    source faces are then meshed with those counts on their curves. Where two kernels still differ
+//    (a face split differently by the two source-face subdivisions, or no assignment), the smaller
+//    kernel (by volume) is meshed with tets instead, with a warning naming it.
 //  - The faces of tet kernels are meshed once for the whole model by Gmsh's 2D mesher (in a forked
 //    child, meshing/gmsh_surface_module.cpp), with the node count of every curve the hex kernels
 //    mesh fixed (transfinite curves); Gmsh's nodes on those curves are then replaced by the hex
@@ -47,6 +50,10 @@ struct KernelMeshOptions {
   int layers = 0;
   /// false: every kernel with tets (the CLI's --scheme tet). Default true.
   bool hex = true;
+  /// Interval assignment over all hex kernels together (kernel_intervals.hpp), so that shared
+  /// curves get one node count. false: each hex kernel takes its counts on its own (and a pair
+  /// that disagrees loses the smaller one to tets). Default true.
+  bool assign_intervals = true;
   /// Options of the source-face quad mesher (its size is replaced by `size`).
   QuadMeshOptions quad;
   /// Options of the tet mesher (size and kernel are replaced by `size` and the kernel index).
@@ -74,6 +81,9 @@ struct KernelMeshReport {
   double mesh_volume = 0, hex_volume = 0;
   double hex_share = 0;                 ///< hex_volume / mesh_volume
   std::vector<std::string> warnings;    ///< one line each (the fallbacks)
+  bool intervals_assigned = false;      ///< the hex kernels' counts came from one interval assignment
+  std::vector<std::string> interval_notes;
+  double seconds_intervals = 0;
   int attempts = 0;                     ///< times the tet kernels were meshed (> 1 after a fallback)
   double seconds_hex = 0, seconds_surface = 0, seconds_tet = 0;
 };

@@ -37,6 +37,8 @@ class QuadBuilder {
       : sd_(sd), F_(*sd.face), opt_(opt), kernels_(std::move(kernels)) {}
 
   Mesh run(QuadMeshStats& st);
+  /// The assignment problem over sd_'s curves and kernels_ (targets, minima, tips), no totals.
+  IntervalProblem base_problem() const;
 
  private:
   const Subdivision2D& sd_;
@@ -448,13 +450,7 @@ void QuadBuilder::smooth(QuadMeshStats& st) {
   (void)st;
 }
 
-Mesh QuadBuilder::run(QuadMeshStats& st) {
-  mesh_.dimension = 2;
-  auto t0 = clock_type::now();
-  // Interval assignment over all curves. A kernel set with no integer solution (say a mapped
-  // kernel whose side of two curves is forced equal to its opposite single curve) is relaxed:
-  // a mapped kernel of that set takes its best remaining node as a fifth corner (midpoint
-  // subdivision), and the assignment is solved again.
+IntervalProblem QuadBuilder::base_problem() const {
   IntervalProblem prob;
   prob.target.resize(sd_.curves.size());
   for (std::size_t c = 0; c < sd_.curves.size(); ++c) prob.target[c] = curve_target(sd_.curves[c]);
@@ -494,6 +490,58 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
     }
   }
   if (tips) prob.fixed = tip_fixed;
+  return prob;
+}
+
+Mesh QuadBuilder::run(QuadMeshStats& st) {
+  mesh_.dimension = 2;
+  auto t0 = clock_type::now();
+  // Interval assignment over all curves. A kernel set with no integer solution (say a mapped
+  // kernel whose side of two curves is forced equal to its opposite single curve) is relaxed:
+  // a mapped kernel of that set takes its best remaining node as a fifth corner (midpoint
+  // subdivision), and the assignment is solved again.
+  IntervalProblem prob = base_problem();
+  // Totals given per object edge (QuadMeshOptions::edge_intervals): one extra curve per such edge,
+  // fixed to the total, tied to the edge's curves by a mapped "kernel" whose other two sides are
+  // one free dummy curve (so N_0 = N_2 says the pieces sum to the total).
+  const int n_curves = static_cast<int>(sd_.curves.size());
+  std::vector<int> given_fixed(static_cast<std::size_t>(n_curves), -1);
+  std::vector<IntervalKernel> ties;
+  if (!opt_.edge_intervals.empty()) {
+    std::map<int, std::vector<int>> pieces;
+    for (int c = 0; c < n_curves; ++c)
+      if (sd_.curves[c].role == CurveRole::Boundary && opt_.edge_intervals.count(sd_.curves[c].object_edge))
+        pieces[sd_.curves[c].object_edge].push_back(c);
+    if (!pieces.empty()) {
+      const int dummy = static_cast<int>(prob.target.size());
+      prob.target.push_back(1.0);
+      prob.min_intervals.push_back(1);
+      given_fixed.push_back(-1);
+      for (const auto& [edge, cs] : pieces) {
+        const int total = opt_.edge_intervals.at(edge);
+        if (total < 1) throw InvalidArgument("mesh_quads: edge " + std::to_string(edge) + " is given fewer than one interval");
+        const int extra = static_cast<int>(prob.target.size());
+        prob.target.push_back(total);
+        prob.min_intervals.push_back(1);
+        given_fixed.push_back(total);
+        IntervalKernel tie;
+        tie.scheme = KernelScheme::Mapped;
+        tie.sides = {cs, {dummy}, {extra}, {dummy}};
+        ties.push_back(std::move(tie));
+      }
+    }
+  }
+  // The tips' fixed curves over the given totals; without tips (after they fail) the totals alone.
+  auto with_given = [&](std::vector<int> f) {
+    if (ties.empty()) return f;
+    if (f.empty()) return given_fixed;
+    f.resize(given_fixed.size(), -1);
+    for (std::size_t i = static_cast<std::size_t>(n_curves); i < f.size(); ++i) f[i] = given_fixed[i];
+    return f;
+  };
+  prob.fixed = with_given(prob.fixed);
+  bool tips_fixed = false;
+  for (int c = 0; c < n_curves && c < static_cast<int>(prob.fixed.size()); ++c) tips_fixed |= prob.fixed[c] >= 0;
   IntervalSolution sol;
   const std::vector<Kernel> original_kernels = kernels_;
   for (int attempt = 0;; ++attempt) {
@@ -508,6 +556,7 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       }
       prob.kernels.push_back(std::move(ik));
     }
+    prob.kernels.insert(prob.kernels.end(), ties.begin(), ties.end());
     try {
       IntervalOptions io;
       io.objective = IntervalObjective::Stretch;
@@ -517,8 +566,9 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       // The kernels named, then those linked to them through shared curves, nearest first.
       bool relaxed = false;
       std::vector<char> seen(kernels_.size(), 0);
-      std::vector<int> queue(e.kernels.begin(), e.kernels.end());
-      for (int k : queue) seen[k] = 1;
+      std::vector<int> queue;
+      for (int k : e.kernels)  // the ties (numbered after the kernels) take no corner
+        if (k >= 0 && k < static_cast<int>(kernels_.size()) && !seen[k]) seen[k] = 1, queue.push_back(k);
       for (std::size_t qi = 0; qi < queue.size() && !relaxed; ++qi) {
         int k = queue[qi];
         relaxed = add_corner(k);
@@ -526,10 +576,11 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
           for (int nb : sd_.curves[u.curve].kernels)
             if (nb >= 0 && !seen[nb]) { seen[nb] = 1; queue.push_back(nb); }
       }
-      if ((!relaxed || attempt > static_cast<int>(kernels_.size())) && !prob.fixed.empty()) {
+      if ((!relaxed || attempt > static_cast<int>(kernels_.size())) && tips_fixed) {
         // The tips cannot have 2 intervals even with extra corners: free them, undo the extra
         // corners, and start again.
-        prob.fixed.clear();
+        prob.fixed = with_given({});
+        tips_fixed = false;
         kernels_ = original_kernels;
         st.relaxed_kernels = 0;
         attempt = 0;
@@ -620,6 +671,23 @@ Mesh mesh_quads(const Subdivision2D& sd, const QuadMeshOptions& options, QuadMes
     if (!changed) break;
   }
   return best;
+}
+
+IntervalProblem quad_interval_problem(const Subdivision2D& sd, const QuadMeshOptions& options) {
+  if (!(options.size > 0) || !std::isfinite(options.size))
+    throw InvalidArgument("quad_interval_problem: the element size must be a positive number");
+  IntervalProblem prob = QuadBuilder(sd, sd.kernels, options).base_problem();
+  for (const Kernel& k : sd.kernels) {
+    IntervalKernel ik;
+    ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
+    for (int j = 0; j < k.num_sides(); ++j) {
+      std::vector<int> cs;
+      for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
+      ik.sides.push_back(std::move(cs));
+    }
+    prob.kernels.push_back(std::move(ik));
+  }
+  return prob;
 }
 
 double estimate_quads(double area, double size) { return area / (size * size); }

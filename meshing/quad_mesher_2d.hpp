@@ -5,7 +5,9 @@
 // element it touches and keeps boundary nodes on the boundary.
 #pragma once
 #include <functional>
+#include <map>
 
+#include "meshing/interval_assignment.hpp"
 #include "meshing/mesh.hpp"
 #include "subdivide/kernels_2d.hpp"
 
@@ -41,6 +43,11 @@ struct QuadMeshOptions {
   /// Where two tangent curves meet the width falls with the square of the distance: only these
   /// give valid quads there. Default 10.
   double tip_angle = 10.0;
+  /// Fixed numbers of intervals of some object edges (object edge id -> total over the edge's
+  /// pieces in the subdivision), e.g. from an interval assignment over several faces or kernels
+  /// (meshing/kernel_intervals.hpp), so that a neighbour sharing the edge gets the same count.
+  /// Edges the face does not have are ignored. Default none.
+  std::map<int, int> edge_intervals;
 };
 
 struct QuadMeshStats {
@@ -59,6 +66,14 @@ struct QuadMeshStats {
 ///   on a linked kernel (subdivide differently, e.g. with one cut per reflex corner, and retry).
 Mesh mesh_quads(const subdivide::Subdivision2D& sd, const QuadMeshOptions& options = {},
                 QuadMeshStats* stats = nullptr);
+
+/// The interval assignment problem mesh_quads solves first on `sd` (before any relaxation):
+/// one variable per curve of sd.curves (same index), targets and minima from `options` (size,
+/// size_at, arcs, tips; not edge_intervals), and one IntervalKernel per kernel of sd.kernels with
+/// its first corners. For callers that tie the face into a larger assignment through its boundary
+/// curves (KernelCurve::object_edge of the curves with role Boundary).
+/// \throw InvalidArgument for a size <= 0.
+IntervalProblem quad_interval_problem(const subdivide::Subdivision2D& sd, const QuadMeshOptions& options);
 
 /// Estimated number of quads for a face of area `area` at element size `size` (for the
 /// too-many-elements guard).

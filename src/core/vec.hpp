@@ -1,7 +1,9 @@
 // Small value types for points and vectors. Kept header-only and free of Eigen so that
 // every public header of medmesh stays light to include.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace medmesh {
 
@@ -61,5 +63,17 @@ struct Box2 {
   }
   double diagonal() const { return hi.x >= lo.x ? dist(lo, hi) : 0.0; }
 };
+
+/// Distance from p to a polyline (its segments; a single point: to that point; empty: huge).
+inline double distance_to_polyline(Vec3 p, const std::vector<Vec3>& line) {
+  double best = line.size() == 1 ? dist(p, line[0]) : 1e300;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const Vec3 a = line[i], d = line[i + 1] - a;
+    const double l2 = dot(d, d);
+    const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, dist(p, a + d * t));
+  }
+  return best;
+}
 
 }  // namespace medmesh

@@ -21,6 +21,7 @@
 
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
+#include "meshing/kernel_intervals.hpp"
 #include "meshing/kernel_mesher.hpp"
 #include "meshing/mesh_assembly_check.hpp"
 #include "meshing/mesh_writers.hpp"
@@ -160,11 +161,12 @@ struct Checked {
 };
 
 // Every invariant of an assembled kernel mesh of `part`.
-Checked check_part(const Part& part, double size, int layers = 0) {
+Checked check_part(const Part& part, double size, int layers = 0, bool assign_intervals = true) {
   Checked out;
   KernelMeshOptions o;
   o.size = size;
   o.layers = layers;
+  o.assign_intervals = assign_intervals;
   out.mesh = mesh_kernels(part.model, o, &out.report);
   const Mesh& m = out.mesh;
   const std::size_t nk = part.model.kernels.size();
@@ -276,19 +278,106 @@ TEST(KernelMesher, LOfTwoBoxes) {
 }
 
 TEST(KernelMesher, HexKernelsThatDisagreeGiveUpTheSmaller) {
+  // Without the interval assignment each kernel takes its own counts: they differ on the face they
+  // share, and the smaller kernel goes to tets (with pyramids on the larger one's quads).
   const Part& p = step_part();
   ASSERT_EQ(p.model.kernels.size(), 2u);
   for (const auto& k : p.model.kernels) EXPECT_EQ(k.scheme, subdivide::KernelScheme::Sweep);
-  const Checked c = check_part(p, 0.25, 3);
+  const Checked c = check_part(p, 0.25, 3, false);
   const std::size_t small = p.model.kernels[0].volume_value < p.model.kernels[1].volume_value ? 0 : 1;
   EXPECT_EQ(c.report.kernels[small].scheme, MeshScheme::Tet);
   EXPECT_NE(c.report.kernels[small].fallback.find(c.report.kernels[1 - small].name), std::string::npos)
       << c.report.kernels[small].fallback;
   EXPECT_EQ(c.report.kernels[1 - small].scheme, MeshScheme::Sweep);
   ASSERT_EQ(c.report.warnings.size(), 1u);
+  EXPECT_FALSE(c.report.intervals_assigned);
   std::size_t pyramids = 0;
   for (CellType t : c.mesh.cell_types) pyramids += t == CellType::Pyramid5;
   EXPECT_GT(pyramids, 0u);
+}
+
+// Issue 5, item 5: with one interval assignment over both kernels, the same part (3 layers asked)
+// comes out all hex: the x-sweep's source face takes 3 intervals on its curve under the z-sweep's
+// top, and the z-sweep's source takes the x-sweep's layers on the edge they share.
+TEST(KernelMesher, IntervalAssignmentMakesSharedFacesAgree) {
+  const Part& p = step_part();
+  const Checked c = check_part(p, 0.25, 3);
+  EXPECT_TRUE(c.report.intervals_assigned);
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+}
+
+// A prism on a trapezoid (sides 1.6 and 1 along y, so its mapped source face needs a compromise
+// count on both) beside a unit cube on its short side. Meshed on their own they disagree on that
+// side (about 6 against 5 intervals at size 0.2); assigned together they agree, all hex.
+const Part& trapezoid_part() {
+  static const Part p = make_part("trapezoid", 1e300, [] {
+    auto& occ = gmsh::model::occ::addPoint;
+    const std::vector<int> pts{occ(0, 0, 0, 0, -1), occ(2, 0, 0, 0, -1), occ(2, 1, 0, 0, -1), occ(0, 1.6, 0, 0, -1)};
+    std::vector<int> lines;
+    for (std::size_t i = 0; i < pts.size(); ++i) lines.push_back(gmsh::model::occ::addLine(pts[i], pts[(i + 1) % pts.size()]));
+    const int face = gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop(lines)});
+    gmsh::vectorpair out;
+    gmsh::model::occ::extrude({{2, face}}, 0, 0, 0.6, out);
+    int vol = -1;
+    for (const auto& [d, t] : out)
+      if (d == 3) vol = t;
+    return std::vector<int>{vol, gmsh::model::occ::addBox(2, 0, 0, 1, 1, 0.6)};
+  });
+  return p;
+}
+
+TEST(KernelMesher, IntervalAssignmentOnATrapezoidAndACube) {
+  const Part& p = trapezoid_part();
+  ASSERT_EQ(p.model.kernels.size(), 2u);
+  for (const auto& k : p.model.kernels) ASSERT_EQ(k.scheme, subdivide::KernelScheme::Sweep);
+  // Alone: the two disagree and one goes to tets.
+  const Checked alone = check_part(p, 0.2, 0, false);
+  EXPECT_LT(alone.report.hex_share, 1.0);
+  EXPECT_EQ(alone.report.warnings.size(), 1u);
+  // Together: all hex, no warning.
+  const Checked both = check_part(p, 0.2);
+  EXPECT_TRUE(both.report.intervals_assigned);
+  EXPECT_TRUE(both.report.warnings.empty()) << both.report.warnings.front();
+  EXPECT_NEAR(both.report.hex_share, 1.0, 1e-12);
+
+  // The assignment itself: the shared side, the trapezoid's long side and the cube's far side
+  // have one count; both sweeps have the same layers (they share linking curves); every linking
+  // curve has the layers of its kernel.
+  const std::vector<Solid> solids = read_solids(p.model.brep_path);
+  std::vector<HexKernelIntervals> in;
+  for (const Solid& s : solids) {
+    HexKernelIntervals h;
+    h.kernel = static_cast<int>(in.size());
+    h.solid = &s;
+    const auto rec = subdivide::recognise_sweep(s);
+    ASSERT_TRUE(rec.sweepable);
+    h.sweep_spec = rec.sweep;
+    in.push_back(h);
+  }
+  KernelIntervalOptions io;
+  io.size = 0.2;
+  const KernelIntervals iv = assign_kernel_intervals(in, io);
+  EXPECT_TRUE(iv.with_source_faces);
+  ASSERT_EQ(iv.layers.size(), 2u);
+  EXPECT_EQ(iv.layers.at(0), iv.layers.at(1));
+  EXPECT_EQ(iv.layers.at(0), 3);  // 0.6 / 0.2
+  std::vector<int> along_y;  // counts of the edges along y at z = 0 (x = 0, 2, 3)
+  for (const Solid& s : solids)
+    for (const SolidEdge& e : s.edges) {
+      const Vec3 a = e.polyline.front(), b = e.polyline.back();
+      const Vec3 d = b - a;
+      if (std::abs(d.z) > 1e-9 * norm(d)) {
+        EXPECT_EQ(iv.edge_intervals.at(e.id), iv.layers.at(0)) << "linking edge " << e.id;
+      } else if (std::abs(d.x) < 1e-9 && std::abs(a.z) < 1e-9) {
+        along_y.push_back(iv.edge_intervals.at(e.id));
+      }
+    }
+  ASSERT_GE(along_y.size(), 3u);
+  for (int n : along_y) EXPECT_EQ(n, along_y.front());
+  EXPECT_GE(along_y.front(), 5);
+  EXPECT_LE(along_y.front(), 8);
 }
 
 TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {

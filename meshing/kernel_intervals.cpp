@@ -1,0 +1,188 @@
+// Interval assignment over the hex kernels of a solid (see kernel_intervals.hpp).
+#include "meshing/kernel_intervals.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "core/errors.hpp"
+#include "io/cad_face.hpp"
+#include "medial/medial_axis_2d.hpp"
+#include "meshing/interval_assignment.hpp"
+#include "subdivide/medial_subdivision_2d.hpp"
+
+namespace medmesh::meshing {
+namespace {
+
+double polyline_length(const std::vector<Vec3>& p) {
+  double l = 0;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) l += dist(p[i], p[i + 1]);
+  return l;
+}
+
+// The problem under construction: variables with targets, and rows.
+struct Builder {
+  IntervalProblem prob;
+  int dummy = -1;
+  std::map<int, int> edge_var;  // BREP edge id -> variable
+
+  int add(double target, int min_n = 1, int fixed = -1) {
+    prob.target.push_back(std::max(target, 1e-6));
+    prob.min_intervals.push_back(min_n);
+    prob.fixed.push_back(fixed);
+    return static_cast<int>(prob.target.size()) - 1;
+  }
+  int edge(const SolidEdge& e, double size) {
+    auto it = edge_var.find(e.id);
+    if (it != edge_var.end()) return it->second;
+    return edge_var[e.id] = add(polyline_length(e.polyline) / size);
+  }
+  // sum(a) = sum(b): a mapped row whose other two sides are the one free dummy.
+  void equal(std::vector<int> a, std::vector<int> b) {
+    if (dummy < 0) dummy = add(1.0);
+    IntervalKernel k;
+    k.scheme = KernelScheme::Mapped;
+    k.sides = {std::move(a), {dummy}, std::move(b), {dummy}};
+    prob.kernels.push_back(std::move(k));
+  }
+};
+
+// The source face of a sweep as the sweep mesher subdivides it, or null if it cannot be read.
+std::shared_ptr<subdivide::Subdivision2D> source_subdivision(const Solid& s, int face, std::string& why) {
+  try {
+    auto f = std::make_shared<Face>(read_cad_face(s.source, face));
+    const MedialObject mo = compute_medial_axis_2d(FacePtr(f));
+    return std::make_shared<subdivide::Subdivision2D>(subdivide::subdivide_face(mo, {}));
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    why = e.what();
+    return nullptr;
+  }
+}
+
+}  // namespace
+
+KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& kernels,
+                                        const KernelIntervalOptions& options) {
+  if (!(options.size > 0) || !std::isfinite(options.size))
+    throw InvalidArgument("assign_kernel_intervals: the size must be positive");
+  if (options.layers < 0) throw InvalidArgument("assign_kernel_intervals: layers must be >= 0");
+  for (const HexKernelIntervals& k : kernels)
+    if (!k.solid) throw InvalidArgument("assign_kernel_intervals: kernel " + std::to_string(k.kernel) + " has no solid");
+  const auto t0 = std::chrono::steady_clock::now();
+  KernelIntervals out;
+  QuadMeshOptions qopt = options.quad;
+  qopt.size = options.size;
+
+  // The source faces' subdivisions and 2D problems (made once; used in the first attempt only).
+  std::map<int, std::shared_ptr<subdivide::Subdivision2D>> source_sd;
+  for (const HexKernelIntervals& k : kernels) {
+    if (!k.sweep) continue;
+    std::string why;
+    auto sd = source_subdivision(*k.solid, k.sweep_spec.source_face, why);
+    if (!sd) out.notes.push_back("source face " + std::to_string(k.sweep_spec.source_face) + " of kernel " +
+                                 std::to_string(k.kernel) + " left out: " + why);
+    source_sd[k.kernel] = std::move(sd);
+  }
+
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const bool faces = attempt == 0;
+    Builder b;
+    std::map<int, int> layer_var;
+    for (const HexKernelIntervals& k : kernels) {
+      const Solid& s = *k.solid;
+      if (!k.sweep) {
+        // The four edges of each logical direction are equal.
+        for (int d = 0; d < 3; ++d) {
+          const int e0 = s.edge_index(k.cube.edges[static_cast<std::size_t>(4 * d)]);
+          if (e0 < 0) throw InvalidArgument("assign_kernel_intervals: a cube edge is not an edge of its solid");
+          const int v0 = b.edge(s.edges[static_cast<std::size_t>(e0)], options.size);
+          for (int j = 1; j < 4; ++j) {
+            const int ej = s.edge_index(k.cube.edges[static_cast<std::size_t>(4 * d + j)]);
+            if (ej < 0) throw InvalidArgument("assign_kernel_intervals: a cube edge is not an edge of its solid");
+            b.equal({v0}, {b.edge(s.edges[static_cast<std::size_t>(ej)], options.size)});
+          }
+        }
+        continue;
+      }
+      const subdivide::SweepSpec& sw = k.sweep_spec;
+      const int L = b.add(sw.height / options.size, 1, options.layers > 0 ? options.layers : -1);
+      layer_var[k.kernel] = L;
+      const Vec3 shift = normalized(sw.direction) * sw.height;
+      std::vector<const SolidEdge*> target_edges;
+      for (const SolidEdge& e : s.edges)
+        if (std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end()) target_edges.push_back(&e);
+      for (const SolidEdge& e : s.edges) {
+        const bool on_source = std::find(e.faces.begin(), e.faces.end(), sw.source_face) != e.faces.end();
+        const bool on_target = std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end();
+        const int v = b.edge(e, options.size);
+        if (!on_source && !on_target) {
+          b.equal({v}, {L});
+          continue;
+        }
+        if (!on_source || e.polyline.empty()) continue;
+        // The target curve this one is swept onto: the one nearest to its translated middle.
+        const Vec3 mid = e.polyline[e.polyline.size() / 2] + shift;
+        const SolidEdge* best = nullptr;
+        double bd = 1e300;
+        for (const SolidEdge* t : target_edges) {
+          const double d = distance_to_polyline(mid, t->polyline);
+          if (d < bd) bd = d, best = t;
+        }
+        if (best) b.equal({v}, {b.edge(*best, options.size)});
+      }
+      // The source face's own 2D rows, tied to its curves by their pieces.
+      const auto& sd = source_sd[k.kernel];
+      if (!faces || !sd) continue;
+      const IntervalProblem fp = quad_interval_problem(*sd, qopt);
+      const int offset = static_cast<int>(b.prob.target.size());
+      for (std::size_t c = 0; c < fp.target.size(); ++c)
+        b.add(fp.target[c], fp.min_intervals.empty() ? 1 : fp.min_intervals[c], fp.fixed.empty() ? -1 : fp.fixed[c]);
+      for (IntervalKernel ik : fp.kernels) {
+        for (auto& side : ik.sides)
+          for (int& c : side) c += offset;
+        b.prob.kernels.push_back(std::move(ik));
+      }
+      std::map<int, std::vector<int>> pieces;
+      for (std::size_t c = 0; c < sd->curves.size(); ++c)
+        if (sd->curves[c].role == subdivide::CurveRole::Boundary)
+          pieces[sd->curves[c].object_edge].push_back(offset + static_cast<int>(c));
+      for (auto& [edge, cs] : pieces) {
+        const int ei = s.edge_index(edge);
+        if (ei >= 0) b.equal(cs, {b.edge(s.edges[static_cast<std::size_t>(ei)], options.size)});
+      }
+    }
+    out.variables = static_cast<int>(b.prob.target.size());
+    out.rows = static_cast<int>(b.prob.kernels.size());
+    IntervalSolution sol;
+    try {
+      IntervalOptions io;
+      io.objective = IntervalObjective::Stretch;
+      io.max_branch_nodes = options.max_branch_nodes;
+      sol = assign_intervals(b.prob, io);
+    } catch (const InputError& e) {
+      if (attempt == 0) {
+        out.notes.push_back(std::string("with the source faces' own rows: ") + e.what() + "; solved without them");
+        continue;
+      }
+      throw;
+    }
+    out.with_source_faces = faces;
+    out.optimal = sol.optimal;
+    out.cost = sol.cost;
+    for (const auto& [id, v] : b.edge_var) out.edge_intervals[id] = sol.intervals[static_cast<std::size_t>(v)];
+    for (const auto& [k, v] : layer_var) out.layers[k] = sol.intervals[static_cast<std::size_t>(v)];
+    for (const HexKernelIntervals& k : kernels) {
+      if (k.sweep) continue;
+      std::array<int, 3> n{};
+      for (int d = 0; d < 3; ++d) n[static_cast<std::size_t>(d)] = out.edge_intervals.at(k.cube.edges[static_cast<std::size_t>(4 * d)]);
+      out.mapped[k.kernel] = n;
+    }
+    break;
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace medmesh::meshing
