@@ -2,6 +2,7 @@
 #include "meshing/kernel_intervals.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -75,15 +76,19 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
   QuadMeshOptions qopt = options.quad;
   qopt.size = options.size;
 
-  // The source faces' subdivisions and 2D problems (made once; used in the first attempt only).
-  std::map<int, std::shared_ptr<subdivide::Subdivision2D>> source_sd;
+  // The source faces' subdivisions (made once; their rows are used in the first attempt only).
+  auto source_faces = [](const subdivide::SweepSpec& sw) {
+    return sw.source_faces.empty() ? std::vector<int>{sw.source_face} : sw.source_faces;
+  };
+  std::map<std::pair<int, int>, std::shared_ptr<subdivide::Subdivision2D>> source_sd;  // (kernel, face)
   for (const HexKernelIntervals& k : kernels) {
     if (!k.sweep) continue;
-    std::string why;
-    auto sd = source_subdivision(*k.solid, k.sweep_spec.source_face, why);
-    if (!sd) out.notes.push_back("source face " + std::to_string(k.sweep_spec.source_face) + " of kernel " +
-                                 std::to_string(k.kernel) + " left out: " + why);
-    source_sd[k.kernel] = std::move(sd);
+    for (int f : source_faces(k.sweep_spec)) {
+      std::string why;
+      auto sd = source_subdivision(*k.solid, f, why);
+      if (!sd) out.notes.push_back("source face " + std::to_string(f) + " of kernel " + std::to_string(k.kernel) + " left out: " + why);
+      source_sd[{k.kernel, f}] = std::move(sd);
+    }
   }
 
   for (int attempt = 0; attempt < 2; ++attempt) {
@@ -113,15 +118,18 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       std::vector<const SolidEdge*> target_edges;
       for (const SolidEdge& e : s.edges)
         if (std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end()) target_edges.push_back(&e);
+      const std::vector<int> sources = source_faces(sw);
       for (const SolidEdge& e : s.edges) {
-        const bool on_source = std::find(e.faces.begin(), e.faces.end(), sw.source_face) != e.faces.end();
+        bool on_source = false;
+        for (int f : e.faces) on_source |= std::find(sources.begin(), sources.end(), f) != sources.end();
         const bool on_target = std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end();
         const int v = b.edge(e, options.size);
         if (!on_source && !on_target) {
           b.equal({v}, {L});
           continue;
         }
-        if (!on_source || e.polyline.empty()) continue;
+        // Edges between two source faces are inside the swept section: no target curve.
+        if (!on_source || e.polyline.empty() || (sources.size() > 1 && !sw.linking_face_of_edge.count(e.id))) continue;
         // The target curve this one is swept onto: the one nearest to its translated middle.
         const Vec3 mid = e.polyline[e.polyline.size() / 2] + shift;
         const SolidEdge* best = nullptr;
@@ -132,25 +140,28 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         }
         if (best) b.equal({v}, {b.edge(*best, options.size)});
       }
-      // The source face's own 2D rows, tied to its curves by their pieces.
-      const auto& sd = source_sd[k.kernel];
-      if (!faces || !sd) continue;
-      const IntervalProblem fp = quad_interval_problem(*sd, qopt);
-      const int offset = static_cast<int>(b.prob.target.size());
-      for (std::size_t c = 0; c < fp.target.size(); ++c)
-        b.add(fp.target[c], fp.min_intervals.empty() ? 1 : fp.min_intervals[c], fp.fixed.empty() ? -1 : fp.fixed[c]);
-      for (IntervalKernel ik : fp.kernels) {
-        for (auto& side : ik.sides)
-          for (int& c : side) c += offset;
-        b.prob.kernels.push_back(std::move(ik));
-      }
-      std::map<int, std::vector<int>> pieces;
-      for (std::size_t c = 0; c < sd->curves.size(); ++c)
-        if (sd->curves[c].role == subdivide::CurveRole::Boundary)
-          pieces[sd->curves[c].object_edge].push_back(offset + static_cast<int>(c));
-      for (auto& [edge, cs] : pieces) {
-        const int ei = s.edge_index(edge);
-        if (ei >= 0) b.equal(cs, {b.edge(s.edges[static_cast<std::size_t>(ei)], options.size)});
+      // The source faces' own 2D rows, tied to their curves by their pieces.
+      if (!faces) continue;
+      for (int f : sources) {
+        const auto& sd = source_sd[{k.kernel, f}];
+        if (!sd) continue;
+        const IntervalProblem fp = quad_interval_problem(*sd, qopt);
+        const int offset = static_cast<int>(b.prob.target.size());
+        for (std::size_t c = 0; c < fp.target.size(); ++c)
+          b.add(fp.target[c], fp.min_intervals.empty() ? 1 : fp.min_intervals[c], fp.fixed.empty() ? -1 : fp.fixed[c]);
+        for (IntervalKernel ik : fp.kernels) {
+          for (auto& side : ik.sides)
+            for (int& c : side) c += offset;
+          b.prob.kernels.push_back(std::move(ik));
+        }
+        std::map<int, std::vector<int>> pieces;
+        for (std::size_t c = 0; c < sd->curves.size(); ++c)
+          if (sd->curves[c].role == subdivide::CurveRole::Boundary)
+            pieces[sd->curves[c].object_edge].push_back(offset + static_cast<int>(c));
+        for (auto& [edge, cs] : pieces) {
+          const int ei = s.edge_index(edge);
+          if (ei >= 0) b.equal(cs, {b.edge(s.edges[static_cast<std::size_t>(ei)], options.size)});
+        }
       }
     }
     out.variables = static_cast<int>(b.prob.target.size());

@@ -86,7 +86,8 @@ struct CurveNodes {
 };
 
 // Curves of a hex kernel from its boundary facets: edges between facets of two different faces,
-// chained into paths (or cycles), each named by the solid's curve between those faces nearest to it.
+// each given to the solid's curve between those faces nearest to its middle (two faces may share
+// several curves, e.g. a split source side), then chained per curve into a path or a cycle.
 std::map<int, CurveNodes> hex_curves(const Mesh& m, const std::vector<int>& global, const std::vector<Vec3>& nodes,
                                      const Solid& s) {
   std::map<std::pair<int, int>, std::vector<int>> edge_faces;  // local edge -> entities of its facets
@@ -98,60 +99,55 @@ std::map<int, CurveNodes> hex_curves(const Mesh& m, const std::vector<int>& glob
       edge_faces[{a, b}].push_back(m.facet_entity[f]);
     }
   }
-  std::map<std::pair<int, int>, std::map<int, std::vector<int>>> groups;  // face pair -> adjacency
+  std::map<std::pair<int, int>, std::vector<const SolidEdge*>> pair_edges;  // face pair -> solid curves
+  for (const SolidEdge& e : s.edges)
+    if (e.faces.size() == 2 && e.faces[0] != e.faces[1]) pair_edges[std::minmax(e.faces[0], e.faces[1])].push_back(&e);
+  auto pos = [&](int local) { return nodes[static_cast<std::size_t>(global[static_cast<std::size_t>(local)])]; };
+  std::map<int, std::map<int, std::vector<int>>> groups;  // curve -> adjacency
   for (const auto& [e, fs] : edge_faces) {
     if (fs.size() != 2 || fs[0] == fs[1]) continue;
-    const std::pair<int, int> key{std::min(fs[0], fs[1]), std::max(fs[0], fs[1])};
-    groups[key][e.first].push_back(e.second);
-    groups[key][e.second].push_back(e.first);
+    const auto it = pair_edges.find(std::minmax(fs[0], fs[1]));
+    if (it == pair_edges.end()) continue;
+    const SolidEdge* best = it->second.front();
+    if (it->second.size() > 1) {
+      const Vec3 mid = (pos(e.first) + pos(e.second)) * 0.5;
+      double bd = 1e300;
+      for (const SolidEdge* c : it->second)
+        if (const double d = distance_to_polyline(mid, c->polyline); d < bd) bd = d, best = c;
+    }
+    groups[best->id][e.first].push_back(e.second);
+    groups[best->id][e.second].push_back(e.first);
   }
   std::map<int, CurveNodes> out;
-  for (auto& [pair, adj] : groups) {
-    std::set<int> seen;
-    for (const auto& [n0, nb0] : adj) {
-      if (seen.count(n0)) continue;
-      // The component of n0, walked from an end if it has one.
-      std::vector<int> comp{n0};
-      seen.insert(n0);
-      for (std::size_t i = 0; i < comp.size(); ++i)
-        for (int nb : adj[comp[i]])
-          if (seen.insert(nb).second) comp.push_back(nb);
-      int start = comp[0];
-      bool closed = true;
-      for (int n : comp)
-        if (adj[n].size() != 2) {
-          closed = false;
-          if (adj[n].size() == 1) start = n;
+  for (auto& [curve, adj] : groups) {
+    // One component per curve: walked from an end if it has one.
+    int start = adj.begin()->first;
+    bool closed = true;
+    for (const auto& [n, nb] : adj)
+      if (nb.size() != 2) {
+        closed = false;
+        if (nb.size() == 1) start = n;
+      }
+    std::vector<int> path{start};
+    std::set<int> seen{start};
+    int prev = -1, cur = start;
+    while (path.size() < adj.size()) {
+      int next = -1;
+      for (int nb : adj[cur])
+        if (nb != prev && !seen.count(nb)) {
+          next = nb;
+          break;
         }
-      std::vector<int> path{start};
-      int prev = -1, cur = start;
-      while (path.size() < comp.size()) {
-        int next = -1;
-        for (int nb : adj[cur])
-          if (nb != prev && std::find(path.begin(), path.end(), nb) == path.end()) {
-            next = nb;
-            break;
-          }
-        if (next < 0) break;
-        path.push_back(next);
-        prev = cur, cur = next;
-      }
-      if (path.size() != comp.size()) continue;  // branching: not a curve
-      const Vec3 mid = nodes[static_cast<std::size_t>(global[static_cast<std::size_t>(path[path.size() / 2])])];
-      int curve = -1;
-      double best = 1e300;
-      for (const SolidEdge& e : s.edges) {
-        if (e.faces.size() != 2) continue;
-        if (std::minmax(e.faces[0], e.faces[1]) != std::minmax(pair.first, pair.second)) continue;
-        const double d = distance_to_polyline(mid, e.polyline);
-        if (d < best) best = d, curve = e.id;
-      }
-      if (curve < 0) continue;
-      CurveNodes cn;
-      cn.closed = closed;
-      for (int n : path) cn.nodes.push_back(global[static_cast<std::size_t>(n)]);
-      out[curve] = std::move(cn);
+      if (next < 0) break;
+      path.push_back(next);
+      seen.insert(next);
+      prev = cur, cur = next;
     }
+    if (path.size() != adj.size()) continue;  // branching or in pieces: not one curve
+    CurveNodes cn;
+    cn.closed = closed;
+    for (int n : path) cn.nodes.push_back(global[static_cast<std::size_t>(n)]);
+    out[curve] = std::move(cn);
   }
   return out;
 }

@@ -41,7 +41,7 @@ class QuadBuilder {
   IntervalProblem base_problem() const;
 
  private:
-  const Subdivision2D& sd_;
+  Subdivision2D sd_;  // a copy: respace_given_edges moves the ends of cuts along edges
   const Face& F_;
   QuadMeshOptions opt_;
   Mesh mesh_;
@@ -53,6 +53,7 @@ class QuadBuilder {
   std::vector<Kernel> kernels_;                 // the kernels with their (possibly relaxed) corners
 
   bool add_corner(int kernel);
+  void respace_given_edges(const std::vector<int>& intervals);
 
   double curve_target(const KernelCurve& c) const;
   void make_curve_nodes(const std::vector<int>& intervals);
@@ -88,6 +89,58 @@ bool QuadBuilder::add_corner(int k) {
   std::sort(K.corners.begin(), K.corners.end());
   K.scheme = subdivide::KernelSchemeHint::Midpoint;
   return true;
+}
+
+// On an object edge whose total is given (QuadMeshOptions::edge_intervals) and which the
+// subdivision splits into pieces, the ends of the cuts on it move to the nodes of a uniform
+// spacing of the whole edge (the piece of n_i intervals ends at the fraction (n_1 + ... + n_i) / N
+// of its parameter, which is proportional to length on lines and arcs). Every face meshing the
+// edge with that total then puts its nodes at the same points, whatever its own cuts.
+void QuadBuilder::respace_given_edges(const std::vector<int>& intervals) {
+  if (opt_.edge_intervals.empty()) return;
+  std::map<int, std::vector<int>> pieces;  // object edge -> boundary curves on it
+  for (std::size_t c = 0; c < sd_.curves.size(); ++c) {
+    const KernelCurve& cu = sd_.curves[c];
+    if (cu.role == CurveRole::Boundary && opt_.edge_intervals.count(cu.object_edge)) pieces[cu.object_edge].push_back(static_cast<int>(c));
+  }
+  for (auto& [edge, cs] : pieces) {
+    if (cs.size() < 2) continue;
+    const ObjectEdge& oe = F_.edges[sd_.curves[cs[0]].edge_index];
+    if (oe.kind == CurveKind::Polyline) continue;  // parameter not proportional to length
+    std::sort(cs.begin(), cs.end(), [&](int a, int b) { return sd_.curves[a].t0 < sd_.curves[b].t0; });
+    // Contiguous, increasing pieces only (a closed edge whose pieces wrap around keeps its cuts).
+    bool chain = true;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const KernelCurve& cu = sd_.curves[cs[i]];
+      chain &= cu.t1 > cu.t0;
+      if (i > 0) chain &= sd_.curves[cs[i - 1]].node1 == cu.node0;
+    }
+    if (!chain) continue;
+    const double T0 = sd_.curves[cs.front()].t0, T1 = sd_.curves[cs.back()].t1;
+    int total = 0;
+    for (int c : cs) total += intervals[c];
+    int sum = 0;
+    for (std::size_t i = 0; i + 1 < cs.size(); ++i) {
+      sum += intervals[cs[i]];
+      const double t = T0 + (T1 - T0) * sum / total;
+      KernelCurve &a = sd_.curves[cs[i]], &b = sd_.curves[cs[i + 1]];
+      const int node = a.node1;
+      const Vec2 p = oe.point_at(F_, t);
+      a.t1 = b.t0 = t;
+      sd_.nodes[node].p = p;
+      for (KernelCurve& cut : sd_.curves) {
+        if (cut.role != CurveRole::Cut || cut.polyline.empty()) continue;
+        if (cut.node0 == node) cut.polyline.front() = p;
+        if (cut.node1 == node) cut.polyline.back() = p;
+        if (cut.node0 == node || cut.node1 == node) {
+          cut.length = 0;
+          for (std::size_t k = 0; k + 1 < cut.polyline.size(); ++k) cut.length += dist(cut.polyline[k], cut.polyline[k + 1]);
+        }
+      }
+    }
+    const double L = oe.length(F_);
+    for (int c : cs) sd_.curves[c].length = L * (sd_.curves[c].t1 - sd_.curves[c].t0);
+  }
 }
 
 double QuadBuilder::curve_target(const KernelCurve& c) const {
@@ -597,6 +650,7 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
   st.seconds_intervals = seconds_since(t0);
 
   auto t1 = clock_type::now();
+  respace_given_edges(sol.intervals);
   make_curve_nodes(sol.intervals);
   for (int k = 0; k < static_cast<int>(kernels_.size()); ++k) {
     const Kernel& K = kernels_[k];

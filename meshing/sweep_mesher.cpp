@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <map>
 
 #include "core/errors.hpp"
@@ -36,74 +37,113 @@ Mesh mesh_face_quads(const FacePtr& face, const QuadMeshOptions& options, std::s
   }
 }
 
-Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const subdivide::SweepSpec& sweep,
-                const SweepMeshOptions& options, SweepMeshStats* stats) {
-  if (!(options.size > 0) || !std::isfinite(options.size))
-    throw InvalidArgument("sweep_mesh: the size must be positive");
-  if (options.layers < 0) throw InvalidArgument("sweep_mesh: layers must be >= 0");
-  if (!(sweep.height > 0)) throw InvalidArgument("sweep_mesh: the sweep height must be positive");
-  SweepMeshStats st;
-  auto t = clock_type::now();
-  QuadMeshOptions qopt = options.quad;
-  qopt.size = options.size;
-  const Mesh quads = mesh_face_quads(source, qopt, &st.source_kernels);
-  st.source_quads = quads.num_cells();
-  st.seconds_source = seconds_since(t);
+namespace {
 
-  t = clock_type::now();
-  const int layers =
-      options.layers > 0 ? options.layers : std::max(1, static_cast<int>(std::lround(sweep.height / options.size)));
-  st.layers = layers;
+// The source side as one quad mesh in space: quads counter-clockwise about the sweep direction,
+// each with the face it lies on; its boundary edges with their object edge.
+struct SourceLayer {
+  std::vector<Vec3> nodes;
+  std::vector<std::array<int, 4>> quads;
+  std::vector<int> quad_face;
+  std::vector<std::array<int, 3>> boundary;  // a, b, object edge
+  std::vector<int> face_boundary_nodes;      // nodes on the boundary of any face added (to join the next)
+};
+
+// Adds the quad mesh of one source face (2D, in `frame`) to the layer. Nodes on its boundary that
+// coincide (within tol) with boundary nodes already there are shared; boundary edges of edges
+// between two source faces (no linking face) are dropped.
+void add_to_layer(SourceLayer& L, const Mesh& quads, const std::array<Vec3, 3>& frame, int face, const Vec3& d,
+                  const subdivide::SweepSpec& sweep, double tol) {
   const Vec3 o = frame[0], u = frame[1], v = frame[2];
-  const Vec3 d = normalized(sweep.direction);
   // Quads are counter-clockwise about u x v; a hex's bottom quad must be counter-clockwise about d.
   const bool flip = dot(cross(u, v), d) < 0;
-  const std::size_t n2 = quads.nodes.size();
+  std::vector<char> on_boundary(quads.nodes.size(), 0);
+  for (std::size_t f = 0; f < quads.num_facets(); ++f)
+    for (int n : quads.facet(f)) on_boundary[static_cast<std::size_t>(n)] = 1;
+  const std::vector<int> old_boundary = L.face_boundary_nodes;  // of the faces added before
+  std::vector<int> id(quads.nodes.size(), -1);
+  for (std::size_t i = 0; i < quads.nodes.size(); ++i) {
+    const Vec3 p = o + quads.nodes[i].x * u + quads.nodes[i].y * v;
+    if (on_boundary[i])
+      for (int j : old_boundary)
+        if (dist(L.nodes[static_cast<std::size_t>(j)], p) <= tol) {
+          id[i] = j;
+          break;
+        }
+    if (id[i] < 0) {
+      id[i] = static_cast<int>(L.nodes.size());
+      L.nodes.push_back(p);
+      if (on_boundary[i]) L.face_boundary_nodes.push_back(id[i]);
+    }
+  }
+  for (std::size_t c = 0; c < quads.num_cells(); ++c) {
+    if (quads.cell_types[c] != CellType::Quad4) throw InternalError("sweep_mesh: the source mesh is not all quads");
+    const auto q = quads.cell(c);
+    std::array<int, 4> g{id[q[0]], id[q[1]], id[q[2]], id[q[3]]};
+    if (flip) std::swap(g[1], g[3]);
+    L.quads.push_back(g);
+    L.quad_face.push_back(face);
+  }
+  // Boundary edges: those of edges with a linking face; an edge between two source faces is inside.
+  for (std::size_t f = 0; f < quads.num_facets(); ++f) {
+    const int edge = quads.facet_entity[f];
+    if (!sweep.linking_face_of_edge.count(edge) && sweep.source_faces.size() > 1) continue;
+    const auto e = quads.facet(f);
+    L.boundary.push_back({id[e[0]], id[e[1]], edge});
+  }
+}
 
+// Extrudes the layer in `layers` layers along the sweep (see sweep_mesh).
+Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers, int kernel) {
+  const Vec3 d = normalized(sweep.direction);
+  const std::size_t n2 = L.nodes.size();
   Mesh m;
   m.dimension = 3;
   m.nodes.reserve(n2 * static_cast<std::size_t>(layers + 1));
   for (int k = 0; k <= layers; ++k) {
     // Layer 0 and the last layer are exactly on the source and target planes.
     const Vec3 shift = d * (sweep.height * k / layers);
-    for (const Vec3& p : quads.nodes) m.add_node(o + p.x * u + p.y * v + shift);
+    for (const Vec3& p : L.nodes) m.add_node(p + shift);
   }
   auto at = [&](int node, int layer) { return static_cast<int>(static_cast<std::size_t>(layer) * n2) + node; };
-
-  // Oriented source quads and the orientation of each boundary edge as the quad uses it.
-  std::vector<std::array<int, 4>> q2(quads.num_cells());
-  std::map<std::pair<int, int>, bool> directed;  // directed edge (a, b) of an oriented quad
-  for (std::size_t c = 0; c < quads.num_cells(); ++c) {
-    const auto ids = quads.cell(c);
-    if (quads.cell_types[c] != CellType::Quad4) throw InternalError("sweep_mesh: the source mesh is not all quads");
-    q2[c] = flip ? std::array<int, 4>{ids[0], ids[3], ids[2], ids[1]} : std::array<int, 4>{ids[0], ids[1], ids[2], ids[3]};
-    for (int i = 0; i < 4; ++i) directed[{q2[c][i], q2[c][(i + 1) % 4]}] = true;
-  }
-
+  // Every directed edge of the oriented quads; an undirected edge used once must be a boundary edge.
+  std::map<std::pair<int, int>, int> directed;
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& q : L.quads)
+    for (int i = 0; i < 4; ++i) {
+      const int a = q[i], b = q[(i + 1) % 4];
+      ++directed[{a, b}];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  std::size_t open = 0;
+  for (const auto& [e, n] : uses) open += n == 1;
+  if (open != L.boundary.size())
+    throw InternalError("sweep_mesh: the meshes of the source faces of the sweep from face " + std::to_string(sweep.source_face) +
+                        " do not match along their common edges");
   for (int k = 0; k < layers; ++k)
-    for (const auto& q : q2) {
+    for (const auto& q : L.quads) {
       const std::array<int, 8> h{at(q[0], k),     at(q[1], k),     at(q[2], k),     at(q[3], k),
                                  at(q[0], k + 1), at(q[1], k + 1), at(q[2], k + 1), at(q[3], k + 1)};
-      m.add_cell(CellType::Hex8, h, options.kernel);
+      m.add_cell(CellType::Hex8, h, kernel);
     }
   // Boundary facets, outward: source (normal -d), target (+d), sides ((b - a) x d for the quad's
   // directed edge a -> b, which has the quad on its left seen along d).
-  for (const auto& q : q2) {
+  for (std::size_t i = 0; i < L.quads.size(); ++i) {
+    const auto& q = L.quads[i];
     const std::array<int, 4> s{at(q[0], 0), at(q[3], 0), at(q[2], 0), at(q[1], 0)};
-    m.add_facet(CellType::Quad4, s, sweep.source_face);
+    m.add_facet(CellType::Quad4, s, L.quad_face[i]);
   }
-  for (const auto& q : q2) {
+  for (const auto& q : L.quads) {
     const std::array<int, 4> s{at(q[0], layers), at(q[1], layers), at(q[2], layers), at(q[3], layers)};
     m.add_facet(CellType::Quad4, s, sweep.target_face);
   }
-  for (std::size_t f = 0; f < quads.num_facets(); ++f) {
-    const auto e = quads.facet(f);
+  for (const auto& e : L.boundary) {
     int a = e[0], b = e[1];
     if (!directed.count({a, b})) std::swap(a, b);
     if (!directed.count({a, b})) throw InternalError("sweep_mesh: a boundary edge of the source mesh is not a quad edge");
-    const auto it = sweep.linking_face_of_edge.find(quads.facet_entity[f]);
+    const auto it = sweep.linking_face_of_edge.find(e[2]);
     if (it == sweep.linking_face_of_edge.end())
-      throw InternalError("sweep_mesh: source edge " + std::to_string(quads.facet_entity[f]) + " has no linking face");
+      throw InternalError("sweep_mesh: source edge " + std::to_string(e[2]) + " has no linking face");
     for (int k = 0; k < layers; ++k) {
       const std::array<int, 4> s{at(a, k), at(b, k), at(b, k + 1), at(a, k + 1)};
       m.add_facet(CellType::Quad4, s, it->second);
@@ -113,6 +153,40 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
     if (!(cell_scaled_jacobian(m, c) > 0))
       throw InternalError("sweep_mesh: hex " + std::to_string(c) + " of the sweep from face " +
                           std::to_string(sweep.source_face) + " is inverted or degenerate");
+  return m;
+}
+
+int layer_count(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
+  return options.layers > 0 ? options.layers : std::max(1, static_cast<int>(std::lround(sweep.height / options.size)));
+}
+
+void check_options(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
+  if (!(options.size > 0) || !std::isfinite(options.size))
+    throw InvalidArgument("sweep_mesh: the size must be positive");
+  if (options.layers < 0) throw InvalidArgument("sweep_mesh: layers must be >= 0");
+  if (!(sweep.height > 0)) throw InvalidArgument("sweep_mesh: the sweep height must be positive");
+}
+
+}  // namespace
+
+Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const subdivide::SweepSpec& sweep,
+                const SweepMeshOptions& options, SweepMeshStats* stats) {
+  check_options(sweep, options);
+  SweepMeshStats st;
+  auto t = clock_type::now();
+  QuadMeshOptions qopt = options.quad;
+  qopt.size = options.size;
+  const Mesh quads = mesh_face_quads(source, qopt, &st.source_kernels);
+  st.source_quads = quads.num_cells();
+  st.seconds_source = seconds_since(t);
+
+  t = clock_type::now();
+  st.layers = layer_count(sweep, options);
+  SourceLayer L;
+  subdivide::SweepSpec one = sweep;
+  one.source_faces = {sweep.source_face};
+  add_to_layer(L, quads, frame, sweep.source_face, normalized(sweep.direction), one, 0);
+  Mesh m = extrude(L, one, st.layers, options.kernel);
   st.seconds_extrude = seconds_since(t);
   if (stats) {
     const double r = stats->seconds_read;
@@ -124,16 +198,36 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
 
 Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const SweepMeshOptions& options,
                 SweepMeshStats* stats) {
-  if (!(options.size > 0) || !std::isfinite(options.size))
-    throw InvalidArgument("sweep_mesh: the size must be positive");
-  const auto t = clock_type::now();
-  std::vector<double> fr;
-  auto face = std::make_shared<Face>(read_cad_face(solid.source, sweep.source_face, {}, &fr));
-  if (fr.size() != 9) throw InternalError("sweep_mesh: read_cad_face gave no frame");
-  const std::array<Vec3, 3> frame{Vec3{fr[0], fr[1], fr[2]}, Vec3{fr[3], fr[4], fr[5]}, Vec3{fr[6], fr[7], fr[8]}};
+  check_options(sweep, options);
+  const std::vector<int> faces = sweep.source_faces.empty() ? std::vector<int>{sweep.source_face} : sweep.source_faces;
   SweepMeshStats st;
-  st.seconds_read = seconds_since(t);
-  Mesh m = sweep_mesh(FacePtr(face), frame, sweep, options, &st);
+  QuadMeshOptions qopt = options.quad;
+  qopt.size = options.size;
+  SourceLayer L;
+  const double tol = 1e-6 * solid.diagonal();
+  for (int f : faces) {
+    auto t = clock_type::now();
+    std::vector<double> fr;
+    auto face = std::make_shared<Face>(read_cad_face(solid.source, f, {}, &fr));
+    if (fr.size() != 9) throw InternalError("sweep_mesh: read_cad_face gave no frame");
+    const std::array<Vec3, 3> frame{Vec3{fr[0], fr[1], fr[2]}, Vec3{fr[3], fr[4], fr[5]}, Vec3{fr[6], fr[7], fr[8]}};
+    st.seconds_read += seconds_since(t);
+    t = clock_type::now();
+    std::size_t kernels = 0;
+    const Mesh quads = mesh_face_quads(FacePtr(face), qopt, &kernels);
+    st.source_kernels += kernels;
+    st.source_quads += quads.num_cells();
+    st.seconds_source += seconds_since(t);
+    subdivide::SweepSpec spec = sweep;
+    spec.source_faces = faces;
+    add_to_layer(L, quads, frame, f, normalized(sweep.direction), spec, tol);
+  }
+  const auto t = clock_type::now();
+  st.layers = layer_count(sweep, options);
+  subdivide::SweepSpec spec = sweep;
+  spec.source_faces = faces;
+  Mesh m = extrude(L, spec, st.layers, options.kernel);
+  st.seconds_extrude = seconds_since(t);
   if (stats) *stats = st;
   return m;
 }

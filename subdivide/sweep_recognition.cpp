@@ -57,28 +57,49 @@ class Recogniser {
     std::optional<SweepSpec> best;
     std::string first_reason;  // of the rejected pair with the largest faces (the likeliest sweep)
     double reason_area = -1;
+    // Planar faces grouped by plane (a side split into several faces, e.g. imprinted by a
+    // neighbouring kernel, is one side).
+    const double tol_d = o_.distance_tolerance * s_.diagonal();
+    std::vector<std::vector<std::size_t>> planes;
     for (std::size_t a = 0; a < faces_.size(); ++a) {
       if (faces_[a].face->kind != SurfaceKind::Plane || faces_[a].nodes.empty()) continue;
-      for (std::size_t b = a + 1; b < faces_.size(); ++b) {
-        if (faces_[b].face->kind != SurfaceKind::Plane || faces_[b].nodes.empty()) continue;
-        if (dot(faces_[a].plane_normal, faces_[b].plane_normal) > -1 + o_.angle_tolerance) continue;
+      bool placed = false;
+      for (auto& g : planes) {
+        const FaceData& f = faces_[g.front()];
+        if (dot(f.plane_normal, faces_[a].plane_normal) > 1 - o_.angle_tolerance &&
+            std::fabs(f.plane_offset - faces_[a].plane_offset) <= 10 * tol_d) {
+          g.push_back(a);
+          placed = true;
+          break;
+        }
+      }
+      if (!placed) planes.push_back({a});
+    }
+    for (std::size_t a = 0; a < planes.size(); ++a)
+      for (std::size_t b = a + 1; b < planes.size(); ++b) {
+        if (dot(faces_[planes[a].front()].plane_normal, faces_[planes[b].front()].plane_normal) > -1 + o_.angle_tolerance)
+          continue;
+        if (planes[a].size() > 1 && planes[b].size() > 1) continue;  // both sides split: not one-to-many
         ++out.candidates;
+        // The split side (several faces) is the source; of two single faces the smaller id.
+        bool a_source = planes[a].size() > 1 || (planes[b].size() == 1 && faces_[planes[a].front()].face->id < faces_[planes[b].front()].face->id);
+        const auto& src = a_source ? planes[a] : planes[b];
+        const auto& tgt = a_source ? planes[b] : planes[a];
         std::string reason;
-        std::optional<SweepSpec> spec = check_pair(a, b, reason);
+        std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason);
         if (!spec) {
-          const double area = faces_[a].face->area + faces_[b].face->area;
+          double area = faces_[tgt.front()].face->area;
+          for (std::size_t i : src) area += faces_[i].face->area;
           if (area > reason_area) {
             first_reason = reason;
             reason_area = area;
           }
           continue;
         }
-        const double tol_h = o_.distance_tolerance * s_.diagonal();
-        if (!best || spec->height < best->height - tol_h ||
-            (spec->height < best->height + tol_h && spec->source_area > best->source_area * (1 + 1e-9)))
+        if (!best || spec->height < best->height - tol_d ||
+            (spec->height < best->height + tol_d && spec->source_area > best->source_area * (1 + 1e-9)))
           best = std::move(spec);
       }
-    }
     if (best) {
       out.sweepable = true;
       out.sweep = std::move(*best);
@@ -107,14 +128,21 @@ class Recogniser {
     return -1;
   }
 
-  std::optional<SweepSpec> check_pair(std::size_t a, std::size_t b, std::string& reason) {
-    // Source: the face with the smaller id; the direction points into the solid from it.
-    FaceData& src = faces_[a];
+  std::optional<SweepSpec> check_pair(const std::vector<std::size_t>& sources, std::size_t b, std::string& reason) {
+    // The direction points into the solid from the source side.
+    FaceData& src = faces_[sources.front()];
     FaceData& tgt = faces_[b];
+    std::vector<int> source_ids;
+    double source_area = 0;
+    for (std::size_t i : sources) source_ids.push_back(faces_[i].face->id), source_area += faces_[i].face->area;
+    auto is_source = [&](int id) { return std::find(source_ids.begin(), source_ids.end(), id) != source_ids.end(); };
     const Vec3 d = -src.plane_normal;
     const double h = src.plane_offset + tgt.plane_offset;  // dot(d, x_tgt) - dot(d, x_src), n_tgt = -n_src = d
     const double tol = o_.distance_tolerance * s_.diagonal();
-    const std::string pair = face_name(src.face->id) + " and " + face_name(tgt.face->id);
+    std::string src_name = face_name(src.face->id);
+    for (std::size_t i = 1; i < source_ids.size(); ++i) src_name += (i + 1 == source_ids.size() ? " and " : ", ") + std::to_string(source_ids[i]);
+    if (source_ids.size() > 1) src_name = "faces " + src_name.substr(5);
+    const std::string pair = src_name + " and " + face_name(tgt.face->id);
     if (!(h > tol)) {
       reason = pair + " are parallel but the solid does not lie between them";
       return std::nullopt;
@@ -122,12 +150,13 @@ class Recogniser {
     // Every other face contains the direction at every sampled point.
     SweepSpec spec;
     spec.source_face = src.face->id;
+    spec.source_faces = source_ids;
     spec.target_face = tgt.face->id;
     spec.direction = d;
     spec.height = h;
-    spec.source_area = src.face->area;
+    spec.source_area = source_area;
     for (std::size_t i = 0; i < faces_.size(); ++i) {
-      if (i == a || i == b) continue;
+      if (i == b || is_source(faces_[i].face->id)) continue;
       FaceData& f = faces_[i];
       // Cheap rejection first (exact normals of free-form faces are slow): a face containing the
       // direction has no boundary triangle nearly facing it.
@@ -156,7 +185,7 @@ class Recogniser {
         const int ei = s_.edge_index(eid);
         if (ei < 0) continue;
         for (int g : s_.edges[ei].faces) {
-          on_src |= g == src.face->id;
+          on_src |= is_source(g);
           on_tgt |= g == tgt.face->id;
         }
       }
@@ -167,24 +196,33 @@ class Recogniser {
       }
       spec.linking_faces.push_back(f.face->id);
     }
-    for (int eid : src.face->edges) {
-      const int ei = s_.edge_index(eid);
-      if (ei < 0) throw InvalidArgument("recognise_sweep: face " + std::to_string(src.face->id) + " names missing edge " +
-                                        std::to_string(eid));
-      const int g = other_face(s_.edges[ei], src.face->id);
-      if (g < 0 || g == tgt.face->id) {
-        reason = "edge " + std::to_string(eid) + " of source " + face_name(src.face->id) + " has no linking face";
-        return std::nullopt;
+    std::vector<int> outer_vertices;  // of the source side's boundary (edges with a linking face)
+    for (std::size_t si : sources)
+      for (int eid : faces_[si].face->edges) {
+        const int ei = s_.edge_index(eid);
+        if (ei < 0)
+          throw InvalidArgument("recognise_sweep: face " + std::to_string(faces_[si].face->id) + " names missing edge " +
+                                std::to_string(eid));
+        const SolidEdge& e = s_.edges[ei];
+        const int g = other_face(e, faces_[si].face->id);
+        if (g >= 0 && is_source(g) && g != faces_[si].face->id) continue;  // between two source faces
+        if (g < 0 || g == tgt.face->id) {
+          reason = "edge " + std::to_string(eid) + " of source " + face_name(faces_[si].face->id) + " has no linking face";
+          return std::nullopt;
+        }
+        spec.linking_face_of_edge[eid] = g;
+        for (int v : {e.v0, e.v1})
+          if (v >= 0) outer_vertices.push_back(v);
       }
-      spec.linking_face_of_edge[eid] = g;
-    }
-    // The target is the source translated by h d: same area, vertices matched one to one.
-    if (std::fabs(src.face->area - tgt.face->area) > 1e-6 * std::max(src.face->area, tgt.face->area) ||
-        src.face->vertices.size() != tgt.face->vertices.size()) {
-      reason = face_name(tgt.face->id) + " is not " + face_name(src.face->id) + " translated (areas or vertex counts differ)";
+    std::sort(outer_vertices.begin(), outer_vertices.end());
+    outer_vertices.erase(std::unique(outer_vertices.begin(), outer_vertices.end()), outer_vertices.end());
+    // The target is the source side translated by h d: same area, outer vertices matched one to one.
+    if (std::fabs(source_area - tgt.face->area) > 1e-6 * std::max(source_area, tgt.face->area) ||
+        outer_vertices.size() != tgt.face->vertices.size()) {
+      reason = face_name(tgt.face->id) + " is not " + src_name + " translated (areas or vertex counts differ)";
       return std::nullopt;
     }
-    for (int vid : src.face->vertices) {
+    for (int vid : outer_vertices) {
       const int vi = s_.vertex_index(vid);
       if (vi < 0) continue;
       const Vec3 q = s_.vertices[vi].point + h * d;
@@ -197,8 +235,8 @@ class Recogniser {
         }
       }
       if (!found) {
-        reason = face_name(tgt.face->id) + " is not " + face_name(src.face->id) + " translated (vertex " +
-                 std::to_string(vid) + " has no image)";
+        reason = face_name(tgt.face->id) + " is not " + src_name + " translated (vertex " + std::to_string(vid) +
+                 " has no image)";
         return std::nullopt;
       }
     }

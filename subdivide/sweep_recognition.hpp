@@ -4,7 +4,8 @@
 // surface extruded along it), each linking face running from the source to the target. This is the
 // one-to-one sweep of the sweeping literature (e.g. Blacker, "The Cooper Tool", 1996; Roca & Sarrate,
 // "An automatic and general least-squares projection procedure for sweep meshing", 2010) restricted
-// to translational sweeps.
+// to translational sweeps, with the source side allowed to be several coplanar faces (a side that a
+// neighbouring kernel imprints) when the target is one face.
 //
 // Works on the Solid data structure only: the face kinds, the topology (Gmsh tags for CAD files), the
 // boundary triangulation and the exact surface normals of SurfaceGeometry (OpenCASCADE for CAD
@@ -30,13 +31,18 @@ struct SweepRecognitionOptions {
 
 /// A translational sweep of a solid.
 struct SweepSpec {
-  int source_face = -1;      ///< object face id of the source (planar)
+  int source_face = -1;      ///< object face id of the source (planar; the first of source_faces)
+  /// Every face of the source side, in one plane: one face in a one-to-one sweep; several where
+  /// that side is split (say imprinted by a neighbouring kernel) while the target is one face.
+  /// The sweep mesher meshes each and joins them.
+  std::vector<int> source_faces;
   int target_face = -1;      ///< object face id of the target (planar, source + height * direction)
   Vec3 direction;            ///< unit sweep direction: into the solid from the source face
   double height = 0;         ///< distance from source to target along `direction` (> 0)
   double source_area = 0;
   std::vector<int> linking_faces;           ///< every other face of the solid
   std::map<int, int> linking_face_of_edge;  ///< source-boundary object edge id -> its linking face
+                                            ///< (edges between two source faces are not in it)
 };
 
 struct SweepRecognition {
@@ -48,9 +54,10 @@ struct SweepRecognition {
   int candidates = 0;        ///< pairs of opposite parallel planar faces examined
 };
 
-/// Finds a translational sweep of `solid`. Among all valid (source, target) pairs it prefers the
-/// smallest height (fewest layers), then the largest source face; of the two orientations of a pair
-/// the one with the smaller source face id is the source.
+/// Finds a translational sweep of `solid`. Planar faces in one plane form one side; a pair of
+/// opposite sides where at most one is split into several faces is a candidate. Among all valid
+/// pairs it prefers the smallest height (fewest layers), then the largest source area; the split
+/// side is the source, and of two single faces the one with the smaller id.
 /// \pre solid.geometry set, solid.boundary tagged by face (as read_solids gives).
 /// \throw InvalidArgument if solid.geometry is null.
 SweepRecognition recognise_sweep(const Solid& solid, const SweepRecognitionOptions& options = {});

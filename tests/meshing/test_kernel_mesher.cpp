@@ -380,6 +380,43 @@ TEST(KernelMesher, IntervalAssignmentOnATrapezoidAndACube) {
   EXPECT_LE(along_y.front(), 8);
 }
 
+// A rib on a plate, cut as the decomposition cuts a junction: the plate with a hole, the plug
+// filling the hole, a stub on the plug and the rib on the stub. The plug's top is split into the
+// stub's footprint and a ring around it, so the plug is a sweep whose source side is two faces
+// (meshed each, joined on their common edges); every kernel shares faces with two others.
+const Part& junction_part() {
+  static const Part p = make_part("junction", 1e300, [] {
+    auto& occ = gmsh::model::occ::addBox;
+    return std::vector<int>{occ(0, 0, 0, 4, 3, 0.5, -1), occ(1, 1, 0, 2, 1, 0.5, -1), occ(1.5, 1.25, 0.5, 1, 0.5, 0.25, -1),
+                            occ(1.5, 1.25, 0.75, 1, 0.5, 1.5, -1)};
+  });
+  return p;
+}
+
+TEST(KernelMesher, SweepWithASplitSourceSideJoinsItsFaces) {
+  const Part& p = junction_part();
+  ASSERT_EQ(p.model.kernels.size(), 4u);
+  const std::vector<Solid> solids = read_solids(p.model.brep_path);
+  int split = 0;
+  for (const Solid& s : solids) {
+    const auto rec = subdivide::recognise_sweep(s);
+    ASSERT_TRUE(rec.sweepable) << rec.reason;
+    if (rec.sweep.source_faces.size() == 2) {
+      ++split;
+      EXPECT_NEAR(std::abs(rec.sweep.direction.z), 1.0, 1e-12);
+      EXPECT_NEAR(rec.sweep.height, 0.5, 1e-9);
+      EXPECT_NEAR(rec.sweep.source_area, 2.0, 1e-6);
+      // The edges between the two source faces are inside the section: no linking face.
+      EXPECT_EQ(rec.sweep.linking_face_of_edge.size(), 4u);
+    }
+  }
+  EXPECT_EQ(split, 1);  // the plug
+  const Checked c = check_part(p, 0.125);
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+}
+
 TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
   // A surface mesher that cannot finish (no time at all): the sweep kernel falls back with a
   // warning, and every kernel is meshed with tets on the triangulation read with the kernels.
