@@ -313,18 +313,24 @@ struct ClassInfo {
   std::vector<double> targets;
   int lo = 1;
   int fixed = -1;
-  bool stretch = false;  // IntervalObjective::Stretch
+  IntervalObjective objective = IntervalObjective::Relative;
 };
 
 /// The stretch of a curve meshed with x intervals instead of t: x / t - 1 when refined, t / x - 1
 /// when coarsened. Symmetric in the ratio, so a short curve and a long one forced equal meet
 /// near the geometric mean of their targets (a relative |x - t| / t would sacrifice the long one).
 double stretch(double x, double t) { return x >= t ? x / t - 1 : t / x - 1; }
-double deviation(bool use_stretch, double x, double t) { return use_stretch ? stretch(x, t) : std::abs(x - t) / t; }
+double deviation(IntervalObjective o, double x, double t) {
+  switch (o) {
+    case IntervalObjective::Stretch: return stretch(x, t);
+    case IntervalObjective::StretchSquared: return stretch(x, t) * stretch(x, t);
+    default: return std::abs(x - t) / t;
+  }
+}
 
 double class_cost(const ClassInfo& c, long long x) {
   double f = 0;
-  for (double t : c.targets) f += deviation(c.stretch, static_cast<double>(x), t);
+  for (double t : c.targets) f += deviation(c.objective, static_cast<double>(x), t);
   return f;
 }
 
@@ -409,9 +415,13 @@ class ComponentSolver {
       for (double t : c.targets) {
         for (double v : {std::floor(t), std::ceil(t)})
           if (v > c.lo && v < cap) bp.push_back(static_cast<long long>(v));
-        if (!c.stretch) continue;  // |x - t| / t is linear away from t
+        if (c.objective == IntervalObjective::Relative) continue;  // |x - t| / t is linear away from t
         for (double v = std::floor(t / 1.5); v > c.lo; v = std::floor(v / 1.5))
           if (v < cap) bp.push_back(static_cast<long long>(v));
+        // The squared stretch is curved above the target too: at factors of 1.5 up to 12.
+        if (c.objective == IntervalObjective::StretchSquared)
+          for (double v = std::ceil(1.5 * t), f = 1.5; f < 12 && v < cap; f *= 1.5, v = std::ceil(f * t))
+            if (v > c.lo) bp.push_back(static_cast<long long>(v));
       }
       std::sort(bp.begin(), bp.end());
       bp.erase(std::unique(bp.begin(), bp.end()), bp.end());
@@ -780,7 +790,7 @@ IntervalSolution assign_intervals(const IntervalProblem& problem, const Interval
     const int r = uf.find(i);
     if (root_class[r] < 0) {
       root_class[r] = static_cast<int>(info.size());
-      info.push_back({{}, lo_of[r], fixed_of[r], options.objective == IntervalObjective::Stretch});
+      info.push_back({{}, lo_of[r], fixed_of[r], options.objective});
     }
     curve_class[i] = root_class[r];
     info[curve_class[i]].targets.push_back(problem.target[i]);
@@ -903,7 +913,7 @@ IntervalSolution assign_intervals(const IntervalProblem& problem, const Interval
     const int v = sol.intervals[i];
     if (v < lo || v > cap || (!problem.fixed.empty() && problem.fixed[i] >= 0 && problem.fixed[i] != v))
       throw InternalError("interval assignment: curve " + std::to_string(i) + " violates its bounds");
-    sol.cost += deviation(options.objective == IntervalObjective::Stretch, v, problem.target[i]);
+    sol.cost += deviation(options.objective, v, problem.target[i]);
   }
   sol.midpoint_k.resize(nk);
   for (int k = 0; k < nk; ++k) {

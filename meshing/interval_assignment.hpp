@@ -54,6 +54,11 @@ enum class IntervalObjective {
   /// factors of 1.5 away from it (so "optimal" is with respect to that model). Used by the quad
   /// mesher.
   Stretch,
+  /// The stretch squared: convex in the ratio on both sides, so that an excess forced on a chain
+  /// of curves (a total fixed from outside) is shared out among them instead of put on the one
+  /// with the largest target, as a linear cost would. Modelled at the integers next to each target
+  /// and at factors of 1.5 below and above it (up to 12x). Used with fixed totals (kernel_intervals.hpp).
+  StretchSquared,
 };
 
 struct IntervalOptions {

@@ -10,6 +10,7 @@
 #include "io/cad_face.hpp"
 #include "medial/medial_axis_2d.hpp"
 #include "meshing/interval_assignment.hpp"
+#include "meshing/sweep_mesher.hpp"
 #include "subdivide/medial_subdivision_2d.hpp"
 
 namespace medmesh::meshing {
@@ -145,7 +146,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       for (int f : sources) {
         const auto& sd = source_sd[{k.kernel, f}];
         if (!sd) continue;
-        const IntervalProblem fp = quad_interval_problem(*sd, qopt);
+        const IntervalProblem fp = quad_interval_problem(*sd, source_face_quad_options(qopt, sd->face->area(), sw.source_area));
         const int offset = static_cast<int>(b.prob.target.size());
         for (std::size_t c = 0; c < fp.target.size(); ++c)
           b.add(fp.target[c], fp.min_intervals.empty() ? 1 : fp.min_intervals[c], fp.fixed.empty() ? -1 : fp.fixed[c]);
@@ -169,7 +170,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     IntervalSolution sol;
     try {
       IntervalOptions io;
-      io.objective = IntervalObjective::Stretch;
+      io.objective = IntervalObjective::StretchSquared;
       io.max_branch_nodes = options.max_branch_nodes;
       sol = assign_intervals(b.prob, io);
     } catch (const InputError& e) {

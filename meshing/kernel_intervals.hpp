@@ -18,7 +18,8 @@
 //  - mapped (a logical cube): the four edges of each logical direction are equal.
 // Targets: length / size for curves, height / size for layers (or the fixed `layers`); the 2D
 // targets of the source faces as the quad mesher sets them (size, arcs, tips). Objective: the
-// quad mesher's Stretch (symmetric in the ratio).
+// squared stretch (IntervalObjective::StretchSquared: symmetric in the ratio, and it shares an
+// excess out over a chain of curves).
 //
 // If the source faces' 2D rows make the whole problem infeasible, it is solved again without them
 // (the quad mesher may then add corners to meet the totals it is given); if that fails too, the

@@ -612,7 +612,9 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
     prob.kernels.insert(prob.kernels.end(), ties.begin(), ties.end());
     try {
       IntervalOptions io;
-      io.objective = IntervalObjective::Stretch;
+      // With totals given from outside, the squared stretch shares an imposed excess out over the
+      // pieces (their cut ends then move little when respaced).
+      io.objective = ties.empty() ? IntervalObjective::Stretch : IntervalObjective::StretchSquared;
       sol = assign_intervals(prob, io);
       break;
     } catch (const IntervalInfeasible& e) {

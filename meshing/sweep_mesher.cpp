@@ -21,6 +21,12 @@ double seconds_since(clock_type::time_point t) { return std::chrono::duration<do
 
 }  // namespace
 
+QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area) {
+  face_area = std::abs(face_area);
+  if (face_area > 0 && side_area > face_area) quad.arc_area_budget *= side_area / face_area;
+  return quad;
+}
+
 Mesh mesh_face_quads(const FacePtr& face, const QuadMeshOptions& options, std::size_t* kernels) {
   MedialObject mo = compute_medial_axis_2d(face);
   subdivide::MedialSubdivision2DOptions sopt;
@@ -150,9 +156,10 @@ Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers
     }
   }
   for (std::size_t c = 0; c < m.num_cells(); ++c)
-    if (!(cell_scaled_jacobian(m, c) > 0))
+    if (!(cell_scaled_jacobian(m, c) > 0)) {
       throw InternalError("sweep_mesh: hex " + std::to_string(c) + " of the sweep from face " +
                           std::to_string(sweep.source_face) + " is inverted or degenerate");
+    }
   return m;
 }
 
@@ -214,7 +221,7 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
     st.seconds_read += seconds_since(t);
     t = clock_type::now();
     std::size_t kernels = 0;
-    const Mesh quads = mesh_face_quads(FacePtr(face), qopt, &kernels);
+    const Mesh quads = mesh_face_quads(FacePtr(face), source_face_quad_options(qopt, face->area(), sweep.source_area), &kernels);
     st.source_kernels += kernels;
     st.source_quads += quads.num_cells();
     st.seconds_source += seconds_since(t);

@@ -51,6 +51,12 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
 Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const SweepMeshOptions& options = {},
                 SweepMeshStats* stats = nullptr);
 
+/// The quad mesher's options for one face of a sweep's source side of area `side_area` (the sum
+/// over source_faces): the arcs' chord budget (QuadMeshOptions::arc_area_budget, a fraction of the
+/// face's area) scaled by side_area / face_area, so that it stays a fraction of the whole section
+/// and a small face (a boss's footprint) does not force many intervals onto the arc it shares.
+QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area);
+
 /// The quad mesh of a planar face by the medial quad mesher (medial axis, subdivide_face,
 /// mesh_quads), subdividing again with one bisecting cut per reflex corner if the kernels admit no
 /// interval assignment (as `medmesh quad` does). `kernels` receives the number of 2D kernels.

@@ -240,20 +240,25 @@ Checked check_part(const Part& part, double size, int layers = 0, bool assign_in
   return out;
 }
 
-TEST(KernelMesher, BoxWithBossHexBossOnTetPlate) {
+TEST(KernelMesher, BoxWithBossAllHex) {
+  // The boss's footprint splits the plate's top into a ring and a disc: the plate is a sweep from
+  // those two faces, the boss one from its top; the circle they share gets one count (the boss's
+  // chord budget), shared out over the ring's pieces of it. All hex.
   const Part& p = boss_part();
   ASSERT_EQ(p.model.kernels.size(), 2u);
   const Checked c = check_part(p, 0.2);
-  // The boss (the smaller kernel) is a sweep: all hex, with pyramids in the plate under it.
+  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+  // Without the joint assignment the plate's two source faces disagree on the circle: the plate
+  // goes to tets, with pyramids under the boss.
+  const Checked alone = check_part(p, 0.2, 0, false);
   const int boss = p.model.kernels[0].volume_value < p.model.kernels[1].volume_value ? 0 : 1;
-  EXPECT_EQ(p.model.kernels[static_cast<std::size_t>(boss)].scheme, subdivide::KernelScheme::Sweep);
-  EXPECT_EQ(c.report.kernels[static_cast<std::size_t>(boss)].scheme, MeshScheme::Sweep);
+  EXPECT_EQ(alone.report.kernels[static_cast<std::size_t>(boss)].scheme, MeshScheme::Sweep);
+  EXPECT_EQ(alone.report.kernels[static_cast<std::size_t>(1 - boss)].scheme, MeshScheme::Tet);
   std::size_t pyramids = 0;
-  for (CellType t : c.mesh.cell_types) pyramids += t == CellType::Pyramid5;
-  if (c.report.kernels[static_cast<std::size_t>(1 - boss)].scheme == MeshScheme::Tet) {
-    EXPECT_GT(pyramids, 0u);
-  }
-  EXPECT_GT(c.report.hex_share, 0.9 * p.model.kernels[static_cast<std::size_t>(boss)].volume_value / p.model.solid_volume);
+  for (CellType t : alone.mesh.cell_types) pyramids += t == CellType::Pyramid5;
+  EXPECT_GT(pyramids, 0u);
 }
 
 TEST(KernelMesher, ThinPlateSweptNextToTetBlock) {
@@ -420,7 +425,7 @@ TEST(KernelMesher, SweepWithASplitSourceSideJoinsItsFaces) {
 TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
   // A surface mesher that cannot finish (no time at all): the sweep kernel falls back with a
   // warning, and every kernel is meshed with tets on the triangulation read with the kernels.
-  const Part& p = boss_part();
+  const Part& p = plate_block_part();  // its domed block needs Gmsh's surface mesh
   KernelMeshOptions o;
   o.size = 0.3;
   o.surface_timeout_seconds = 1e-9;
