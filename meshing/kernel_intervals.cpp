@@ -170,7 +170,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     IntervalSolution sol;
     try {
       IntervalOptions io;
-      io.objective = IntervalObjective::StretchSquared;
+      io.objective = IntervalObjective::Stretch;
       io.max_branch_nodes = options.max_branch_nodes;
       sol = assign_intervals(b.prob, io);
     } catch (const InputError& e) {

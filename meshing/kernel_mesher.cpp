@@ -430,7 +430,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       rep.intervals_assigned = true;
       rep.interval_notes = iv.notes;
       say("interval assignment over " + std::to_string(in.size()) + " hex kernels: " + std::to_string(iv.edge_intervals.size()) +
-          " curves" + (iv.with_source_faces ? "" : " (without the source faces' rows)"));
+          " curves" + (iv.with_source_faces ? "" : " (without the source faces' rows)") + ", " + std::to_string(iv.seconds).substr(0, 5) + " s");
     } catch (const UsageError&) {
       throw;
     } catch (const Error& e) {

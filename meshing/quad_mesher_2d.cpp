@@ -94,7 +94,7 @@ bool QuadBuilder::add_corner(int k) {
 // On an object edge whose total is given (QuadMeshOptions::edge_intervals) and which the
 // subdivision splits into pieces, the ends of the cuts on it move to the nodes of a uniform
 // spacing of the whole edge (the piece of n_i intervals ends at the fraction (n_1 + ... + n_i) / N
-// of its parameter, which is proportional to length on lines and arcs). Every face meshing the
+// of its parameter, which is proportional to length on lines, arcs and polylines). Every face meshing the
 // edge with that total then puts its nodes at the same points, whatever its own cuts.
 void QuadBuilder::respace_given_edges(const std::vector<int>& intervals) {
   if (opt_.edge_intervals.empty()) return;
@@ -106,7 +106,6 @@ void QuadBuilder::respace_given_edges(const std::vector<int>& intervals) {
   for (auto& [edge, cs] : pieces) {
     if (cs.size() < 2) continue;
     const ObjectEdge& oe = F_.edges[sd_.curves[cs[0]].edge_index];
-    if (oe.kind == CurveKind::Polyline) continue;  // parameter not proportional to length
     std::sort(cs.begin(), cs.end(), [&](int a, int b) { return sd_.curves[a].t0 < sd_.curves[b].t0; });
     // Contiguous, increasing pieces only (a closed edge whose pieces wrap around keeps its cuts).
     bool chain = true;
@@ -566,6 +565,17 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       if (sd_.curves[c].role == CurveRole::Boundary && opt_.edge_intervals.count(sd_.curves[c].object_edge))
         pieces[sd_.curves[c].object_edge].push_back(c);
     if (!pieces.empty()) {
+      // On a curve whose edge total is given, the chord budget (a fraction of this face's area) is
+      // the caller's business (it took it into the total); only the 30-degree rule stays, so that
+      // every face sharing the edge solves for it alike.
+      for (const auto& [edge, cs] : pieces)
+        for (int c : cs) {
+          const KernelCurve& cu = sd_.curves[c];
+          if (F_.edges[cu.edge_index].kind != CurveKind::Arc) continue;
+          const double theta = std::abs(F_.edges[cu.edge_index].sweep * (cu.t1 - cu.t0));
+          prob.min_intervals[c] = std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0))));
+          prob.target[c] = std::max(curve_target(cu), static_cast<double>(prob.min_intervals[c]));
+        }
       const int dummy = static_cast<int>(prob.target.size());
       prob.target.push_back(1.0);
       prob.min_intervals.push_back(1);

@@ -18,6 +18,16 @@ struct CutSheet {
   bool closed = false;          ///< a periodic spline through the points (front and back distinct)
   bool polyline = false;        ///< line segments between the points instead of a spline
   Vec3 extrusion;               ///< the directrix is translated along this to make the face
+  /// The directrix lies on a circle of centre `centre` in the plane normal to `extrusion`: the
+  /// cut is then that exact circle (closed) or its arc from the first point to the last through
+  /// the others, so that the cut faces are cylinders (arcs in the kernels' faces, not splines).
+  bool circular = false;
+  Vec3 centre;
+  /// When not empty, the cut is instead the planar face bounded by curves of the solid itself:
+  /// the curve nearest to each of these points (one point per curve, in order around the loop),
+  /// e.g. the loop where a boss meets the plate it stands on. Bounded by the exact curves, it
+  /// splits the solid there without slivers. directrix and extrusion are then unused.
+  std::vector<Vec3> cap_curves;
 };
 
 struct FragmentResult {

@@ -68,11 +68,66 @@ void remove_free_entities() {
 
 int add_point(const Vec3& p) { return gmsh::model::occ::addPoint(p.x, p.y, p.z); }
 
-// The cut face of one sheet: its directrix as a line or spline, extruded.
+// The cut face of one sheet: its directrix as a line or spline, extruded; or a planar cap on
+// curves of the loaded solid.
 gmsh::vectorpair build_cut(const CutSheet& c) {
+  if (!c.cap_curves.empty()) {
+    gmsh::vectorpair edges;
+    gmsh::model::getEntities(edges, 1);
+    std::vector<int> loop;
+    for (const Vec3& p : c.cap_curves) {
+      int best = -1;
+      double bd = INFINITY;
+      for (const auto& e : edges) {
+        std::vector<double> closest, param;
+        gmsh::model::getClosestPoint(1, e.second, {p.x, p.y, p.z}, closest, param);
+        if (closest.size() < 3) continue;
+        const double d = dist(p, Vec3{closest[0], closest[1], closest[2]});
+        if (d < bd) bd = d, best = e.second;
+      }
+      if (best < 0) throw InternalError("cap: no curve near a loop point");
+      if (std::find(loop.begin(), loop.end(), best) == loop.end()) loop.push_back(best);
+    }
+    const int wire = gmsh::model::occ::addCurveLoop(loop);
+    return {{2, gmsh::model::occ::addPlaneSurface({wire})}};
+  }
   int curve = -1;
   gmsh::vectorpair curves;
-  if (c.polyline && !c.straight) {
+  if (c.circular && c.directrix.size() >= 2) {
+    // A circle about z at the origin, turned so that z becomes the extrusion's direction, then
+    // moved to the centre; angles measured in the turned frame (x' = R x, y' = R y).
+    const Vec3 n = normalized(c.extrusion), z{0, 0, 1};
+    Vec3 axis = cross(z, n);
+    double angle = std::atan2(norm(axis), dot(z, n));
+    if (norm(axis) < 1e-12) axis = Vec3{1, 0, 0};
+    axis = normalized(axis);
+    auto turn = [&](Vec3 v) {  // Rodrigues
+      return v * std::cos(angle) + cross(axis, v) * std::sin(angle) + axis * (dot(axis, v) * (1 - std::cos(angle)));
+    };
+    const Vec3 xa = turn({1, 0, 0}), ya = turn({0, 1, 0});
+    const double r = dist(c.directrix.front(), c.centre);
+    auto ang = [&](const Vec3& p) { return std::atan2(dot(p - c.centre, ya), dot(p - c.centre, xa)); };
+    double a0 = 0, a1 = 2 * M_PI;
+    if (!c.closed) {
+      // From the first point to the last, the way the middle point lies.
+      a0 = ang(c.directrix.front());
+      a1 = ang(c.directrix.back());
+      const double am = ang(c.directrix[c.directrix.size() / 2]);
+      auto wrap = [](double a, double from) {
+        while (a < from) a += 2 * M_PI;
+        while (a >= from + 2 * M_PI) a -= 2 * M_PI;
+        return a;
+      };
+      a1 = wrap(a1, a0);
+      if (wrap(am, a0) > a1) {  // the other way round: swap the ends
+        std::swap(a0, a1);
+        a1 = wrap(a1, a0);
+      }
+    }
+    curve = gmsh::model::occ::addCircle(0, 0, 0, r, -1, a0, a1);
+    if (angle > 1e-12) gmsh::model::occ::rotate({{1, curve}}, 0, 0, 0, axis.x, axis.y, axis.z, angle);
+    gmsh::model::occ::translate({{1, curve}}, c.centre.x, c.centre.y, c.centre.z);
+  } else if (c.polyline && !c.straight) {
     std::vector<int> pts;
     for (const Vec3& p : c.directrix) pts.push_back(add_point(p));
     const std::size_t n = pts.size();
@@ -206,9 +261,10 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
 
 std::vector<int> write_step_impl(const std::string& brep_path, const std::string& step_out) {
   std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
-  struct Centre {
+  struct Centre {  // concentric kernels (a plate round a boss's plug) share a centre: the mass tells them apart
     int tag;
     Vec3 c;
+    double mass;
   };
   std::vector<Centre> centres;
   try {
@@ -220,7 +276,9 @@ std::vector<int> write_step_impl(const std::string& brep_path, const std::string
       for (const auto& v : vols) {
         double x, y, z;
         gmsh::model::occ::getCenterOfMass(3, v.second, x, y, z);
-        centres.push_back({v.second, {x, y, z}});
+        double m = 0;
+        gmsh::model::occ::getMass(3, v.second, m);
+        centres.push_back({v.second, {x, y, z}, m});
       }
       QuietTerminal quiet;
       gmsh::write(step_out);
@@ -243,11 +301,14 @@ std::vector<int> write_step_impl(const std::string& brep_path, const std::string
         }
       }
       if (slot >= order.size()) slot = k;
-      double x, y, z;
+      double x, y, z, m = 0;
       gmsh::model::occ::getCenterOfMass(3, vols[k].second, x, y, z);
-      double best = INFINITY;
+      gmsh::model::occ::getMass(3, vols[k].second, m);
+      double best = INFINITY, scale = 0;
+      for (const Centre& c : centres) scale = std::max(scale, std::cbrt(std::abs(c.mass)));
       for (const Centre& c : centres) {
-        const double d = dist(c.c, Vec3{x, y, z});
+        const double d = dist(c.c, Vec3{x, y, z}) / std::max(scale, 1e-300) +
+                         std::abs(c.mass - m) / std::max({std::abs(c.mass), std::abs(m), 1e-300});
         if (d < best) best = d, order[slot] = c.tag;
       }
     }

@@ -76,6 +76,46 @@ bool is_face_pair(const std::vector<ObjectRef>& d) {
   return d.size() == 2 && d[0].kind == EntityKind::Face && d[1].kind == EntityKind::Face && d[0].id != d[1].id;
 }
 
+// The centre of the circle through `pts` (in the plane normal to `n`), if every point lies on it
+// within rel_tol of its radius (Kasa's algebraic least-squares fit; at least 5 points).
+bool fit_circle(const std::vector<Vec3>& pts, Vec3 n, double rel_tol, Vec3& centre) {
+  if (pts.size() < 5) return false;
+  const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
+  const Vec3 o = pts.front();
+  // Minimise sum (x^2 + y^2 + D x + E y + F)^2: normal equations of the 3 unknowns.
+  double A[3][4] = {};
+  for (const Vec3& p : pts) {
+    const double x = dot(p - o, u), y = dot(p - o, v), row[3] = {x, y, 1}, rhs = -(x * x + y * y);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) A[i][j] += row[i] * row[j];
+      A[i][3] += row[i] * rhs;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {  // Gauss-Jordan with partial pivoting
+    int piv = i;
+    for (int k = i + 1; k < 3; ++k)
+      if (std::fabs(A[k][i]) > std::fabs(A[piv][i])) piv = k;
+    if (std::fabs(A[piv][i]) < 1e-300) return false;
+    for (int j = 0; j < 4; ++j) std::swap(A[i][j], A[piv][j]);
+    for (int k = 0; k < 3; ++k) {
+      if (k == i) continue;
+      const double f = A[k][i] / A[i][i];
+      for (int j = i; j < 4; ++j) A[k][j] -= f * A[i][j];
+    }
+  }
+  const double D = A[0][3] / A[0][0], E = A[1][3] / A[1][1], F = A[2][3] / A[2][2];
+  const double cx = -D / 2, cy = -E / 2, r2 = cx * cx + cy * cy - F;
+  if (!(r2 > 0)) return false;
+  const double r = std::sqrt(r2);
+  const Vec3 c = o + u * cx + v * cy;
+  for (const Vec3& p : pts) {
+    const Vec3 d = p - c;
+    if (std::fabs(norm(d - n * dot(d, n)) - r) > rel_tol * r || std::fabs(dot(d, n)) > rel_tol * r) return false;
+  }
+  centre = c;
+  return true;
+}
+
 class Decomposer {
  public:
   Decomposer(const Solid& s, const MedialObject& mo, const DecompositionOptions& o, DecompositionReport& r)
@@ -534,6 +574,14 @@ class Decomposer {
         for (const Vec3& p : pts) cs.directrix.push_back(to_b(p));
         cs.closed = closed;
         cs.polyline = sharp;
+        // A rim round a cylinder (a boss, a hole) is offset into a circle: cut on the exact circle.
+        if (!sharp) {
+          Vec3 c;
+          if (fit_circle(cs.directrix, normalized(extrusion), 2e-3, c)) {
+            cs.circular = true;
+            cs.centre = c;
+          }
+        }
         cs.extrusion = extrusion;
         cuts.push_back(std::move(cs));
         ++(closed ? r_.closed_cuts : r_.curved_cuts);
@@ -606,6 +654,76 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
     }
     km.kernels.push_back(sk);
   }
+}
+
+// Junction caps: in a tet kernel, the loops where one of its planar faces that lies on the
+// input solid (a plate's face under a rib or a boss) meets faces rising from it (the rib's or the
+// boss's walls). A cap on each loop splits the kernel into the piece in the plate (a sweep whose
+// source side is the face and the cap) and the piece standing on it. One cap per loop found.
+std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km) {
+  std::vector<CutSheet> caps;
+  const std::vector<Solid> kernels = read_solids(km.brep_path);
+  const double eps = 1e-6 * solid.diagonal();
+  for (const SolidKernel& sk : km.kernels) {
+    if (sk.scheme != KernelScheme::Tet) continue;
+    const Solid* K = nullptr;
+    for (const Solid& k : kernels)
+      if (k.id == sk.volume) K = &k;
+    if (!K) continue;
+    // Boundary nodes per face (for "which side of the plane a face lies on").
+    std::map<int, std::vector<Vec3>> face_nodes;
+    for (std::size_t t = 0; t < K->boundary.triangles.size(); ++t)
+      for (int v : K->boundary.triangles[t]) face_nodes[K->boundary.triangle_face[t]].push_back(K->boundary.nodes[static_cast<std::size_t>(v)]);
+    for (const SolidFace& F : K->faces) {
+      if (F.kind != SurfaceKind::Plane || !km.original_face.count(F.id) || face_nodes[F.id].empty()) continue;
+      const Vec3 p0 = face_nodes[F.id].front();
+      const Vec3 n = normalized(K->geometry->closest_point(F.id, p0).normal);  // outward
+      const double c = dot(n, p0);
+      // Edges of F whose other face rises above F's plane (outside F's material side).
+      std::vector<const SolidEdge*> rim;
+      for (const SolidEdge& e : K->edges) {
+        if (std::find(e.faces.begin(), e.faces.end(), F.id) == e.faces.end() || e.faces.size() != 2 || e.faces[0] == e.faces[1])
+          continue;
+        const int g = e.faces[0] == F.id ? e.faces[1] : e.faces[0];
+        bool above = false;
+        for (const Vec3& q : face_nodes[g]) above |= dot(n, q) - c > 100 * eps;
+        if (above && !e.polyline.empty()) rim.push_back(&e);
+      }
+      // Chained into closed loops by their end vertices.
+      std::vector<char> used(rim.size(), 0);
+      for (std::size_t i = 0; i < rim.size(); ++i) {
+        if (used[i]) continue;
+        used[i] = 1;
+        std::vector<const SolidEdge*> loop{rim[i]};
+        const int start = rim[i]->v0;
+        int end = rim[i]->v1;
+        bool closed = rim[i]->v0 == rim[i]->v1;
+        while (!closed) {
+          bool grown = false;
+          for (std::size_t j = 0; j < rim.size() && !grown; ++j) {
+            if (used[j] || (rim[j]->v0 != end && rim[j]->v1 != end)) continue;
+            used[j] = 1;
+            loop.push_back(rim[j]);
+            end = rim[j]->v0 == end ? rim[j]->v1 : rim[j]->v0;
+            grown = true;
+          }
+          if (!grown) break;
+          closed = end == start;
+        }
+        if (!closed) continue;
+        CutSheet cap;
+        for (const SolidEdge* e : loop) cap.cap_curves.push_back(e->polyline[e->polyline.size() / 2]);
+        caps.push_back(std::move(cap));
+      }
+    }
+  }
+  return caps;
+}
+
+double hex_volume(const KernelModel& km) {
+  double v = 0;
+  for (const auto& k : km.kernels) v += k.scheme != KernelScheme::Tet ? k.volume_value : 0;
+  return v;
 }
 
 void name_kernels(KernelModel& km) {
@@ -729,6 +847,36 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       rep.cuts_applied = 0;
       rep.cuts_dropped = rep.cuts_planned;
       whole(KernelScheme::Tet, why);
+    } else if (options.junction_caps) {
+      // Junctions left to tets: cap them where a rib or a boss meets its plate, kept when the hex
+      // share grows (the kernels are cut again from the input with the caps added).
+      std::vector<CutSheet> caps;
+      try {
+        caps = plan_junction_caps(solid, km);
+      } catch (const Error& e) {
+        rep.notes.push_back(std::string("junction caps not planned: ") + e.what());
+      }
+      if (!caps.empty()) {
+        const KernelModel before = km;
+        const DecompositionReport rep_before = rep;
+        const std::string kept = km.brep_path + ".before-caps";
+        std::error_code ec;
+        std::filesystem::copy_file(km.brep_path, kept, std::filesystem::copy_options::overwrite_existing, ec);
+        std::vector<CutSheet> all = cuts;
+        all.insert(all.end(), caps.begin(), caps.end());
+        const std::string w = ec ? "the kernels could not be kept aside" : attempt(all);
+        if (w.empty() && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
+          rep.junction_caps = static_cast<int>(caps.size());
+          rep.notes.push_back(std::to_string(caps.size()) + " junction cap" + (caps.size() == 1 ? "" : "s") +
+                              " where a rib or boss meets its plate");
+          std::filesystem::remove(kept, ec);
+        } else {
+          km = before;
+          rep = rep_before;
+          std::filesystem::rename(kept, km.brep_path, ec);
+          rep.notes.push_back("junction caps left out (" + (w.empty() ? std::string("no more hex") : w) + ")");
+        }
+      }
     }
   }
   // Thin regions the kernels were cut around: a sweep kernel between the two faces of a region.

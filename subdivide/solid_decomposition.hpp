@@ -43,6 +43,10 @@ struct DecompositionOptions {
   /// The cut faces reach beyond both defining faces by this fraction of the region's thickness.
   /// Default 0.05.
   double overshoot = 0.05;
+  /// Cap the junctions left to tets where a rib or a boss meets its plate (a planar face on the
+  /// loop where the plate's face meets the walls rising from it), so that both pieces can be
+  /// swept; kept only when the hex share of the volume grows. Default true.
+  bool junction_caps = true;
   /// The convenience overload: medial surface sample step (0 = 1% of the diagonal, its default).
   double sample_step = 0;
   /// Folder of the kernels' BREP file. Empty = the system's temporary folder.
@@ -69,6 +73,7 @@ struct DecompositionReport {
   int candidate_faces = 0;        ///< medial faces defined by two object faces
   std::vector<ExtrudedRegion> regions;
   int cuts_planned = 0, cuts_applied = 0, cuts_dropped = 0;
+  int junction_caps = 0;          ///< caps applied at junctions (DecompositionOptions::junction_caps)
   int straight_cuts = 0, curved_cuts = 0, closed_cuts = 0;
   /// Remarks on the run (cuts left out and why).
   std::vector<std::string> notes;

@@ -329,13 +329,14 @@ TEST_F(CliMesh, MainJobCutsAPartIntoKernelsAndMeshesThemConformally) {
     EXPECT_GT(k.at("cells").get<int>(), 0);
     hex_kernels += k.at("scheme") == "sweep" || k.at("scheme") == "mapped";
   }
-  EXPECT_GE(hex_kernels, 2u);
-  // Hex-dominant (the thin plates are isolated and swept), conformal, volume kept.
-  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.5) << solid.dump();
+  EXPECT_GE(hex_kernels, 3u);
+  // All hex: the plates are isolated and swept, the junction capped where the upright meets the
+  // base and both pieces swept; conformal, volume kept.
+  EXPECT_NEAR(report.at("volume").at("hex_share").get<double>(), 1.0, 1e-9) << solid.dump();
   EXPECT_LT(std::fabs(report.at("volume").at("relative_error").get<double>()), 0.005);
   EXPECT_TRUE(report.at("conformity").at("conforming").get<bool>());
   EXPECT_GT(report.at("quality").at("hexahedron").at("min_scaled_jacobian").get<double>(), 0.2);
-  EXPECT_GT(report.at("quality").at("pyramid").at("cells").get<int>(), 0);  // hex-tet interfaces
+  EXPECT_FALSE(report.at("quality").contains("tetra"));
   Result py = python(quote(script.string()) + " " + quote(out.string()) + " msh");
   ASSERT_EQ(py.code, 0) << py.out << py.err;
   // The kernels' STEP: one named solid per kernel.

@@ -150,18 +150,42 @@ TEST(SolidDecomposition, PlateWithBossHasItsThinRegionIsolated) {
   EXPECT_GE(km.kernels.size(), 2u);
   EXPECT_GE(rep.cuts_applied, 1);
   ASSERT_TRUE(has_sweep_between(km, bottom, top));
-  // The plate kernel lies around the boss: its volume is the plate's less a disc around the boss.
+  // The plate kernel (the largest) lies around the boss: its volume is the plate's less a disc
+  // around the boss; the rest is the boss and its foot, capped where the boss meets the plate, so
+  // both pieces are sweeps too.
   const double plate = 8 * 6 * 0.5, boss = M_PI * 1.5;
+  const SolidKernel* largest = nullptr;
   for (const auto& k : km.kernels)
-    if (k.scheme == KernelScheme::Sweep && k.source_face >= 0) {
-      EXPECT_LT(k.volume_value, plate - M_PI * 0.5);
-      EXPECT_GT(k.volume_value, 0.5 * plate);
-      EXPECT_GE(k.medial_face, 0);
-    }
+    if (!largest || k.volume_value > largest->volume_value) largest = &k;
+  ASSERT_TRUE(largest);
+  EXPECT_EQ(largest->scheme, KernelScheme::Sweep);
+  EXPECT_LT(largest->volume_value, plate - M_PI * 0.5);
+  EXPECT_GT(largest->volume_value, 0.5 * plate);
+  EXPECT_GE(largest->medial_face, 0);
   double rest = 0;
   for (const auto& k : km.kernels)
-    if (k.scheme == KernelScheme::Tet) rest += k.volume_value;
+    if (&k != largest) rest += k.volume_value;
   EXPECT_GT(rest, boss);  // the boss and its foot
+  EXPECT_EQ(rep.junction_caps, 1);
+  EXPECT_EQ(km.kernels.size(), 3u);
+  // The rim round the boss is offset into a circle: the cut is a cylinder (not a spline surface),
+  // of radius between the boss's (1) and the boss's plus the plate's thickness.
+  int cylinders = 0;
+  for (const Solid& k : read_solids(km.brep_path))
+    for (const SolidFace& f : k.faces)
+      if (f.kind == SurfaceKind::Cylinder && !km.original_face.count(f.id)) {
+        ++cylinders;
+        double r = 0;
+        for (std::size_t t = 0; t < k.boundary.triangles.size(); ++t)
+          if (k.boundary.triangle_face[t] == f.id) {
+            const Vec3 p = k.boundary.nodes[static_cast<std::size_t>(k.boundary.triangles[t][0])];
+            r = std::hypot(p.x - 4, p.y - 3);
+          }
+        EXPECT_GT(r, 1.0 + 1e-3);
+        EXPECT_LT(r, 1.5 + 1e-3);
+      }
+  EXPECT_GE(cylinders, 1);
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
 }
 
 TEST(SolidDecomposition, TJunctionWithShortUprightIsCutIntoSweeps) {
@@ -219,12 +243,17 @@ TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRi
   ASSERT_TRUE(has_sweep_between(km, bottom, top));
   // The plate kernel keeps the through hole (an end: no cut around it) and leaves the bosses and
   // the rib with their feet: less than the plate's volume without hole, more than half of it.
+  // (The largest such kernel: the plugs under the bosses and the rib are sweeps between those
+  // planes too, once capped.)
   const double plate = 12 * 8 * 0.6 - M_PI * 0.25 * 0.6;
+  const SolidKernel* largest = nullptr;
   for (const auto& k : km.kernels)
-    if (k.source_face >= 0 && std::set<int>{k.source_face, k.target_face} == std::set<int>{bottom, top}) {
-      EXPECT_LT(k.volume_value, plate - 2 * M_PI * 0.64 * 0.6);
-      EXPECT_GT(k.volume_value, 0.5 * plate);
-    }
+    if (k.source_face >= 0 && std::set<int>{k.source_face, k.target_face} == std::set<int>{bottom, top} &&
+        (!largest || k.volume_value > largest->volume_value))
+      largest = &k;
+  ASSERT_TRUE(largest);
+  EXPECT_LT(largest->volume_value, plate - 2 * M_PI * 0.64 * 0.6);
+  EXPECT_GT(largest->volume_value, 0.5 * plate);
 }
 
 TEST(SolidDecomposition, StlIsRefusedAsInputError) {
