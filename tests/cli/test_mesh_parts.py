@@ -13,7 +13,7 @@ bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness
   boundary facets (triangles and quads) of the .msh, each once;
 * the cells' volume within 0.5% of OpenCASCADE's volume of the solid (Gmsh occ.getMass);
 * every element of dimension 2 and 3 of the .msh is in a physical group (Gmsh's reader);
-* the prismatic and plate-like parts come out all-hex (hex share of the volume 1).
+* the prismatic and plate-like parts (every generated part) come out all-hex (hex share of the volume 1).
 
 Prints one line per part (cells, hex share, volume error, min hex scaled Jacobian, seconds).
 Usage: /usr/bin/python3 test_mesh_parts.py MEDMESH WORKDIR [MODELS_DIR]; exit 0 when everything holds.
@@ -83,7 +83,9 @@ def t_short():
 part("t_short", t_short)
 gmsh.finalize()
 '''
-PRISMATIC = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "t_junction": 0.5}
+# All-hex: the extrusions (swept whole) and the plate-like parts (a box with a boss, the T with a short
+# upright: thin plates isolated, junctions capped, every kernel swept).
+ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short"}
 GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4}
 
 
@@ -210,8 +212,8 @@ def main():
     failures = 0
     for name, path, size in jobs:
         problems, fig, secs = run_part(medmesh, work, path, size)
-        if name in PRISMATIC and fig and fig["hex_share"] < 1 - 1e-9:
-            problems.append("prismatic part not all-hex (hex share %.4f)" % fig["hex_share"])
+        if name in ALL_HEX and fig and fig["hex_share"] < 1 - 1e-9:
+            problems.append("prismatic or plate-like part not all-hex (hex share %.4f)" % fig["hex_share"])
         if fig:
             print("%-28s size %-7.3g cells %-7d hex %5.1f%%  volume %+.3f%%  min hex SJ %s  %.1f s%s" % (
                 name, size, fig["cells"], 100 * fig["hex_share"], 100 * fig["volume_error"],
