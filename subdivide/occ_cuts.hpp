@@ -28,6 +28,10 @@ struct CutSheet {
   /// e.g. the loop where a boss meets the plate it stands on. Bounded by the exact curves, it
   /// splits the solid there without slivers. directrix and extrusion are then unused.
   std::vector<Vec3> cap_curves;
+  /// When true (and cap_curves empty), the cut is the part inside the solid of the planar polygon
+  /// `directrix` (closed, >= 3 points): the solid's section there, bounded exactly by its surface,
+  /// e.g. across a plate's wall that runs on into the rib standing on it. extrusion is unused.
+  bool section = false;
 };
 
 struct FragmentResult {

@@ -70,7 +70,23 @@ int add_point(const Vec3& p) { return gmsh::model::occ::addPoint(p.x, p.y, p.z);
 
 // The cut face of one sheet: its directrix as a line or spline, extruded; or a planar cap on
 // curves of the loaded solid.
-gmsh::vectorpair build_cut(const CutSheet& c) {
+gmsh::vectorpair build_cut(const CutSheet& c, int volume) {
+  if (c.cap_curves.empty() && c.section) {
+    // The polygon, intersected with a copy of the solid: the section's pieces inside it.
+    std::vector<int> pts, lines;
+    for (const Vec3& p : c.directrix) pts.push_back(add_point(p));
+    for (std::size_t i = 0; i < pts.size(); ++i) lines.push_back(gmsh::model::occ::addLine(pts[i], pts[(i + 1) % pts.size()]));
+    const int face = gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop(lines)});
+    gmsh::vectorpair copy, out;
+    gmsh::model::occ::copy({{3, volume}}, copy);
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::intersect({{2, face}}, copy, out, map, -1, true, true);
+    gmsh::vectorpair faces;
+    for (const auto& e : out)
+      if (e.first == 2) faces.push_back(e);
+    if (faces.empty()) throw InternalError("section: the polygon does not meet the solid");
+    return faces;
+  }
   if (!c.cap_curves.empty()) {
     gmsh::vectorpair edges;
     gmsh::model::getEntities(edges, 1);
@@ -186,7 +202,7 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
       for (int i : active) {
         gmsh::vectorpair f;
         try {
-          f = build_cut(cuts[i]);
+          f = build_cut(cuts[i], volume);
         } catch (...) {
           dropped.push_back(i);
           continue;

@@ -691,6 +691,7 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
       }
       // Chained into closed loops by their end vertices.
       std::vector<char> used(rim.size(), 0);
+      bool open_rim = false;
       for (std::size_t i = 0; i < rim.size(); ++i) {
         if (used[i]) continue;
         used[i] = 1;
@@ -710,10 +711,30 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
           if (!grown) break;
           closed = end == start;
         }
-        if (!closed) continue;
+        if (!closed) {
+          open_rim = true;
+          continue;
+        }
         CutSheet cap;
         for (const SolidEdge* e : loop) cap.cap_curves.push_back(e->polyline[e->polyline.size() / 2]);
         caps.push_back(std::move(cap));
+      }
+      // A rim that does not close (walls of the plate that run on into the rib, as at the corner of
+      // an L): the solid's section by the plane, within the box of the kernel's part above it.
+      if (open_rim) {
+        const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
+        double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+        for (const Vec3& q : K->boundary.nodes)
+          if (dot(n, q) - c > 100 * eps) {
+            u0 = std::min(u0, dot(q, u)), u1 = std::max(u1, dot(q, u));
+            v0 = std::min(v0, dot(q, v)), v1 = std::max(v1, dot(q, v));
+          }
+        if (!(u1 > u0) || !(v1 > v0)) continue;
+        const Vec3 o = n * c;
+        CutSheet sec;
+        sec.section = true;
+        sec.directrix = {o + u * u0 + v * v0, o + u * u1 + v * v0, o + u * u1 + v * v1, o + u * u0 + v * v1};
+        caps.push_back(std::move(sec));
       }
     }
   }

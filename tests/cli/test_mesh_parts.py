@@ -2,8 +2,9 @@
 output checked here independently of medmesh's own code (meshio, numpy and Gmsh's reader).
 
 Generated parts (Gmsh OCC, written as STEP into the work folder): a plate, an L-bracket extrusion, a plate
-with holes, a box with a boss, a T-junction of two plates (an extrusion of a T profile) and a T-junction
-whose upright plate is shorter than the base (not one extrusion). For each part and model, at size =
+with holes, a box with a boss, a T-junction of two plates (an extrusion of a T profile), a T-junction
+whose upright plate is shorter than the base and an L of two plates of different thickness and width
+(neither one extrusion). For each part and model, at size =
 bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness, at least 2 layers):
 
 * medmesh exits 0 and writes .msh (4.1), .vtu and .inp; meshio reads all three, with the same number of
@@ -81,12 +82,17 @@ def t_short():
     b = occ.addBox(0, 0, 0, 6, 4, 0.5)
     occ.fuse([(3, b)], [(3, occ.addBox(2.8, 1, 0.5, 0.4, 2, 2.5))])
 part("t_short", t_short)
+def l_two():  # an L of two plates of thicknesses 0.5 and 1 and widths 4 and 2.5 (not one extrusion)
+    b = occ.addBox(0, 0, 0, 6, 4, 0.5)
+    occ.fuse([(3, b)], [(3, occ.addBox(0, 0, 0.5, 1, 2.5, 4))])
+part("l_two", l_two)
 gmsh.finalize()
 '''
 # All-hex: the extrusions (swept whole) and the plate-like parts (a box with a boss, the T with a short
 # upright: thin plates isolated, junctions capped, every kernel swept).
-ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short"}
-GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4}
+ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two"}
+GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4,
+             "l_two": 0.5}
 
 
 def occ_volume_and_diagonal(path):

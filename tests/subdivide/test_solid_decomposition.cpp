@@ -230,6 +230,29 @@ TEST(SolidDecomposition, LOfTwoThicknessesIsCutIntoSweeps) {
   EXPECT_GT(hex_share(km), 0.5);
 }
 
+// The corner block of the L (the base's end with the upright's foot on it) has no closed rim on
+// the base's top: the upright's outer walls run on into the base's. It is capped by the solid's
+// section in the top's plane instead, and every kernel is a sweep.
+TEST(SolidDecomposition, LCornerIsCappedByASection) {
+  const Solid s = read_one(test::two_thickness_l_step());
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_GE(rep.junction_caps, 1);
+  EXPECT_NEAR(hex_share(km), 1.0, 1e-9);
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  // Without caps the corner block stays for tets.
+  DecompositionOptions o;
+  o.junction_caps = false;
+  DecompositionReport rep2;
+  KernelModel km2 = decompose_solid(s, o, &rep2);
+  Cleanup c2{km2.brep_path};
+  check_model(s, km2);
+  EXPECT_EQ(rep2.junction_caps, 0);
+  EXPECT_LT(hex_share(km2), 0.95);
+}
+
 TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRib) {
   const Solid s = read_one(test::ribbed_plate_step());
   DecompositionReport rep;
