@@ -660,8 +660,10 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
 // input solid (a plate's face under a rib or a boss) meets faces rising from it (the rib's or the
 // boss's walls). A cap on each loop splits the kernel into the piece in the plate (a sweep whose
 // source side is the face and the cap) and the piece standing on it. One cap per loop found.
-std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km) {
+// sections = false: caps on closed loops only; true: sections only (largest face first).
+std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km, bool sections) {
   std::vector<CutSheet> caps;
+  std::vector<std::pair<double, CutSheet>> by_area;
   const std::vector<Solid> kernels = read_solids(km.brep_path);
   const double eps = 1e-6 * solid.diagonal();
   for (const SolidKernel& sk : km.kernels) {
@@ -717,11 +719,11 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
         }
         CutSheet cap;
         for (const SolidEdge* e : loop) cap.cap_curves.push_back(e->polyline[e->polyline.size() / 2]);
-        caps.push_back(std::move(cap));
+        if (!sections) caps.push_back(std::move(cap));
       }
       // A rim that does not close (walls of the plate that run on into the rib, as at the corner of
       // an L): the solid's section by the plane, within the box of the kernel's part above it.
-      if (open_rim) {
+      if (open_rim && sections) {
         const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
         double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
         for (const Vec3& q : K->boundary.nodes)
@@ -734,10 +736,12 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
         CutSheet sec;
         sec.section = true;
         sec.directrix = {o + u * u0 + v * v0, o + u * u1 + v * v0, o + u * u1 + v * v1, o + u * u0 + v * v1};
-        caps.push_back(std::move(sec));
+        by_area.emplace_back(F.area, std::move(sec));
       }
     }
   }
+  std::stable_sort(by_area.begin(), by_area.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (auto& [a, c] : by_area) caps.push_back(std::move(c));
   return caps;
 }
 
@@ -869,35 +873,66 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       rep.cuts_dropped = rep.cuts_planned;
       whole(KernelScheme::Tet, why);
     } else if (options.junction_caps) {
-      // Junctions left to tets: cap them where a rib or a boss meets its plate, kept when the hex
-      // share grows (the kernels are cut again from the input with the caps added).
-      std::vector<CutSheet> caps;
-      try {
-        caps = plan_junction_caps(solid, km);
-      } catch (const Error& e) {
-        rep.notes.push_back(std::string("junction caps not planned: ") + e.what());
-      }
-      if (!caps.empty()) {
+      // Junctions left to tets: cap them where a rib or a boss meets its plate, each set kept when
+      // the hex share grows (the kernels are cut again from the input with the caps added). First
+      // the caps on closed loops, all at once; then, while tet kernels are left, the sections all at
+      // once, then one at a time, largest plate face first (a few tries: each re-cuts the part).
+      std::vector<CutSheet> kept_caps;
+      auto try_caps = [&](const std::vector<CutSheet>& extra) -> bool {
         const KernelModel before = km;
         const DecompositionReport rep_before = rep;
-        const std::string kept = km.brep_path + ".before-caps";
+        const std::string aside = km.brep_path + ".before-caps";
         std::error_code ec;
-        std::filesystem::copy_file(km.brep_path, kept, std::filesystem::copy_options::overwrite_existing, ec);
+        std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
+        if (ec) return false;
         std::vector<CutSheet> all = cuts;
-        all.insert(all.end(), caps.begin(), caps.end());
-        const std::string w = ec ? "the kernels could not be kept aside" : attempt(all);
+        all.insert(all.end(), kept_caps.begin(), kept_caps.end());
+        all.insert(all.end(), extra.begin(), extra.end());
+        const std::string w = attempt(all);
         if (w.empty() && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
-          rep.junction_caps = static_cast<int>(caps.size());
-          rep.notes.push_back(std::to_string(caps.size()) + " junction cap" + (caps.size() == 1 ? "" : "s") +
-                              " where a rib or boss meets its plate");
-          std::filesystem::remove(kept, ec);
-        } else {
-          km = before;
-          rep = rep_before;
-          std::filesystem::rename(kept, km.brep_path, ec);
-          rep.notes.push_back("junction caps left out (" + (w.empty() ? std::string("no more hex") : w) + ")");
+          std::filesystem::remove(aside, ec);
+          kept_caps.insert(kept_caps.end(), extra.begin(), extra.end());
+          return true;
         }
+        km = before;
+        rep = rep_before;
+        std::filesystem::rename(aside, km.brep_path, ec);
+        return false;
+      };
+      auto any_tet = [&] {
+        for (const auto& k : km.kernels)
+          if (k.scheme == KernelScheme::Tet) return true;
+        return false;
+      };
+      int tries = 0;
+      try {
+        if (std::vector<CutSheet> loops = plan_junction_caps(solid, km, false); !loops.empty()) {
+          ++tries;
+          try_caps(loops);
+        }
+        if (any_tet())
+          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true); all.size() > 1) {
+            ++tries;
+            try_caps(all);
+          }
+        for (int round = 0; round < 4 && tries < 6 && any_tet(); ++round) {
+          bool grown = false;
+          for (const CutSheet& sec : plan_junction_caps(solid, km, true)) {
+            if (tries >= 6) break;
+            ++tries;
+            if ((grown = try_caps({sec}))) break;
+          }
+          if (!grown) break;
+        }
+      } catch (const Error& e) {
+        rep.notes.push_back(std::string("junction caps: ") + e.what());
       }
+      rep.junction_caps = static_cast<int>(kept_caps.size());
+      if (!kept_caps.empty())
+        rep.notes.push_back(std::to_string(kept_caps.size()) + " junction cap" + (kept_caps.size() == 1 ? "" : "s") +
+                            " where a rib or boss meets its plate");
+      else if (tries > 0)
+        rep.notes.push_back("junction caps left out (no more hex)");
     }
   }
   // Thin regions the kernels were cut around: a sweep kernel between the two faces of a region.

@@ -476,7 +476,7 @@ class MeshRun {
     for (const auto& r : rep.regions) thin += r.thin ? 1 : 0;
     info["decomposition"] = {{"kernels", km.kernels.size()},       {"thin_regions", thin},
                              {"cuts_applied", rep.cuts_applied},   {"cuts_planned", rep.cuts_planned},
-                             {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
+                             {"junction_caps", rep.junction_caps}, {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
                              {"notes", rep.notes}};
     if (a_.kernels_opt->count()) {
       std::vector<std::pair<int, std::string>> names;
@@ -591,6 +591,8 @@ meshing::Mesh mesh_kernel_model(const subdivide::KernelModel& model, double size
   info["kernels"] = kernels;
   info["hex_share"] = r.hex_share;
   info["warnings"] = r.warnings;
+  info["interval_assignment"] = {{"assigned", r.intervals_assigned}, {"notes", r.interval_notes},
+                                 {"seconds", r.seconds_intervals}};
   info["seconds"] = {{"hex", r.seconds_hex}, {"surfaces", r.seconds_surface}, {"tets", r.seconds_tet}};
   return m;
 }
