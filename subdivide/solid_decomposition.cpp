@@ -661,7 +661,9 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
 // boss's walls). A cap on each loop splits the kernel into the piece in the plate (a sweep whose
 // source side is the face and the cap) and the piece standing on it. One cap per loop found.
 // sections = false: caps on closed loops only; true: sections only (largest face first).
-std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km, bool sections) {
+// Only planes of `plate_faces` (input faces of thin regions: the plates).
+std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km, bool sections,
+                                         const std::set<int>& plate_faces) {
   std::vector<CutSheet> caps;
   std::vector<std::pair<double, CutSheet>> by_area;
   const std::vector<Solid> kernels = read_solids(km.brep_path);
@@ -678,6 +680,7 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
       for (int v : K->boundary.triangles[t]) face_nodes[K->boundary.triangle_face[t]].push_back(K->boundary.nodes[static_cast<std::size_t>(v)]);
     for (const SolidFace& F : K->faces) {
       if (F.kind != SurfaceKind::Plane || !km.original_face.count(F.id) || face_nodes[F.id].empty()) continue;
+      if (!plate_faces.count(km.original_face.at(F.id))) continue;
       const Vec3 p0 = face_nodes[F.id].front();
       const Vec3 n = normalized(K->geometry->closest_point(F.id, p0).normal);  // outward
       const double c = dot(n, p0);
@@ -905,20 +908,29 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         return false;
       };
       int tries = 0;
+      std::set<int> plate_faces;
+      for (const ExtrudedRegion& r : rep.regions)
+        if (r.thin) plate_faces.insert(r.face_a), plate_faces.insert(r.face_b);
+      // Each try re-cuts and re-reads the part: at most as long again as the decomposition so far.
+      const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const auto caps_start = std::chrono::steady_clock::now();
+      auto in_budget = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - caps_start).count() < std::max(1.0, so_far);
+      };
       try {
-        if (std::vector<CutSheet> loops = plan_junction_caps(solid, km, false); !loops.empty()) {
+        if (std::vector<CutSheet> loops = plan_junction_caps(solid, km, false, plate_faces); !loops.empty()) {
           ++tries;
           try_caps(loops);
         }
         if (any_tet())
-          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true); all.size() > 1) {
+          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true, plate_faces); all.size() > 1 && in_budget()) {
             ++tries;
             try_caps(all);
           }
-        for (int round = 0; round < 4 && tries < 6 && any_tet(); ++round) {
+        for (int round = 0; round < 4 && tries < 6 && any_tet() && in_budget(); ++round) {
           bool grown = false;
-          for (const CutSheet& sec : plan_junction_caps(solid, km, true)) {
-            if (tries >= 6) break;
+          for (const CutSheet& sec : plan_junction_caps(solid, km, true, plate_faces)) {
+            if (tries >= 6 || !in_budget()) break;
             ++tries;
             if ((grown = try_caps({sec}))) break;
           }
