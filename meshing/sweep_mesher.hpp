@@ -46,8 +46,12 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
                 const SweepMeshOptions& options = {}, SweepMeshStats* stats = nullptr);
 
 /// The same on a CAD solid: reads the source face from solid.source (io/cad_face.hpp, read_cad_face,
-/// whose ids are the solid's Gmsh tags).
-/// \throw InputError if the source face cannot be read as a planar face; as sweep_mesh otherwise.
+/// whose ids are the solid's Gmsh tags). A source side of several faces (sweep.source_faces) is
+/// meshed face by face (options from source_face_quad_options) and joined where their boundary
+/// nodes coincide; the source facets carry the face they lie on.
+/// \throw InputError if a source face cannot be read as a planar face.
+/// \throw InternalError if the source faces' meshes do not match along their common curves (give
+///        them the same totals there: QuadMeshOptions::edge_intervals); as sweep_mesh otherwise.
 Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const SweepMeshOptions& options = {},
                 SweepMeshStats* stats = nullptr);
 
