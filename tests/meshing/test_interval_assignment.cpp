@@ -25,7 +25,9 @@ IntervalKernel midpoint(Sides s) { return {KernelScheme::Midpoint, std::move(s)}
 
 // Independent check of a solution: bounds, fixed values, every kernel's conditions (for midpoint
 // kernels with the k_j returned), and the cost.
-void expect_valid(const IntervalProblem& p, const IntervalSolution& s) {
+// `deviation` charges one curve (default: the relative |n - t| / t).
+void expect_valid(const IntervalProblem& p, const IntervalSolution& s,
+                  double (*deviation)(double, double) = [](double n, double t) { return std::abs(n - t) / t; }) {
   ASSERT_EQ(s.intervals.size(), p.target.size());
   double cost = 0;
   for (std::size_t i = 0; i < p.target.size(); ++i) {
@@ -34,7 +36,7 @@ void expect_valid(const IntervalProblem& p, const IntervalSolution& s) {
     if (!p.fixed.empty() && p.fixed[i] >= 0) {
       EXPECT_EQ(s.intervals[i], p.fixed[i]);
     }
-    cost += std::abs(s.intervals[i] - p.target[i]) / p.target[i];
+    cost += deviation(s.intervals[i], p.target[i]);
   }
   EXPECT_NEAR(s.cost, cost, 1e-9);
   ASSERT_EQ(s.midpoint_k.size(), p.kernels.size());
@@ -287,6 +289,44 @@ TEST(IntervalAssignment, FixedAndMinimum) {
   expect_valid(p, s);
   EXPECT_EQ(s.intervals, (std::vector<int>{7, 6, 7, 6}));
   EXPECT_NEAR(s.cost, 4.0 / 3 + 0.2 + 4.0 / 3 + 0.2, 1e-12);
+}
+
+// A chain of three curves (targets 5, 2, 2) forced to sum to a fixed 30. The stretch is linear above
+// the target, so it puts the whole excess on the curve with the largest target; the squared
+// stretch shares it out (the minimum of sum (n_i / t_i - 1)^2 with sum n_i = 30 is near
+// n_i = t_i + 0.636 t_i^2: 21, 4.5, 4.5), checked against brute force.
+TEST(IntervalAssignment, SquaredStretchSharesAnImposedExcessOut) {
+  IntervalProblem p;
+  p.target = {5, 2, 2, 30, 1};
+  p.fixed = {-1, -1, -1, 30, -1};
+  p.kernels = {mapped({{0, 1, 2}, {4}, {3}, {4}})};
+  IntervalOptions lin;
+  lin.objective = IntervalObjective::Stretch;
+  const auto a = assign_intervals(p, lin);
+  auto stretch = [](double x, double t) { return x >= t ? x / t - 1 : t / x - 1; };
+  auto squared = [](double x, double t) { const double r = x >= t ? x / t - 1 : t / x - 1; return r * r; };
+  expect_valid(p, a, stretch);
+  EXPECT_EQ(a.intervals[0] + a.intervals[1] + a.intervals[2], 30);
+  EXPECT_EQ(a.intervals[0], 26);  // all of the excess on the first
+  IntervalOptions sq;
+  sq.objective = IntervalObjective::StretchSquared;
+  const auto b = assign_intervals(p, sq);
+  expect_valid(p, b, squared);
+  // Brute force over n0 + n1 + n2 = 30.
+  double best = 1e300;
+  std::vector<int> arg;
+  auto st = squared;
+  for (int n0 = 1; n0 < 30; ++n0)
+    for (int n1 = 1; n0 + n1 < 30; ++n1) {
+      const int n2 = 30 - n0 - n1;
+      const double c = st(n0, 5) + st(n1, 2) + st(n2, 2);
+      if (c < best - 1e-12) best = c, arg = {n0, n1, n2};
+    }
+  // Optimal for its piecewise-linear model (breakpoints at factors of 1.5), so near the true optimum.
+  EXPECT_LE(b.cost, best * 1.01);
+  EXPECT_GT(b.intervals[1], 2);
+  EXPECT_GT(b.intervals[2], 2);
+  EXPECT_LT(b.intervals[0], 26);
 }
 
 TEST(IntervalAssignment, MidpointSplitExhaustive) {

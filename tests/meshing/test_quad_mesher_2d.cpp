@@ -234,3 +234,56 @@ TEST(MeshQuads, GradingPutsLayersAcrossThinParts) {
   // The plate away from the tongue keeps sizes near 0.5: far fewer quads than a uniform 0.05 mesh.
   EXPECT_LT(graded.num_cells(), 40.0 * 4.0 / (0.05 * 0.05) / 10);
 }
+
+// Totals given per object edge (QuadMeshOptions::edge_intervals, as the interval assignment over
+// several kernels gives them): each edge gets exactly its total, and its nodes are spaced uniformly
+// over the whole edge even where the face's own cuts split it (their ends move), so that another
+// face sharing the edge with the same total has its nodes at the same points.
+TEST(MeshQuads, GivenEdgeTotalsAreMetWithUniformNodes) {
+  for (const auto& [name, face] : std::vector<std::pair<std::string, Face>>{
+           {"L", tf::l_shape(2, 1)}, {"plate", tf::rectangle_with_holes(10, 3, 3, 1)}}) {
+    SCOPED_TRACE(name);
+    auto f = std::make_shared<const Face>(face);
+    const double size = default_size(*f);
+    MedialObject mo = compute_medial_axis_2d(f);
+    auto sd = subdivide::subdivide_face(mo);
+    // Edges the subdivision splits: the interesting ones.
+    std::map<int, int> pieces;
+    for (const auto& c : sd.curves)
+      if (c.role == subdivide::CurveRole::Boundary) ++pieces[c.object_edge];
+    // Feasible totals that differ from the face's own: its assignment at 0.7 times the size.
+    QuadMeshOptions fine;
+    fine.size = 0.7 * size;
+    IntervalOptions io;
+    io.objective = IntervalObjective::Stretch;
+    const IntervalSolution sol = assign_intervals(quad_interval_problem(sd, fine), io);
+    QuadMeshOptions o;
+    o.size = size;
+    for (std::size_t c = 0; c < sd.curves.size(); ++c)
+      if (sd.curves[c].role == subdivide::CurveRole::Boundary) o.edge_intervals[sd.curves[c].object_edge] += sol.intervals[c];
+    int split = 0;
+    for (const ObjectEdge& e : f->edges) split += pieces[e.id] > 1 && e.kind == CurveKind::Line;
+    EXPECT_GT(split, 0) << "no edge split by a cut: the test shows nothing";
+    Mesh m = mesh_quads(sd, o);
+    check_mesh(m, *f, name);
+    for (const ObjectEdge& e : f->edges) {
+      if (!o.edge_intervals.count(e.id) || e.kind != CurveKind::Line) continue;
+      const int n = o.edge_intervals.at(e.id);
+      std::set<int> nodes;
+      int facets = 0;
+      for (std::size_t k = 0; k < m.num_facets(); ++k)
+        if (m.facet_entity[k] == e.id) {
+          ++facets;
+          for (int v : m.facet(k)) nodes.insert(v);
+        }
+      EXPECT_EQ(facets, n) << "edge " << e.id;
+      // Uniform: the nodes' fractions along the edge are i / n.
+      const Vec2 a = f->vertices[e.v0].p, b = f->vertices[e.v1].p;
+      std::vector<double> t;
+      for (int v : nodes) t.push_back(dot(Vec2(m.nodes[v].x, m.nodes[v].y) - a, b - a) / dot(b - a, b - a));
+      std::sort(t.begin(), t.end());
+      ASSERT_EQ(t.size(), static_cast<std::size_t>(n + 1));
+      for (int i = 0; i <= n; ++i) EXPECT_NEAR(t[i], static_cast<double>(i) / n, 1e-9) << "edge " << e.id << " node " << i;
+    }
+  }
+}
