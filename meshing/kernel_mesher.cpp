@@ -394,6 +394,12 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     const subdivide::SweepRecognition rec = subdivide::recognise_sweep(*solid[k]);
     if (rec.sweepable) {
       sweeps[ki] = rec.sweep;
+      // A target shared with another kernel and a source on the boundary: swept the other way, so
+      // that the shared face is meshed in 2D (as its neighbour meshes it) rather than reached by
+      // translating the other end's mesh.
+      const auto shared = [&](int f) { return face_kernels.count(f) && face_kernels.at(f).size() > 1; };
+      if (rec.sweep.source_faces.size() <= 1 && shared(rec.sweep.target_face) && !shared(rec.sweep.source_face))
+        sweeps[ki] = subdivide::reversed_sweep(*solid[k], rec.sweep);
       continue;
     }
     not_swept[ki] = "not sweepable (" + rec.reason + ")";

@@ -255,4 +255,22 @@ SweepRecognition recognise_sweep(const Solid& solid, const SweepRecognitionOptio
   return Recogniser(solid, options).run();
 }
 
+SweepSpec reversed_sweep(const Solid& solid, const SweepSpec& sweep) {
+  if (sweep.source_faces.size() > 1) throw InvalidArgument("reversed_sweep: the source side has several faces");
+  SweepSpec r = sweep;
+  r.source_face = sweep.target_face;
+  r.source_faces = {sweep.target_face};
+  r.target_face = sweep.source_face;
+  r.direction = -sweep.direction;
+  const int fi = solid.face_index(sweep.target_face);
+  if (fi >= 0) r.source_area = solid.faces[static_cast<std::size_t>(fi)].area;
+  r.linking_face_of_edge.clear();
+  for (const SolidEdge& e : solid.edges) {
+    if (std::find(e.faces.begin(), e.faces.end(), r.source_face) == e.faces.end()) continue;
+    for (int g : e.faces)
+      if (g != r.source_face) r.linking_face_of_edge[e.id] = g;
+  }
+  return r;
+}
+
 }  // namespace medmesh::subdivide

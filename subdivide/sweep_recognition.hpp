@@ -62,4 +62,10 @@ struct SweepRecognition {
 /// \throw InvalidArgument if solid.geometry is null.
 SweepRecognition recognise_sweep(const Solid& solid, const SweepRecognitionOptions& options = {});
 
+/// The same sweep the other way round: the target face as the source (e.g. so that a face shared
+/// with a neighbouring kernel is the one meshed in 2D).
+/// \pre sweep is a sweep of `solid` with a single source face.
+/// \throw InvalidArgument if the sweep's source side has several faces.
+SweepSpec reversed_sweep(const Solid& solid, const SweepSpec& sweep);
+
 }  // namespace medmesh::subdivide
