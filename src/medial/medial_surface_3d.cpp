@@ -26,6 +26,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -376,40 +377,55 @@ std::uint64_t pair_key(int a, int b) {
          static_cast<std::uint32_t>(std::max(a, b));
 }
 
-/// Coarsens a sheet's triangulation, whose nodes (the refined Voronoi vertices) lie much closer
-/// than the step, by collapsing edges shorter than half the step onto one of their ends: the
-/// nodes that stay are exact medial points and no new edge is longer than the step. Only interior
-/// nodes move, along edges that pass the link condition (the sheet stays a manifold), and only if
-/// no triangle turns by more than 45 degrees or degenerates. (Edge-collapse simplification with a
-/// length criterion, as in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
-void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
+/// What a sheet node stands for: a sample near it (to start nearest-sample walks) and the cell
+/// whose Voronoi vertex it is (-1: a point added by splitting an edge).
+struct NodeTag {
+  int sample = -1;
+  int cell = -1;
+};
+
+/// Coarsens a sheet's triangulation, whose nodes (Voronoi vertices) lie much closer than the
+/// step, by collapsing edges shorter than half the step onto one of their ends: the nodes that
+/// stay are Voronoi vertices (exact medial points once refined) and no new edge is longer than the
+/// step. Interior nodes move along any edge that passes the link condition (the sheet stays a
+/// manifold); border nodes only along the border and where it runs straight (within 20 degrees),
+/// so that the border keeps its course; nodes at non-manifold edges stay. No triangle may turn by
+/// more than 45 degrees or degenerate. (Edge-collapse simplification with a length criterion, as
+/// in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
+void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
   const int np = static_cast<int>(mf.points.size());
   auto& tris = mf.triangles;
   std::vector<std::vector<int>> tris_of(np);
   for (std::size_t t = 0; t < tris.size(); ++t)
     for (int v : tris[t]) tris_of[v].push_back(static_cast<int>(t));
-  std::vector<char> alive(tris.size(), 1), gone(np, 0), fixed(np, 0);
+  std::vector<char> alive(tris.size(), 1), gone(np, 0), pinned(np, 0), border(np, 0);
   {
-    // Border nodes (an edge with one triangle, or with more than two) stay.
-    std::vector<std::pair<std::uint64_t, int>> et;
+    // Border edges have one triangle; a node with other than two of them, or at an edge of more
+    // than two triangles, stays.
+    std::vector<std::uint64_t> et;
     et.reserve(3 * tris.size());
     for (const auto& t : tris)
-      for (int k = 0; k < 3; ++k) et.push_back({pair_key(t[k], t[(k + 1) % 3]), 0});
+      for (int k = 0; k < 3; ++k) et.push_back(pair_key(t[k], t[(k + 1) % 3]));
     std::sort(et.begin(), et.end());
+    std::vector<int> border_edges(np, 0);
     for (std::size_t i = 0; i < et.size();) {
       std::size_t j = i;
-      while (j < et.size() && et[j].first == et[i].first) ++j;
-      if (j - i != 2) {
-        fixed[static_cast<int>(et[i].first >> 32)] = 1;
-        fixed[static_cast<int>(et[i].first & 0xFFFFFFFFu)] = 1;
-      }
+      while (j < et.size() && et[j] == et[i]) ++j;
+      const int a = static_cast<int>(et[i] >> 32), b = static_cast<int>(et[i] & 0xFFFFFFFFu);
+      if (j - i == 1) ++border_edges[a], ++border_edges[b];
+      else if (j - i > 2) pinned[a] = pinned[b] = 1;
       i = j;
+    }
+    for (int v = 0; v < np; ++v) {
+      if (border_edges[v] != 0 && border_edges[v] != 2) pinned[v] = 1;
+      border[v] = border_edges[v] == 2;
     }
   }
   auto P = [&](int v) -> const Vec3& { return mf.points[v].p; };
   auto normal = [&](const std::array<int, 3>& t) { return cross(P(t[1]) - P(t[0]), P(t[2]) - P(t[0])); };
   const double cos_max_turn = std::cos(3.14159265358979323846 / 4);
-  std::vector<int> nb_a, nb_b, opposite;
+  const double cos_max_bend = std::cos(3.14159265358979323846 / 9);
+  std::vector<int> nb_a, nb_b, opposite, ring;
   auto neighbours = [&](int v, std::vector<int>& out) {
     out.clear();
     for (int t : tris_of[v])
@@ -421,10 +437,12 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
   };
   // Moves node b onto node a if that keeps the sheet valid.
   auto collapse = [&](int b, int a) {
-    if (fixed[b] || gone[a] || gone[b]) return false;
+    if (pinned[b] || gone[a] || gone[b]) return false;
     opposite.clear();
+    int nt_b = 0;
     for (int t : tris_of[b]) {
       if (!alive[t]) continue;
+      ++nt_b;
       const auto& tr = tris[t];
       const bool has_a = tr[0] == a || tr[1] == a || tr[2] == a;
       if (has_a) {
@@ -441,13 +459,30 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
       for (int w : nt)
         if (w != a && dist(P(w), P(a)) > step) return false;
     }
-    if (opposite.size() != 2) return false;  // an edge of two triangles
+    // An inner node along an edge of two triangles; a border node along the border (an edge of
+    // one triangle), onto its one neighbour there, where the border runs on straight.
+    const std::size_t sides = border[b] ? 1 : 2;
+    if (opposite.size() != sides) return false;
     neighbours(a, nb_a);
     neighbours(b, nb_b);
-    int common = 0;
+    if (border[b]) {
+      if (nt_b < 2) return false;
+      int c = -1;  // b's other border neighbour: an edge with one triangle
+      for (int w : nb_b) {
+        if (w == a) continue;
+        int n = 0;
+        for (int t : tris_of[b])
+          if (alive[t] && (tris[t][0] == w || tris[t][1] == w || tris[t][2] == w)) ++n;
+        if (n == 1) c = w;
+      }
+      if (c < 0) return false;
+      Vec3 u = P(b) - P(a), w = P(c) - P(b);
+      if (dot(u, w) < cos_max_bend * norm(u) * norm(w)) return false;
+    }
+    std::size_t common = 0;
     for (int w : nb_b)
       if (std::binary_search(nb_a.begin(), nb_a.end(), w)) ++common;
-    if (common != 2) return false;  // link condition
+    if (common != sides) return false;  // link condition
     for (int t : tris_of[b]) {
       if (!alive[t]) continue;
       auto& tr = tris[t];
@@ -462,7 +497,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
     gone[b] = 1;
     return true;
   };
-  for (int pass = 0; pass < 2; ++pass) {  // a third pass collapses a few per mille more
+  for (int pass = 0; pass < 4; ++pass) {
     // The short edges, shortest first (ties by key: the result does not depend on the order
     // the triangles came in).
     std::vector<std::pair<double, std::uint64_t>> edges;
@@ -471,7 +506,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
       for (int k = 0; k < 3; ++k) {
         int a = tris[t][k], b = tris[t][(k + 1) % 3];
         double l = dist(P(a), P(b));
-        if (l < 0.5 * step && !(fixed[a] && fixed[b])) edges.push_back({l, pair_key(a, b)});
+        if (l < 0.5 * step && !(pinned[a] && pinned[b])) edges.push_back({l, pair_key(a, b)});
       }
     }
     std::sort(edges.begin(), edges.end());
@@ -487,7 +522,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
   // Compact.
   std::vector<int> new_id(np, -1);
   std::vector<MedialSample> pts;
-  std::vector<int> anc;
+  std::vector<NodeTag> anc;
   for (int v = 0; v < np; ++v)
     if (!gone[v]) {
       new_id[v] = static_cast<int>(pts.size());
@@ -785,9 +820,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (intrudes(nb)) return samples[nb].face;
     return -1;
   };
-  parallel_for(threads, ncell, [&](long i) {
+  // One cell onto the locus of its faces (with the faces whose samples intrude into its ball).
+  // A two-face point whose two touches coincide lies in the wedge of a concave edge (one touch,
+  // not medial): dropped.
+  auto refine_cell = [&](long i) {
     Cell& C = T.cell[i];
-    if (!C.inner) return;
     Refiner local = ref;
     local.max_move = std::max(4 * step, 2 * C.R);
     if (C.nlabels >= 2) {
@@ -803,44 +840,75 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         std::sort(C.labels.begin(), C.labels.begin() + C.nlabels);
         C.ok = local.equidistant(C.labels.data(), C.nlabels, C.c, C.x, C.r, &C.touch);
       }
+      if (C.ok && C.nlabels == 2 && dist(C.touch[0].point, C.touch[1].point) < 0.2 * C.r) C.ok = false;
     } else if (degenerate[i] && leader[i] == i) {
       std::vector<Vec3> hints;
       for (int k = 0; k < 4; ++k) hints.push_back(samples[T.cells[i]->vertex(k)->info()].p);
       C.ok = local.degenerate(C.labels[0], hints, C.c, C.x, C.r, &C.touch);
     }
-  });
-  // A two-face point whose two touches coincide lies in the wedge of a concave edge (one touch,
-  // not medial): drop it.
-  for (long i = 0; i < ncell; ++i) {
+  };
+  // Most inner Voronoi vertices are inside sheets, several times closer than the step, and
+  // coarsening (5a) drops most of them: those are refined only if they survive it. A two-face
+  // cell waits ("provisional": ok, at its circumcentre) if all its neighbour cells are inner (not
+  // at a sheet's border) and no sample of a third face lies near its ball (the refinement would
+  // not add a face). 5a refines the whole sheet of any provisional node that then fails.
+  std::vector<char> provisional(ncell, 0);
+  parallel_for(threads, ncell, [&](long i) {
+    const Cell& C = T.cell[i];
+    if (!C.inner || C.nlabels != 2) return;
+    const auto ch = T.cells[i];
+    const double reach = C.R + step;
+    for (int k = 0; k < 4; ++k)
+      for (int nb : adjacent[ch->vertex(k)->info()]) {
+        const Sample& s = samples[nb];
+        if (s.face != C.labels[0] && s.face != C.labels[1] && dist(s.p, C.c) < reach) return;
+      }
+    provisional[i] = 1;
+  }, 512);
+  if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "  provisional test %.3f\n", seconds_since(t0));
+  parallel_for(threads, ncell, [&](long i) {
     Cell& C = T.cell[i];
-    if (C.ok && C.nlabels == 2 && dist(C.touch[0].point, C.touch[1].point) < 0.2 * C.r) C.ok = false;
-  }
+    if (!C.inner) return;
+    if (provisional[i]) {
+      C.ok = true;
+      C.x = C.c;
+      C.r = C.R;
+      return;
+    }
+    refine_cell(i);
+  });
   st.seconds_refinement = seconds_since(t0);
 
   // 5. Assembly.
   t0 = Clock::now();
   progress("assembly", 0);
+  auto dbg_t = Clock::now();
+  auto dbg_lap = [&](const char* what) {
+    if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "  %-16s %.3f\n", what, seconds_since(dbg_t));
+    dbg_t = Clock::now();
+  };
   MedialObject mo;
   mo.dimension = 3;
   mo.solid = solid_ptr;
   mo.tolerance = 1e-6 * diag;
 
-  // 5a. Sheets: Voronoi facets dual to Delaunay edges between two faces, every vertex refined.
+  dbg_lap("5a-start");
+  // 5a. Sheets: Voronoi facets dual to Delaunay edges between two faces, every vertex ok.
   struct Facet {
     int a, b;                // face ids, a < b
+    std::uint64_t edge;      // its Delaunay edge (sample pair)
     std::vector<int> cells;  // polygon
   };
-  std::vector<Facet> facets;
-  std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> facet
-  facet_of_edge.reserve(4 * samples.size());
+  // Candidates: every vertex ok now. A provisional cell can only turn not ok later, so each
+  // round below keeps the candidates whose vertices are all still ok.
+  std::vector<Facet> candidates;
   for (const EdgeRef& er : dedges) {
     auto ch = T.cells[er.cell];
     int sa = ch->vertex(er.i)->info(), sb = ch->vertex(er.j)->info();
-    if (samples[sa].face == samples[sb].face) continue;
-    DT::Edge e(ch, er.i, er.j);
     int fa = samples[sa].face, fb = samples[sb].face;
     if (fa == fb) continue;
-    Facet F{std::min(fa, fb), std::max(fa, fb), {}};
+    DT::Edge e(ch, er.i, er.j);
+    Facet F{std::min(fa, fb), std::max(fa, fb), pair_key(sa, sb), {}};
     bool good = true;
     auto cc = T.dt.incident_cells(e), done = cc;
     do {
@@ -852,94 +920,214 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       F.cells.push_back(id);
     } while (++cc != done);
     if (!good || F.cells.size() < 3) continue;
-    facet_of_edge[pair_key(sa, sb)] = static_cast<int>(facets.size());
-    facets.push_back(std::move(F));
+    candidates.push_back(std::move(F));
   }
-  // Group by face pair and shared Voronoi vertices.
-  UnionFind uf(facets.size());
-  {
-    // (cell, facet) pairs sorted by cell: facets of the same face pair at one cell are united.
-    // A counting sort by cell (facets in increasing order within each cell, as a full sort).
-    std::vector<std::size_t> start(ncell + 1, 0);
-    for (const Facet& F : facets)
-      for (int c : F.cells) ++start[c + 1];
-    for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
-    std::vector<std::pair<int, int>> cf(start[ncell]);
-    for (std::size_t f = 0; f < facets.size(); ++f)
-      for (int c : facets[f].cells) cf[start[c]++] = {c, static_cast<int>(f)};
-    for (std::size_t i = 0; i < cf.size();) {
-      std::size_t j = i;
-      while (j < cf.size() && cf[j].first == cf[i].first) ++j;
-      for (std::size_t a = i; a < j; ++a)
-        for (std::size_t b = i; b < a; ++b)
-          if (facets[cf[a].second].a == facets[cf[b].second].a && facets[cf[a].second].b == facets[cf[b].second].b) {
-            uf.unite(cf[a].second, cf[b].second);
-            break;
-          }
-      i = j;
+  dbg_lap("candidates");
+  std::vector<int> facets;                 // candidates in this round
+  std::vector<int> sheet_of_facet;         // per candidate (-1: none)
+  std::vector<std::vector<NodeTag>> point_tag;  // per sheet point: a sample near it, its cell
+  std::vector<char> refined_late(ncell, 0);
+  // Sheets that a round kept, by their first facet: the next round finds them unchanged (only
+  // the cells of the sheets it redoes change).
+  std::unordered_map<int, std::pair<MedialFace, std::vector<NodeTag>>> settled;
+  std::vector<int> sheet_first;  // per sheet, its first facet (candidate index)
+  double late_seconds = 0;  // refinement of provisional cells, counted as refinement
+  for (int round = 0;; ++round) {
+    facets.clear();
+    for (std::size_t f = 0; f < candidates.size(); ++f) {
+      bool good = true;
+      for (int c : candidates[f].cells) good = good && T.cell[c].ok;
+      if (good) facets.push_back(static_cast<int>(f));
     }
-  }
-  std::vector<int> sheet_of_facet(facets.size(), -1);
-  std::vector<std::vector<int>> point_anchor;  // per sheet point, a sample near it (walk starts)
-  {
-    std::unordered_map<int, int> sheet_of_root;
-    std::vector<std::unordered_map<int, int>> node_of_cell;
-    for (std::size_t f = 0; f < facets.size(); ++f) {
-      int root = uf.find(static_cast<int>(f));
-      auto [it, fresh] = sheet_of_root.try_emplace(root, static_cast<int>(mo.faces.size()));
-      if (fresh) {
-        MedialFace mf;
-        mf.defining = {{EntityKind::Face, facets[f].a}, {EntityKind::Face, facets[f].b}};
-        mo.faces.push_back(std::move(mf));
-        node_of_cell.emplace_back();
-        point_anchor.emplace_back();
+    const std::size_t nf = facets.size();
+    // Group by face pair and shared Voronoi vertices.
+    UnionFind uf(nf);
+    {
+      // (cell, facet) pairs sorted by cell: facets of the same face pair at one cell are united.
+      // A counting sort by cell (facets in increasing order within each cell, as a full sort).
+      std::vector<std::size_t> start(ncell + 1, 0);
+      for (int f : facets)
+        for (int c : candidates[f].cells) ++start[c + 1];
+      for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
+      std::vector<int> cf(start[ncell]);  // facet (position in `facets`) per entry
+      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t k = 0; k < nf; ++k)
+        for (int c : candidates[facets[k]].cells) cf[fill[c]++] = static_cast<int>(k);
+      for (long c = 0; c < ncell; ++c)
+        for (std::size_t a = start[c]; a < start[c + 1]; ++a)
+          for (std::size_t b = start[c]; b < a; ++b) {
+            const Facet &A = candidates[facets[cf[a]]], &B = candidates[facets[cf[b]]];
+            if (A.a == B.a && A.b == B.b) {
+              uf.unite(cf[a], cf[b]);
+              break;
+            }
+          }
+    }
+    // Sheets numbered by their first facet; each sheet's facets in order (a counting sort), so
+    // that one array of node ids per cell serves every sheet in turn.
+    mo.faces.clear();
+    point_tag.clear();
+    sheet_first.clear();
+    sheet_of_facet.assign(candidates.size(), -1);
+    std::vector<int> sheet_of(nf, -1);
+    {
+      std::vector<int> sheet_of_root(nf, -1);
+      for (std::size_t k = 0; k < nf; ++k) {
+        int& s = sheet_of_root[uf.find(static_cast<int>(k))];
+        if (s < 0) {
+          s = static_cast<int>(mo.faces.size());
+          MedialFace mf;
+          mf.defining = {{EntityKind::Face, candidates[facets[k]].a}, {EntityKind::Face, candidates[facets[k]].b}};
+          mo.faces.push_back(std::move(mf));
+          point_tag.emplace_back();
+          sheet_first.push_back(facets[k]);
+        }
+        sheet_of[k] = s;
       }
-      int s = it->second;
-      sheet_of_facet[f] = s;
+    }
+    const std::size_t ns = mo.faces.size();
+    std::vector<std::size_t> first(ns + 1, 0);
+    for (std::size_t k = 0; k < nf; ++k) ++first[sheet_of[k] + 1];
+    for (std::size_t s = 0; s < ns; ++s) first[s + 1] += first[s];
+    std::vector<int> by_sheet(nf);
+    {
+      std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+      for (std::size_t k = 0; k < nf; ++k) by_sheet[fill[sheet_of[k]]++] = static_cast<int>(k);
+    }
+    std::vector<int> node_of_cell(ncell, -1);
+    std::vector<int> used;
+    for (std::size_t s = 0; s < ns; ++s) {
       MedialFace& mf = mo.faces[s];
       auto node = [&](int c) {
-        auto [nit, nfresh] = node_of_cell[s].try_emplace(c, static_cast<int>(mf.points.size()));
-        if (nfresh) {
-          mf.points.push_back({T.cell[c].x, T.cell[c].r});
-          point_anchor[s].push_back(T.cells[c]->vertex(0)->info());
+        if (node_of_cell[c] < 0) {
+          node_of_cell[c] = static_cast<int>(mf.points.size());
+          used.push_back(c);
+          const Cell& C = T.cell[c];
+          mf.points.push_back(provisional[c] ? MedialSample{C.c, C.R} : MedialSample{C.x, C.r});
+          point_tag[s].push_back({T.cells[c]->vertex(0)->info(), c});
         }
-        return nit->second;
+        return node_of_cell[c];
       };
-      const auto& cs = facets[f].cells;
-      int n0 = node(cs[0]);
-      for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
-        int n1 = node(cs[k]), n2 = node(cs[k + 1]);
-        if (n0 != n1 && n1 != n2 && n0 != n2) mf.triangles.push_back({n0, n1, n2});
+      for (std::size_t q = first[s]; q < first[s + 1]; ++q) {
+        const auto& cs = candidates[facets[by_sheet[q]]].cells;
+        int n0 = node(cs[0]);
+        for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
+          int n1 = node(cs[k]), n2 = node(cs[k + 1]);
+          if (n0 != n1 && n1 != n2 && n0 != n2) mf.triangles.push_back({n0, n1, n2});
+        }
       }
+      for (int c : used) node_of_cell[c] = -1;
+      used.clear();
     }
-  }
 
-  // Sheets of a few sample spacings are sampling noise at corners (a real sheet spans at least the
-  // step): drop them.
-  {
-    std::vector<int> new_id(mo.faces.size(), -1);
-    std::vector<MedialFace> kept;
-    std::vector<std::vector<int>> kept_anchor;
-    for (std::size_t f = 0; f < mo.faces.size(); ++f) {
-      const MedialFace& mf = mo.faces[f];
-      double area = 0;
-      for (const auto& t : mf.triangles)
-        area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
-      if (area < 0.5 * step * step) continue;
-      new_id[f] = static_cast<int>(kept.size());
-      kept.push_back(mf);
-      kept_anchor.push_back(std::move(point_anchor[f]));
+    // Sheets of a few sample spacings are sampling noise at corners (a real sheet spans at least
+    // the step): drop them.
+    {
+      std::vector<int> new_id(mo.faces.size(), -1);
+      std::vector<MedialFace> kept;
+      std::vector<std::vector<NodeTag>> kept_tag;
+      std::vector<int> kept_first;
+      for (std::size_t f = 0; f < mo.faces.size(); ++f) {
+        MedialFace& mf = mo.faces[f];
+        double area = 0;
+        for (const auto& t : mf.triangles)
+          area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
+        if (area < 0.5 * step * step) continue;
+        new_id[f] = static_cast<int>(kept.size());
+        kept.push_back(std::move(mf));
+        kept_tag.push_back(std::move(point_tag[f]));
+        kept_first.push_back(sheet_first[f]);
+      }
+      mo.faces = std::move(kept);
+      point_tag = std::move(kept_tag);
+      sheet_first = std::move(kept_first);
+      for (std::size_t k = 0; k < nf; ++k) sheet_of_facet[facets[k]] = new_id[sheet_of[k]];
     }
-    mo.faces = std::move(kept);
-    point_anchor = std::move(kept_anchor);
-    for (int& s : sheet_of_facet) s = s >= 0 ? new_id[s] : -1;
+  dbg_lap("build-sheets");
+    // Coarsened on the provisional points, then the provisional nodes left are refined.
+    std::size_t dbg_before = 0, dbg_after = 0;
+    for (const auto& f : mo.faces) dbg_before += f.points.size();
+    parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
+      auto it = settled.find(sheet_first[fi]);
+      if (it == settled.end()) {
+        coarsen_sheet(mo.faces[fi], point_tag[fi], step);
+        return;
+      }
+      mo.faces[fi] = std::move(it->second.first);
+      point_tag[fi] = std::move(it->second.second);
+    }, 1);
+    settled.clear();
+    for (const auto& f : mo.faces) dbg_after += f.points.size();
+    if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "sheet nodes %zu -> %zu\n", dbg_before, dbg_after);
+    const auto t_late = Clock::now();
+    std::vector<int> todo;
+    for (const auto& tags : point_tag)
+      for (const NodeTag& t : tags)
+        if (provisional[t.cell] && !refined_late[t.cell]) todo.push_back(t.cell);
+    parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
+    for (int c : todo) refined_late[c] = 1;
+    // A provisional node that is not a two-face point after all: its sheet is refined in full
+    // and built again (at most once: its cells are then final).
+    std::vector<int> redo;
+    for (std::size_t f = 0; f < mo.faces.size(); ++f)
+      for (const NodeTag& t : point_tag[f])
+        if (provisional[t.cell] && !(T.cell[t.cell].ok && T.cell[t.cell].nlabels == 2)) {
+          redo.push_back(static_cast<int>(f));
+          break;
+        }
+    if (std::getenv("MEDMESH_DEBUG3D")) {
+      long inner = 0, two = 0, prov = 0;
+      for (long i = 0; i < ncell; ++i) {
+        inner += T.cell[i].inner;
+        two += T.cell[i].inner && T.cell[i].nlabels == 2;
+        prov += provisional[i];
+      }
+      std::fprintf(stderr, "round %d: inner %ld two-face %ld provisional %ld late %zu redo sheets %zu of %zu\n", round, inner, two, prov,
+                   todo.size(), redo.size(), mo.faces.size());
+    }
+    if (redo.empty()) {
+      late_seconds += seconds_since(t_late);
+      break;
+    }
+    std::vector<char> redo_sheet(mo.faces.size(), 0);
+    for (int f : redo) redo_sheet[f] = 1;
+    for (std::size_t f = 0; f < mo.faces.size(); ++f)
+      if (!redo_sheet[f]) settled[sheet_first[f]] = {std::move(mo.faces[f]), std::move(point_tag[f])};
+    todo.clear();
+    for (std::size_t k = 0; k < nf; ++k) {
+      const int s = sheet_of_facet[facets[k]];
+      if (s < 0 || !redo_sheet[s]) continue;
+      for (int c : candidates[facets[k]].cells)
+        if (provisional[c]) {
+          provisional[c] = 0;
+          if (!refined_late[c]) todo.push_back(c);
+        }
+    }
+    std::sort(todo.begin(), todo.end());
+    todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
+    parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
+    for (int c : todo) refined_late[c] = 1;
+    late_seconds += seconds_since(t_late);
+    if (round > 3) throw InternalError("compute_medial_surface: sheets do not settle");
   }
+  dbg_lap("rounds");
+  // The nodes at their refined points.
+  for (std::size_t f = 0; f < mo.faces.size(); ++f)
+    for (std::size_t v = 0; v < point_tag[f].size(); ++v) {
+      const int c = point_tag[f][v].cell;
+      if (c >= 0) mo.faces[f].points[v] = {T.cell[c].x, T.cell[c].r};
+    }
+  std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> candidate facet
+  facet_of_edge.reserve(2 * facets.size());
+  for (int f : facets) facet_of_edge[candidates[f].edge] = f;
 
+  if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "  late refinement %.3f\n", late_seconds);
+  dbg_lap("positions");
   // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet;
   // then collapse the short ones.
   parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
     MedialFace& mf = mo.faces[fi];
-    std::vector<int>& anchor = point_anchor[fi];
+    std::vector<NodeTag>& anchor = point_tag[fi];
     int def[2] = {mf.defining[0].id, mf.defining[1].id};
     Refiner local = ref;
     local.max_move = step;
@@ -987,14 +1175,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         double r;
         // A midpoint off the sheet (refinement fails, or its ball holds a third face: the edge
         // cuts across the sheet's border) is not added; the edge stays long.
-        if (!local.equidistant(def, 2, m, x, r, nullptr) || !ball_is_empty(x, r, anchor[a])) {
+        if (!local.equidistant(def, 2, m, x, r, nullptr) || !ball_is_empty(x, r, anchor[a].sample)) {
           unsplittable.push_back(k);
           continue;
         }
         MedialSample ms{x, r};
         int mid = static_cast<int>(mf.points.size());
         mf.points.push_back(ms);
-        anchor.push_back(anchor[a]);
+        anchor.push_back({anchor[a].sample, -1});
         for (int t : ts) {
           touched[t] = 1;
           auto tri = mf.triangles[t];
@@ -1014,10 +1202,26 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         }
       }
     }
-    // Then no finer than the step either (the Voronoi vertices are several times denser).
+    // Then no finer than the step either (the splits above add short edges).
     coarsen_sheet(mf, anchor, step);
   }, 1);
 
+  if (std::getenv("MEDMESH_DEBUG3D")) {
+    std::size_t np = 0, ntri = 0;
+    for (const auto& f : mo.faces) np += f.points.size(), ntri += f.triangles.size();
+    std::fprintf(stderr, "final sheet nodes %zu triangles %zu\n", np, ntri);
+    for (const auto& f : mo.faces) {
+      double area = 0;
+      std::vector<double> el;
+      for (const auto& t : f.triangles) {
+        area += 0.5 * norm(cross(f.points[t[1]].p - f.points[t[0]].p, f.points[t[2]].p - f.points[t[0]].p));
+        for (int k = 0; k < 3; ++k) el.push_back(dist(f.points[t[k]].p, f.points[t[(k + 1) % 3]].p) / step);
+      }
+      std::sort(el.begin(), el.end());
+      std::fprintf(stderr, "  sheet %d-%d nodes %zu tris %zu area/step2 %.0f edge q10 %.2f q50 %.2f q90 %.2f\n", f.defining[0].id, f.defining[1].id, f.points.size(), f.triangles.size(), area / (step * step), el[el.size() / 10], el[el.size() / 2], el[el.size() * 9 / 10]);
+    }
+  }
+  dbg_lap("split-coarsen");
   // 5b. Medial edges: chains of Voronoi edges dual to Delaunay triangles with three faces.
   // Chain graph per face triple; four-face cells are vertices.
   struct Link {
@@ -1251,6 +1455,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   }
   // Lone four-face cells (not on a chain) are vertices too only if some sheet uses them; skip.
 
+  dbg_lap("chains");
   // 5c. Degenerate touches of one face: components of adjacent degenerate cells collapse onto a
   // point (a vertex) or a curve (an edge).
   {
@@ -1455,6 +1660,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
+  dbg_lap("degenerate");
   // 5d. Merge vertices at the same point (a point equidistant from five or more faces is found by
   // several four-face cells).
   {
@@ -1518,6 +1724,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
+  dbg_lap("merge");
   // 5e. Flaps: a sheet between two faces that meet at a convex edge and that reaches down to it.
   {
     std::map<std::pair<int, int>, bool> convex_pair;
@@ -1538,9 +1745,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
+  dbg_lap("flaps");
   mo.build_index();
   mo.validate();
-  st.seconds_assembly = seconds_since(t0);
+  dbg_lap("index-validate");
+  st.seconds_refinement += late_seconds;
+  st.seconds_assembly = seconds_since(t0) - late_seconds;
   st.seconds_total = seconds_since(t_start);
   if (stats) *stats = st;
   progress("done", 1);
