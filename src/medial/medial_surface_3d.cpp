@@ -392,7 +392,7 @@ struct NodeTag {
 /// so that the border keeps its course; nodes at non-manifold edges stay. No triangle may turn by
 /// more than 45 degrees or degenerate. (Edge-collapse simplification with a length criterion, as
 /// in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
-void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
+void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step, double longest) {
   const int np = static_cast<int>(mf.points.size());
   auto& tris = mf.triangles;
   std::vector<std::vector<int>> tris_of(np);
@@ -425,16 +425,10 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
   auto normal = [&](const std::array<int, 3>& t) { return cross(P(t[1]) - P(t[0]), P(t[2]) - P(t[0])); };
   const double cos_max_turn = std::cos(3.14159265358979323846 / 4);
   const double cos_max_bend = std::cos(3.14159265358979323846 / 9);
-  std::vector<int> nb_a, nb_b, opposite, ring;
-  auto neighbours = [&](int v, std::vector<int>& out) {
-    out.clear();
-    for (int t : tris_of[v])
-      if (alive[t])
-        for (int w : tris[t])
-          if (w != v) out.push_back(w);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-  };
+  std::vector<int> nb_b, opposite;
+  // Neighbours by stamps (a node is a neighbour of v's ring if its stamp is v's turn).
+  std::vector<int> stamp(np, -1), stamp_b(np, -1);
+  int turn = 0;
   // Moves node b onto node a if that keeps the sheet valid.
   auto collapse = [&](int b, int a) {
     if (pinned[b] || gone[a] || gone[b]) return false;
@@ -457,14 +451,21 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
       double l0 = norm(n0), l1 = norm(n1);
       if (!(l1 > 1e-12 * step * step) || dot(n0, n1) < cos_max_turn * l0 * l1) return false;
       for (int w : nt)
-        if (w != a && dist(P(w), P(a)) > step) return false;
+        if (w != a && dist(P(w), P(a)) > longest) return false;
     }
     // An inner node along an edge of two triangles; a border node along the border (an edge of
     // one triangle), onto its one neighbour there, where the border runs on straight.
     const std::size_t sides = border[b] ? 1 : 2;
     if (opposite.size() != sides) return false;
-    neighbours(a, nb_a);
-    neighbours(b, nb_b);
+    ++turn;
+    for (int t : tris_of[a])
+      if (alive[t])
+        for (int w : tris[t]) stamp[w] = turn;
+    nb_b.clear();
+    for (int t : tris_of[b])
+      if (alive[t])
+        for (int w : tris[t])
+          if (w != b && stamp_b[w] != turn) stamp_b[w] = turn, nb_b.push_back(w);
     if (border[b]) {
       if (nt_b < 2) return false;
       int c = -1;  // b's other border neighbour: an edge with one triangle
@@ -481,7 +482,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
     }
     std::size_t common = 0;
     for (int w : nb_b)
-      if (std::binary_search(nb_a.begin(), nb_a.end(), w)) ++common;
+      if (w != a && stamp[w] == turn) ++common;
     if (common != sides) return false;  // link condition
     for (int t : tris_of[b]) {
       if (!alive[t]) continue;
@@ -734,11 +735,13 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // same order as one global sort, several times faster.
   std::vector<EdgeRef> dedges;
   {
+    // The cells' samples, read once (each read is two pointer hops into CGAL's cells).
+    std::vector<std::array<int, 4>> cv(T.cells.size());
+    for (std::size_t c = 0; c < T.cells.size(); ++c)
+      for (int k = 0; k < 4; ++k) cv[c][k] = T.cells[c]->vertex(k)->info();
     const std::size_t ns = samples.size();
     std::vector<std::size_t> start(ns + 1, 0);
-    auto lower = [&](std::size_t c, int i, int j) {
-      return std::min(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info());
-    };
+    auto lower = [&](std::size_t c, int i, int j) { return std::min(cv[c][i], cv[c][j]); };
     for (std::size_t c = 0; c < T.cells.size(); ++c)
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) ++start[lower(c, i, j) + 1];
@@ -748,7 +751,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (std::size_t c = 0; c < T.cells.size(); ++c)
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j)
-          all[fill[lower(c, i, j)]++] = {pair_key(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info()),
+          all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]),
                                          static_cast<int>(c), static_cast<std::int8_t>(i), static_cast<std::int8_t>(j)};
     dedges.reserve(all.size() / 4);
     for (std::size_t v = 0; v < ns; ++v) {
@@ -757,12 +760,27 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         if (dedges.empty() || dedges.back().key != all[k].key) dedges.push_back(all[k]);
     }
   }
-  std::vector<std::vector<int>> adjacent(samples.size());
+  // Sample adjacency in one array (the neighbours of sample v: adjacent_of(v)).
+  struct Neighbours {
+    const int *b, *e;
+    const int* begin() const { return b; }
+    const int* end() const { return e; }
+  };
+  std::vector<int> adj_start(samples.size() + 1, 0), adj_list(2 * dedges.size());
   for (const EdgeRef& e : dedges) {
-    int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
-    adjacent[a].push_back(b);
-    adjacent[b].push_back(a);
+    ++adj_start[(e.key >> 32) + 1];
+    ++adj_start[(e.key & 0xFFFFFFFFu) + 1];
   }
+  for (std::size_t v = 0; v < samples.size(); ++v) adj_start[v + 1] += adj_start[v];
+  {
+    std::vector<int> fill(adj_start.begin(), adj_start.end() - 1);
+    for (const EdgeRef& e : dedges) {
+      int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
+      adj_list[fill[a]++] = b;
+      adj_list[fill[b]++] = a;
+    }
+  }
+  auto adjacent_of = [&](int v) { return Neighbours{adj_list.data() + adj_start[v], adj_list.data() + adj_start[v + 1]}; };
   // The sample nearest x by a greedy walk on the Delaunay graph from `start` (greedy routing on a
   // Delaunay graph always reaches the nearest site).
   auto nearest_sample = [&](const Vec3& x, int start) {
@@ -770,7 +788,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     double dc = dist(samples[cur].p, x);
     for (bool moved = true; moved;) {
       moved = false;
-      for (int nb : adjacent[cur]) {
+      for (int nb : adjacent_of(cur)) {
         double d = dist(samples[nb].p, x);
         if (d < dc) dc = d, cur = nb, moved = true;
       }
@@ -779,16 +797,18 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   };
   // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
   // around the one nearest x (a face nearer than r passes within a spacing of one of them).
-  auto ball_is_empty = [&](const Vec3& x, double r, int start) {
+  // The `nknown` faces at `known` are those x was refined to be at distance r from: not asked.
+  auto ball_is_empty = [&](const Vec3& x, double r, int start, const int* known, int nknown) {
     int s = nearest_sample(x, start);
-    int checked[24], n = 0;
+    int checked[24], n = nknown;
+    std::copy(known, known + nknown, checked);
     auto check = [&](int face) {
       if (std::find(checked, checked + n, face) != checked + n) return true;
       if (n < 24) checked[n++] = face;
       return solid.geometry->closest_point(face, x).distance >= r - 1e-6 * diag;
     };
     if (!check(samples[s].face)) return false;
-    for (int nb : adjacent[s])
+    for (int nb : adjacent_of(s))
       if (!check(samples[nb].face)) return false;
     return true;
   };
@@ -810,13 +830,13 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       return solid.geometry->closest_point(s.face, C.x).distance < C.r * (1 - 1e-4) - tol;
     };
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent[T.cells[i]->vertex(k)->info()])
+      for (int nb : adjacent_of(T.cells[i]->vertex(k)->info()))
         if (intrudes(nb)) return samples[nb].face;
     // The refined point may have moved away from the cell's samples: the samples around the one
     // nearest it too.
     const int near = nearest_sample(C.x, T.cells[i]->vertex(0)->info());
     if (intrudes(near)) return samples[near].face;
-    for (int nb : adjacent[near])
+    for (int nb : adjacent_of(near))
       if (intrudes(nb)) return samples[nb].face;
     return -1;
   };
@@ -857,9 +877,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     const Cell& C = T.cell[i];
     if (!C.inner || C.nlabels != 2) return;
     const auto ch = T.cells[i];
-    const double reach = C.R + step;
+    const double reach = C.R + 0.75 * step;
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent[ch->vertex(k)->info()]) {
+      for (int nb : adjacent_of(ch->vertex(k)->info())) {
         const Sample& s = samples[nb];
         if (s.face != C.labels[0] && s.face != C.labels[1] && dist(s.p, C.c) < reach) return;
       }
@@ -1050,7 +1070,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
       auto it = settled.find(sheet_first[fi]);
       if (it == settled.end()) {
-        coarsen_sheet(mo.faces[fi], point_tag[fi], step);
+        coarsen_sheet(mo.faces[fi], point_tag[fi], step, step);
         return;
       }
       mo.faces[fi] = std::move(it->second.first);
@@ -1075,6 +1095,18 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
           redo.push_back(static_cast<int>(f));
           break;
         }
+    if (std::getenv("MEDMESH_DEBUG3D"))
+      for (int f : redo) {
+        int kept = 0, bad = 0, nok = 0, three = 0;
+        for (const NodeTag& t : point_tag[f])
+          if (provisional[t.cell]) {
+            ++kept;
+            bad += !(T.cell[t.cell].ok && T.cell[t.cell].nlabels == 2);
+            nok += !T.cell[t.cell].ok;
+            three += T.cell[t.cell].nlabels > 2;
+          }
+        std::fprintf(stderr, "  redo sheet %d (%d-%d): nodes %zu provisional %d failed %d (not ok %d, more faces %d)\n", f, mo.faces[f].defining[0].id, mo.faces[f].defining[1].id, point_tag[f].size(), kept, bad, nok, three);
+      }
     if (std::getenv("MEDMESH_DEBUG3D")) {
       long inner = 0, two = 0, prov = 0;
       for (long i = 0; i < ncell; ++i) {
@@ -1111,6 +1143,19 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     if (round > 3) throw InternalError("compute_medial_surface: sheets do not settle");
   }
   dbg_lap("rounds");
+  auto dbg_long = [&](const char* what) {
+    if (!std::getenv("MEDMESH_DEBUG3D")) return;
+    long n = 0, m = 0;
+    for (const auto& f : mo.faces)
+      for (const auto& t : f.triangles)
+        for (int k = 0; k < 3; ++k) {
+          double l = dist(f.points[t[k]].p, f.points[t[(k + 1) % 3]].p);
+          n += l > step;
+          m += l > 0.85 * step;
+        }
+    std::fprintf(stderr, "long edges %s: %ld (> 0.85: %ld)\n", what, n, m);
+  };
+  dbg_long("provisional");
   // The nodes at their refined points.
   for (std::size_t f = 0; f < mo.faces.size(); ++f)
     for (std::size_t v = 0; v < point_tag[f].size(); ++v) {
@@ -1118,6 +1163,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (c >= 0) mo.faces[f].points[v] = {T.cell[c].x, T.cell[c].r};
     }
   std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> candidate facet
+  dbg_long("refined");
   facet_of_edge.reserve(2 * facets.size());
   for (int f : facets) facet_of_edge[candidates[f].edge] = f;
 
@@ -1132,10 +1178,13 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     Refiner local = ref;
     local.max_move = step;
     std::vector<std::uint64_t> unsplittable;  // long edges whose midpoint is off the sheet
+    const std::size_t points_before = mf.points.size();
     for (int round = 0; round < 12; ++round) {
-      bool any = false;  // cheap test first: most sheets have no long edge
+      bool any = false;  // cheap test first: most sheets have no long edge (but unsplittable ones)
       for (const auto& t : mf.triangles)
-        for (int k = 0; k < 3 && !any; ++k) any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step;
+        for (int k = 0; k < 3 && !any; ++k)
+          any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step &&
+                std::find(unsplittable.begin(), unsplittable.end(), pair_key(t[k], t[(k + 1) % 3])) == unsplittable.end();
       if (!any) break;
       // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
       std::vector<std::pair<std::uint64_t, int>> et;
@@ -1175,7 +1224,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         double r;
         // A midpoint off the sheet (refinement fails, or its ball holds a third face: the edge
         // cuts across the sheet's border) is not added; the edge stays long.
-        if (!local.equidistant(def, 2, m, x, r, nullptr) || !ball_is_empty(x, r, anchor[a].sample)) {
+        if (!local.equidistant(def, 2, m, x, r, nullptr) || !ball_is_empty(x, r, anchor[a].sample, def, 2)) {
           unsplittable.push_back(k);
           continue;
         }
@@ -1203,7 +1252,10 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       }
     }
     // Then no finer than the step either (the splits above add short edges).
-    coarsen_sheet(mf, anchor, step);
+    auto dbg_s = Clock::now();
+    std::size_t dbg_np = mf.points.size();
+    if (mf.points.size() > points_before) coarsen_sheet(mf, anchor, step, step);
+    if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "   split sheet %ld: %zu -> %zu -> %zu nodes, unsplittable %zu, coarsen %.3f\n", fi, points_before, dbg_np, mf.points.size(), unsplittable.size(), seconds_since(dbg_s));
   }, 1);
 
   if (std::getenv("MEDMESH_DEBUG3D")) {
@@ -1348,7 +1400,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const int c = cells[i];
       const bool end = i == 0 || i + 1 == cells.size();
-      if (!end && !ball_is_empty(T.cell[c].x, T.cell[c].r, T.cells[c]->vertex(0)->info())) {
+      if (!end && !ball_is_empty(T.cell[c].x, T.cell[c].r, T.cells[c]->vertex(0)->info(), T.cell[c].labels.data(),
+                                 T.cell[c].nlabels)) {
         continue;
       }
       const MedialSample s{T.cell[c].x, T.cell[c].r};
@@ -1376,7 +1429,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       Vec3 x;
       double r;
       if (!local.equidistant(triple_faces, 3, guess, x, r, nullptr)) return false;
-      if (!ball_is_empty(x, r, anchor)) return false;
+      if (!ball_is_empty(x, r, anchor, triple_faces, 3)) return false;
       out = {x, r};
       return true;
     };
