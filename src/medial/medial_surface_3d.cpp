@@ -26,7 +26,6 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <atomic>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -36,6 +35,7 @@
 #include <map>
 #include <numeric>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <omp.h>
 
@@ -378,7 +378,8 @@ std::uint64_t pair_key(int a, int b) {
 }
 
 /// What a sheet node stands for: a sample near it (to start nearest-sample walks) and the cell
-/// whose Voronoi vertex it is (-1: a point added by splitting an edge).
+/// whose Voronoi vertex it is (-1: a point added by splitting an edge, -2: such a point not yet
+/// refined).
 struct NodeTag {
   int sample = -1;
   int cell = -1;
@@ -392,7 +393,7 @@ struct NodeTag {
 /// so that the border keeps its course; nodes at non-manifold edges stay. No triangle may turn by
 /// more than 45 degrees or degenerate. (Edge-collapse simplification with a length criterion, as
 /// in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
-void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step, double longest) {
+void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
   const int np = static_cast<int>(mf.points.size());
   auto& tris = mf.triangles;
   std::vector<std::vector<int>> tris_of(np);
@@ -451,7 +452,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step, do
       double l0 = norm(n0), l1 = norm(n1);
       if (!(l1 > 1e-12 * step * step) || dot(n0, n1) < cos_max_turn * l0 * l1) return false;
       for (int w : nt)
-        if (w != a && dist(P(w), P(a)) > longest) return false;
+        if (w != a && dist(P(w), P(a)) > step) return false;
     }
     // An inner node along an edge of two triangles; a border node along the border (an edge of
     // one triangle), onto its one neighbour there, where the border runs on straight.
@@ -549,6 +550,78 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step, do
   for (auto& t : kept)
     for (int& v : t) v = id2[v];
   tris = std::move(kept);
+}
+
+/// Splits the edges of a sheet's triangulation longer than `step` at their midpoints, longest
+/// first (one split per triangle and round, at most 12 rounds). `place(a, b, sample, tag)` gives
+/// the node at the midpoint of edge (a, b), or false if there is none (the edge stays long).
+template <class Place>
+void split_long_edges(MedialFace& mf, std::vector<NodeTag>& anchor, double step, Place&& place) {
+  std::vector<std::uint64_t> unsplittable;  // long edges without a midpoint node
+  for (int round = 0; round < 12; ++round) {
+    bool any = false;  // cheap test first: most sheets have no long edge (but unsplittable ones)
+    for (const auto& t : mf.triangles)
+      for (int k = 0; k < 3 && !any; ++k)
+        any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step &&
+              std::find(unsplittable.begin(), unsplittable.end(), pair_key(t[k], t[(k + 1) % 3])) == unsplittable.end();
+    if (!any) break;
+    // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
+    std::vector<std::pair<std::uint64_t, int>> et;
+    et.reserve(3 * mf.triangles.size());
+    for (std::size_t t = 0; t < mf.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k)
+        et.push_back({pair_key(mf.triangles[t][k], mf.triangles[t][(k + 1) % 3]), static_cast<int>(t)});
+    std::sort(et.begin(), et.end());
+    struct LongEdge {
+      double length;
+      std::uint64_t key;
+      std::size_t first, count;  // range in et
+    };
+    std::vector<LongEdge> long_edges;
+    for (std::size_t i = 0; i < et.size();) {
+      std::size_t j = i;
+      while (j < et.size() && et[j].first == et[i].first) ++j;
+      int a = static_cast<int>(et[i].first >> 32), b = static_cast<int>(et[i].first & 0xFFFFFFFFu);
+      double l = dist(mf.points[a].p, mf.points[b].p);
+      if (l > step && std::find(unsplittable.begin(), unsplittable.end(), et[i].first) == unsplittable.end())
+        long_edges.push_back({l, et[i].first, i, j - i});
+      i = j;
+    }
+    if (long_edges.empty()) break;
+    std::sort(long_edges.begin(), long_edges.end(), [](const LongEdge& x, const LongEdge& y) { return x.length > y.length; });
+    std::vector<char> touched(mf.triangles.size(), 0);
+    for (const LongEdge& le : long_edges) {
+      const std::uint64_t k = le.key;
+      std::vector<int> ts;
+      for (std::size_t q = le.first; q < le.first + le.count; ++q) ts.push_back(et[q].second);
+      bool free = true;
+      for (int t : ts) free = free && !touched[t];
+      if (!free) continue;
+      int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
+      MedialSample ms;
+      NodeTag tag;
+      if (!place(a, b, ms, tag)) {
+        unsplittable.push_back(k);
+        continue;
+      }
+      int mid = static_cast<int>(mf.points.size());
+      mf.points.push_back(ms);
+      anchor.push_back(tag);
+      for (int t : ts) {
+        touched[t] = 1;
+        auto tri = mf.triangles[t];
+        // Keep the orientation: replace b by mid in one half, a by mid in the other.
+        auto t1 = tri, t2 = tri;
+        for (int& v : t1)
+          if (v == b) v = mid;
+        for (int& v : t2)
+          if (v == a) v = mid;
+        mf.triangles[t] = t1;
+        mf.triangles.push_back(t2);
+        touched.push_back(1);
+      }
+    }
+  }
 }
 
 /// f(0) ... f(n - 1) on `threads` threads, handed out `chunk` at a time (1 for a few big items).
@@ -869,9 +942,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   };
   // Most inner Voronoi vertices are inside sheets, several times closer than the step, and
   // coarsening (5a) drops most of them: those are refined only if they survive it. A two-face
-  // cell waits ("provisional": ok, at its circumcentre) if all its neighbour cells are inner (not
-  // at a sheet's border) and no sample of a third face lies near its ball (the refinement would
-  // not add a face). 5a refines the whole sheet of any provisional node that then fails.
+  // cell waits ("provisional": ok, at its circumcentre) if no sample of a third face lies near its
+  // ball (where the refinement could add that face: it tests samples within r + step / 2 of the
+  // refined point). 5a refines the whole sheet of any provisional node that then fails.
   std::vector<char> provisional(ncell, 0);
   parallel_for(threads, ncell, [&](long i) {
     const Cell& C = T.cell[i];
@@ -885,7 +958,6 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       }
     provisional[i] = 1;
   }, 512);
-  if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "  provisional test %.3f\n", seconds_since(t0));
   parallel_for(threads, ncell, [&](long i) {
     Cell& C = T.cell[i];
     if (!C.inner) return;
@@ -902,17 +974,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // 5. Assembly.
   t0 = Clock::now();
   progress("assembly", 0);
-  auto dbg_t = Clock::now();
-  auto dbg_lap = [&](const char* what) {
-    if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "  %-16s %.3f\n", what, seconds_since(dbg_t));
-    dbg_t = Clock::now();
-  };
   MedialObject mo;
   mo.dimension = 3;
   mo.solid = solid_ptr;
   mo.tolerance = 1e-6 * diag;
 
-  dbg_lap("5a-start");
   // 5a. Sheets: Voronoi facets dual to Delaunay edges between two faces, every vertex ok.
   struct Facet {
     int a, b;                // face ids, a < b
@@ -942,7 +1008,6 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     if (!good || F.cells.size() < 3) continue;
     candidates.push_back(std::move(F));
   }
-  dbg_lap("candidates");
   std::vector<int> facets;                 // candidates in this round
   std::vector<int> sheet_of_facet;         // per candidate (-1: none)
   std::vector<std::vector<NodeTag>> point_tag;  // per sheet point: a sample near it, its cell
@@ -951,6 +1016,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // the cells of the sheets it redoes change).
   std::unordered_map<int, std::pair<MedialFace, std::vector<NodeTag>>> settled;
   std::vector<int> sheet_first;  // per sheet, its first facet (candidate index)
+  std::unordered_set<int> split_late;  // sheets (first facets) whose long edges wait for refinement
   double late_seconds = 0;  // refinement of provisional cells, counted as refinement
   for (int round = 0;; ++round) {
     facets.clear();
@@ -1063,72 +1129,79 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       sheet_first = std::move(kept_first);
       for (std::size_t k = 0; k < nf; ++k) sheet_of_facet[facets[k]] = new_id[sheet_of[k]];
     }
-  dbg_lap("build-sheets");
     // Coarsened on the provisional points, then the provisional nodes left are refined.
-    std::size_t dbg_before = 0, dbg_after = 0;
-    for (const auto& f : mo.faces) dbg_before += f.points.size();
     parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
       auto it = settled.find(sheet_first[fi]);
       if (it == settled.end()) {
-        coarsen_sheet(mo.faces[fi], point_tag[fi], step, step);
+        MedialFace& mf = mo.faces[fi];
+        std::vector<NodeTag>& tags = point_tag[fi];
+        // Long edges (Voronoi facets are long where the sheet's faces meet at an angle) split
+        // first, at midpoints refined later only if they survive coarsening (from the third
+        // round on, after refinement, below: then every round ends the rebuilding).
+        if (round < 2 && !split_late.count(sheet_first[fi]))
+          split_long_edges(mf, tags, step, [&](int a, int b, MedialSample& out, NodeTag& tag) {
+            out = {(mf.points[a].p + mf.points[b].p) * 0.5, 0.5 * (mf.points[a].r + mf.points[b].r)};
+            tag = {tags[a].sample, -2};
+            return true;
+          });
+        coarsen_sheet(mf, tags, step);
         return;
       }
       mo.faces[fi] = std::move(it->second.first);
       point_tag[fi] = std::move(it->second.second);
     }, 1);
     settled.clear();
-    for (const auto& f : mo.faces) dbg_after += f.points.size();
-    if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "sheet nodes %zu -> %zu\n", dbg_before, dbg_after);
     const auto t_late = Clock::now();
     std::vector<int> todo;
-    for (const auto& tags : point_tag)
-      for (const NodeTag& t : tags)
-        if (provisional[t.cell] && !refined_late[t.cell]) todo.push_back(t.cell);
+    std::vector<std::pair<int, int>> midpoints;  // (sheet, node) not yet refined
+    for (std::size_t f = 0; f < point_tag.size(); ++f)
+      for (std::size_t v = 0; v < point_tag[f].size(); ++v) {
+        const NodeTag& t = point_tag[f][v];
+        if (t.cell == -2) midpoints.push_back({static_cast<int>(f), static_cast<int>(v)});
+        else if (t.cell >= 0 && provisional[t.cell] && !refined_late[t.cell]) todo.push_back(t.cell);
+      }
     parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
     for (int c : todo) refined_late[c] = 1;
-    // A provisional node that is not a two-face point after all: its sheet is refined in full
-    // and built again (at most once: its cells are then final).
-    std::vector<int> redo;
+    std::vector<char> midpoint_ok(midpoints.size(), 0);
+    parallel_for(threads, static_cast<long>(midpoints.size()), [&](long k) {
+      MedialFace& mf = mo.faces[midpoints[k].first];
+      NodeTag& tag = point_tag[midpoints[k].first][midpoints[k].second];
+      MedialSample& ms = mf.points[midpoints[k].second];
+      const int def[2] = {mf.defining[0].id, mf.defining[1].id};
+      Refiner local = ref;
+      local.max_move = step;
+      MedialSample out;
+      if (local.equidistant(def, 2, ms.p, out.p, out.r, nullptr) && ball_is_empty(out.p, out.r, tag.sample, def, 2)) {
+        ms = out;
+        tag.cell = -1;
+        midpoint_ok[k] = 1;
+      }
+    }, 16);
+    // A sheet with a provisional node that is not a two-face point after all is refined in full
+    // and built again (its cells are then final); one with a midpoint off the sheet is built
+    // again and split after refinement, where such an edge stays long. The others are settled.
+    std::vector<char> refine_all(mo.faces.size(), 0), rebuild(mo.faces.size(), 0);
     for (std::size_t f = 0; f < mo.faces.size(); ++f)
       for (const NodeTag& t : point_tag[f])
-        if (provisional[t.cell] && !(T.cell[t.cell].ok && T.cell[t.cell].nlabels == 2)) {
-          redo.push_back(static_cast<int>(f));
+        if (t.cell >= 0 && provisional[t.cell] && !(T.cell[t.cell].ok && T.cell[t.cell].nlabels == 2)) {
+          refine_all[f] = rebuild[f] = 1;
           break;
         }
-    if (std::getenv("MEDMESH_DEBUG3D"))
-      for (int f : redo) {
-        int kept = 0, bad = 0, nok = 0, three = 0;
-        for (const NodeTag& t : point_tag[f])
-          if (provisional[t.cell]) {
-            ++kept;
-            bad += !(T.cell[t.cell].ok && T.cell[t.cell].nlabels == 2);
-            nok += !T.cell[t.cell].ok;
-            three += T.cell[t.cell].nlabels > 2;
-          }
-        std::fprintf(stderr, "  redo sheet %d (%d-%d): nodes %zu provisional %d failed %d (not ok %d, more faces %d)\n", f, mo.faces[f].defining[0].id, mo.faces[f].defining[1].id, point_tag[f].size(), kept, bad, nok, three);
+    for (std::size_t k = 0; k < midpoints.size(); ++k)
+      if (!midpoint_ok[k]) {
+        rebuild[midpoints[k].first] = 1;
+        split_late.insert(sheet_first[midpoints[k].first]);
       }
-    if (std::getenv("MEDMESH_DEBUG3D")) {
-      long inner = 0, two = 0, prov = 0;
-      for (long i = 0; i < ncell; ++i) {
-        inner += T.cell[i].inner;
-        two += T.cell[i].inner && T.cell[i].nlabels == 2;
-        prov += provisional[i];
-      }
-      std::fprintf(stderr, "round %d: inner %ld two-face %ld provisional %ld late %zu redo sheets %zu of %zu\n", round, inner, two, prov,
-                   todo.size(), redo.size(), mo.faces.size());
-    }
-    if (redo.empty()) {
+    if (std::find(rebuild.begin(), rebuild.end(), 1) == rebuild.end()) {
       late_seconds += seconds_since(t_late);
       break;
     }
-    std::vector<char> redo_sheet(mo.faces.size(), 0);
-    for (int f : redo) redo_sheet[f] = 1;
     for (std::size_t f = 0; f < mo.faces.size(); ++f)
-      if (!redo_sheet[f]) settled[sheet_first[f]] = {std::move(mo.faces[f]), std::move(point_tag[f])};
+      if (!rebuild[f]) settled[sheet_first[f]] = {std::move(mo.faces[f]), std::move(point_tag[f])};
     todo.clear();
     for (std::size_t k = 0; k < nf; ++k) {
       const int s = sheet_of_facet[facets[k]];
-      if (s < 0 || !redo_sheet[s]) continue;
+      if (s < 0 || !refine_all[s]) continue;
       for (int c : candidates[facets[k]].cells)
         if (provisional[c]) {
           provisional[c] = 0;
@@ -1140,22 +1213,10 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
     for (int c : todo) refined_late[c] = 1;
     late_seconds += seconds_since(t_late);
+    // Unreachable: from the third round on no edge is split before refinement, so a sheet is
+    // built again only to be refined in full, and then has no provisional cells left.
     if (round > 3) throw InternalError("compute_medial_surface: sheets do not settle");
   }
-  dbg_lap("rounds");
-  auto dbg_long = [&](const char* what) {
-    if (!std::getenv("MEDMESH_DEBUG3D")) return;
-    long n = 0, m = 0;
-    for (const auto& f : mo.faces)
-      for (const auto& t : f.triangles)
-        for (int k = 0; k < 3; ++k) {
-          double l = dist(f.points[t[k]].p, f.points[t[(k + 1) % 3]].p);
-          n += l > step;
-          m += l > 0.85 * step;
-        }
-    std::fprintf(stderr, "long edges %s: %ld (> 0.85: %ld)\n", what, n, m);
-  };
-  dbg_long("provisional");
   // The nodes at their refined points.
   for (std::size_t f = 0; f < mo.faces.size(); ++f)
     for (std::size_t v = 0; v < point_tag[f].size(); ++v) {
@@ -1163,12 +1224,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (c >= 0) mo.faces[f].points[v] = {T.cell[c].x, T.cell[c].r};
     }
   std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> candidate facet
-  dbg_long("refined");
   facet_of_edge.reserve(2 * facets.size());
   for (int f : facets) facet_of_edge[candidates[f].edge] = f;
 
-  if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "  late refinement %.3f\n", late_seconds);
-  dbg_lap("positions");
   // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet;
   // then collapse the short ones.
   parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
@@ -1177,103 +1235,20 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     int def[2] = {mf.defining[0].id, mf.defining[1].id};
     Refiner local = ref;
     local.max_move = step;
-    std::vector<std::uint64_t> unsplittable;  // long edges whose midpoint is off the sheet
     const std::size_t points_before = mf.points.size();
-    for (int round = 0; round < 12; ++round) {
-      bool any = false;  // cheap test first: most sheets have no long edge (but unsplittable ones)
-      for (const auto& t : mf.triangles)
-        for (int k = 0; k < 3 && !any; ++k)
-          any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step &&
-                std::find(unsplittable.begin(), unsplittable.end(), pair_key(t[k], t[(k + 1) % 3])) == unsplittable.end();
-      if (!any) break;
-      // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
-      std::vector<std::pair<std::uint64_t, int>> et;
-      et.reserve(3 * mf.triangles.size());
-      for (std::size_t t = 0; t < mf.triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k)
-          et.push_back({pair_key(mf.triangles[t][k], mf.triangles[t][(k + 1) % 3]), static_cast<int>(t)});
-      std::sort(et.begin(), et.end());
-      struct LongEdge {
-        double length;
-        std::uint64_t key;
-        std::size_t first, count;  // range in et
-      };
-      std::vector<LongEdge> long_edges;
-      for (std::size_t i = 0; i < et.size();) {
-        std::size_t j = i;
-        while (j < et.size() && et[j].first == et[i].first) ++j;
-        int a = static_cast<int>(et[i].first >> 32), b = static_cast<int>(et[i].first & 0xFFFFFFFFu);
-        double l = dist(mf.points[a].p, mf.points[b].p);
-        if (l > step && std::find(unsplittable.begin(), unsplittable.end(), et[i].first) == unsplittable.end())
-          long_edges.push_back({l, et[i].first, i, j - i});
-        i = j;
-      }
-      if (long_edges.empty()) break;
-      std::sort(long_edges.begin(), long_edges.end(), [](const LongEdge& x, const LongEdge& y) { return x.length > y.length; });
-      std::vector<char> touched(mf.triangles.size(), 0);
-      for (const LongEdge& le : long_edges) {
-        const std::uint64_t k = le.key;
-        std::vector<int> ts;
-        for (std::size_t q = le.first; q < le.first + le.count; ++q) ts.push_back(et[q].second);
-        bool free = true;
-        for (int t : ts) free = free && !touched[t];
-        if (!free) continue;
-        int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
-        Vec3 m = (mf.points[a].p + mf.points[b].p) * 0.5;
-        Vec3 x;
-        double r;
-        // A midpoint off the sheet (refinement fails, or its ball holds a third face: the edge
-        // cuts across the sheet's border) is not added; the edge stays long.
-        if (!local.equidistant(def, 2, m, x, r, nullptr) || !ball_is_empty(x, r, anchor[a].sample, def, 2)) {
-          unsplittable.push_back(k);
-          continue;
-        }
-        MedialSample ms{x, r};
-        int mid = static_cast<int>(mf.points.size());
-        mf.points.push_back(ms);
-        anchor.push_back({anchor[a].sample, -1});
-        for (int t : ts) {
-          touched[t] = 1;
-          auto tri = mf.triangles[t];
-          int c = -1;
-          for (int v : tri)
-            if (v != a && v != b) c = v;
-          // Keep the orientation: replace b by mid in one half, a by mid in the other.
-          auto t1 = tri, t2 = tri;
-          for (int& v : t1)
-            if (v == b) v = mid;
-          for (int& v : t2)
-            if (v == a) v = mid;
-          (void)c;
-          mf.triangles[t] = t1;
-          mf.triangles.push_back(t2);
-          touched.push_back(1);
-        }
-      }
-    }
+    // A midpoint off the sheet (refinement fails, or its ball holds a third face: the edge cuts
+    // across the sheet's border) is not added.
+    split_long_edges(mf, anchor, step, [&](int a, int b, MedialSample& out, NodeTag& tag) {
+      const Vec3 m = (mf.points[a].p + mf.points[b].p) * 0.5;
+      if (!local.equidistant(def, 2, m, out.p, out.r, nullptr) || !ball_is_empty(out.p, out.r, anchor[a].sample, def, 2))
+        return false;
+      tag = {anchor[a].sample, -1};
+      return true;
+    });
     // Then no finer than the step either (the splits above add short edges).
-    auto dbg_s = Clock::now();
-    std::size_t dbg_np = mf.points.size();
-    if (mf.points.size() > points_before) coarsen_sheet(mf, anchor, step, step);
-    if (std::getenv("MEDMESH_DEBUG3D")) std::fprintf(stderr, "   split sheet %ld: %zu -> %zu -> %zu nodes, unsplittable %zu, coarsen %.3f\n", fi, points_before, dbg_np, mf.points.size(), unsplittable.size(), seconds_since(dbg_s));
+    if (mf.points.size() > points_before) coarsen_sheet(mf, anchor, step);
   }, 1);
 
-  if (std::getenv("MEDMESH_DEBUG3D")) {
-    std::size_t np = 0, ntri = 0;
-    for (const auto& f : mo.faces) np += f.points.size(), ntri += f.triangles.size();
-    std::fprintf(stderr, "final sheet nodes %zu triangles %zu\n", np, ntri);
-    for (const auto& f : mo.faces) {
-      double area = 0;
-      std::vector<double> el;
-      for (const auto& t : f.triangles) {
-        area += 0.5 * norm(cross(f.points[t[1]].p - f.points[t[0]].p, f.points[t[2]].p - f.points[t[0]].p));
-        for (int k = 0; k < 3; ++k) el.push_back(dist(f.points[t[k]].p, f.points[t[(k + 1) % 3]].p) / step);
-      }
-      std::sort(el.begin(), el.end());
-      std::fprintf(stderr, "  sheet %d-%d nodes %zu tris %zu area/step2 %.0f edge q10 %.2f q50 %.2f q90 %.2f\n", f.defining[0].id, f.defining[1].id, f.points.size(), f.triangles.size(), area / (step * step), el[el.size() / 10], el[el.size() / 2], el[el.size() * 9 / 10]);
-    }
-  }
-  dbg_lap("split-coarsen");
   // 5b. Medial edges: chains of Voronoi edges dual to Delaunay triangles with three faces.
   // Chain graph per face triple; four-face cells are vertices.
   struct Link {
@@ -1508,7 +1483,6 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   }
   // Lone four-face cells (not on a chain) are vertices too only if some sheet uses them; skip.
 
-  dbg_lap("chains");
   // 5c. Degenerate touches of one face: components of adjacent degenerate cells collapse onto a
   // point (a vertex) or a curve (an edge).
   {
@@ -1713,7 +1687,6 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
-  dbg_lap("degenerate");
   // 5d. Merge vertices at the same point (a point equidistant from five or more faces is found by
   // several four-face cells).
   {
@@ -1777,7 +1750,6 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
-  dbg_lap("merge");
   // 5e. Flaps: a sheet between two faces that meet at a convex edge and that reaches down to it.
   {
     std::map<std::pair<int, int>, bool> convex_pair;
@@ -1798,10 +1770,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
-  dbg_lap("flaps");
   mo.build_index();
   mo.validate();
-  dbg_lap("index-validate");
   st.seconds_refinement += late_seconds;
   st.seconds_assembly = seconds_since(t0) - late_seconds;
   st.seconds_total = seconds_since(t_start);
