@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "core/errors.hpp"
@@ -90,6 +92,23 @@ TEST(MedialSurface3D, BoxSheetFlapsAndInvariants) {
     for (int k = 0; k < 3; ++k) edges.push_back(dist(main->points[t[k]].p, main->points[t[(k + 1) % 3]].p));
   std::nth_element(edges.begin(), edges.begin() + static_cast<long>(edges.size() / 2), edges.end());
   EXPECT_GT(edges[edges.size() / 2], 0.5 * step);
+  // Its border too (edges of one triangle; its nodes used to stay at the spacing of the Voronoi
+  // vertices): the median border edge is over half the step, and the border runs along the
+  // sheet's rectangle, 2 (L - H) + 2 (W - H) long.
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& t : main->triangles)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+  std::vector<double> border;
+  double perimeter = 0;
+  for (const auto& [e, count] : uses)
+    if (count == 1) {
+      border.push_back(dist(main->points[e.first].p, main->points[e.second].p));
+      perimeter += border.back();
+    }
+  ASSERT_FALSE(border.empty());
+  std::nth_element(border.begin(), border.begin() + static_cast<long>(border.size() / 2), border.end());
+  EXPECT_GT(border[border.size() / 2], 0.5 * step);
+  EXPECT_NEAR(perimeter, 2 * (L - H) + 2 * (W - H), 0.01 * (2 * (L - H) + 2 * (W - H)));
   // A flap to each of the 12 convex edges, not primary.
   for (const auto& e : solid->edges) {
     const MedialFace* flap = sheet_between(mo, e.faces[0], e.faces[1]);
