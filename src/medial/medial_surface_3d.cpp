@@ -559,18 +559,14 @@ template <class Place>
 void split_long_edges(MedialFace& mf, std::vector<NodeTag>& anchor, double step, Place&& place) {
   std::vector<std::uint64_t> unsplittable;  // long edges without a midpoint node
   for (int round = 0; round < 12; ++round) {
-    bool any = false;  // cheap test first: most sheets have no long edge (but unsplittable ones)
-    for (const auto& t : mf.triangles)
-      for (int k = 0; k < 3 && !any; ++k)
-        any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step &&
-              std::find(unsplittable.begin(), unsplittable.end(), pair_key(t[k], t[(k + 1) % 3])) == unsplittable.end();
-    if (!any) break;
-    // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
+    // (long edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
     std::vector<std::pair<std::uint64_t, int>> et;
-    et.reserve(3 * mf.triangles.size());
     for (std::size_t t = 0; t < mf.triangles.size(); ++t)
-      for (int k = 0; k < 3; ++k)
-        et.push_back({pair_key(mf.triangles[t][k], mf.triangles[t][(k + 1) % 3]), static_cast<int>(t)});
+      for (int k = 0; k < 3; ++k) {
+        const int a = mf.triangles[t][k], b = mf.triangles[t][(k + 1) % 3];
+        if (dist(mf.points[a].p, mf.points[b].p) > step) et.push_back({pair_key(a, b), static_cast<int>(t)});
+      }
+    if (et.empty()) break;
     std::sort(et.begin(), et.end());
     struct LongEdge {
       double length;
