@@ -9,9 +9,10 @@
 //      object faces of their four samples: two faces = a point of a medial face (sheet), three = of
 //      a medial edge, four = a medial vertex; one curved face whose samples surround the centre =
 //      a degenerate touch (a cylinder's axis, a sphere's centre, a torus's core circle);
-//   4. every such point is refined onto the exact equidistant locus of its defining faces with
-//      closest-point queries (Newton's method on the distance differences), so that the accuracy
-//      does not depend on the sampling;
+//   4. every such point that the result keeps is refined onto the exact equidistant locus of its
+//      defining faces with closest-point queries (Newton's method on the distance differences), so
+//      that the accuracy does not depend on the sampling (the points inside sheets, most of which
+//      coarsening drops, only once 5 has kept them);
 //   5. medial faces are the Voronoi facets dual to Delaunay edges between samples of two faces,
 //      grouped by face pair and connectivity; medial edges are the chains of Voronoi edges dual to
 //      Delaunay triangles with three faces; their ends and the four-face points are the vertices.

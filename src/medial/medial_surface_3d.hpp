@@ -31,8 +31,10 @@ struct MedialSurfaceStats {
   double seconds_sampling = 0;    ///< both sampling passes (with the coarse triangulation)
   double seconds_delaunay = 0;    ///< the Delaunay triangulation of the final samples
   double seconds_grouping = 0;    ///< inner Voronoi vertices and their defining faces
-  double seconds_refinement = 0;  ///< onto the exact equidistant loci (parallel)
-  double seconds_assembly = 0;    ///< sheets, chains, vertices, triangulation splitting
+  double seconds_refinement = 0;  ///< onto the exact equidistant loci (parallel), with the sheet
+                                  ///< nodes refined once coarsening kept them
+  double seconds_assembly = 0;    ///< sheets, chains, vertices, triangulation splitting (without
+                                  ///< those refinements)
   double seconds_total = 0;
 };
 
