@@ -17,6 +17,7 @@
 #include "io/solid_reader.hpp"
 #include "meshing/cell_topology.hpp"
 #include "meshing/detail/gmsh_surface_call.hpp"
+#include "meshing/kernel_intervals.hpp"
 #include "meshing/mapped_hex_mesher.hpp"
 #include "subdivide/mapped_recognition.hpp"
 #include "meshing/mesh_assembly_check.hpp"
@@ -78,18 +79,6 @@ class PointIndex {
   std::unordered_map<std::array<long long, 3>, std::vector<int>, Hash> grid_;
 };
 
-double point_polyline_distance(const Vec3& p, const std::vector<Vec3>& line) {
-  double best = 1e300;
-  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-    const Vec3 a = line[i], d = line[i + 1] - a;
-    const double l2 = dot(d, d);
-    const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
-    best = std::min(best, dist(p, a + d * t));
-  }
-  if (line.size() == 1) best = dist(p, line[0]);
-  return best;
-}
-
 // The nodes of a hex kernel on one of its curves, in order along it.
 struct CurveNodes {
   std::vector<int> nodes;  // global ids
@@ -97,7 +86,8 @@ struct CurveNodes {
 };
 
 // Curves of a hex kernel from its boundary facets: edges between facets of two different faces,
-// chained into paths (or cycles), each named by the solid's curve between those faces nearest to it.
+// each given to the solid's curve between those faces nearest to its middle (two faces may share
+// several curves, e.g. a split source side), then chained per curve into a path or a cycle.
 std::map<int, CurveNodes> hex_curves(const Mesh& m, const std::vector<int>& global, const std::vector<Vec3>& nodes,
                                      const Solid& s) {
   std::map<std::pair<int, int>, std::vector<int>> edge_faces;  // local edge -> entities of its facets
@@ -109,60 +99,55 @@ std::map<int, CurveNodes> hex_curves(const Mesh& m, const std::vector<int>& glob
       edge_faces[{a, b}].push_back(m.facet_entity[f]);
     }
   }
-  std::map<std::pair<int, int>, std::map<int, std::vector<int>>> groups;  // face pair -> adjacency
+  std::map<std::pair<int, int>, std::vector<const SolidEdge*>> pair_edges;  // face pair -> solid curves
+  for (const SolidEdge& e : s.edges)
+    if (e.faces.size() == 2 && e.faces[0] != e.faces[1]) pair_edges[std::minmax(e.faces[0], e.faces[1])].push_back(&e);
+  auto pos = [&](int local) { return nodes[static_cast<std::size_t>(global[static_cast<std::size_t>(local)])]; };
+  std::map<int, std::map<int, std::vector<int>>> groups;  // curve -> adjacency
   for (const auto& [e, fs] : edge_faces) {
     if (fs.size() != 2 || fs[0] == fs[1]) continue;
-    const std::pair<int, int> key{std::min(fs[0], fs[1]), std::max(fs[0], fs[1])};
-    groups[key][e.first].push_back(e.second);
-    groups[key][e.second].push_back(e.first);
+    const auto it = pair_edges.find(std::minmax(fs[0], fs[1]));
+    if (it == pair_edges.end()) continue;
+    const SolidEdge* best = it->second.front();
+    if (it->second.size() > 1) {
+      const Vec3 mid = (pos(e.first) + pos(e.second)) * 0.5;
+      double bd = 1e300;
+      for (const SolidEdge* c : it->second)
+        if (const double d = distance_to_polyline(mid, c->polyline); d < bd) bd = d, best = c;
+    }
+    groups[best->id][e.first].push_back(e.second);
+    groups[best->id][e.second].push_back(e.first);
   }
   std::map<int, CurveNodes> out;
-  for (auto& [pair, adj] : groups) {
-    std::set<int> seen;
-    for (const auto& [n0, nb0] : adj) {
-      if (seen.count(n0)) continue;
-      // The component of n0, walked from an end if it has one.
-      std::vector<int> comp{n0};
-      seen.insert(n0);
-      for (std::size_t i = 0; i < comp.size(); ++i)
-        for (int nb : adj[comp[i]])
-          if (seen.insert(nb).second) comp.push_back(nb);
-      int start = comp[0];
-      bool closed = true;
-      for (int n : comp)
-        if (adj[n].size() != 2) {
-          closed = false;
-          if (adj[n].size() == 1) start = n;
+  for (auto& [curve, adj] : groups) {
+    // One component per curve: walked from an end if it has one.
+    int start = adj.begin()->first;
+    bool closed = true;
+    for (const auto& [n, nb] : adj)
+      if (nb.size() != 2) {
+        closed = false;
+        if (nb.size() == 1) start = n;
+      }
+    std::vector<int> path{start};
+    std::set<int> seen{start};
+    int prev = -1, cur = start;
+    while (path.size() < adj.size()) {
+      int next = -1;
+      for (int nb : adj[cur])
+        if (nb != prev && !seen.count(nb)) {
+          next = nb;
+          break;
         }
-      std::vector<int> path{start};
-      int prev = -1, cur = start;
-      while (path.size() < comp.size()) {
-        int next = -1;
-        for (int nb : adj[cur])
-          if (nb != prev && std::find(path.begin(), path.end(), nb) == path.end()) {
-            next = nb;
-            break;
-          }
-        if (next < 0) break;
-        path.push_back(next);
-        prev = cur, cur = next;
-      }
-      if (path.size() != comp.size()) continue;  // branching: not a curve
-      const Vec3 mid = nodes[static_cast<std::size_t>(global[static_cast<std::size_t>(path[path.size() / 2])])];
-      int curve = -1;
-      double best = 1e300;
-      for (const SolidEdge& e : s.edges) {
-        if (e.faces.size() != 2) continue;
-        if (std::minmax(e.faces[0], e.faces[1]) != std::minmax(pair.first, pair.second)) continue;
-        const double d = point_polyline_distance(mid, e.polyline);
-        if (d < best) best = d, curve = e.id;
-      }
-      if (curve < 0) continue;
-      CurveNodes cn;
-      cn.closed = closed;
-      for (int n : path) cn.nodes.push_back(global[static_cast<std::size_t>(n)]);
-      out[curve] = std::move(cn);
+      if (next < 0) break;
+      path.push_back(next);
+      seen.insert(next);
+      prev = cur, cur = next;
     }
+    if (path.size() != adj.size()) continue;  // branching or in pieces: not one curve
+    CurveNodes cn;
+    cn.closed = closed;
+    for (int n : path) cn.nodes.push_back(global[static_cast<std::size_t>(n)]);
+    out[curve] = std::move(cn);
   }
   return out;
 }
@@ -401,27 +386,82 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   std::set<int> mapped;  // hex kernels meshed by transfinite interpolation (the others swept)
   // Sweeps first, where a kernel is one.
   std::map<int, std::string> not_swept;  // hex candidates that are no sweep, and why
+  std::map<int, subdivide::SweepSpec> sweeps;
+  std::map<int, subdivide::MappedSpec> cubes;
   for (std::size_t k = 0; k < nk && options.hex; ++k) {
     if (model.kernels[k].scheme == subdivide::KernelScheme::Tet) continue;
     const int ki = static_cast<int>(k);
     const subdivide::SweepRecognition rec = subdivide::recognise_sweep(*solid[k]);
-    if (!rec.sweepable) {
-      not_swept[ki] = "not sweepable (" + rec.reason + ")";
+    if (rec.sweepable) {
+      sweeps[ki] = rec.sweep;
       continue;
     }
+    not_swept[ki] = "not sweepable (" + rec.reason + ")";
+    if (const subdivide::MappedRecognition cube = subdivide::recognise_mapped(*solid[k]); cube.mappable)
+      cubes[ki] = cube.spec;
+    else
+      not_swept[ki] += "; not mappable (" + cube.reason + ")";
+  }
+  // Interval assignment over all of them, so that shared curves get one count (kernel_intervals.hpp).
+  KernelIntervals iv;
+  if (options.assign_intervals && sweeps.size() + cubes.size() > 1) {
+    std::vector<HexKernelIntervals> in;
+    for (const auto& [ki, sw] : sweeps) {
+      HexKernelIntervals h;
+      h.kernel = ki;
+      h.solid = solid[static_cast<std::size_t>(ki)];
+      h.sweep_spec = sw;
+      in.push_back(h);
+    }
+    for (const auto& [ki, cube] : cubes) {
+      HexKernelIntervals h;
+      h.kernel = ki;
+      h.solid = solid[static_cast<std::size_t>(ki)];
+      h.sweep = false;
+      h.cube = cube;
+      in.push_back(h);
+    }
+    KernelIntervalOptions io;
+    io.size = options.size;
+    io.layers = options.layers;
+    io.quad = options.quad;
+    try {
+      iv = assign_kernel_intervals(in, io);
+      rep.intervals_assigned = true;
+      rep.interval_notes = iv.notes;
+      say("interval assignment over " + std::to_string(in.size()) + " hex kernels: " + std::to_string(iv.edge_intervals.size()) +
+          " curves" + (iv.with_source_faces ? "" : " (without the source faces' rows)") + ", " + std::to_string(iv.seconds).substr(0, 5) + " s");
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      const std::string w = std::string("interval assignment over the hex kernels failed (") + e.what() +
+                            "); meshing each hex kernel on its own";
+      rep.warnings.push_back(w);
+      say("warning: " + w);
+    }
+    rep.seconds_intervals = iv.seconds;
+  }
+  for (const auto& [ki, sw] : sweeps) {
     SweepMeshOptions so;
     so.size = options.size;
     so.layers = options.layers;
     so.quad = options.quad;
     so.kernel = ki;
+    if (auto it = iv.layers.find(ki); it != iv.layers.end()) {
+      so.layers = it->second;
+      so.quad.edge_intervals = iv.edge_intervals;
+    }
     try {
-      say(rep.kernels[k].name + ": sweeping from face " + std::to_string(rec.sweep.source_face) + " to face " +
-          std::to_string(rec.sweep.target_face));
-      hex.emplace(ki, sweep_mesh(*solid[k], rec.sweep, so));
+      say(rep.kernels[static_cast<std::size_t>(ki)].name + ": sweeping from face " + std::to_string(sw.source_face) +
+          " to face " + std::to_string(sw.target_face) +
+          (so.layers > 0 ? " in " + std::to_string(so.layers) + " layers" : std::string()));
+      hex.emplace(ki, sweep_mesh(*solid[static_cast<std::size_t>(ki)], sw, so));
     } catch (const UsageError&) {
       throw;
     } catch (const Error& e) {
       not_swept[ki] = std::string("the sweep failed (") + e.what() + ")";
+      if (const subdivide::MappedRecognition cube = subdivide::recognise_mapped(*solid[static_cast<std::size_t>(ki)]); cube.mappable)
+        cubes[ki] = cube.spec;
     }
   }
   // Then transfinite interpolation where a kernel is a logical cube, taking the nodes the hex
@@ -429,10 +469,11 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   for (const auto& [ki, swept_why] : not_swept) {
     const Solid& s = *solid[static_cast<std::size_t>(ki)];
     std::string why = swept_why;
-    if (const subdivide::MappedRecognition cube = subdivide::recognise_mapped(s); cube.mappable) {
+    if (auto cube = cubes.find(ki); cube != cubes.end()) {
       MappedHexOptions mo;
       mo.size = options.size;
       mo.kernel = ki;
+      if (auto it = iv.mapped.find(ki); it != iv.mapped.end()) mo.intervals = it->second;
       std::set<int> edges;
       for (const SolidEdge& e : s.edges) edges.insert(e.id);
       for (const auto& [hk, hm] : hex) {
@@ -453,7 +494,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       }
       try {
         say(rep.kernels[static_cast<std::size_t>(ki)].name + ": " + why + "; a logical cube: mapped hexes");
-        hex.emplace(ki, mapped_hex_mesh(s, cube.spec, mo));
+        hex.emplace(ki, mapped_hex_mesh(s, cube->second, mo));
         mapped.insert(ki);
         continue;
       } catch (const UsageError&) {
@@ -461,8 +502,6 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       } catch (const Error& e) {
         why += std::string("; mapped meshing failed (") + e.what() + ")";
       }
-    } else {
-      why += "; not mappable (" + cube.reason + ")";
     }
     demote(ki, why);
   }

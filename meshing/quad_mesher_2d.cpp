@@ -37,9 +37,11 @@ class QuadBuilder {
       : sd_(sd), F_(*sd.face), opt_(opt), kernels_(std::move(kernels)) {}
 
   Mesh run(QuadMeshStats& st);
+  /// The assignment problem over sd_'s curves and kernels_ (targets, minima, tips), no totals.
+  IntervalProblem base_problem() const;
 
  private:
-  const Subdivision2D& sd_;
+  Subdivision2D sd_;  // a copy: respace_given_edges moves the ends of cuts along edges
   const Face& F_;
   QuadMeshOptions opt_;
   Mesh mesh_;
@@ -51,6 +53,7 @@ class QuadBuilder {
   std::vector<Kernel> kernels_;                 // the kernels with their (possibly relaxed) corners
 
   bool add_corner(int kernel);
+  void respace_given_edges(const std::vector<int>& intervals);
 
   double curve_target(const KernelCurve& c) const;
   void make_curve_nodes(const std::vector<int>& intervals);
@@ -86,6 +89,57 @@ bool QuadBuilder::add_corner(int k) {
   std::sort(K.corners.begin(), K.corners.end());
   K.scheme = subdivide::KernelSchemeHint::Midpoint;
   return true;
+}
+
+// On an object edge whose total is given (QuadMeshOptions::edge_intervals) and which the
+// subdivision splits into pieces, the ends of the cuts on it move to the nodes of a uniform
+// spacing of the whole edge (the piece of n_i intervals ends at the fraction (n_1 + ... + n_i) / N
+// of its parameter, which is proportional to length on lines, arcs and polylines). Every face meshing the
+// edge with that total then puts its nodes at the same points, whatever its own cuts.
+void QuadBuilder::respace_given_edges(const std::vector<int>& intervals) {
+  if (opt_.edge_intervals.empty()) return;
+  std::map<int, std::vector<int>> pieces;  // object edge -> boundary curves on it
+  for (std::size_t c = 0; c < sd_.curves.size(); ++c) {
+    const KernelCurve& cu = sd_.curves[c];
+    if (cu.role == CurveRole::Boundary && opt_.edge_intervals.count(cu.object_edge)) pieces[cu.object_edge].push_back(static_cast<int>(c));
+  }
+  for (auto& [edge, cs] : pieces) {
+    if (cs.size() < 2) continue;
+    const ObjectEdge& oe = F_.edges[sd_.curves[cs[0]].edge_index];
+    std::sort(cs.begin(), cs.end(), [&](int a, int b) { return sd_.curves[a].t0 < sd_.curves[b].t0; });
+    // Contiguous, increasing pieces only (a closed edge whose pieces wrap around keeps its cuts).
+    bool chain = true;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const KernelCurve& cu = sd_.curves[cs[i]];
+      chain &= cu.t1 > cu.t0;
+      if (i > 0) chain &= sd_.curves[cs[i - 1]].node1 == cu.node0;
+    }
+    if (!chain) continue;
+    const double T0 = sd_.curves[cs.front()].t0, T1 = sd_.curves[cs.back()].t1;
+    int total = 0;
+    for (int c : cs) total += intervals[c];
+    int sum = 0;
+    for (std::size_t i = 0; i + 1 < cs.size(); ++i) {
+      sum += intervals[cs[i]];
+      const double t = T0 + (T1 - T0) * sum / total;
+      KernelCurve &a = sd_.curves[cs[i]], &b = sd_.curves[cs[i + 1]];
+      const int node = a.node1;
+      const Vec2 p = oe.point_at(F_, t);
+      a.t1 = b.t0 = t;
+      sd_.nodes[node].p = p;
+      for (KernelCurve& cut : sd_.curves) {
+        if (cut.role != CurveRole::Cut || cut.polyline.empty()) continue;
+        if (cut.node0 == node) cut.polyline.front() = p;
+        if (cut.node1 == node) cut.polyline.back() = p;
+        if (cut.node0 == node || cut.node1 == node) {
+          cut.length = 0;
+          for (std::size_t k = 0; k + 1 < cut.polyline.size(); ++k) cut.length += dist(cut.polyline[k], cut.polyline[k + 1]);
+        }
+      }
+    }
+    const double L = oe.length(F_);
+    for (int c : cs) sd_.curves[c].length = L * (sd_.curves[c].t1 - sd_.curves[c].t0);
+  }
 }
 
 double QuadBuilder::curve_target(const KernelCurve& c) const {
@@ -448,13 +502,7 @@ void QuadBuilder::smooth(QuadMeshStats& st) {
   (void)st;
 }
 
-Mesh QuadBuilder::run(QuadMeshStats& st) {
-  mesh_.dimension = 2;
-  auto t0 = clock_type::now();
-  // Interval assignment over all curves. A kernel set with no integer solution (say a mapped
-  // kernel whose side of two curves is forced equal to its opposite single curve) is relaxed:
-  // a mapped kernel of that set takes its best remaining node as a fifth corner (midpoint
-  // subdivision), and the assignment is solved again.
+IntervalProblem QuadBuilder::base_problem() const {
   IntervalProblem prob;
   prob.target.resize(sd_.curves.size());
   for (std::size_t c = 0; c < sd_.curves.size(); ++c) prob.target[c] = curve_target(sd_.curves[c]);
@@ -494,6 +542,69 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
     }
   }
   if (tips) prob.fixed = tip_fixed;
+  return prob;
+}
+
+Mesh QuadBuilder::run(QuadMeshStats& st) {
+  mesh_.dimension = 2;
+  auto t0 = clock_type::now();
+  // Interval assignment over all curves. A kernel set with no integer solution (say a mapped
+  // kernel whose side of two curves is forced equal to its opposite single curve) is relaxed:
+  // a mapped kernel of that set takes its best remaining node as a fifth corner (midpoint
+  // subdivision), and the assignment is solved again.
+  IntervalProblem prob = base_problem();
+  // Totals given per object edge (QuadMeshOptions::edge_intervals): one extra curve per such edge,
+  // fixed to the total, tied to the edge's curves by a mapped "kernel" whose other two sides are
+  // one free dummy curve (so N_0 = N_2 says the pieces sum to the total).
+  const int n_curves = static_cast<int>(sd_.curves.size());
+  std::vector<int> given_fixed(static_cast<std::size_t>(n_curves), -1);
+  std::vector<IntervalKernel> ties;
+  if (!opt_.edge_intervals.empty()) {
+    std::map<int, std::vector<int>> pieces;
+    for (int c = 0; c < n_curves; ++c)
+      if (sd_.curves[c].role == CurveRole::Boundary && opt_.edge_intervals.count(sd_.curves[c].object_edge))
+        pieces[sd_.curves[c].object_edge].push_back(c);
+    if (!pieces.empty()) {
+      // On a curve whose edge total is given, the chord budget (a fraction of this face's area) is
+      // the caller's business (it took it into the total); only the 30-degree rule stays, so that
+      // every face sharing the edge solves for it alike.
+      for (const auto& [edge, cs] : pieces)
+        for (int c : cs) {
+          const KernelCurve& cu = sd_.curves[c];
+          if (F_.edges[cu.edge_index].kind != CurveKind::Arc) continue;
+          const double theta = std::abs(F_.edges[cu.edge_index].sweep * (cu.t1 - cu.t0));
+          prob.min_intervals[c] = std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0))));
+          prob.target[c] = std::max(curve_target(cu), static_cast<double>(prob.min_intervals[c]));
+        }
+      const int dummy = static_cast<int>(prob.target.size());
+      prob.target.push_back(1.0);
+      prob.min_intervals.push_back(1);
+      given_fixed.push_back(-1);
+      for (const auto& [edge, cs] : pieces) {
+        const int total = opt_.edge_intervals.at(edge);
+        if (total < 1) throw InvalidArgument("mesh_quads: edge " + std::to_string(edge) + " is given fewer than one interval");
+        const int extra = static_cast<int>(prob.target.size());
+        prob.target.push_back(total);
+        prob.min_intervals.push_back(1);
+        given_fixed.push_back(total);
+        IntervalKernel tie;
+        tie.scheme = KernelScheme::Mapped;
+        tie.sides = {cs, {dummy}, {extra}, {dummy}};
+        ties.push_back(std::move(tie));
+      }
+    }
+  }
+  // The tips' fixed curves over the given totals; without tips (after they fail) the totals alone.
+  auto with_given = [&](std::vector<int> f) {
+    if (ties.empty()) return f;
+    if (f.empty()) return given_fixed;
+    f.resize(given_fixed.size(), -1);
+    for (std::size_t i = static_cast<std::size_t>(n_curves); i < f.size(); ++i) f[i] = given_fixed[i];
+    return f;
+  };
+  prob.fixed = with_given(prob.fixed);
+  bool tips_fixed = false;
+  for (int c = 0; c < n_curves && c < static_cast<int>(prob.fixed.size()); ++c) tips_fixed |= prob.fixed[c] >= 0;
   IntervalSolution sol;
   const std::vector<Kernel> original_kernels = kernels_;
   for (int attempt = 0;; ++attempt) {
@@ -508,17 +619,21 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
       }
       prob.kernels.push_back(std::move(ik));
     }
+    prob.kernels.insert(prob.kernels.end(), ties.begin(), ties.end());
     try {
       IntervalOptions io;
-      io.objective = IntervalObjective::Stretch;
+      // With totals given from outside, the squared stretch shares an imposed excess out over the
+      // pieces (their cut ends then move little when respaced).
+      io.objective = ties.empty() ? IntervalObjective::Stretch : IntervalObjective::StretchSquared;
       sol = assign_intervals(prob, io);
       break;
     } catch (const IntervalInfeasible& e) {
       // The kernels named, then those linked to them through shared curves, nearest first.
       bool relaxed = false;
       std::vector<char> seen(kernels_.size(), 0);
-      std::vector<int> queue(e.kernels.begin(), e.kernels.end());
-      for (int k : queue) seen[k] = 1;
+      std::vector<int> queue;
+      for (int k : e.kernels)  // the ties (numbered after the kernels) take no corner
+        if (k >= 0 && k < static_cast<int>(kernels_.size()) && !seen[k]) seen[k] = 1, queue.push_back(k);
       for (std::size_t qi = 0; qi < queue.size() && !relaxed; ++qi) {
         int k = queue[qi];
         relaxed = add_corner(k);
@@ -526,10 +641,11 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
           for (int nb : sd_.curves[u.curve].kernels)
             if (nb >= 0 && !seen[nb]) { seen[nb] = 1; queue.push_back(nb); }
       }
-      if ((!relaxed || attempt > static_cast<int>(kernels_.size())) && !prob.fixed.empty()) {
+      if ((!relaxed || attempt > static_cast<int>(kernels_.size())) && tips_fixed) {
         // The tips cannot have 2 intervals even with extra corners: free them, undo the extra
         // corners, and start again.
-        prob.fixed.clear();
+        prob.fixed = with_given({});
+        tips_fixed = false;
         kernels_ = original_kernels;
         st.relaxed_kernels = 0;
         attempt = 0;
@@ -546,6 +662,7 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
   st.seconds_intervals = seconds_since(t0);
 
   auto t1 = clock_type::now();
+  respace_given_edges(sol.intervals);
   make_curve_nodes(sol.intervals);
   for (int k = 0; k < static_cast<int>(kernels_.size()); ++k) {
     const Kernel& K = kernels_[k];
@@ -620,6 +737,23 @@ Mesh mesh_quads(const Subdivision2D& sd, const QuadMeshOptions& options, QuadMes
     if (!changed) break;
   }
   return best;
+}
+
+IntervalProblem quad_interval_problem(const Subdivision2D& sd, const QuadMeshOptions& options) {
+  if (!(options.size > 0) || !std::isfinite(options.size))
+    throw InvalidArgument("quad_interval_problem: the element size must be a positive number");
+  IntervalProblem prob = QuadBuilder(sd, sd.kernels, options).base_problem();
+  for (const Kernel& k : sd.kernels) {
+    IntervalKernel ik;
+    ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
+    for (int j = 0; j < k.num_sides(); ++j) {
+      std::vector<int> cs;
+      for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
+      ik.sides.push_back(std::move(cs));
+    }
+    prob.kernels.push_back(std::move(ik));
+  }
+  return prob;
 }
 
 double estimate_quads(double area, double size) { return area / (size * size); }

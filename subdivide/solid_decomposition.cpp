@@ -76,6 +76,46 @@ bool is_face_pair(const std::vector<ObjectRef>& d) {
   return d.size() == 2 && d[0].kind == EntityKind::Face && d[1].kind == EntityKind::Face && d[0].id != d[1].id;
 }
 
+// The centre of the circle through `pts` (in the plane normal to `n`), if every point lies on it
+// within rel_tol of its radius (Kasa's algebraic least-squares fit; at least 5 points).
+bool fit_circle(const std::vector<Vec3>& pts, Vec3 n, double rel_tol, Vec3& centre) {
+  if (pts.size() < 5) return false;
+  const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
+  const Vec3 o = pts.front();
+  // Minimise sum (x^2 + y^2 + D x + E y + F)^2: normal equations of the 3 unknowns.
+  double A[3][4] = {};
+  for (const Vec3& p : pts) {
+    const double x = dot(p - o, u), y = dot(p - o, v), row[3] = {x, y, 1}, rhs = -(x * x + y * y);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) A[i][j] += row[i] * row[j];
+      A[i][3] += row[i] * rhs;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {  // Gauss-Jordan with partial pivoting
+    int piv = i;
+    for (int k = i + 1; k < 3; ++k)
+      if (std::fabs(A[k][i]) > std::fabs(A[piv][i])) piv = k;
+    if (std::fabs(A[piv][i]) < 1e-300) return false;
+    for (int j = 0; j < 4; ++j) std::swap(A[i][j], A[piv][j]);
+    for (int k = 0; k < 3; ++k) {
+      if (k == i) continue;
+      const double f = A[k][i] / A[i][i];
+      for (int j = i; j < 4; ++j) A[k][j] -= f * A[i][j];
+    }
+  }
+  const double D = A[0][3] / A[0][0], E = A[1][3] / A[1][1], F = A[2][3] / A[2][2];
+  const double cx = -D / 2, cy = -E / 2, r2 = cx * cx + cy * cy - F;
+  if (!(r2 > 0)) return false;
+  const double r = std::sqrt(r2);
+  const Vec3 c = o + u * cx + v * cy;
+  for (const Vec3& p : pts) {
+    const Vec3 d = p - c;
+    if (std::fabs(norm(d - n * dot(d, n)) - r) > rel_tol * r || std::fabs(dot(d, n)) > rel_tol * r) return false;
+  }
+  centre = c;
+  return true;
+}
+
 class Decomposer {
  public:
   Decomposer(const Solid& s, const MedialObject& mo, const DecompositionOptions& o, DecompositionReport& r)
@@ -534,6 +574,14 @@ class Decomposer {
         for (const Vec3& p : pts) cs.directrix.push_back(to_b(p));
         cs.closed = closed;
         cs.polyline = sharp;
+        // A rim round a cylinder (a boss, a hole) is offset into a circle: cut on the exact circle.
+        if (!sharp) {
+          Vec3 c;
+          if (fit_circle(cs.directrix, normalized(extrusion), 2e-3, c)) {
+            cs.circular = true;
+            cs.centre = c;
+          }
+        }
         cs.extrusion = extrusion;
         cuts.push_back(std::move(cs));
         ++(closed ? r_.closed_cuts : r_.curved_cuts);
@@ -606,6 +654,101 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
     }
     km.kernels.push_back(sk);
   }
+}
+
+// Junction caps: in a tet kernel, the loops where one of its planar faces that lies on the
+// input solid (a plate's face under a rib or a boss) meets faces rising from it (the rib's or the
+// boss's walls). A cap on each loop splits the kernel into the piece in the plate (a sweep whose
+// source side is the face and the cap) and the piece standing on it. One cap per loop found.
+// sections = false: caps on closed loops only; true: sections only (largest face first).
+std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km, bool sections) {
+  std::vector<CutSheet> caps;
+  std::vector<std::pair<double, CutSheet>> by_area;
+  const std::vector<Solid> kernels = read_solids(km.brep_path);
+  const double eps = 1e-6 * solid.diagonal();
+  for (const SolidKernel& sk : km.kernels) {
+    if (sk.scheme != KernelScheme::Tet) continue;
+    const Solid* K = nullptr;
+    for (const Solid& k : kernels)
+      if (k.id == sk.volume) K = &k;
+    if (!K) continue;
+    // Boundary nodes per face (for "which side of the plane a face lies on").
+    std::map<int, std::vector<Vec3>> face_nodes;
+    for (std::size_t t = 0; t < K->boundary.triangles.size(); ++t)
+      for (int v : K->boundary.triangles[t]) face_nodes[K->boundary.triangle_face[t]].push_back(K->boundary.nodes[static_cast<std::size_t>(v)]);
+    for (const SolidFace& F : K->faces) {
+      if (F.kind != SurfaceKind::Plane || !km.original_face.count(F.id) || face_nodes[F.id].empty()) continue;
+      const Vec3 p0 = face_nodes[F.id].front();
+      const Vec3 n = normalized(K->geometry->closest_point(F.id, p0).normal);  // outward
+      const double c = dot(n, p0);
+      // Edges of F whose other face rises above F's plane (outside F's material side).
+      std::vector<const SolidEdge*> rim;
+      for (const SolidEdge& e : K->edges) {
+        if (std::find(e.faces.begin(), e.faces.end(), F.id) == e.faces.end() || e.faces.size() != 2 || e.faces[0] == e.faces[1])
+          continue;
+        const int g = e.faces[0] == F.id ? e.faces[1] : e.faces[0];
+        bool above = false;
+        for (const Vec3& q : face_nodes[g]) above |= dot(n, q) - c > 100 * eps;
+        if (above && !e.polyline.empty()) rim.push_back(&e);
+      }
+      // Chained into closed loops by their end vertices.
+      std::vector<char> used(rim.size(), 0);
+      bool open_rim = false;
+      for (std::size_t i = 0; i < rim.size(); ++i) {
+        if (used[i]) continue;
+        used[i] = 1;
+        std::vector<const SolidEdge*> loop{rim[i]};
+        const int start = rim[i]->v0;
+        int end = rim[i]->v1;
+        bool closed = rim[i]->v0 == rim[i]->v1;
+        while (!closed) {
+          bool grown = false;
+          for (std::size_t j = 0; j < rim.size() && !grown; ++j) {
+            if (used[j] || (rim[j]->v0 != end && rim[j]->v1 != end)) continue;
+            used[j] = 1;
+            loop.push_back(rim[j]);
+            end = rim[j]->v0 == end ? rim[j]->v1 : rim[j]->v0;
+            grown = true;
+          }
+          if (!grown) break;
+          closed = end == start;
+        }
+        if (!closed) {
+          open_rim = true;
+          continue;
+        }
+        CutSheet cap;
+        for (const SolidEdge* e : loop) cap.cap_curves.push_back(e->polyline[e->polyline.size() / 2]);
+        if (!sections) caps.push_back(std::move(cap));
+      }
+      // A rim that does not close (walls of the plate that run on into the rib, as at the corner of
+      // an L): the solid's section by the plane, within the box of the kernel's part above it.
+      if (open_rim && sections) {
+        const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
+        double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+        for (const Vec3& q : K->boundary.nodes)
+          if (dot(n, q) - c > 100 * eps) {
+            u0 = std::min(u0, dot(q, u)), u1 = std::max(u1, dot(q, u));
+            v0 = std::min(v0, dot(q, v)), v1 = std::max(v1, dot(q, v));
+          }
+        if (!(u1 > u0) || !(v1 > v0)) continue;
+        const Vec3 o = n * c;
+        CutSheet sec;
+        sec.section = true;
+        sec.directrix = {o + u * u0 + v * v0, o + u * u1 + v * v0, o + u * u1 + v * v1, o + u * u0 + v * v1};
+        by_area.emplace_back(F.area, std::move(sec));
+      }
+    }
+  }
+  std::stable_sort(by_area.begin(), by_area.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (auto& [a, c] : by_area) caps.push_back(std::move(c));
+  return caps;
+}
+
+double hex_volume(const KernelModel& km) {
+  double v = 0;
+  for (const auto& k : km.kernels) v += k.scheme != KernelScheme::Tet ? k.volume_value : 0;
+  return v;
 }
 
 void name_kernels(KernelModel& km) {
@@ -729,6 +872,67 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       rep.cuts_applied = 0;
       rep.cuts_dropped = rep.cuts_planned;
       whole(KernelScheme::Tet, why);
+    } else if (options.junction_caps) {
+      // Junctions left to tets: cap them where a rib or a boss meets its plate, each set kept when
+      // the hex share grows (the kernels are cut again from the input with the caps added). First
+      // the caps on closed loops, all at once; then, while tet kernels are left, the sections all at
+      // once, then one at a time, largest plate face first (a few tries: each re-cuts the part).
+      std::vector<CutSheet> kept_caps;
+      auto try_caps = [&](const std::vector<CutSheet>& extra) -> bool {
+        const KernelModel before = km;
+        const DecompositionReport rep_before = rep;
+        const std::string aside = km.brep_path + ".before-caps";
+        std::error_code ec;
+        std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
+        if (ec) return false;
+        std::vector<CutSheet> all = cuts;
+        all.insert(all.end(), kept_caps.begin(), kept_caps.end());
+        all.insert(all.end(), extra.begin(), extra.end());
+        const std::string w = attempt(all);
+        if (w.empty() && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
+          std::filesystem::remove(aside, ec);
+          kept_caps.insert(kept_caps.end(), extra.begin(), extra.end());
+          return true;
+        }
+        km = before;
+        rep = rep_before;
+        std::filesystem::rename(aside, km.brep_path, ec);
+        return false;
+      };
+      auto any_tet = [&] {
+        for (const auto& k : km.kernels)
+          if (k.scheme == KernelScheme::Tet) return true;
+        return false;
+      };
+      int tries = 0;
+      try {
+        if (std::vector<CutSheet> loops = plan_junction_caps(solid, km, false); !loops.empty()) {
+          ++tries;
+          try_caps(loops);
+        }
+        if (any_tet())
+          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true); all.size() > 1) {
+            ++tries;
+            try_caps(all);
+          }
+        for (int round = 0; round < 4 && tries < 6 && any_tet(); ++round) {
+          bool grown = false;
+          for (const CutSheet& sec : plan_junction_caps(solid, km, true)) {
+            if (tries >= 6) break;
+            ++tries;
+            if ((grown = try_caps({sec}))) break;
+          }
+          if (!grown) break;
+        }
+      } catch (const Error& e) {
+        rep.notes.push_back(std::string("junction caps: ") + e.what());
+      }
+      rep.junction_caps = static_cast<int>(kept_caps.size());
+      if (!kept_caps.empty())
+        rep.notes.push_back(std::to_string(kept_caps.size()) + " junction cap" + (kept_caps.size() == 1 ? "" : "s") +
+                            " where a rib or boss meets its plate");
+      else if (tries > 0)
+        rep.notes.push_back("junction caps left out (no more hex)");
     }
   }
   // Thin regions the kernels were cut around: a sweep kernel between the two faces of a region.

@@ -150,18 +150,42 @@ TEST(SolidDecomposition, PlateWithBossHasItsThinRegionIsolated) {
   EXPECT_GE(km.kernels.size(), 2u);
   EXPECT_GE(rep.cuts_applied, 1);
   ASSERT_TRUE(has_sweep_between(km, bottom, top));
-  // The plate kernel lies around the boss: its volume is the plate's less a disc around the boss.
+  // The plate kernel (the largest) lies around the boss: its volume is the plate's less a disc
+  // around the boss; the rest is the boss and its foot, capped where the boss meets the plate, so
+  // both pieces are sweeps too.
   const double plate = 8 * 6 * 0.5, boss = M_PI * 1.5;
+  const SolidKernel* largest = nullptr;
   for (const auto& k : km.kernels)
-    if (k.scheme == KernelScheme::Sweep && k.source_face >= 0) {
-      EXPECT_LT(k.volume_value, plate - M_PI * 0.5);
-      EXPECT_GT(k.volume_value, 0.5 * plate);
-      EXPECT_GE(k.medial_face, 0);
-    }
+    if (!largest || k.volume_value > largest->volume_value) largest = &k;
+  ASSERT_TRUE(largest);
+  EXPECT_EQ(largest->scheme, KernelScheme::Sweep);
+  EXPECT_LT(largest->volume_value, plate - M_PI * 0.5);
+  EXPECT_GT(largest->volume_value, 0.5 * plate);
+  EXPECT_GE(largest->medial_face, 0);
   double rest = 0;
   for (const auto& k : km.kernels)
-    if (k.scheme == KernelScheme::Tet) rest += k.volume_value;
+    if (&k != largest) rest += k.volume_value;
   EXPECT_GT(rest, boss);  // the boss and its foot
+  EXPECT_EQ(rep.junction_caps, 1);
+  EXPECT_EQ(km.kernels.size(), 3u);
+  // The rim round the boss is offset into a circle: the cut is a cylinder (not a spline surface),
+  // of radius between the boss's (1) and the boss's plus the plate's thickness.
+  int cylinders = 0;
+  for (const Solid& k : read_solids(km.brep_path))
+    for (const SolidFace& f : k.faces)
+      if (f.kind == SurfaceKind::Cylinder && !km.original_face.count(f.id)) {
+        ++cylinders;
+        double r = 0;
+        for (std::size_t t = 0; t < k.boundary.triangles.size(); ++t)
+          if (k.boundary.triangle_face[t] == f.id) {
+            const Vec3 p = k.boundary.nodes[static_cast<std::size_t>(k.boundary.triangles[t][0])];
+            r = std::hypot(p.x - 4, p.y - 3);
+          }
+        EXPECT_GT(r, 1.0 + 1e-3);
+        EXPECT_LT(r, 1.5 + 1e-3);
+      }
+  EXPECT_GE(cylinders, 1);
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
 }
 
 TEST(SolidDecomposition, TJunctionWithShortUprightIsCutIntoSweeps) {
@@ -206,6 +230,29 @@ TEST(SolidDecomposition, LOfTwoThicknessesIsCutIntoSweeps) {
   EXPECT_GT(hex_share(km), 0.5);
 }
 
+// The corner block of the L (the base's end with the upright's foot on it) has no closed rim on
+// the base's top: the upright's outer walls run on into the base's. It is capped by the solid's
+// section in the top's plane instead, and every kernel is a sweep.
+TEST(SolidDecomposition, LCornerIsCappedByASection) {
+  const Solid s = read_one(test::two_thickness_l_step());
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_GE(rep.junction_caps, 1);
+  EXPECT_NEAR(hex_share(km), 1.0, 1e-9);
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  // Without caps the corner block stays for tets.
+  DecompositionOptions o;
+  o.junction_caps = false;
+  DecompositionReport rep2;
+  KernelModel km2 = decompose_solid(s, o, &rep2);
+  Cleanup c2{km2.brep_path};
+  check_model(s, km2);
+  EXPECT_EQ(rep2.junction_caps, 0);
+  EXPECT_LT(hex_share(km2), 0.95);
+}
+
 TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRib) {
   const Solid s = read_one(test::ribbed_plate_step());
   DecompositionReport rep;
@@ -219,12 +266,17 @@ TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRi
   ASSERT_TRUE(has_sweep_between(km, bottom, top));
   // The plate kernel keeps the through hole (an end: no cut around it) and leaves the bosses and
   // the rib with their feet: less than the plate's volume without hole, more than half of it.
+  // (The largest such kernel: the plugs under the bosses and the rib are sweeps between those
+  // planes too, once capped.)
   const double plate = 12 * 8 * 0.6 - M_PI * 0.25 * 0.6;
+  const SolidKernel* largest = nullptr;
   for (const auto& k : km.kernels)
-    if (k.source_face >= 0 && std::set<int>{k.source_face, k.target_face} == std::set<int>{bottom, top}) {
-      EXPECT_LT(k.volume_value, plate - 2 * M_PI * 0.64 * 0.6);
-      EXPECT_GT(k.volume_value, 0.5 * plate);
-    }
+    if (k.source_face >= 0 && std::set<int>{k.source_face, k.target_face} == std::set<int>{bottom, top} &&
+        (!largest || k.volume_value > largest->volume_value))
+      largest = &k;
+  ASSERT_TRUE(largest);
+  EXPECT_LT(largest->volume_value, plate - 2 * M_PI * 0.64 * 0.6);
+  EXPECT_GT(largest->volume_value, 0.5 * plate);
 }
 
 TEST(SolidDecomposition, StlIsRefusedAsInputError) {
