@@ -9,9 +9,10 @@
 //      object faces of their four samples: two faces = a point of a medial face (sheet), three = of
 //      a medial edge, four = a medial vertex; one curved face whose samples surround the centre =
 //      a degenerate touch (a cylinder's axis, a sphere's centre, a torus's core circle);
-//   4. every such point is refined onto the exact equidistant locus of its defining faces with
-//      closest-point queries (Newton's method on the distance differences), so that the accuracy
-//      does not depend on the sampling;
+//   4. every such point that the result keeps is refined onto the exact equidistant locus of its
+//      defining faces with closest-point queries (Newton's method on the distance differences), so
+//      that the accuracy does not depend on the sampling (the points inside sheets, most of which
+//      coarsening drops, only once 5 has kept them);
 //   5. medial faces are the Voronoi facets dual to Delaunay edges between samples of two faces,
 //      grouped by face pair and connectivity; medial edges are the chains of Voronoi edges dual to
 //      Delaunay triangles with three faces; their ends and the four-face points are the vertices.
@@ -35,6 +36,7 @@
 #include <map>
 #include <numeric>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <omp.h>
 
@@ -376,55 +378,67 @@ std::uint64_t pair_key(int a, int b) {
          static_cast<std::uint32_t>(std::max(a, b));
 }
 
-/// Coarsens a sheet's triangulation, whose nodes (the refined Voronoi vertices) lie much closer
-/// than the step, by collapsing edges shorter than half the step onto one of their ends: the
-/// nodes that stay are exact medial points and no new edge is longer than the step. Only interior
-/// nodes move, along edges that pass the link condition (the sheet stays a manifold), and only if
-/// no triangle turns by more than 45 degrees or degenerates. (Edge-collapse simplification with a
-/// length criterion, as in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
-void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
+/// What a sheet node stands for: a sample near it (to start nearest-sample walks) and the cell
+/// whose Voronoi vertex it is (-1: a point added by splitting an edge, -2: such a point not yet
+/// refined).
+struct NodeTag {
+  int sample = -1;
+  int cell = -1;
+};
+
+/// Coarsens a sheet's triangulation, whose nodes (Voronoi vertices) lie much closer than the
+/// step, by collapsing edges shorter than half the step onto one of their ends: the nodes that
+/// stay are Voronoi vertices (exact medial points once refined) and no new edge is longer than the
+/// step. Interior nodes move along any edge that passes the link condition (the sheet stays a
+/// manifold); border nodes only along the border and where it runs straight (within 20 degrees),
+/// so that the border keeps its course; nodes at non-manifold edges stay. No triangle may turn by
+/// more than 45 degrees or degenerate. (Edge-collapse simplification with a length criterion, as
+/// in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
+void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
   const int np = static_cast<int>(mf.points.size());
   auto& tris = mf.triangles;
   std::vector<std::vector<int>> tris_of(np);
   for (std::size_t t = 0; t < tris.size(); ++t)
     for (int v : tris[t]) tris_of[v].push_back(static_cast<int>(t));
-  std::vector<char> alive(tris.size(), 1), gone(np, 0), fixed(np, 0);
+  std::vector<char> alive(tris.size(), 1), gone(np, 0), pinned(np, 0), border(np, 0);
   {
-    // Border nodes (an edge with one triangle, or with more than two) stay.
-    std::vector<std::pair<std::uint64_t, int>> et;
+    // Border edges have one triangle; a node with other than two of them, or at an edge of more
+    // than two triangles, stays.
+    std::vector<std::uint64_t> et;
     et.reserve(3 * tris.size());
     for (const auto& t : tris)
-      for (int k = 0; k < 3; ++k) et.push_back({pair_key(t[k], t[(k + 1) % 3]), 0});
+      for (int k = 0; k < 3; ++k) et.push_back(pair_key(t[k], t[(k + 1) % 3]));
     std::sort(et.begin(), et.end());
+    std::vector<int> border_edges(np, 0);
     for (std::size_t i = 0; i < et.size();) {
       std::size_t j = i;
-      while (j < et.size() && et[j].first == et[i].first) ++j;
-      if (j - i != 2) {
-        fixed[static_cast<int>(et[i].first >> 32)] = 1;
-        fixed[static_cast<int>(et[i].first & 0xFFFFFFFFu)] = 1;
-      }
+      while (j < et.size() && et[j] == et[i]) ++j;
+      const int a = static_cast<int>(et[i] >> 32), b = static_cast<int>(et[i] & 0xFFFFFFFFu);
+      if (j - i == 1) ++border_edges[a], ++border_edges[b];
+      else if (j - i > 2) pinned[a] = pinned[b] = 1;
       i = j;
+    }
+    for (int v = 0; v < np; ++v) {
+      if (border_edges[v] != 0 && border_edges[v] != 2) pinned[v] = 1;
+      border[v] = border_edges[v] == 2;
     }
   }
   auto P = [&](int v) -> const Vec3& { return mf.points[v].p; };
   auto normal = [&](const std::array<int, 3>& t) { return cross(P(t[1]) - P(t[0]), P(t[2]) - P(t[0])); };
   const double cos_max_turn = std::cos(3.14159265358979323846 / 4);
-  std::vector<int> nb_a, nb_b, opposite;
-  auto neighbours = [&](int v, std::vector<int>& out) {
-    out.clear();
-    for (int t : tris_of[v])
-      if (alive[t])
-        for (int w : tris[t])
-          if (w != v) out.push_back(w);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-  };
+  const double cos_max_bend = std::cos(3.14159265358979323846 / 9);
+  std::vector<int> nb_b, opposite;
+  // Neighbours by stamps (a node is a neighbour of v's ring if its stamp is v's turn).
+  std::vector<int> stamp(np, -1), stamp_b(np, -1);
+  int turn = 0;
   // Moves node b onto node a if that keeps the sheet valid.
   auto collapse = [&](int b, int a) {
-    if (fixed[b] || gone[a] || gone[b]) return false;
+    if (pinned[b] || gone[a] || gone[b]) return false;
     opposite.clear();
+    int nt_b = 0;
     for (int t : tris_of[b]) {
       if (!alive[t]) continue;
+      ++nt_b;
       const auto& tr = tris[t];
       const bool has_a = tr[0] == a || tr[1] == a || tr[2] == a;
       if (has_a) {
@@ -441,13 +455,37 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
       for (int w : nt)
         if (w != a && dist(P(w), P(a)) > step) return false;
     }
-    if (opposite.size() != 2) return false;  // an edge of two triangles
-    neighbours(a, nb_a);
-    neighbours(b, nb_b);
-    int common = 0;
+    // An inner node along an edge of two triangles; a border node along the border (an edge of
+    // one triangle), onto its one neighbour there, where the border runs on straight.
+    const std::size_t sides = border[b] ? 1 : 2;
+    if (opposite.size() != sides) return false;
+    ++turn;
+    for (int t : tris_of[a])
+      if (alive[t])
+        for (int w : tris[t]) stamp[w] = turn;
+    nb_b.clear();
+    for (int t : tris_of[b])
+      if (alive[t])
+        for (int w : tris[t])
+          if (w != b && stamp_b[w] != turn) stamp_b[w] = turn, nb_b.push_back(w);
+    if (border[b]) {
+      if (nt_b < 2) return false;
+      int c = -1;  // b's other border neighbour: an edge with one triangle
+      for (int w : nb_b) {
+        if (w == a) continue;
+        int n = 0;
+        for (int t : tris_of[b])
+          if (alive[t] && (tris[t][0] == w || tris[t][1] == w || tris[t][2] == w)) ++n;
+        if (n == 1) c = w;
+      }
+      if (c < 0) return false;
+      Vec3 u = P(b) - P(a), w = P(c) - P(b);
+      if (dot(u, w) < cos_max_bend * norm(u) * norm(w)) return false;
+    }
+    std::size_t common = 0;
     for (int w : nb_b)
-      if (std::binary_search(nb_a.begin(), nb_a.end(), w)) ++common;
-    if (common != 2) return false;  // link condition
+      if (w != a && stamp[w] == turn) ++common;
+    if (common != sides) return false;  // link condition
     for (int t : tris_of[b]) {
       if (!alive[t]) continue;
       auto& tr = tris[t];
@@ -462,7 +500,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
     gone[b] = 1;
     return true;
   };
-  for (int pass = 0; pass < 2; ++pass) {  // a third pass collapses a few per mille more
+  for (int pass = 0; pass < 4; ++pass) {
     // The short edges, shortest first (ties by key: the result does not depend on the order
     // the triangles came in).
     std::vector<std::pair<double, std::uint64_t>> edges;
@@ -471,7 +509,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
       for (int k = 0; k < 3; ++k) {
         int a = tris[t][k], b = tris[t][(k + 1) % 3];
         double l = dist(P(a), P(b));
-        if (l < 0.5 * step && !(fixed[a] && fixed[b])) edges.push_back({l, pair_key(a, b)});
+        if (l < 0.5 * step && !(pinned[a] && pinned[b])) edges.push_back({l, pair_key(a, b)});
       }
     }
     std::sort(edges.begin(), edges.end());
@@ -487,7 +525,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
   // Compact.
   std::vector<int> new_id(np, -1);
   std::vector<MedialSample> pts;
-  std::vector<int> anc;
+  std::vector<NodeTag> anc;
   for (int v = 0; v < np; ++v)
     if (!gone[v]) {
       new_id[v] = static_cast<int>(pts.size());
@@ -513,6 +551,74 @@ void coarsen_sheet(MedialFace& mf, std::vector<int>& anchor, double step) {
   for (auto& t : kept)
     for (int& v : t) v = id2[v];
   tris = std::move(kept);
+}
+
+/// Splits the edges of a sheet's triangulation longer than `step` at their midpoints, longest
+/// first (one split per triangle and round, at most 12 rounds). `place(a, b, sample, tag)` gives
+/// the node at the midpoint of edge (a, b), or false if there is none (the edge stays long).
+template <class Place>
+void split_long_edges(MedialFace& mf, std::vector<NodeTag>& anchor, double step, Place&& place) {
+  std::vector<std::uint64_t> unsplittable;  // long edges without a midpoint node
+  for (int round = 0; round < 12; ++round) {
+    // (long edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
+    std::vector<std::pair<std::uint64_t, int>> et;
+    for (std::size_t t = 0; t < mf.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int a = mf.triangles[t][k], b = mf.triangles[t][(k + 1) % 3];
+        if (dist(mf.points[a].p, mf.points[b].p) > step) et.push_back({pair_key(a, b), static_cast<int>(t)});
+      }
+    if (et.empty()) break;
+    std::sort(et.begin(), et.end());
+    struct LongEdge {
+      double length;
+      std::uint64_t key;
+      std::size_t first, count;  // range in et
+    };
+    std::vector<LongEdge> long_edges;
+    for (std::size_t i = 0; i < et.size();) {
+      std::size_t j = i;
+      while (j < et.size() && et[j].first == et[i].first) ++j;
+      int a = static_cast<int>(et[i].first >> 32), b = static_cast<int>(et[i].first & 0xFFFFFFFFu);
+      double l = dist(mf.points[a].p, mf.points[b].p);
+      if (l > step && std::find(unsplittable.begin(), unsplittable.end(), et[i].first) == unsplittable.end())
+        long_edges.push_back({l, et[i].first, i, j - i});
+      i = j;
+    }
+    if (long_edges.empty()) break;
+    std::sort(long_edges.begin(), long_edges.end(), [](const LongEdge& x, const LongEdge& y) { return x.length > y.length; });
+    std::vector<char> touched(mf.triangles.size(), 0);
+    for (const LongEdge& le : long_edges) {
+      const std::uint64_t k = le.key;
+      std::vector<int> ts;
+      for (std::size_t q = le.first; q < le.first + le.count; ++q) ts.push_back(et[q].second);
+      bool free = true;
+      for (int t : ts) free = free && !touched[t];
+      if (!free) continue;
+      int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
+      MedialSample ms;
+      NodeTag tag;
+      if (!place(a, b, ms, tag)) {
+        unsplittable.push_back(k);
+        continue;
+      }
+      int mid = static_cast<int>(mf.points.size());
+      mf.points.push_back(ms);
+      anchor.push_back(tag);
+      for (int t : ts) {
+        touched[t] = 1;
+        auto tri = mf.triangles[t];
+        // Keep the orientation: replace b by mid in one half, a by mid in the other.
+        auto t1 = tri, t2 = tri;
+        for (int& v : t1)
+          if (v == b) v = mid;
+        for (int& v : t2)
+          if (v == a) v = mid;
+        mf.triangles[t] = t1;
+        mf.triangles.push_back(t2);
+        touched.push_back(1);
+      }
+    }
+  }
 }
 
 /// f(0) ... f(n - 1) on `threads` threads, handed out `chunk` at a time (1 for a few big items).
@@ -699,11 +805,13 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // same order as one global sort, several times faster.
   std::vector<EdgeRef> dedges;
   {
+    // The cells' samples, read once (each read is two pointer hops into CGAL's cells).
+    std::vector<std::array<int, 4>> cv(T.cells.size());
+    for (std::size_t c = 0; c < T.cells.size(); ++c)
+      for (int k = 0; k < 4; ++k) cv[c][k] = T.cells[c]->vertex(k)->info();
     const std::size_t ns = samples.size();
     std::vector<std::size_t> start(ns + 1, 0);
-    auto lower = [&](std::size_t c, int i, int j) {
-      return std::min(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info());
-    };
+    auto lower = [&](std::size_t c, int i, int j) { return std::min(cv[c][i], cv[c][j]); };
     for (std::size_t c = 0; c < T.cells.size(); ++c)
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j) ++start[lower(c, i, j) + 1];
@@ -713,7 +821,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (std::size_t c = 0; c < T.cells.size(); ++c)
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j)
-          all[fill[lower(c, i, j)]++] = {pair_key(T.cells[c]->vertex(i)->info(), T.cells[c]->vertex(j)->info()),
+          all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]),
                                          static_cast<int>(c), static_cast<std::int8_t>(i), static_cast<std::int8_t>(j)};
     dedges.reserve(all.size() / 4);
     for (std::size_t v = 0; v < ns; ++v) {
@@ -722,12 +830,27 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         if (dedges.empty() || dedges.back().key != all[k].key) dedges.push_back(all[k]);
     }
   }
-  std::vector<std::vector<int>> adjacent(samples.size());
+  // Sample adjacency in one array (the neighbours of sample v: adjacent_of(v)).
+  struct Neighbours {
+    const int *b, *e;
+    const int* begin() const { return b; }
+    const int* end() const { return e; }
+  };
+  std::vector<int> adj_start(samples.size() + 1, 0), adj_list(2 * dedges.size());
   for (const EdgeRef& e : dedges) {
-    int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
-    adjacent[a].push_back(b);
-    adjacent[b].push_back(a);
+    ++adj_start[(e.key >> 32) + 1];
+    ++adj_start[(e.key & 0xFFFFFFFFu) + 1];
   }
+  for (std::size_t v = 0; v < samples.size(); ++v) adj_start[v + 1] += adj_start[v];
+  {
+    std::vector<int> fill(adj_start.begin(), adj_start.end() - 1);
+    for (const EdgeRef& e : dedges) {
+      int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
+      adj_list[fill[a]++] = b;
+      adj_list[fill[b]++] = a;
+    }
+  }
+  auto adjacent_of = [&](int v) { return Neighbours{adj_list.data() + adj_start[v], adj_list.data() + adj_start[v + 1]}; };
   // The sample nearest x by a greedy walk on the Delaunay graph from `start` (greedy routing on a
   // Delaunay graph always reaches the nearest site).
   auto nearest_sample = [&](const Vec3& x, int start) {
@@ -735,7 +858,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     double dc = dist(samples[cur].p, x);
     for (bool moved = true; moved;) {
       moved = false;
-      for (int nb : adjacent[cur]) {
+      for (int nb : adjacent_of(cur)) {
         double d = dist(samples[nb].p, x);
         if (d < dc) dc = d, cur = nb, moved = true;
       }
@@ -744,16 +867,18 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   };
   // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
   // around the one nearest x (a face nearer than r passes within a spacing of one of them).
-  auto ball_is_empty = [&](const Vec3& x, double r, int start) {
+  // The `nknown` faces at `known` are those x was refined to be at distance r from: not asked.
+  auto ball_is_empty = [&](const Vec3& x, double r, int start, const int* known, int nknown) {
     int s = nearest_sample(x, start);
-    int checked[24], n = 0;
+    int checked[24], n = nknown;
+    std::copy(known, known + nknown, checked);
     auto check = [&](int face) {
       if (std::find(checked, checked + n, face) != checked + n) return true;
       if (n < 24) checked[n++] = face;
       return solid.geometry->closest_point(face, x).distance >= r - 1e-6 * diag;
     };
     if (!check(samples[s].face)) return false;
-    for (int nb : adjacent[s])
+    for (int nb : adjacent_of(s))
       if (!check(samples[nb].face)) return false;
     return true;
   };
@@ -775,19 +900,21 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       return solid.geometry->closest_point(s.face, C.x).distance < C.r * (1 - 1e-4) - tol;
     };
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent[T.cells[i]->vertex(k)->info()])
+      for (int nb : adjacent_of(T.cells[i]->vertex(k)->info()))
         if (intrudes(nb)) return samples[nb].face;
     // The refined point may have moved away from the cell's samples: the samples around the one
     // nearest it too.
     const int near = nearest_sample(C.x, T.cells[i]->vertex(0)->info());
     if (intrudes(near)) return samples[near].face;
-    for (int nb : adjacent[near])
+    for (int nb : adjacent_of(near))
       if (intrudes(nb)) return samples[nb].face;
     return -1;
   };
-  parallel_for(threads, ncell, [&](long i) {
+  // One cell onto the locus of its faces (with the faces whose samples intrude into its ball).
+  // A two-face point whose two touches coincide lies in the wedge of a concave edge (one touch,
+  // not medial): dropped.
+  auto refine_cell = [&](long i) {
     Cell& C = T.cell[i];
-    if (!C.inner) return;
     Refiner local = ref;
     local.max_move = std::max(4 * step, 2 * C.R);
     if (C.nlabels >= 2) {
@@ -803,18 +930,42 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         std::sort(C.labels.begin(), C.labels.begin() + C.nlabels);
         C.ok = local.equidistant(C.labels.data(), C.nlabels, C.c, C.x, C.r, &C.touch);
       }
+      if (C.ok && C.nlabels == 2 && dist(C.touch[0].point, C.touch[1].point) < 0.2 * C.r) C.ok = false;
     } else if (degenerate[i] && leader[i] == i) {
       std::vector<Vec3> hints;
       for (int k = 0; k < 4; ++k) hints.push_back(samples[T.cells[i]->vertex(k)->info()].p);
       C.ok = local.degenerate(C.labels[0], hints, C.c, C.x, C.r, &C.touch);
     }
-  });
-  // A two-face point whose two touches coincide lies in the wedge of a concave edge (one touch,
-  // not medial): drop it.
-  for (long i = 0; i < ncell; ++i) {
+  };
+  // Most inner Voronoi vertices are inside sheets, several times closer than the step, and
+  // coarsening (5a) drops most of them: those are refined only if they survive it. A two-face
+  // cell waits ("provisional": ok, at its circumcentre) if no sample of a third face lies near its
+  // ball (where the refinement could add that face: it tests samples within r + step / 2 of the
+  // refined point). 5a refines the whole sheet of any provisional node that then fails.
+  std::vector<char> provisional(ncell, 0);
+  parallel_for(threads, ncell, [&](long i) {
+    const Cell& C = T.cell[i];
+    if (!C.inner || C.nlabels != 2) return;
+    const auto ch = T.cells[i];
+    const double reach = C.R + 0.75 * step;
+    for (int k = 0; k < 4; ++k)
+      for (int nb : adjacent_of(ch->vertex(k)->info())) {
+        const Sample& s = samples[nb];
+        if (s.face != C.labels[0] && s.face != C.labels[1] && dist(s.p, C.c) < reach) return;
+      }
+    provisional[i] = 1;
+  }, 512);
+  parallel_for(threads, ncell, [&](long i) {
     Cell& C = T.cell[i];
-    if (C.ok && C.nlabels == 2 && dist(C.touch[0].point, C.touch[1].point) < 0.2 * C.r) C.ok = false;
-  }
+    if (!C.inner) return;
+    if (provisional[i]) {
+      C.ok = true;
+      C.x = C.c;
+      C.r = C.R;
+      return;
+    }
+    refine_cell(i);
+  });
   st.seconds_refinement = seconds_since(t0);
 
   // 5. Assembly.
@@ -825,22 +976,22 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   mo.solid = solid_ptr;
   mo.tolerance = 1e-6 * diag;
 
-  // 5a. Sheets: Voronoi facets dual to Delaunay edges between two faces, every vertex refined.
+  // 5a. Sheets: Voronoi facets dual to Delaunay edges between two faces, every vertex ok.
   struct Facet {
     int a, b;                // face ids, a < b
+    std::uint64_t edge;      // its Delaunay edge (sample pair)
     std::vector<int> cells;  // polygon
   };
-  std::vector<Facet> facets;
-  std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> facet
-  facet_of_edge.reserve(4 * samples.size());
+  // Candidates: every vertex ok now. A provisional cell can only turn not ok later, so each
+  // round below keeps the candidates whose vertices are all still ok.
+  std::vector<Facet> candidates;
   for (const EdgeRef& er : dedges) {
     auto ch = T.cells[er.cell];
     int sa = ch->vertex(er.i)->info(), sb = ch->vertex(er.j)->info();
-    if (samples[sa].face == samples[sb].face) continue;
-    DT::Edge e(ch, er.i, er.j);
     int fa = samples[sa].face, fb = samples[sb].face;
     if (fa == fb) continue;
-    Facet F{std::min(fa, fb), std::max(fa, fb), {}};
+    DT::Edge e(ch, er.i, er.j);
+    Facet F{std::min(fa, fb), std::max(fa, fb), pair_key(sa, sb), {}};
     bool good = true;
     auto cc = T.dt.incident_cells(e), done = cc;
     do {
@@ -852,170 +1003,247 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       F.cells.push_back(id);
     } while (++cc != done);
     if (!good || F.cells.size() < 3) continue;
-    facet_of_edge[pair_key(sa, sb)] = static_cast<int>(facets.size());
-    facets.push_back(std::move(F));
+    candidates.push_back(std::move(F));
   }
-  // Group by face pair and shared Voronoi vertices.
-  UnionFind uf(facets.size());
-  {
-    // (cell, facet) pairs sorted by cell: facets of the same face pair at one cell are united.
-    // A counting sort by cell (facets in increasing order within each cell, as a full sort).
-    std::vector<std::size_t> start(ncell + 1, 0);
-    for (const Facet& F : facets)
-      for (int c : F.cells) ++start[c + 1];
-    for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
-    std::vector<std::pair<int, int>> cf(start[ncell]);
-    for (std::size_t f = 0; f < facets.size(); ++f)
-      for (int c : facets[f].cells) cf[start[c]++] = {c, static_cast<int>(f)};
-    for (std::size_t i = 0; i < cf.size();) {
-      std::size_t j = i;
-      while (j < cf.size() && cf[j].first == cf[i].first) ++j;
-      for (std::size_t a = i; a < j; ++a)
-        for (std::size_t b = i; b < a; ++b)
-          if (facets[cf[a].second].a == facets[cf[b].second].a && facets[cf[a].second].b == facets[cf[b].second].b) {
-            uf.unite(cf[a].second, cf[b].second);
-            break;
-          }
-      i = j;
+  std::vector<int> facets;                 // candidates in this round
+  std::vector<int> sheet_of_facet;         // per candidate (-1: none)
+  std::vector<std::vector<NodeTag>> point_tag;  // per sheet point: a sample near it, its cell
+  std::vector<char> refined_late(ncell, 0);
+  // Sheets that a round kept, by their first facet: the next round finds them unchanged (only
+  // the cells of the sheets it redoes change).
+  std::unordered_map<int, std::pair<MedialFace, std::vector<NodeTag>>> settled;
+  std::vector<int> sheet_first;  // per sheet, its first facet (candidate index)
+  std::unordered_set<int> split_late;  // sheets (first facets) whose long edges wait for refinement
+  double late_seconds = 0;  // refinement of provisional cells, counted as refinement
+  for (int round = 0;; ++round) {
+    facets.clear();
+    for (std::size_t f = 0; f < candidates.size(); ++f) {
+      bool good = true;
+      for (int c : candidates[f].cells) good = good && T.cell[c].ok;
+      if (good) facets.push_back(static_cast<int>(f));
     }
-  }
-  std::vector<int> sheet_of_facet(facets.size(), -1);
-  std::vector<std::vector<int>> point_anchor;  // per sheet point, a sample near it (walk starts)
-  {
-    std::unordered_map<int, int> sheet_of_root;
-    std::vector<std::unordered_map<int, int>> node_of_cell;
-    for (std::size_t f = 0; f < facets.size(); ++f) {
-      int root = uf.find(static_cast<int>(f));
-      auto [it, fresh] = sheet_of_root.try_emplace(root, static_cast<int>(mo.faces.size()));
-      if (fresh) {
-        MedialFace mf;
-        mf.defining = {{EntityKind::Face, facets[f].a}, {EntityKind::Face, facets[f].b}};
-        mo.faces.push_back(std::move(mf));
-        node_of_cell.emplace_back();
-        point_anchor.emplace_back();
+    const std::size_t nf = facets.size();
+    // Group by face pair and shared Voronoi vertices.
+    UnionFind uf(nf);
+    {
+      // (cell, facet) pairs sorted by cell: facets of the same face pair at one cell are united.
+      // A counting sort by cell (facets in increasing order within each cell, as a full sort).
+      std::vector<std::size_t> start(ncell + 1, 0);
+      for (int f : facets)
+        for (int c : candidates[f].cells) ++start[c + 1];
+      for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
+      std::vector<int> cf(start[ncell]);  // facet (position in `facets`) per entry
+      std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t k = 0; k < nf; ++k)
+        for (int c : candidates[facets[k]].cells) cf[fill[c]++] = static_cast<int>(k);
+      for (long c = 0; c < ncell; ++c)
+        for (std::size_t a = start[c]; a < start[c + 1]; ++a)
+          for (std::size_t b = start[c]; b < a; ++b) {
+            const Facet &A = candidates[facets[cf[a]]], &B = candidates[facets[cf[b]]];
+            if (A.a == B.a && A.b == B.b) {
+              uf.unite(cf[a], cf[b]);
+              break;
+            }
+          }
+    }
+    // Sheets numbered by their first facet; each sheet's facets in order (a counting sort), so
+    // that one array of node ids per cell serves every sheet in turn.
+    mo.faces.clear();
+    point_tag.clear();
+    sheet_first.clear();
+    sheet_of_facet.assign(candidates.size(), -1);
+    std::vector<int> sheet_of(nf, -1);
+    {
+      std::vector<int> sheet_of_root(nf, -1);
+      for (std::size_t k = 0; k < nf; ++k) {
+        int& s = sheet_of_root[uf.find(static_cast<int>(k))];
+        if (s < 0) {
+          s = static_cast<int>(mo.faces.size());
+          MedialFace mf;
+          mf.defining = {{EntityKind::Face, candidates[facets[k]].a}, {EntityKind::Face, candidates[facets[k]].b}};
+          mo.faces.push_back(std::move(mf));
+          point_tag.emplace_back();
+          sheet_first.push_back(facets[k]);
+        }
+        sheet_of[k] = s;
       }
-      int s = it->second;
-      sheet_of_facet[f] = s;
+    }
+    const std::size_t ns = mo.faces.size();
+    std::vector<std::size_t> first(ns + 1, 0);
+    for (std::size_t k = 0; k < nf; ++k) ++first[sheet_of[k] + 1];
+    for (std::size_t s = 0; s < ns; ++s) first[s + 1] += first[s];
+    std::vector<int> by_sheet(nf);
+    {
+      std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+      for (std::size_t k = 0; k < nf; ++k) by_sheet[fill[sheet_of[k]]++] = static_cast<int>(k);
+    }
+    std::vector<int> node_of_cell(ncell, -1);
+    std::vector<int> used;
+    for (std::size_t s = 0; s < ns; ++s) {
       MedialFace& mf = mo.faces[s];
       auto node = [&](int c) {
-        auto [nit, nfresh] = node_of_cell[s].try_emplace(c, static_cast<int>(mf.points.size()));
-        if (nfresh) {
-          mf.points.push_back({T.cell[c].x, T.cell[c].r});
-          point_anchor[s].push_back(T.cells[c]->vertex(0)->info());
+        if (node_of_cell[c] < 0) {
+          node_of_cell[c] = static_cast<int>(mf.points.size());
+          used.push_back(c);
+          const Cell& C = T.cell[c];
+          mf.points.push_back(provisional[c] ? MedialSample{C.c, C.R} : MedialSample{C.x, C.r});
+          point_tag[s].push_back({T.cells[c]->vertex(0)->info(), c});
         }
-        return nit->second;
+        return node_of_cell[c];
       };
-      const auto& cs = facets[f].cells;
-      int n0 = node(cs[0]);
-      for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
-        int n1 = node(cs[k]), n2 = node(cs[k + 1]);
-        if (n0 != n1 && n1 != n2 && n0 != n2) mf.triangles.push_back({n0, n1, n2});
+      for (std::size_t q = first[s]; q < first[s + 1]; ++q) {
+        const auto& cs = candidates[facets[by_sheet[q]]].cells;
+        int n0 = node(cs[0]);
+        for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
+          int n1 = node(cs[k]), n2 = node(cs[k + 1]);
+          if (n0 != n1 && n1 != n2 && n0 != n2) mf.triangles.push_back({n0, n1, n2});
+        }
       }
+      for (int c : used) node_of_cell[c] = -1;
+      used.clear();
     }
-  }
 
-  // Sheets of a few sample spacings are sampling noise at corners (a real sheet spans at least the
-  // step): drop them.
-  {
-    std::vector<int> new_id(mo.faces.size(), -1);
-    std::vector<MedialFace> kept;
-    std::vector<std::vector<int>> kept_anchor;
-    for (std::size_t f = 0; f < mo.faces.size(); ++f) {
-      const MedialFace& mf = mo.faces[f];
-      double area = 0;
-      for (const auto& t : mf.triangles)
-        area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
-      if (area < 0.5 * step * step) continue;
-      new_id[f] = static_cast<int>(kept.size());
-      kept.push_back(mf);
-      kept_anchor.push_back(std::move(point_anchor[f]));
+    // Sheets of a few sample spacings are sampling noise at corners (a real sheet spans at least
+    // the step): drop them.
+    {
+      std::vector<int> new_id(mo.faces.size(), -1);
+      std::vector<MedialFace> kept;
+      std::vector<std::vector<NodeTag>> kept_tag;
+      std::vector<int> kept_first;
+      for (std::size_t f = 0; f < mo.faces.size(); ++f) {
+        MedialFace& mf = mo.faces[f];
+        double area = 0;
+        for (const auto& t : mf.triangles)
+          area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
+        if (area < 0.5 * step * step) continue;
+        new_id[f] = static_cast<int>(kept.size());
+        kept.push_back(std::move(mf));
+        kept_tag.push_back(std::move(point_tag[f]));
+        kept_first.push_back(sheet_first[f]);
+      }
+      mo.faces = std::move(kept);
+      point_tag = std::move(kept_tag);
+      sheet_first = std::move(kept_first);
+      for (std::size_t k = 0; k < nf; ++k) sheet_of_facet[facets[k]] = new_id[sheet_of[k]];
     }
-    mo.faces = std::move(kept);
-    point_anchor = std::move(kept_anchor);
-    for (int& s : sheet_of_facet) s = s >= 0 ? new_id[s] : -1;
+    // Coarsened on the provisional points, then the provisional nodes left are refined.
+    parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
+      auto it = settled.find(sheet_first[fi]);
+      if (it == settled.end()) {
+        MedialFace& mf = mo.faces[fi];
+        std::vector<NodeTag>& tags = point_tag[fi];
+        // Long edges (Voronoi facets are long where the sheet's faces meet at an angle) split
+        // first, at midpoints refined later only if they survive coarsening (from the third
+        // round on, after refinement, below: then every round ends the rebuilding).
+        if (round < 2 && !split_late.count(sheet_first[fi]))
+          split_long_edges(mf, tags, step, [&](int a, int b, MedialSample& out, NodeTag& tag) {
+            out = {(mf.points[a].p + mf.points[b].p) * 0.5, 0.5 * (mf.points[a].r + mf.points[b].r)};
+            tag = {tags[a].sample, -2};
+            return true;
+          });
+        coarsen_sheet(mf, tags, step);
+        return;
+      }
+      mo.faces[fi] = std::move(it->second.first);
+      point_tag[fi] = std::move(it->second.second);
+    }, 1);
+    settled.clear();
+    const auto t_late = Clock::now();
+    std::vector<int> todo;
+    std::vector<std::pair<int, int>> midpoints;  // (sheet, node) not yet refined
+    for (std::size_t f = 0; f < point_tag.size(); ++f)
+      for (std::size_t v = 0; v < point_tag[f].size(); ++v) {
+        const NodeTag& t = point_tag[f][v];
+        if (t.cell == -2) midpoints.push_back({static_cast<int>(f), static_cast<int>(v)});
+        else if (t.cell >= 0 && provisional[t.cell] && !refined_late[t.cell]) todo.push_back(t.cell);
+      }
+    parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
+    for (int c : todo) refined_late[c] = 1;
+    std::vector<char> midpoint_ok(midpoints.size(), 0);
+    parallel_for(threads, static_cast<long>(midpoints.size()), [&](long k) {
+      MedialFace& mf = mo.faces[midpoints[k].first];
+      NodeTag& tag = point_tag[midpoints[k].first][midpoints[k].second];
+      MedialSample& ms = mf.points[midpoints[k].second];
+      const int def[2] = {mf.defining[0].id, mf.defining[1].id};
+      Refiner local = ref;
+      local.max_move = step;
+      MedialSample out;
+      if (local.equidistant(def, 2, ms.p, out.p, out.r, nullptr) && ball_is_empty(out.p, out.r, tag.sample, def, 2)) {
+        ms = out;
+        tag.cell = -1;
+        midpoint_ok[k] = 1;
+      }
+    }, 16);
+    // A sheet with a provisional node that is not a two-face point after all is refined in full
+    // and built again (its cells are then final); one with a midpoint off the sheet is built
+    // again and split after refinement, where such an edge stays long. The others are settled.
+    std::vector<char> refine_all(mo.faces.size(), 0), rebuild(mo.faces.size(), 0);
+    for (std::size_t f = 0; f < mo.faces.size(); ++f)
+      for (const NodeTag& t : point_tag[f])
+        if (t.cell >= 0 && provisional[t.cell] && !(T.cell[t.cell].ok && T.cell[t.cell].nlabels == 2)) {
+          refine_all[f] = rebuild[f] = 1;
+          break;
+        }
+    for (std::size_t k = 0; k < midpoints.size(); ++k)
+      if (!midpoint_ok[k]) {
+        rebuild[midpoints[k].first] = 1;
+        split_late.insert(sheet_first[midpoints[k].first]);
+      }
+    if (std::find(rebuild.begin(), rebuild.end(), 1) == rebuild.end()) {
+      late_seconds += seconds_since(t_late);
+      break;
+    }
+    for (std::size_t f = 0; f < mo.faces.size(); ++f)
+      if (!rebuild[f]) settled[sheet_first[f]] = {std::move(mo.faces[f]), std::move(point_tag[f])};
+    todo.clear();
+    for (std::size_t k = 0; k < nf; ++k) {
+      const int s = sheet_of_facet[facets[k]];
+      if (s < 0 || !refine_all[s]) continue;
+      for (int c : candidates[facets[k]].cells)
+        if (provisional[c]) {
+          provisional[c] = 0;
+          if (!refined_late[c]) todo.push_back(c);
+        }
+    }
+    std::sort(todo.begin(), todo.end());
+    todo.erase(std::unique(todo.begin(), todo.end()), todo.end());
+    parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
+    for (int c : todo) refined_late[c] = 1;
+    late_seconds += seconds_since(t_late);
+    // Unreachable: from the third round on no edge is split before refinement, so a sheet is
+    // built again only to be refined in full, and then has no provisional cells left.
+    if (round > 3) throw InternalError("compute_medial_surface: sheets do not settle");
   }
+  // The nodes at their refined points.
+  for (std::size_t f = 0; f < mo.faces.size(); ++f)
+    for (std::size_t v = 0; v < point_tag[f].size(); ++v) {
+      const int c = point_tag[f][v].cell;
+      if (c >= 0) mo.faces[f].points[v] = {T.cell[c].x, T.cell[c].r};
+    }
+  std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> candidate facet
+  facet_of_edge.reserve(2 * facets.size());
+  for (int f : facets) facet_of_edge[candidates[f].edge] = f;
 
   // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet;
   // then collapse the short ones.
   parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
     MedialFace& mf = mo.faces[fi];
-    std::vector<int>& anchor = point_anchor[fi];
+    std::vector<NodeTag>& anchor = point_tag[fi];
     int def[2] = {mf.defining[0].id, mf.defining[1].id};
     Refiner local = ref;
     local.max_move = step;
-    std::vector<std::uint64_t> unsplittable;  // long edges whose midpoint is off the sheet
-    for (int round = 0; round < 12; ++round) {
-      bool any = false;  // cheap test first: most sheets have no long edge
-      for (const auto& t : mf.triangles)
-        for (int k = 0; k < 3 && !any; ++k) any = dist(mf.points[t[k]].p, mf.points[t[(k + 1) % 3]].p) > step;
-      if (!any) break;
-      // (edge, triangle) pairs sorted by edge: the triangles of each edge are adjacent entries.
-      std::vector<std::pair<std::uint64_t, int>> et;
-      et.reserve(3 * mf.triangles.size());
-      for (std::size_t t = 0; t < mf.triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k)
-          et.push_back({pair_key(mf.triangles[t][k], mf.triangles[t][(k + 1) % 3]), static_cast<int>(t)});
-      std::sort(et.begin(), et.end());
-      struct LongEdge {
-        double length;
-        std::uint64_t key;
-        std::size_t first, count;  // range in et
-      };
-      std::vector<LongEdge> long_edges;
-      for (std::size_t i = 0; i < et.size();) {
-        std::size_t j = i;
-        while (j < et.size() && et[j].first == et[i].first) ++j;
-        int a = static_cast<int>(et[i].first >> 32), b = static_cast<int>(et[i].first & 0xFFFFFFFFu);
-        double l = dist(mf.points[a].p, mf.points[b].p);
-        if (l > step && std::find(unsplittable.begin(), unsplittable.end(), et[i].first) == unsplittable.end())
-          long_edges.push_back({l, et[i].first, i, j - i});
-        i = j;
-      }
-      if (long_edges.empty()) break;
-      std::sort(long_edges.begin(), long_edges.end(), [](const LongEdge& x, const LongEdge& y) { return x.length > y.length; });
-      std::vector<char> touched(mf.triangles.size(), 0);
-      for (const LongEdge& le : long_edges) {
-        const std::uint64_t k = le.key;
-        std::vector<int> ts;
-        for (std::size_t q = le.first; q < le.first + le.count; ++q) ts.push_back(et[q].second);
-        bool free = true;
-        for (int t : ts) free = free && !touched[t];
-        if (!free) continue;
-        int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xFFFFFFFFu);
-        Vec3 m = (mf.points[a].p + mf.points[b].p) * 0.5;
-        Vec3 x;
-        double r;
-        // A midpoint off the sheet (refinement fails, or its ball holds a third face: the edge
-        // cuts across the sheet's border) is not added; the edge stays long.
-        if (!local.equidistant(def, 2, m, x, r, nullptr) || !ball_is_empty(x, r, anchor[a])) {
-          unsplittable.push_back(k);
-          continue;
-        }
-        MedialSample ms{x, r};
-        int mid = static_cast<int>(mf.points.size());
-        mf.points.push_back(ms);
-        anchor.push_back(anchor[a]);
-        for (int t : ts) {
-          touched[t] = 1;
-          auto tri = mf.triangles[t];
-          int c = -1;
-          for (int v : tri)
-            if (v != a && v != b) c = v;
-          // Keep the orientation: replace b by mid in one half, a by mid in the other.
-          auto t1 = tri, t2 = tri;
-          for (int& v : t1)
-            if (v == b) v = mid;
-          for (int& v : t2)
-            if (v == a) v = mid;
-          (void)c;
-          mf.triangles[t] = t1;
-          mf.triangles.push_back(t2);
-          touched.push_back(1);
-        }
-      }
-    }
-    // Then no finer than the step either (the Voronoi vertices are several times denser).
-    coarsen_sheet(mf, anchor, step);
+    const std::size_t points_before = mf.points.size();
+    // A midpoint off the sheet (refinement fails, or its ball holds a third face: the edge cuts
+    // across the sheet's border) is not added.
+    split_long_edges(mf, anchor, step, [&](int a, int b, MedialSample& out, NodeTag& tag) {
+      const Vec3 m = (mf.points[a].p + mf.points[b].p) * 0.5;
+      if (!local.equidistant(def, 2, m, out.p, out.r, nullptr) || !ball_is_empty(out.p, out.r, anchor[a].sample, def, 2))
+        return false;
+      tag = {anchor[a].sample, -1};
+      return true;
+    });
+    // Then no finer than the step either (the splits above add short edges).
+    if (mf.points.size() > points_before) coarsen_sheet(mf, anchor, step);
   }, 1);
 
   // 5b. Medial edges: chains of Voronoi edges dual to Delaunay triangles with three faces.
@@ -1144,7 +1372,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const int c = cells[i];
       const bool end = i == 0 || i + 1 == cells.size();
-      if (!end && !ball_is_empty(T.cell[c].x, T.cell[c].r, T.cells[c]->vertex(0)->info())) {
+      if (!end && !ball_is_empty(T.cell[c].x, T.cell[c].r, T.cells[c]->vertex(0)->info(), T.cell[c].labels.data(),
+                                 T.cell[c].nlabels)) {
         continue;
       }
       const MedialSample s{T.cell[c].x, T.cell[c].r};
@@ -1172,7 +1401,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       Vec3 x;
       double r;
       if (!local.equidistant(triple_faces, 3, guess, x, r, nullptr)) return false;
-      if (!ball_is_empty(x, r, anchor)) return false;
+      if (!ball_is_empty(x, r, anchor, triple_faces, 3)) return false;
       out = {x, r};
       return true;
     };
@@ -1540,7 +1769,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
 
   mo.build_index();
   mo.validate();
-  st.seconds_assembly = seconds_since(t0);
+  st.seconds_refinement += late_seconds;
+  st.seconds_assembly = seconds_since(t0) - late_seconds;
   st.seconds_total = seconds_since(t_start);
   if (stats) *stats = st;
   progress("done", 1);
