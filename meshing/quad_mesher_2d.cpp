@@ -31,6 +31,18 @@ double quad_sj(const Mesh& m, const std::array<int, 4>& q) {
 }
 
 /// Builds the mesh: curve nodes, kernel interiors, quads.
+// The assignment row of a kernel: mapped with 4 sides, else midpoint; its sides' curves.
+IntervalKernel interval_kernel(const Kernel& k) {
+  IntervalKernel ik;
+  ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
+  for (int j = 0; j < k.num_sides(); ++j) {
+    std::vector<int> cs;
+    for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
+    ik.sides.push_back(std::move(cs));
+  }
+  return ik;
+}
+
 class QuadBuilder {
  public:
   QuadBuilder(const Subdivision2D& sd, std::vector<Kernel> kernels, const QuadMeshOptions& opt)
@@ -609,16 +621,7 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
   const std::vector<Kernel> original_kernels = kernels_;
   for (int attempt = 0;; ++attempt) {
     prob.kernels.clear();
-    for (const Kernel& k : kernels_) {
-      IntervalKernel ik;
-      ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
-      for (int j = 0; j < k.num_sides(); ++j) {
-        std::vector<int> cs;
-        for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
-        ik.sides.push_back(std::move(cs));
-      }
-      prob.kernels.push_back(std::move(ik));
-    }
+    for (const Kernel& k : kernels_) prob.kernels.push_back(interval_kernel(k));
     prob.kernels.insert(prob.kernels.end(), ties.begin(), ties.end());
     try {
       IntervalOptions io;
@@ -743,16 +746,7 @@ IntervalProblem quad_interval_problem(const Subdivision2D& sd, const QuadMeshOpt
   if (!(options.size > 0) || !std::isfinite(options.size))
     throw InvalidArgument("quad_interval_problem: the element size must be a positive number");
   IntervalProblem prob = QuadBuilder(sd, sd.kernels, options).base_problem();
-  for (const Kernel& k : sd.kernels) {
-    IntervalKernel ik;
-    ik.scheme = k.num_sides() == 4 ? KernelScheme::Mapped : KernelScheme::Midpoint;
-    for (int j = 0; j < k.num_sides(); ++j) {
-      std::vector<int> cs;
-      for (const CurveUse& u : k.side(j)) cs.push_back(u.curve);
-      ik.sides.push_back(std::move(cs));
-    }
-    prob.kernels.push_back(std::move(ik));
-  }
+  for (const Kernel& k : sd.kernels) prob.kernels.push_back(interval_kernel(k));
   return prob;
 }
 
