@@ -911,26 +911,20 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       std::set<int> plate_faces;
       for (const ExtrudedRegion& r : rep.regions)
         if (r.thin) plate_faces.insert(r.face_a), plate_faces.insert(r.face_b);
-      // Each try re-cuts and re-reads the part: at most as long again as the decomposition so far.
-      const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const auto caps_start = std::chrono::steady_clock::now();
-      auto in_budget = [&] {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - caps_start).count() < std::max(1.0, so_far);
-      };
       try {
         if (std::vector<CutSheet> loops = plan_junction_caps(solid, km, false, plate_faces); !loops.empty()) {
           ++tries;
           try_caps(loops);
         }
         if (any_tet())
-          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true, plate_faces); all.size() > 1 && in_budget()) {
+          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true, plate_faces); all.size() > 1) {
             ++tries;
             try_caps(all);
           }
-        for (int round = 0; round < 4 && tries < 6 && any_tet() && in_budget(); ++round) {
+        for (int round = 0; round < 4 && tries < 6 && any_tet(); ++round) {
           bool grown = false;
           for (const CutSheet& sec : plan_junction_caps(solid, km, true, plate_faces)) {
-            if (tries >= 6 || !in_budget()) break;
+            if (tries >= 6) break;
             ++tries;
             if ((grown = try_caps({sec}))) break;
           }
