@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <set>
 
 #include "core/errors.hpp"
 #include "io/cad_face.hpp"
@@ -92,8 +93,14 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     }
   }
 
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    const bool faces = attempt == 0;
+  std::map<std::pair<int, int>, bool> face_feasible;  // (kernel, face) -> its own rows have a solution
+  // Faces whose own rows take part in a conflict: relaxed to the even total, one per retry (as the
+  // quad mesher relaxes a kernel by a corner), until the rest has a solution; then all of them.
+  std::set<std::pair<int, int>> relaxed;
+  const int max_attempts = static_cast<int>(source_sd.size()) + 2;
+  for (int attempt = 0; attempt < max_attempts; ++attempt) {
+    const bool faces = attempt + 1 < max_attempts;
+    std::vector<std::pair<int, int>> row_face;  // per row: the (kernel, face) whose own row it is
     Builder b;
     std::map<int, int> layer_var;
     for (const HexKernelIntervals& k : kernels) {
@@ -141,12 +148,35 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         }
         if (best) b.equal({v}, {b.edge(*best, options.size)});
       }
-      // The source faces' own 2D rows, tied to their curves by their pieces.
-      if (!faces) continue;
+      // The source faces' own 2D rows, tied to their curves by their pieces. A face whose rows
+      // have no solution on their own (its quad mesher adds corners to them) and every face in the
+      // second attempt get only the condition every quad mesh meets: an even number of boundary
+      // intervals (sum = 2 m, a row with the free m twice on one side).
       for (int f : sources) {
         const auto& sd = source_sd[{k.kernel, f}];
-        if (!sd) continue;
-        const IntervalProblem fp = quad_interval_problem(*sd, source_face_quad_options(qopt, sd->face->area(), sw.source_area));
+        IntervalProblem fp;
+        bool own = faces && sd && !relaxed.count({k.kernel, f});
+        if (own) {
+          fp = quad_interval_problem(*sd, source_face_quad_options(qopt, sd->face->area(), sw.source_area));
+          auto [it, fresh] = face_feasible.emplace(std::make_pair(k.kernel, f), true);
+          if (fresh) {
+            try {
+              assign_intervals(fp);
+            } catch (const InputError&) {
+              it->second = false;
+            }
+          }
+          own = it->second;
+        }
+        if (!own) {
+          std::vector<int> boundary;
+          for (const SolidEdge& e : s.edges)
+            if (std::find(e.faces.begin(), e.faces.end(), f) != e.faces.end()) boundary.push_back(b.edge(e, options.size));
+          if (boundary.empty()) continue;
+          const int m = b.add(0.5 * static_cast<double>(boundary.size()));
+          b.equal(boundary, {m, m});
+          continue;
+        }
         const int offset = static_cast<int>(b.prob.target.size());
         for (std::size_t c = 0; c < fp.target.size(); ++c)
           b.add(fp.target[c], fp.min_intervals.empty() ? 1 : fp.min_intervals[c], fp.fixed.empty() ? -1 : fp.fixed[c]);
@@ -154,6 +184,8 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
           for (auto& side : ik.sides)
             for (int& c : side) c += offset;
           b.prob.kernels.push_back(std::move(ik));
+          row_face.resize(b.prob.kernels.size(), {-1, -1});
+          row_face.back() = {k.kernel, f};
         }
         std::map<int, std::vector<int>> pieces;
         for (std::size_t c = 0; c < sd->curves.size(); ++c)
@@ -173,13 +205,27 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       io.objective = IntervalObjective::Stretch;
       io.max_branch_nodes = options.max_branch_nodes;
       sol = assign_intervals(b.prob, io);
+    } catch (const IntervalInfeasible& e) {
+      if (!faces) throw;
+      // The first face with a row in the conflict is relaxed; none: all of them at once.
+      std::pair<int, int> culprit{-1, -1};
+      for (int r : e.kernels)
+        if (r >= 0 && r < static_cast<int>(row_face.size()) && row_face[static_cast<std::size_t>(r)].first >= 0) {
+          culprit = row_face[static_cast<std::size_t>(r)];
+          break;
+        }
+      if (culprit.first < 0) attempt = max_attempts - 2;  // next: without any face's own rows
+      else relaxed.insert(culprit);
+      continue;
     } catch (const InputError& e) {
-      if (attempt == 0) {
-        out.notes.push_back(std::string("with the source faces' own rows: ") + e.what() + "; solved without them");
-        continue;
-      }
-      throw;
+      if (!faces) throw;
+      attempt = max_attempts - 2;
+      continue;
     }
+    if (!relaxed.empty() && faces)
+      out.notes.push_back(std::to_string(relaxed.size()) + " source face" + (relaxed.size() == 1 ? "" : "s") +
+                          " relaxed to an even total (their own rows conflict with the neighbours')");
+    if (!faces) out.notes.push_back("solved without the source faces' own rows (only their even totals)");
     out.with_source_faces = faces;
     out.optimal = sol.optimal;
     out.cost = sol.cost;

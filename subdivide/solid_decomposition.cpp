@@ -917,7 +917,7 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
           try_caps(loops);
         }
         if (any_tet())
-          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true, plate_faces); all.size() > 1) {
+          if (std::vector<CutSheet> all = plan_junction_caps(solid, km, true, plate_faces); !all.empty()) {
             ++tries;
             try_caps(all);
           }

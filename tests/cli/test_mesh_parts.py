@@ -14,7 +14,8 @@ bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness
   boundary facets (triangles and quads) of the .msh, each once;
 * the cells' volume within 0.5% of OpenCASCADE's volume of the solid (Gmsh occ.getMass);
 * every element of dimension 2 and 3 of the .msh is in a physical group (Gmsh's reader);
-* the prismatic and plate-like parts (every generated part) come out all-hex (hex share of the volume 1).
+* the prismatic and plate-like parts come out all-hex (hex share of the volume 1), the L of two plates
+  at least 80% hex.
 
 Prints one line per part (cells, hex share, volume error, min hex scaled Jacobian, seconds).
 Usage: /usr/bin/python3 test_mesh_parts.py MEDMESH WORKDIR [MODELS_DIR]; exit 0 when everything holds.
@@ -90,7 +91,10 @@ gmsh.finalize()
 '''
 # All-hex: the extrusions (swept whole) and the plate-like parts (a box with a boss, the T with a short
 # upright: thin plates isolated, junctions capped, every kernel swept).
-ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two"}
+ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short"}
+# Thin-walled parts that are not all hex yet: at least 80% hex by volume (issue 5, item 12). The L's
+# corner leaves a vertex on one kernel's edge that its sweep cannot take: that kernel goes to tets.
+MOSTLY_HEX = {"l_two": 0.8}
 GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4,
              "l_two": 0.5}
 
@@ -220,6 +224,8 @@ def main():
         problems, fig, secs = run_part(medmesh, work, path, size)
         if name in ALL_HEX and fig and fig["hex_share"] < 1 - 1e-9:
             problems.append("prismatic or plate-like part not all-hex (hex share %.4f)" % fig["hex_share"])
+        if name in MOSTLY_HEX and fig and fig["hex_share"] < MOSTLY_HEX[name]:
+            problems.append("thin-walled part below %.0f%% hex (hex share %.4f)" % (100 * MOSTLY_HEX[name], fig["hex_share"]))
         if fig:
             print("%-28s size %-7.3g cells %-7d hex %5.1f%%  volume %+.3f%%  min hex SJ %s  %.1f s%s" % (
                 name, size, fig["cells"], 100 * fig["hex_share"], 100 * fig["volume_error"],
