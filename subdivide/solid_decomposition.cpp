@@ -662,18 +662,34 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
 // source side is the face and the cap) and the piece standing on it. One cap per loop found.
 // sections = false: caps on closed loops only; true: sections only (largest face first).
 // Only planes of `plate_faces` (input faces of thin regions: the plates).
+// Tet kernels of at most 24 faces that share a face with a plate's sweep kernel only.
 std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km, bool sections,
                                          const std::set<int>& plate_faces) {
   std::vector<CutSheet> caps;
   std::vector<std::pair<double, CutSheet>> by_area;
+  // Only kernels next to a plate: a sweep between the two faces of a thin region.
+  auto is_plate = [&](const SolidKernel& sk) {
+    return sk.scheme == KernelScheme::Sweep && plate_faces.count(sk.source_face) && plate_faces.count(sk.target_face);
+  };
+  if (std::none_of(km.kernels.begin(), km.kernels.end(), is_plate)) return caps;
   const std::vector<Solid> kernels = read_solids(km.brep_path);
+  std::set<int> plate_kernel_faces;
+  for (const SolidKernel& sk : km.kernels)
+    if (is_plate(sk))
+      for (const Solid& k : kernels)
+        if (k.id == sk.volume)
+          for (const SolidFace& f : k.faces) plate_kernel_faces.insert(f.id);
   const double eps = 1e-6 * solid.diagonal();
   for (const SolidKernel& sk : km.kernels) {
     if (sk.scheme != KernelScheme::Tet) continue;
     const Solid* K = nullptr;
     for (const Solid& k : kernels)
       if (k.id == sk.volume) K = &k;
-    if (!K) continue;
+    // A junction block is small and next to a plate: a kernel of many faces is a part's body.
+    if (!K || K->faces.size() > 24) continue;
+    bool next_to_plate = false;
+    for (const SolidFace& f : K->faces) next_to_plate |= plate_kernel_faces.count(f.id) > 0;
+    if (!next_to_plate) continue;
     // Boundary nodes per face (for "which side of the plane a face lies on").
     std::map<int, std::vector<Vec3>> face_nodes;
     for (std::size_t t = 0; t < K->boundary.triangles.size(); ++t)
