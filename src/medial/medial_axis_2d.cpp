@@ -101,10 +101,87 @@ struct Residual {
   ObjectRef entity;
 };
 
+// The Voronoi cells around a node: nearly always 3 or 4, so they are kept in the node itself (no
+// heap allocation for each of the ~2n nodes); degenerate and merged nodes spill to the heap.
+class CellList {
+ public:
+  CellList() = default;
+  CellList(const CellList& o) { insert(end(), o.begin(), o.end()); }
+  CellList(CellList&& o) noexcept { take(o); }
+  CellList& operator=(const CellList& o) {
+    if (this != &o) {
+      size_ = 0;
+      insert(end(), o.begin(), o.end());
+    }
+    return *this;
+  }
+  CellList& operator=(CellList&& o) noexcept {
+    if (this != &o) {
+      delete[] heap_;
+      take(o);
+    }
+    return *this;
+  }
+  ~CellList() { delete[] heap_; }
+
+  int* begin() { return data(); }
+  int* end() { return data() + size_; }
+  const int* begin() const { return data(); }
+  const int* end() const { return data() + size_; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  int operator[](std::size_t i) const { return data()[i]; }
+  void reserve(std::size_t n) {
+    if (n > cap_) grow(n);
+  }
+  void push_back(int c) {
+    if (size_ == cap_) grow(2 * cap_);
+    data()[size_++] = c;
+  }
+  /// \pre pos == end() (appends; [first, last) is not inside this list).
+  void insert(const int* pos, const int* first, const int* last) {
+    (void)pos;
+    const std::size_t n = static_cast<std::size_t>(last - first);
+    if (size_ + n > cap_) grow(std::max<std::size_t>(size_ + n, 2 * std::size_t{cap_}));
+    std::copy(first, last, data() + size_);
+    size_ += static_cast<std::uint32_t>(n);
+  }
+  /// \pre last == end() (drops the tail).
+  void erase(int* first, int* last) {
+    (void)last;
+    size_ = static_cast<std::uint32_t>(first - data());
+  }
+
+ private:
+  static constexpr std::uint32_t kInline = 4;
+  int inline_[kInline] = {};
+  int* heap_ = nullptr;
+  std::uint32_t size_ = 0, cap_ = kInline;
+
+  int* data() { return heap_ ? heap_ : inline_; }
+  const int* data() const { return heap_ ? heap_ : inline_; }
+  void grow(std::size_t n) {
+    int* h = new int[n];
+    std::copy(data(), data() + size_, h);
+    delete[] heap_;
+    heap_ = h;
+    cap_ = static_cast<std::uint32_t>(n);
+  }
+  void take(CellList& o) {
+    heap_ = o.heap_;
+    size_ = o.size_;
+    cap_ = o.cap_;
+    std::copy(o.inline_, o.inline_ + kInline, inline_);
+    o.heap_ = nullptr;
+    o.size_ = 0;
+    o.cap_ = kInline;
+  }
+};
+
 struct Node {  // a vertex of the extracted graph
   Vec2 p;
   double r = 0;
-  std::vector<int> cells;       // Voronoi cells around it
+  CellList cells;               // Voronoi cells around it
   bool arc_centre = false;      // snapped to the centre of an arc it touches along its length
   int merged = -1;              // representative after merging
 };
@@ -411,13 +488,16 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   progress("sites", 0);
   constexpr double kMaxSag = 1e-4;  // relative to the diagonal
   const double chord_angle = options.arc_chord_angle > 0 ? options.arc_chord_angle : 5.0 * M_PI / 180.0;
+  ctx.sites.reserve(face.edges.size());  // exact for polygons; arcs and polylines add more
+  std::vector<Vec2> ends;  // the piece ends of one edge (reused: no allocation per edge)
   for (const Loop& loop : face.loops) {
     std::size_t first = ctx.sites.size();
     for (const int& ei : loop.edges) {
       const ObjectEdge& e = face.edges[ei];
-      std::vector<Vec2> pts;
+      ends.clear();
       if (e.kind == CurveKind::Line) {
-        pts = {face.vertices[e.v0].p, face.vertices[e.v1].p};
+        ends.push_back(face.vertices[e.v0].p);
+        ends.push_back(face.vertices[e.v1].p);
       } else if (e.kind == CurveKind::Arc) {
         // Circumscribed polygon: tangent to the arc at both ends and at n - 1 points between, so
         // that (a) the Voronoi boundary between the end piece and the end vertex is the exact
@@ -464,30 +544,30 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           return Vec2{e.center.x + rad * std::cos(a), e.center.y + rad * std::sin(a)};
         };
         const std::size_t nt = T.size() - 1;  // pieces between tangent points
-        pts.push_back(face.vertices[e.v0].p);
-        if (chord_end[0] && nt > 1) pts.push_back(on_arc(T[1], e.radius));
+        ends.push_back(face.vertices[e.v0].p);
+        if (chord_end[0] && nt > 1) ends.push_back(on_arc(T[1], e.radius));
         for (std::size_t k = chord_end[0] && nt > 1 ? 1 : 0; k < (chord_end[1] && nt > 1 ? nt - 1 : nt); ++k) {
           // corner between the tangents at T[k] and T[k + 1]
           double h = 0.5 * (T[k + 1] - T[k]);
-          pts.push_back(on_arc(T[k] + h, e.radius / std::cos(h)));
+          ends.push_back(on_arc(T[k] + h, e.radius / std::cos(h)));
         }
-        if (chord_end[1] && nt > 1 && !(chord_end[0] && nt == 2)) pts.push_back(on_arc(T[nt - 1], e.radius));
-        pts.push_back(face.vertices[e.v1].p);
+        if (chord_end[1] && nt > 1 && !(chord_end[0] && nt == 2)) ends.push_back(on_arc(T[nt - 1], e.radius));
+        ends.push_back(face.vertices[e.v1].p);
       } else {
-        pts = e.discretise(face, 0, chord_angle);
+        ends = e.discretise(face, 0, chord_angle);
       }
       if (e.kind == CurveKind::Polyline) {
-        pts.front() = face.vertices[e.v0].p;
-        pts.back() = face.vertices[e.v1].p;
+        ends.front() = face.vertices[e.v0].p;
+        ends.back() = face.vertices[e.v1].p;
       }
-      for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+      for (std::size_t i = 0; i + 1 < ends.size(); ++i) {
         Site s;
-        s.a = pts[i];
-        s.b = pts[i + 1];
+        s.a = ends[i];
+        s.b = ends[i + 1];
         s.edge = ei;
         s.chord = static_cast<int>(i);
         s.vertex_a = i == 0 ? e.v0 : -1;
-        s.vertex_b = i + 2 == pts.size() ? e.v1 : -1;
+        s.vertex_b = i + 2 == ends.size() ? e.v1 : -1;
         ctx.sites.push_back(s);
       }
     }
@@ -673,7 +753,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   }
 #pragma omp parallel for schedule(dynamic, 4096)
   for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
-    std::vector<int>& cells = nodes[static_cast<std::size_t>(nl)].cells;  // (no exception here)
+    CellList& cells = nodes[static_cast<std::size_t>(nl)].cells;  // (no exception here)
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   }
@@ -691,7 +771,10 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // Each node independently (in parallel): it reads the face, the cells and its own cell list, and
   // writes only its own position, radius, flag and priority.
   std::exception_ptr refine_failure;
-#pragma omp parallel for schedule(dynamic, 1024)
+#pragma omp parallel
+  {
+    std::vector<Residual> res;  // reused: one per thread, not one allocation per node
+#pragma omp for schedule(dynamic, 1024)
   for (long long nl = 0; nl < static_cast<long long>(nodes.size()); ++nl) {
     const std::size_t ni = static_cast<std::size_t>(nl);
     if (!is_root[ni]) continue;
@@ -751,7 +834,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         priority[ni] = 2;
         continue;
       }
-      std::vector<Residual> res;
+      res.clear();
       for (int ci : n.cells) {
         Residual r = residual_of(ctx, ctx.cells[ci]);
         bool dup = false;
@@ -789,6 +872,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
 #pragma omp critical(medial_failure)
       if (!refine_failure) refine_failure = std::current_exception();
     }
+  }
   }
   if (refine_failure) std::rethrow_exception(refine_failure);
 
@@ -1087,7 +1171,12 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
     mo.edges[ci].v1 = vertex_for(nodes_of(chains[ci]).back());
   }
   std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel
+  {
+    // Work lists reused by the edges of a thread (cleared per edge) instead of allocated per edge.
+    std::vector<Vec2> path, kept, pts, np;
+    std::vector<double> ts;
+#pragma omp for schedule(dynamic, 256)
   for (long long cl = 0; cl < static_cast<long long>(chains.size()); ++cl) {
     try {
       const std::size_t ci = static_cast<std::size_t>(cl);
@@ -1097,8 +1186,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
       me.defining = {ch.e0, ch.e1};
       me.kind = kind_of(face, ch.e0, ch.e1);
       auto radius_at = [&](Vec2 q) { return face.closest(ch.e0, q).distance; };
-      std::vector<Vec2> path;
-      path.reserve(ch_nodes.size());
+      path.clear();
       for (int n : ch_nodes) path.push_back(nodes[n].p);
       if (me.kind == BisectorKind::Conic || me.kind == BisectorKind::Sampled) {
         // The touching point on each defining curve moves monotonically along a medial edge. The
@@ -1117,13 +1205,13 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
                               ? ch.e0
                               : ch.e1;
         if (path.size() > 2 && ch_nodes.front() != ch_nodes.back()) {
-          std::vector<double> ts(path.size());
+          ts.resize(path.size());
           for (std::size_t i = 0; i < path.size(); ++i) ts[i] = face.closest(curve, path[i]).t;
           if (is_closed(curve))
             for (std::size_t i = 1; i < path.size(); ++i) ts[i] = ts[i - 1] + std::remainder(ts[i] - ts[i - 1], 1.0);
           double tb = ts.back(), tprev = ts.front();
           double sgn = tb > tprev ? 1.0 : -1.0;
-          std::vector<Vec2> kept{path.front()};
+          kept.assign(1, path.front());
           for (std::size_t i = 1; i + 1 < path.size(); ++i) {
             double ti = ts[i];
             if (sgn * (ti - tprev) > 0 && sgn * (tb - ti) > 0) {
@@ -1183,7 +1271,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           if (project_on_bisector(face, ch.e0, ch.e1, r, d, reach)) return r;
           return q;
         };
-        std::vector<Vec2> pts{path.front()};
+        pts.assign(1, path.front());
         double len = 0;
         for (std::size_t i = 1; i < path.size(); ++i) len += dist(path[i - 1], path[i]);
         double step = std::max(len / 8.0, 1e-9 * diag);
@@ -1197,7 +1285,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           }
         }
         for (int pass = 0; pass < 30; ++pass) {
-          std::vector<Vec2> np{pts[0]};
+          np.assign(1, pts[0]);
           bool split = false;
           for (std::size_t i = 1; i < pts.size(); ++i) {
             Vec2 c = (pts[i - 1] + pts[i]) * 0.5;
@@ -1214,6 +1302,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
           pts.swap(np);
           if (!split) break;
         }
+        geo.reserve(pts.size());
         for (std::size_t i = 0; i < pts.size(); ++i) {
           double r = i == 0 ? nodes[ch_nodes.front()].r : i + 1 == pts.size() ? nodes[ch_nodes.back()].r : radius_at(pts[i]);
           push(pts[i], r);
@@ -1224,6 +1313,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
 #pragma omp critical(medial_failure)
       if (!failure) failure = std::current_exception();
     }
+  }
   }
   if (failure) std::rethrow_exception(failure);
   {
