@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -31,8 +30,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Below this many pieces the two checks are too short to be worth a second thread.
-constexpr std::size_t kParallelPieces = 4096;
 
 // Angle of `a` measured from `start` in the direction of `sweep`, in [0, 2 pi).
 double angle_from(double start, double a, double sweep) {
@@ -753,31 +750,8 @@ void Checker::run() {
   check_entities();
   check_areas();
   build_pieces();
-  // The sweep and the close-node check only read the pieces (the sweep also sets
-  // containment_error_, which the other never touches): run them side by side. Their errors are
-  // reported in the sequential order (the sweep's first), so the message does not depend on timing.
-  std::exception_ptr sweep_error, nodes_error;
-#pragma omp parallel sections num_threads(2) if (pieces_.size() >= kParallelPieces)
-  {
-#pragma omp section
-    {
-      try {
-        sweep();
-      } catch (...) {
-        sweep_error = std::current_exception();
-      }
-    }
-#pragma omp section
-    {
-      try {
-        check_close_nodes();
-      } catch (...) {
-        nodes_error = std::current_exception();
-      }
-    }
-  }
-  if (sweep_error) std::rethrow_exception(sweep_error);
-  if (nodes_error) std::rethrow_exception(nodes_error);
+  sweep();
+  check_close_nodes();
   if (zero_area_loop_ >= 0) fail("loop " + std::to_string(zero_area_loop_) + " has zero area");
   if (!containment_error_.empty()) fail(containment_error_);
 }
