@@ -46,20 +46,6 @@ class CliSolids : public Cli {
     spit(p, box_stl(lx, ly, lz));
     return p;
   }
-  // A STEP file made with Gmsh's Python API; empty path if that is not possible here.
-  fs::path step(const std::string& name, const std::string& shapes) {
-    const fs::path p = dir_ / name, script = dir_ / (name + ".py");
-    spit(script, "import sys, gmsh\n"
-                 "gmsh.initialize(['', '-v', '0'])\n"
-                 "gmsh.model.add('m')\n" +
-                     shapes +
-                     "gmsh.model.occ.synchronize()\n"
-                     "gmsh.write(sys.argv[1])\n"
-                     "gmsh.finalize()\n");
-    Result py = run_program(kPython, quote(script.string()) + " " + quote(p.string()));
-    if (py.code != 0 || !fs::exists(p)) return {};
-    return p;
-  }
 };
 
 TEST_F(CliSolids, BoxStlGivesTheExactSheetInJsonAndVtu) {

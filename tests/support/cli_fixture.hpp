@@ -79,6 +79,21 @@ class Cli : public ::testing::Test {
   Result run(const std::string& args) { return run_program(kExe, args); }
 
   fs::path path(const std::string& name) const { return dir_ / "work" / name; }
+  // A STEP file `name` in the test's folder made by the Gmsh Python statements `shapes` (OCC);
+  // empty path if that is not possible here.
+  fs::path step(const std::string& name, const std::string& shapes) {
+    const fs::path p = dir_ / name, script = dir_ / (name + ".py");
+    spit(script, "import sys, gmsh\n"
+                 "gmsh.initialize(['', '-v', '0'])\n"
+                 "gmsh.model.add('m')\n" +
+                     shapes +
+                     "gmsh.model.occ.synchronize()\n"
+                     "gmsh.write(sys.argv[1])\n"
+                     "gmsh.finalize()\n");
+    Result py = run_program(kPython, quote(script.string()) + " " + quote(p.string()));
+    if (py.code != 0 || !fs::exists(p)) return {};
+    return p;
+  }
   std::vector<std::string> work_files() const {
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(dir_ / "work")) names.push_back(e.path().filename().string());
