@@ -82,13 +82,19 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
   auto source_faces = [](const subdivide::SweepSpec& sw) {
     return sw.source_faces.empty() ? std::vector<int>{sw.source_face} : sw.source_faces;
   };
-  std::map<std::pair<int, int>, std::shared_ptr<subdivide::Subdivision2D>> source_sd;  // (kernel, face)
+  std::map<std::pair<int, int>, std::shared_ptr<const subdivide::Subdivision2D>> source_sd;  // (kernel, face)
   for (const HexKernelIntervals& k : kernels) {
     if (!k.sweep) continue;
     for (int f : source_faces(k.sweep_spec)) {
+      // A face two sweeps start from (a cap under a boss) is subdivided once.
+      if (auto it = out.source_subdivisions.find(f); it != out.source_subdivisions.end()) {
+        source_sd[{k.kernel, f}] = it->second;
+        continue;
+      }
       std::string why;
-      auto sd = source_subdivision(*k.solid, f, why);
+      std::shared_ptr<const subdivide::Subdivision2D> sd = source_subdivision(*k.solid, f, why);
       if (!sd) out.notes.push_back("source face " + std::to_string(f) + " of kernel " + std::to_string(k.kernel) + " left out: " + why);
+      else out.source_subdivisions[f] = sd;
       source_sd[{k.kernel, f}] = std::move(sd);
     }
   }

@@ -27,6 +27,7 @@
 #pragma once
 #include <array>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,9 @@ struct KernelIntervals {
   std::map<int, int> edge_intervals;           ///< BREP edge id -> intervals
   std::map<int, int> layers;                   ///< sweep kernel -> layers
   std::map<int, std::array<int, 3>> mapped;    ///< cube kernel -> intervals along logical i, j, k
+  /// Source face id -> the medial subdivision its rows came from, for the sweep mesher to mesh
+  /// (SweepMeshOptions::source_subdivisions) instead of computing it again.
+  std::map<int, std::shared_ptr<const subdivide::Subdivision2D>> source_subdivisions;
   bool with_source_faces = true;  ///< false: solved without the source faces' 2D rows
   bool optimal = true;            ///< the solver proved its optimum
   double cost = 0;

@@ -456,6 +456,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     if (auto it = iv.layers.find(ki); it != iv.layers.end()) {
       so.layers = it->second;
       so.quad.edge_intervals = iv.edge_intervals;
+      so.source_subdivisions = iv.source_subdivisions;
     }
     try {
       say(rep.kernels[static_cast<std::size_t>(ki)].name + ": sweeping from face " + std::to_string(sw.source_face) +

@@ -221,7 +221,18 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
     st.seconds_read += seconds_since(t);
     t = clock_type::now();
     std::size_t kernels = 0;
-    const Mesh quads = mesh_face_quads(FacePtr(face), source_face_quad_options(qopt, face->area(), sweep.source_area), &kernels);
+    const QuadMeshOptions fopt = source_face_quad_options(qopt, face->area(), sweep.source_area);
+    Mesh quads;
+    bool done = false;
+    if (auto it = options.source_subdivisions.find(f); it != options.source_subdivisions.end() && it->second) {
+      try {  // the subdivision made for the interval assignment; infeasible: subdivided again below
+        quads = mesh_quads(*it->second, fopt);
+        kernels = it->second->kernels.size();
+        done = true;
+      } catch (const IntervalInfeasible&) {
+      }
+    }
+    if (!done) quads = mesh_face_quads(FacePtr(face), fopt, &kernels);
     st.source_kernels += kernels;
     st.source_quads += quads.num_cells();
     st.seconds_source += seconds_since(t);

@@ -6,12 +6,15 @@
 // direction) are met exactly, and the side quads are structured.
 #pragma once
 #include <array>
+#include <map>
+#include <memory>
 #include <string>
 
 #include "geometry/face.hpp"
 #include "geometry/solid.hpp"
 #include "meshing/mesh.hpp"
 #include "meshing/quad_mesher_2d.hpp"
+#include "subdivide/kernels_2d.hpp"
 #include "subdivide/sweep_recognition.hpp"
 
 namespace medmesh::meshing {
@@ -25,6 +28,9 @@ struct SweepMeshOptions {
   QuadMeshOptions quad;
   /// Kernel id given to every hex. Default 0.
   int kernel = 0;
+  /// Source face id -> its medial subdivision, made already (KernelIntervals::source_subdivisions);
+  /// a face not in it is read and subdivided here. Default none.
+  std::map<int, std::shared_ptr<const subdivide::Subdivision2D>> source_subdivisions;
 };
 
 struct SweepMeshStats {
