@@ -253,6 +253,7 @@ void run_medial(const MedialArgs& a) {
         {"write", 0.0},
         {"total", 0.0}}},
       {"voronoi_sites", stats.sites},
+      {"arc_retries", stats.arc_retries},
   };
 
   // Build every output before writing any, so that a failure leaves no file. "write" covers

@@ -472,9 +472,12 @@ BisectorKind kind_of(const Face& face, ObjectRef a, ObjectRef b) {
 
 // ====================================================================== the algorithm
 
-MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DOptions& options,
-                                    MedialAxis2DStats* stats) {
-  if (!face_ptr) throw InvalidArgument("compute_medial_axis_2d: null face");
+namespace {
+
+// One pass of the algorithm. `edge_sag[i]` bounds the distance of edge i's circumscribed pieces
+// from the arc, relative to the diagonal (kMaxSag unless a retry refined it).
+MedialObject compute_once(const FacePtr& face_ptr, const MedialAxis2DOptions& options, MedialAxis2DStats* stats,
+                          const std::vector<double>& edge_sag) {
   const Face& face = *face_ptr;
   MedialAxis2DStats st;
   auto progress = [&](const char* stage, double f) {
@@ -486,7 +489,6 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   // ---------------------------------------------------------------- 1. sites
   auto t0 = Clock::now();
   progress("sites", 0);
-  constexpr double kMaxSag = 1e-4;  // relative to the diagonal
   const double chord_angle = options.arc_chord_angle > 0 ? options.arc_chord_angle : 5.0 * M_PI / 180.0;
   ctx.sites.reserve(face.edges.size());  // exact for polygons; arcs and polylines add more
   std::vector<Vec2> ends;  // the piece ends of one edge (reused: no allocation per edge)
@@ -508,7 +510,7 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
         // Pieces also stay within kMaxSag * diag of the arc (sagitta R (1 / cos(d / 2) - 1) ~ R d^2 / 8):
         // the topology of the diagram is wrong where the exact medial axis has features closer
         // together than that, which on large radii the angle alone does not bound.
-        double max_d = std::min({chord_angle, M_PI / 3, std::sqrt(8 * kMaxSag * diag / e.radius)});
+        double max_d = std::min({chord_angle, M_PI / 3, std::sqrt(8 * edge_sag[ei] * diag / e.radius)});
         int n = std::max(1, static_cast<int>(std::ceil(std::fabs(e.sweep) / max_d)));
         double d = e.sweep / n;
         // Tangent points (angles from angle0): uniform, graded geometrically toward ends at sharp
@@ -1402,8 +1404,110 @@ MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DO
   if (failure) std::rethrow_exception(failure);
   mo.build_index();
   st.seconds_refine = seconds_since(t0);
-  progress("done", 1);
   if (stats) *stats = st;
+  return mo;
+}
+
+// The object entities whose distance from a medial point is below its radius: a disc that is not
+// empty. Only the entities defining the vertices within two edges are asked (O(1) per point): a
+// wrong topology from the pieces of an arc comes from a near-tie of neighbouring vertices.
+// Appends the defining entities and the intruder of every such disc to `involved`.
+std::size_t count_non_empty_discs(const MedialObject& mo, double tol, std::vector<ObjectRef>& involved) {
+  const Face& face = *mo.face;
+  std::size_t bad = 0;
+  std::vector<ObjectRef> near;
+  auto gather = [&](int v0) {
+    near.clear();
+    for (int e1 : mo.vertices[v0].edges) {
+      int v1 = mo.edges[e1].v0 == v0 ? mo.edges[e1].v1 : mo.edges[e1].v0;
+      for (int e2 : mo.vertices[v1].edges) {
+        int v2 = mo.edges[e2].v0 == v1 ? mo.edges[e2].v1 : mo.edges[e2].v0;
+        for (int v : {v1, v2})
+          near.insert(near.end(), mo.vertices[v].defining.begin(), mo.vertices[v].defining.end());
+      }
+    }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+  };
+  auto check = [&](Vec2 p, double r, const std::vector<ObjectRef>& defining) {
+    for (const ObjectRef& x : near) {
+      if (std::find(defining.begin(), defining.end(), x) != defining.end()) continue;
+      if (face.closest(x, p).distance < r - tol) {
+        ++bad;
+        involved.insert(involved.end(), defining.begin(), defining.end());
+        involved.push_back(x);
+        return;
+      }
+    }
+  };
+  for (std::size_t vi = 0; vi < mo.vertices.size(); ++vi) {
+    gather(static_cast<int>(vi));
+    check(mo.vertices[vi].point.xy(), mo.vertices[vi].radius, mo.vertices[vi].defining);
+  }
+  for (const MedialEdge& e : mo.edges) {
+    gather(e.v0);
+    for (const MedialSample& s : e.geometry) check(s.p.xy(), s.r, e.defining);
+  }
+  return bad;
+}
+
+}  // namespace
+
+MedialObject compute_medial_axis_2d(const FacePtr& face_ptr, const MedialAxis2DOptions& options,
+                                    MedialAxis2DStats* stats) {
+  if (!face_ptr) throw InvalidArgument("compute_medial_axis_2d: null face");
+  const Face& face = *face_ptr;
+  constexpr double kMaxSag = 1e-4;  // pieces of an arc within this of it, relative to the diagonal
+  std::vector<double> edge_sag(face.edges.size(), kMaxSag);
+  MedialObject mo = compute_once(face_ptr, options, stats, edge_sag);
+  // Straight faces are exact. With arcs, the circumscribed pieces can order the vertices of a
+  // near-tie (four entities almost on one circle, closer together than the pieces' sagitta)
+  // differently from the exact axis; a disc there is not empty. Such faces are computed again
+  // with the arcs involved cut 100x finer, twice at most; the result with fewer such discs is kept.
+  bool curved = std::any_of(face.edges.begin(), face.edges.end(),
+                            [](const ObjectEdge& e) { return e.kind == CurveKind::Arc; });
+  if (curved) {
+    const double tol = 1e-7 * face.diagonal();
+    std::vector<ObjectRef> involved;
+    std::size_t bad = count_non_empty_discs(mo, tol, involved);
+    for (int retry = 0; retry < 2 && bad > 0; ++retry) {
+      std::vector<char> refine(face.edges.size(), 0);
+      for (const ObjectRef& r : involved) {
+        if (r.kind == EntityKind::Edge) {
+          refine[face.edge_index(r.id)] = 1;
+        } else if (r.kind == EntityKind::Vertex) {
+          int vi = face.vertex_index(r.id);
+          for (std::size_t i = 0; i < face.edges.size(); ++i)
+            if (face.edges[i].v0 == vi || face.edges[i].v1 == vi) refine[i] = 1;
+        }
+      }
+      bool any = false;
+      for (std::size_t i = 0; i < face.edges.size(); ++i)
+        if (refine[i] && face.edges[i].kind == CurveKind::Arc) {
+          edge_sag[i] *= 1e-2;
+          any = true;
+        }
+      if (!any) break;
+      MedialAxis2DStats st2;
+      MedialObject again = compute_once(face_ptr, options, stats ? &st2 : nullptr, edge_sag);
+      std::vector<ObjectRef> involved2;
+      std::size_t bad2 = count_non_empty_discs(again, tol, involved2);
+      if (stats) {
+        ++stats->arc_retries;
+        stats->sites = st2.sites;
+        stats->voronoi_edges = st2.voronoi_edges;
+        stats->seconds_sites += st2.seconds_sites;
+        stats->seconds_voronoi += st2.seconds_voronoi;
+        stats->seconds_extract += st2.seconds_extract;
+        stats->seconds_refine += st2.seconds_refine;
+      }
+      if (bad2 >= bad) break;
+      mo = std::move(again);
+      bad = bad2;
+      involved = std::move(involved2);
+    }
+  }
+  if (options.progress) options.progress("done", 1);
   return mo;
 }
 

@@ -40,9 +40,14 @@ struct MedialAxis2DStats {
   double seconds_voronoi = 0;       ///< Boost.Polygon construction
   double seconds_extract = 0;       ///< inner primary edges, mapping, merging
   double seconds_refine = 0;        ///< exact refinement of vertices and edges
+  /// Passes run again with finer pieces on the arcs of a near-tie whose disc was not empty (0-2).
+  int arc_retries = 0;
 };
 
 /// Computes the full medial axis (with flaps to convex corners) of a valid face.
+/// On faces with arcs, the maximal discs at the vertices and edge samples are checked against the
+/// entities of the neighbouring vertices; where one is not empty (a near-tie closer than the arc
+/// pieces' sagitta), the pass is repeated with the arcs involved cut 100x finer (twice at most).
 /// \pre `face` passed validate_face (geometry/face_validation.hpp).
 /// \throw InternalError if the Voronoi diagram cannot be built or is inconsistent.
 MedialObject compute_medial_axis_2d(const FacePtr& face, const MedialAxis2DOptions& options = {},

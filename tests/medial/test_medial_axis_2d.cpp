@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -320,8 +322,11 @@ TEST(MedialAxis2D, InvariantsOnRandomPolygonsWithHoles) {
 }
 
 TEST(MedialAxis2D, InvariantsOnRandomFacesWithArcs) {
+  // MEDMESH_ARC_SEEDS="first-last" runs a wider sweep (the README quotes 101-600); default 101-140.
+  std::uint32_t first = 101, last = 140;
+  if (const char* env = std::getenv("MEDMESH_ARC_SEEDS")) std::sscanf(env, "%u-%u", &first, &last);
   int checked = 0;
-  for (std::uint32_t seed = 101; seed <= 140; ++seed) {
+  for (std::uint32_t seed = first; seed <= last; ++seed) {
     Face f = tf::random_face(seed, 3, true);
     try {
       validate_face(f);
@@ -333,6 +338,26 @@ TEST(MedialAxis2D, InvariantsOnRandomFacesWithArcs) {
     ++checked;
   }
   EXPECT_GE(checked, 25);
+}
+
+TEST(MedialAxis2D, NearTiesCloserThanTheArcPiecesAreComputedAgainFiner) {
+  // Two random faces (of seeds 101-600) where four entities almost share a disc, closer together
+  // than the arcs' circumscribed pieces (1e-4 of the diagonal): the first pass orders the vertices
+  // wrongly (an error of 1.3e-5 and 2.7e-5 of the diagonal, with a neighbour's entity inside a
+  // disc); the retry with finer pieces on the arcs involved meets the invariants.
+  for (std::uint32_t seed : {357u, 533u}) {
+    Face f = tf::random_face(seed, 3, true);
+    ASSERT_NO_THROW(validate_face(f));
+    MedialAxis2DStats st;
+    compute_medial_axis_2d(std::make_shared<const Face>(f), {}, &st);
+    EXPECT_EQ(st.arc_retries, 1) << seed;
+    check_random_face(f, false, "random face with arcs " + std::to_string(seed));
+    if (HasFatalFailure()) return;
+  }
+  // A straight face is never computed again.
+  MedialAxis2DStats st;
+  compute_medial_axis_2d(std::make_shared<const Face>(tf::random_face(7, 3, false)), {}, &st);
+  EXPECT_EQ(st.arc_retries, 0);
 }
 
 TEST(MedialAxis2D, StarPolygonsOfManySegments) {
