@@ -109,6 +109,22 @@ nlohmann::json solid_summary(const MedialObject& mo, const MedialSurfaceStats& s
             {"total", seconds}}}};
 }
 
+// Stamps the write and total seconds, puts the summary into out.json (when `json_text`, built with
+// kSummaryPlaceholder) and writes every output given, each built before any is written (a failure
+// leaves no file); then prints the summary with --summary.
+void write_outputs(const MedialArgs& a, nlohmann::json& summary, std::string* json_text,
+                   const std::vector<std::pair<std::string, const std::string*>>& others,
+                   clock_type::time_point start, clock_type::time_point write_start) {
+  summary["seconds"]["write"] = seconds_since(write_start);
+  summary["seconds"]["total"] = seconds_since(start);
+  if (json_text) fill_summary_slot(*json_text, kSummaryPlaceholder, summary);
+  RunOutputs outputs;
+  if (json_text) outputs.write(a.output, *json_text);
+  for (const auto& [path, text] : others)
+    if (text) outputs.write(path, *text);
+  if (a.summary) std::cout << summary.dump(2) << "\n";
+}
+
 void run_medial_solid(const MedialArgs& a, clock_type::time_point start) {
   const bool has_output = a.output_opt->count() > 0;
   const bool has_vtu = a.vtu_opt->count() > 0;
@@ -164,15 +180,8 @@ void run_medial_solid(const MedialArgs& a, clock_type::time_point start) {
                                        : medial_solids_to_json(mos, summaries, nlohmann::json(placeholder), jo);
   }
   if (has_vtu) vtu_text = medial_to_vtu(mos);
-  summary["seconds"]["write"] = seconds_since(write_start);
-  summary["seconds"]["total"] = seconds_since(start);
-  if (has_output) {
-    fill_summary_slot(json_text, placeholder, summary);
-  }
-  RunOutputs outputs;
-  if (has_output) outputs.write(a.output, json_text);
-  if (has_vtu) outputs.write(a.vtu, vtu_text);
-  if (a.summary) std::cout << summary.dump(2) << "\n";
+  write_outputs(a, summary, has_output ? &json_text : nullptr, {{a.vtu, has_vtu ? &vtu_text : nullptr}}, start,
+                write_start);
 }
 
 void run_medial(const MedialArgs& a) {
@@ -269,16 +278,8 @@ void run_medial(const MedialArgs& a) {
     jo.sample_step = a.sample_step;
     json_text = medial_to_json(mo, nlohmann::json(placeholder), jo);
   }
-  summary["seconds"]["write"] = seconds_since(write_start);
-  summary["seconds"]["total"] = seconds_since(start);
-  if (has_output) {
-    fill_summary_slot(json_text, placeholder, summary);
-  }
-  RunOutputs outputs;
-  if (has_output) outputs.write(a.output, json_text);
-  if (has_svg) outputs.write(a.svg, svg_text);
-  if (has_vtu) outputs.write(a.vtu, vtu_text);
-  if (a.summary) std::cout << summary.dump(2) << "\n";
+  write_outputs(a, summary, has_output ? &json_text : nullptr,
+                {{a.svg, has_svg ? &svg_text : nullptr}, {a.vtu, has_vtu ? &vtu_text : nullptr}}, start, write_start);
   // The process ends next: leave the medial object (and the face it holds) to the system with the
   // rest of the memory instead of freeing their million blocks one by one (0.1 s at 100k
   // segments; clang's -disable-free does the same). Still reachable, so leak checkers stay quiet.

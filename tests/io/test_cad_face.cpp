@@ -22,6 +22,7 @@
 
 #include "core/errors.hpp"
 #include "io/cad_face.hpp"
+#include "support/error_checks.hpp"
 
 namespace medmesh {
 namespace {
@@ -29,14 +30,7 @@ namespace {
 using ::testing::HasSubstr;
 constexpr double kPi = std::numbers::pi;
 
-std::string input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::input_error;
 
 // A folder of this process's test files, removed at exit.
 std::filesystem::path temp_dir() {

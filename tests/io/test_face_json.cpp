@@ -13,6 +13,7 @@
 
 #include "core/errors.hpp"
 #include "io/face_json.hpp"
+#include "support/error_checks.hpp"
 
 namespace medmesh {
 namespace {
@@ -20,15 +21,7 @@ namespace {
 using ::testing::HasSubstr;
 constexpr double kPi = std::numbers::pi;
 
-// The message of the InputError thrown by `f` ("" if none was thrown).
-std::string input_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::input_error;
 
 std::string parse_error(const std::string& text) {
   return input_error([&] { parse_face_json(text, "face.json"); });
