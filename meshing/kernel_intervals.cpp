@@ -50,6 +50,65 @@ struct Builder {
   }
 };
 
+// Heights along a sweep (from its source plane) that cut its linking sides: 0, the heights of
+// the vertices of linking curves that lie on neither the source nor the target side, and the
+// sweep's height; consecutive heights closer than `tol` are one.
+struct Bands {
+  std::vector<double> cuts;
+  double tol = 0;
+  Vec3 origin, dir;
+  double height(const Solid& s, int vertex) const {
+    const int vi = s.vertex_index(vertex);
+    return vi < 0 ? 0.0 : dot(s.vertices[static_cast<std::size_t>(vi)].point - origin, dir);
+  }
+  // The heights of an edge's ends, lower first (from its polyline if it has no vertices).
+  std::pair<double, double> span(const Solid& s, const SolidEdge& e) const {
+    double a = e.v0 >= 0 ? height(s, e.v0) : e.polyline.empty() ? 0.0 : dot(e.polyline.front() - origin, dir);
+    double c = e.v1 >= 0 ? height(s, e.v1) : e.polyline.empty() ? 0.0 : dot(e.polyline.back() - origin, dir);
+    return {std::min(a, c), std::max(a, c)};
+  }
+};
+
+Bands linking_bands(const Solid& s, const subdivide::SweepSpec& sw, const std::vector<int>& sources) {
+  Bands b;
+  b.dir = normalized(sw.direction);
+  b.tol = 1e-6 * std::max(sw.height, 1e-300);
+  std::set<int> ends;  // vertices on the source or target side
+  bool have_origin = false;
+  for (const SolidFace& f : s.faces) {
+    const bool src = std::find(sources.begin(), sources.end(), f.id) != sources.end();
+    if (!src && f.id != sw.target_face) continue;
+    for (int v : f.vertices) {
+      ends.insert(v);
+      const int vi = s.vertex_index(v);
+      if (src && !have_origin && vi >= 0) {
+        b.origin = s.vertices[static_cast<std::size_t>(vi)].point;
+        have_origin = true;
+      }
+    }
+  }
+  b.cuts = {0.0, sw.height};
+  if (!have_origin) return b;
+  for (const SolidEdge& e : s.edges) {
+    bool side = false;
+    for (int f : e.faces)
+      side |= f == sw.target_face || std::find(sources.begin(), sources.end(), f) != sources.end();
+    if (side) continue;
+    for (int v : {e.v0, e.v1}) {
+      if (v < 0 || ends.count(v)) continue;
+      const double h = b.height(s, v);
+      if (h > b.tol && h < sw.height - b.tol) b.cuts.push_back(h);
+    }
+  }
+  std::sort(b.cuts.begin(), b.cuts.end());
+  std::vector<double> kept;
+  for (double h : b.cuts)
+    if (kept.empty() || h - kept.back() > b.tol) kept.push_back(h);
+  kept.back() = sw.height;
+  b.cuts = std::move(kept);
+  return b;
+}
+
 // The source face of a sweep as the sweep mesher subdivides it, or null if it cannot be read.
 std::shared_ptr<subdivide::Subdivision2D> source_subdivision(const Solid& s, int face, std::string& why) {
   try {
@@ -109,6 +168,11 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     std::vector<std::pair<int, int>> row_face;  // per row: the (kernel, face) whose own row it is
     Builder b;
     std::map<int, int> layer_var;
+    std::map<int, std::pair<std::vector<double>, std::vector<int>>> bands_of;  // kernel -> heights, band variables
+    struct Graded {
+      int edge, start_vertex, kernel;
+    };
+    std::vector<Graded> graded;  // linking curves spanning several bands
     for (const HexKernelIntervals& k : kernels) {
       const Solid& s = *k.solid;
       if (!k.sweep) {
@@ -133,13 +197,36 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       for (const SolidEdge& e : s.edges)
         if (std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end()) target_edges.push_back(&e);
       const std::vector<int> sources = source_faces(sw);
+      const Bands bands = linking_bands(s, sw, sources);
+      std::vector<int> band_var;
+      if (bands.cuts.size() > 2) {
+        // A vertex part way along a linking side (a neighbour's corner imprinted on it): the
+        // layers run in bands between the heights of such vertices, each band its own count.
+        for (std::size_t j = 0; j + 1 < bands.cuts.size(); ++j)
+          band_var.push_back(b.add((bands.cuts[j + 1] - bands.cuts[j]) / options.size));
+        b.equal({L}, band_var);
+        bands_of[k.kernel] = {bands.cuts, band_var};
+      }
       for (const SolidEdge& e : s.edges) {
         bool on_source = false;
         for (int f : e.faces) on_source |= std::find(sources.begin(), sources.end(), f) != sources.end();
         const bool on_target = std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end();
         const int v = b.edge(e, options.size);
         if (!on_source && !on_target) {
-          b.equal({v}, {L});
+          if (band_var.empty()) {
+            b.equal({v}, {L});
+            continue;
+          }
+          // The bands this linking curve spans; none: it lies across the sweep (left free).
+          auto [lo, hi] = bands.span(s, e);
+          std::vector<int> spanned;
+          for (std::size_t j = 0; j < band_var.size(); ++j)
+            if (bands.cuts[j] >= lo - bands.tol && bands.cuts[j + 1] <= hi + bands.tol) spanned.push_back(band_var[j]);
+          if (!spanned.empty()) b.equal({v}, spanned);
+          if (spanned.size() > 1) {  // its nodes follow the bands' spacings
+            const int start = bands.height(s, e.v0) <= bands.height(s, e.v1) ? e.v0 : e.v1;
+            graded.push_back({e.id, start, k.kernel});
+          }
           continue;
         }
         // Edges between two source faces are inside the swept section: no target curve.
@@ -237,6 +324,36 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     out.cost = sol.cost;
     for (const auto& [id, v] : b.edge_var) out.edge_intervals[id] = sol.intervals[static_cast<std::size_t>(v)];
     for (const auto& [k, v] : layer_var) out.layers[k] = sol.intervals[static_cast<std::size_t>(v)];
+    for (const auto& [k, hv] : bands_of) {
+      const auto& [cuts, vars] = hv;
+      std::vector<double>& f = out.layer_fractions[k];
+      const double H = cuts.back() - cuts.front();
+      for (std::size_t j = 0; j < vars.size(); ++j) {
+        const int m = sol.intervals[static_cast<std::size_t>(vars[j])];
+        for (int i = 0; i < m; ++i) f.push_back((cuts[j] - cuts.front() + (cuts[j + 1] - cuts[j]) * i / m) / H);
+      }
+      f.push_back(1.0);
+    }
+    for (const Graded& g : graded) {
+      // The fractions of the layer planes between the curve's two ends, from its lower end.
+      const HexKernelIntervals* hk = nullptr;
+      for (const HexKernelIntervals& k : kernels)
+        if (k.kernel == g.kernel) hk = &k;
+      const SolidEdge& e = hk->solid->edges[static_cast<std::size_t>(hk->solid->edge_index(g.edge))];
+      const std::vector<double>& f = out.layer_fractions.at(g.kernel);
+      const Bands bands = linking_bands(*hk->solid, hk->sweep_spec, source_faces(hk->sweep_spec));
+      auto [lo, hi] = bands.span(*hk->solid, e);
+      const double H = hk->sweep_spec.height;
+      QuadMeshOptions::EdgeGrading gr;
+      gr.start_vertex = g.start_vertex;
+      for (double x : f)
+        if (x * H >= lo - bands.tol && x * H <= hi + bands.tol) gr.fractions.push_back(std::clamp((x * H - lo) / (hi - lo), 0.0, 1.0));
+      if (gr.fractions.size() >= 2) {
+        gr.fractions.front() = 0.0;
+        gr.fractions.back() = 1.0;
+        out.edge_gradings[g.edge] = std::move(gr);
+      }
+    }
     for (const HexKernelIntervals& k : kernels) {
       if (k.sweep) continue;
       std::array<int, 3> n{};

@@ -12,7 +12,9 @@
 // the form "sum over a set of curves = sum over another set" (written as mapped 4-sided rows with a
 // free dummy on the other two sides), plus the 2D rows of each source face:
 //  - sweep: each linking curve (a kernel edge on neither the source nor the target face) = its
-//    layers; each source curve = the target curve it is swept onto; each source curve = the sum
+//    layers; where a linking side has a vertex part way (a neighbour's corner imprinted on it),
+//    the layers are split in bands between the heights of such vertices (one variable each, their
+//    sum = the layers) and each linking curve = the bands it spans; each source curve = the target curve it is swept onto; each source curve = the sum
 //    of its pieces in the source face's subdivision, whose own kernels (mapped or midpoint) must
 //    be feasible too;
 //  - mapped (a logical cube): the four edges of each logical direction are equal.
@@ -62,6 +64,13 @@ struct KernelIntervalOptions {
 struct KernelIntervals {
   std::map<int, int> edge_intervals;           ///< BREP edge id -> intervals
   std::map<int, int> layers;                   ///< sweep kernel -> layers
+  /// Sweep kernel -> heights of its layer planes 0..layers as fractions of the sweep (0 to 1), for
+  /// a sweep whose linking sides have vertices part way (SweepMeshOptions::layer_fractions); a
+  /// kernel not in it has uniform layers.
+  std::map<int, std::vector<double>> layer_fractions;
+  /// Linking curves spanning several such bands -> where their nodes lie (for the quad mesher of a
+  /// face that has them: QuadMeshOptions::edge_gradings).
+  std::map<int, QuadMeshOptions::EdgeGrading> edge_gradings;
   std::map<int, std::array<int, 3>> mapped;    ///< cube kernel -> intervals along logical i, j, k
   /// Source face id -> the medial subdivision its rows came from, for the sweep mesher to mesh
   /// (SweepMeshOptions::source_subdivisions) instead of computing it again.

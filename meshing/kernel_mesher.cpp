@@ -455,7 +455,9 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     so.kernel = ki;
     if (auto it = iv.layers.find(ki); it != iv.layers.end()) {
       so.layers = it->second;
+      if (auto f = iv.layer_fractions.find(ki); f != iv.layer_fractions.end()) so.layer_fractions = f->second;
       so.quad.edge_intervals = iv.edge_intervals;
+      so.quad.edge_gradings = iv.edge_gradings;
       so.source_subdivisions = iv.source_subdivisions;
     }
     try {

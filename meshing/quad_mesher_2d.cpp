@@ -59,6 +59,7 @@ class QuadBuilder {
   Mesh mesh_;
   std::vector<int> graph_node_;                 // subdivision node -> mesh node
   std::vector<std::vector<int>> curve_nodes_;   // per curve, mesh nodes from node0 to node1
+  std::vector<std::vector<double>> curve_t_;    // per curve: its nodes' parameters if graded (else empty)
   std::vector<char> fixed_;                      // mesh node on the face boundary
   std::vector<std::array<int, 4>> quads_;
   std::vector<int> quad_kernel_;
@@ -109,6 +110,7 @@ bool QuadBuilder::add_corner(int k) {
 // of its parameter, which is proportional to length on lines, arcs and polylines). Every face meshing the
 // edge with that total then puts its nodes at the same points, whatever its own cuts.
 void QuadBuilder::respace_given_edges(const std::vector<int>& intervals) {
+  curve_t_.assign(sd_.curves.size(), {});
   if (opt_.edge_intervals.empty()) return;
   std::map<int, std::vector<int>> pieces;  // object edge -> boundary curves on it
   for (std::size_t c = 0; c < sd_.curves.size(); ++c) {
@@ -116,8 +118,20 @@ void QuadBuilder::respace_given_edges(const std::vector<int>& intervals) {
     if (cu.role == CurveRole::Boundary && opt_.edge_intervals.count(cu.object_edge)) pieces[cu.object_edge].push_back(static_cast<int>(c));
   }
   for (auto& [edge, cs] : pieces) {
-    if (cs.size() < 2) continue;
     const ObjectEdge& oe = F_.edges[sd_.curves[cs[0]].edge_index];
+    // The node fractions along the edge in its own direction, if graded (and the count fits).
+    std::vector<double> F;
+    if (auto g = opt_.edge_gradings.find(edge); g != opt_.edge_gradings.end()) {
+      int total = 0;
+      for (int c : cs) total += intervals[c];
+      const auto& f = g->second.fractions;
+      if (static_cast<int>(f.size()) == total + 1) {
+        if (g->second.start_vertex == F_.vertices[oe.v0].id) F = f;
+        else if (g->second.start_vertex == F_.vertices[oe.v1].id)
+          for (auto it = f.rbegin(); it != f.rend(); ++it) F.push_back(1.0 - *it);
+      }
+    }
+    if (cs.size() < 2 && F.empty()) continue;
     std::sort(cs.begin(), cs.end(), [&](int a, int b) { return sd_.curves[a].t0 < sd_.curves[b].t0; });
     // Contiguous, increasing pieces only (a closed edge whose pieces wrap around keeps its cuts).
     bool chain = true;
@@ -130,10 +144,21 @@ void QuadBuilder::respace_given_edges(const std::vector<int>& intervals) {
     const double T0 = sd_.curves[cs.front()].t0, T1 = sd_.curves[cs.back()].t1;
     int total = 0;
     for (int c : cs) total += intervals[c];
+    if (!F.empty()) {
+      // Each piece's nodes at the edge's fractions, as parameters of the piece.
+      int at = 0;
+      for (int c : cs) {
+        std::vector<double>& t = curve_t_[c];
+        const int n = intervals[c];
+        const double a = F[at], b = F[at + n];
+        for (int i = 0; i <= n; ++i) t.push_back(b > a ? (F[at + i] - a) / (b - a) : double(i) / n);
+        at += n;
+      }
+    }
     int sum = 0;
     for (std::size_t i = 0; i + 1 < cs.size(); ++i) {
       sum += intervals[cs[i]];
-      const double t = T0 + (T1 - T0) * sum / total;
+      const double t = T0 + (T1 - T0) * (F.empty() ? double(sum) / total : F[sum]);
       KernelCurve &a = sd_.curves[cs[i]], &b = sd_.curves[cs[i + 1]];
       const int node = a.node1;
       const Vec2 p = oe.point_at(F_, t);
@@ -237,7 +262,9 @@ void QuadBuilder::make_curve_nodes(const std::vector<int>& intervals) {
     // grows geometrically from the tip, since where two tangent curves meet the width falls
     // faster than the distance and only intervals shrinking with that distance give valid quads.
     std::vector<double> t;
-    if (n > 1 && tip_end[c] >= 0) {
+    if (c < curve_t_.size() && static_cast<int>(curve_t_[c].size()) == n + 1) {
+      t = curve_t_[c];  // graded edge (QuadMeshOptions::edge_gradings)
+    } else if (n > 1 && tip_end[c] >= 0) {
       t = tip_parameters(n, cu.length, tip_h1[tip_end[c]]);
       if (tip_end[c] == cu.node1) {  // graded from the end: mirror
         std::vector<double> m(t.size());

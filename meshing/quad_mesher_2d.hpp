@@ -48,6 +48,16 @@ struct QuadMeshOptions {
   /// (meshing/kernel_intervals.hpp), so that a neighbour sharing the edge gets the same count.
   /// Edges the face does not have are ignored. Default none.
   std::map<int, int> edge_intervals;
+  /// Where the nodes of some of those edges lie, when not uniformly (object edge id -> grading):
+  /// the edge_intervals + 1 fractions of its length, 0 to 1, from the end at object vertex
+  /// `start_vertex` (e.g. the layers of a sweep whose linking curve spans bands of different
+  /// spacing: KernelIntervals::edge_gradings). A grading whose count does not match is ignored.
+  /// Default none (uniform nodes over the whole edge).
+  struct EdgeGrading {
+    int start_vertex = -1;
+    std::vector<double> fractions;
+  };
+  std::map<int, EdgeGrading> edge_gradings;
 };
 
 struct QuadMeshStats {

@@ -100,7 +100,8 @@ void add_to_layer(SourceLayer& L, const Mesh& quads, const std::array<Vec3, 3>& 
 }
 
 // Extrudes the layer in `layers` layers along the sweep (see sweep_mesh).
-Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers, int kernel) {
+Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers, int kernel,
+             const std::vector<double>& fractions) {
   const Vec3 d = normalized(sweep.direction);
   const std::size_t n2 = L.nodes.size();
   Mesh m;
@@ -108,7 +109,8 @@ Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers
   m.nodes.reserve(n2 * static_cast<std::size_t>(layers + 1));
   for (int k = 0; k <= layers; ++k) {
     // Layer 0 and the last layer are exactly on the source and target planes.
-    const Vec3 shift = d * (sweep.height * k / layers);
+    const double f = fractions.empty() ? static_cast<double>(k) / layers : fractions[static_cast<std::size_t>(k)];
+    const Vec3 shift = d * (k == layers ? sweep.height : sweep.height * f);
     for (const Vec3& p : L.nodes) m.add_node(p + shift);
   }
   auto at = [&](int node, int layer) { return static_cast<int>(static_cast<std::size_t>(layer) * n2) + node; };
@@ -167,11 +169,23 @@ int layer_count(const subdivide::SweepSpec& sweep, const SweepMeshOptions& optio
   return options.layers > 0 ? options.layers : std::max(1, static_cast<int>(std::lround(sweep.height / options.size)));
 }
 
+// The given fractions if they fit `layers`, else none (uniform layers).
+const std::vector<double>& layer_fractions(int layers, const SweepMeshOptions& options) {
+  static const std::vector<double> none;
+  return static_cast<int>(options.layer_fractions.size()) == layers + 1 ? options.layer_fractions : none;
+}
+
 void check_options(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
   if (!(options.size > 0) || !std::isfinite(options.size))
     throw InvalidArgument("sweep_mesh: the size must be positive");
   if (options.layers < 0) throw InvalidArgument("sweep_mesh: layers must be >= 0");
   if (!(sweep.height > 0)) throw InvalidArgument("sweep_mesh: the sweep height must be positive");
+  const std::vector<double>& f = options.layer_fractions;
+  if (!f.empty()) {
+    bool ok = options.layers > 0 && static_cast<int>(f.size()) == options.layers + 1 && f.front() == 0.0 && f.back() == 1.0;
+    for (std::size_t i = 1; ok && i < f.size(); ++i) ok = f[i] > f[i - 1];
+    if (!ok) throw InvalidArgument("sweep_mesh: layer_fractions must be layers + 1 increasing values from 0 to 1");
+  }
 }
 
 }  // namespace
@@ -193,7 +207,7 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
   subdivide::SweepSpec one = sweep;
   one.source_faces = {sweep.source_face};
   add_to_layer(L, quads, frame, sweep.source_face, normalized(sweep.direction), one, 0);
-  Mesh m = extrude(L, one, st.layers, options.kernel);
+  Mesh m = extrude(L, one, st.layers, options.kernel, layer_fractions(st.layers, options));
   st.seconds_extrude = seconds_since(t);
   if (stats) {
     const double r = stats->seconds_read;
@@ -244,7 +258,7 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
   st.layers = layer_count(sweep, options);
   subdivide::SweepSpec spec = sweep;
   spec.source_faces = faces;
-  Mesh m = extrude(L, spec, st.layers, options.kernel);
+  Mesh m = extrude(L, spec, st.layers, options.kernel, layer_fractions(st.layers, options));
   st.seconds_extrude = seconds_since(t);
   if (stats) *stats = st;
   return m;

@@ -2,7 +2,8 @@
 // 2D medial quad mesher (quad_mesher_2d.hpp: medial axis, kernels, interval assignment, TFI and
 // midpoint subdivision) in its plane's 2D frame, and the quads are extruded in layers along the
 // sweep direction to the target face (one-to-one sweeping, Blacker 1996). Every node of layer k is
-// the source node translated by k * height / layers: the linking faces (which contain the sweep
+// the source node translated by k * height / layers (or by the given fraction of the height for
+// layer k: SweepMeshOptions::layer_fractions): the linking faces (which contain the sweep
 // direction) are met exactly, and the side quads are structured.
 #pragma once
 #include <array>
@@ -24,6 +25,10 @@ struct SweepMeshOptions {
   double size = 1.0;
   /// Number of layers from source to target; 0 (default): max(1, round(height / size)).
   int layers = 0;
+  /// Heights of the layer planes 0..layers as fractions of the sweep height: layers + 1 values
+  /// from 0 to 1, increasing (KernelIntervals::layer_fractions puts a plane through every vertex
+  /// part way along a linking side). Empty (default): uniform, k / layers. Used only with layers > 0.
+  std::vector<double> layer_fractions;
   /// Options of the source-face quad mesher (its `size` is replaced by `size`).
   QuadMeshOptions quad;
   /// Kernel id given to every hex. Default 0.
@@ -45,7 +50,8 @@ struct SweepMeshStats {
 /// oriented outwards and carry the source face id, the target face id, and for side quads the
 /// linking face of the source edge they sweep (sweep.linking_face_of_edge).
 /// \pre source is the source face of `sweep` in that frame.
-/// \throw InvalidArgument for a size <= 0 or layers < 0.
+/// \throw InvalidArgument for a size <= 0, layers < 0, or layer_fractions not layers + 1 increasing
+///        values from 0 to 1.
 /// \throw InternalError if a source boundary edge has no linking face or a hex comes out inverted.
 /// \throw IntervalInfeasible, InternalError from mesh_quads.
 Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const subdivide::SweepSpec& sweep,

@@ -91,10 +91,12 @@ gmsh.finalize()
 '''
 # All-hex: the extrusions (swept whole) and the plate-like parts (a box with a boss, the T with a short
 # upright: thin plates isolated, junctions capped, every kernel swept).
-ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short"}
-# Thin-walled parts that are not all hex yet: at least 80% hex by volume (issue 5, item 12). The L's
-# corner leaves a vertex on one kernel's edge that its sweep cannot take: that kernel goes to tets.
-MOSTLY_HEX = {"l_two": 0.8}
+# The L of two plates: its corner leaves a vertex part way along a strip's linking side, which the
+# strip's layers take in two bands.
+ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two"}
+# Thin-walled parts that are not all hex yet: at least this share of hex by volume (issue 5, item 12;
+# goal 80%). None at present.
+MOSTLY_HEX = {}
 GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4,
              "l_two": 0.5}
 

@@ -282,6 +282,33 @@ TEST(KernelMesher, LOfTwoBoxes) {
   EXPECT_GT(c.report.hex_share, 0.99 * 2.0 / 3.0);
 }
 
+// A block A, a strip X beside it (x 1.2 to 1.5) and a wall W on A's top that covers A only up to
+// y = 2.3: W's footprint splits A's top there, which puts a vertex on the curve A and X share, part
+// way along X's sweep in y (its linking side). X's layers then run in two bands, 0 to 2.3 and 2.3 to
+// 3, of their own counts, and A's side face (a source face) takes the same nodes on that curve:
+// uniform layers would put no plane through the vertex at size 0.2 (2.3 / 3 of 15 layers is 11.5).
+const Part& banded_part() {
+  static const Part p = make_part("banded", 1e300, [] {
+    return std::vector<int>{gmsh::model::occ::addBox(0, 0, 0, 1.2, 3, 0.4), gmsh::model::occ::addBox(1.2, 0, 0, 0.3, 3, 0.4),
+                            gmsh::model::occ::addBox(0, 0, 0.4, 1.2, 2.3, 0.5)};
+  });
+  return p;
+}
+
+TEST(KernelMesher, VertexPartWayAlongALinkingSideGetsALayerPlane) {
+  const Part& p = banded_part();
+  ASSERT_EQ(p.model.kernels.size(), 3u);
+  const Checked c = check_part(p, 0.2);
+  EXPECT_TRUE(c.report.intervals_assigned);
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+  // A layer of nodes through the vertex (1.2, 2.3, 0.4): some mesh node is there.
+  double nearest = 1e300;
+  for (const Vec3& q : c.mesh.nodes) nearest = std::min(nearest, dist(q, Vec3{1.2, 2.3, 0.4}));
+  EXPECT_LT(nearest, 1e-9);
+}
+
 TEST(KernelMesher, HexKernelsThatDisagreeGiveUpTheSmaller) {
   // Without the interval assignment each kernel takes its own counts: they differ on the face they
   // share, and the smaller kernel goes to tets (with pyramids on the larger one's quads).
