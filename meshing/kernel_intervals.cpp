@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <set>
 
 #include "core/errors.hpp"
@@ -173,6 +174,12 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       int edge, start_vertex, kernel;
     };
     std::vector<Graded> graded;  // linking curves spanning several bands
+    struct SweptOnto {
+      const SolidEdge* target;
+      std::vector<const SolidEdge*> pieces;
+      Vec3 shift;
+    };
+    std::vector<SweptOnto> swept_onto;  // target curves of several source curves
     for (const HexKernelIntervals& k : kernels) {
       const Solid& s = *k.solid;
       if (!k.sweep) {
@@ -197,6 +204,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       for (const SolidEdge& e : s.edges)
         if (std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end()) target_edges.push_back(&e);
       const std::vector<int> sources = source_faces(sw);
+      std::map<const SolidEdge*, std::vector<const SolidEdge*>> onto;  // target curve -> source curves
       const Bands bands = linking_bands(s, sw, sources);
       std::vector<int> band_var;
       if (bands.cuts.size() > 2) {
@@ -239,7 +247,15 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
           const double d = distance_to_polyline(mid, t->polyline);
           if (d < bd) bd = d, best = t;
         }
-        if (best) b.equal({v}, {b.edge(*best, options.size)});
+        if (best) onto[best].push_back(&e);
+      }
+      // Each target curve = the source curves swept onto it (several where a neighbour's corner
+      // splits the source side's edge; their nodes then grade the target curve).
+      for (const auto& [t, pieces] : onto) {
+        std::vector<int> vars;
+        for (const SolidEdge* e : pieces) vars.push_back(b.edge(*e, options.size));
+        b.equal(vars, {b.edge(*t, options.size)});
+        if (pieces.size() > 1) swept_onto.push_back({t, pieces, shift});
       }
       // The source faces' own 2D rows, tied to their curves by their pieces. A face whose rows
       // have no solution on their own (its quad mesher adds corners to them) and every face in the
@@ -333,6 +349,47 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         for (int i = 0; i < m; ++i) f.push_back((cuts[j] - cuts.front() + (cuts[j + 1] - cuts[j]) * i / m) / H);
       }
       f.push_back(1.0);
+    }
+    for (const SweptOnto& so : swept_onto) {
+      // The pieces' nodes (uniform on each) translated onto the target curve, as fractions of
+      // its length from its first vertex (the pieces ordered by where they land on it).
+      const std::vector<Vec3>& line = so.target->polyline;
+      if (line.size() < 2 || so.target->v0 < 0) continue;
+      auto param = [&](Vec3 p) {  // arc length of the point of `line` nearest to p
+        double best = 1e300, at = 0, run = 0;
+        for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+          const Vec3 a = line[i], ab = line[i + 1] - line[i];
+          const double l2 = dot(ab, ab), l = std::sqrt(l2);
+          const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+          const double dd = dist(a + ab * t, p);
+          if (dd < best) best = dd, at = run + t * l;
+          run += l;
+        }
+        return at;
+      };
+      const double total = polyline_length(line);
+      if (!(total > 0)) continue;
+      std::vector<std::pair<double, double>> spans;  // per piece: fractions of its ends, lower first
+      std::vector<int> counts;
+      for (const SolidEdge* e : so.pieces) {
+        const double a = param(e->polyline.front() + so.shift) / total, c = param(e->polyline.back() + so.shift) / total;
+        spans.push_back({std::min(a, c), std::max(a, c)});
+        counts.push_back(out.edge_intervals.at(e->id));
+      }
+      std::vector<std::size_t> order(spans.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return spans[x].first < spans[y].first; });
+      QuadMeshOptions::EdgeGrading gr;
+      gr.start_vertex = so.target->v0;
+      for (std::size_t i : order) {
+        const auto [a, c] = spans[i];
+        for (int k = 0; k < counts[i]; ++k) gr.fractions.push_back(a + (c - a) * k / counts[i]);
+      }
+      gr.fractions.push_back(1.0);
+      gr.fractions.front() = 0.0;
+      bool increasing = true;
+      for (std::size_t i = 1; i < gr.fractions.size(); ++i) increasing &= gr.fractions[i] > gr.fractions[i - 1];
+      if (increasing) out.edge_gradings[so.target->id] = std::move(gr);
     }
     for (const Graded& g : graded) {
       // The fractions of the layer planes between the curve's two ends, from its lower end.

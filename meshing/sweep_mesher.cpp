@@ -1,6 +1,8 @@
 // One-to-one translational sweep of a medial quad mesh (see sweep_mesher.hpp).
 #include "meshing/sweep_mesher.hpp"
 
+#include "meshing/kernel_intervals.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <algorithm>
@@ -217,10 +219,33 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
   return m;
 }
 
-Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const SweepMeshOptions& options,
+Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const SweepMeshOptions& given,
                 SweepMeshStats* stats) {
-  check_options(sweep, options);
+  check_options(sweep, given);
   const std::vector<int> faces = sweep.source_faces.empty() ? std::vector<int>{sweep.source_face} : sweep.source_faces;
+  SweepMeshOptions options = given;
+  if (faces.size() > 1 && options.quad.edge_intervals.empty()) {
+    // A split source side meshed on its own: one interval assignment over this kernel makes its
+    // faces agree on their common curves (as mesh_kernels does over all kernels).
+    HexKernelIntervals k;
+    k.kernel = 0;
+    k.solid = &solid;
+    k.sweep_spec = sweep;
+    KernelIntervalOptions io;
+    io.size = options.size;
+    io.layers = options.layers;
+    io.quad = options.quad;
+    try {
+      KernelIntervals iv = assign_kernel_intervals({k}, io);
+      options.layers = iv.layers.at(0);
+      if (auto f = iv.layer_fractions.find(0); f != iv.layer_fractions.end()) options.layer_fractions = f->second;
+      options.quad.edge_intervals = iv.edge_intervals;
+      options.quad.edge_gradings = iv.edge_gradings;
+      options.source_subdivisions = iv.source_subdivisions;
+    } catch (const InputError&) {
+      // each face on its own below (their meshes may then not match: InternalError)
+    }
+  }
   SweepMeshStats st;
   QuadMeshOptions qopt = options.quad;
   qopt.size = options.size;

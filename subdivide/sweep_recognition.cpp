@@ -197,6 +197,7 @@ class Recogniser {
       spec.linking_faces.push_back(f.face->id);
     }
     std::vector<int> outer_vertices;  // of the source side's boundary (edges with a linking face)
+    std::map<int, std::vector<int>> outer_links;  // outer vertex -> linking faces of its outer edges
     for (std::size_t si : sources)
       for (int eid : faces_[si].face->edges) {
         const int ei = s_.edge_index(eid);
@@ -212,16 +213,19 @@ class Recogniser {
         }
         spec.linking_face_of_edge[eid] = g;
         for (int v : {e.v0, e.v1})
-          if (v >= 0) outer_vertices.push_back(v);
+          if (v >= 0) outer_vertices.push_back(v), outer_links[v].push_back(g);
       }
     std::sort(outer_vertices.begin(), outer_vertices.end());
     outer_vertices.erase(std::unique(outer_vertices.begin(), outer_vertices.end()), outer_vertices.end());
-    // The target is the source side translated by h d: same area, outer vertices matched one to one.
+    // The target is the source side translated by h d: same area, outer vertices matched one to one,
+    // except a vertex between two outer edges of one linking face (a neighbour's corner imprinted
+    // on the source side's edge): its image lies on a target edge, where the mesh puts a node.
     if (std::fabs(source_area - tgt.face->area) > 1e-6 * std::max(source_area, tgt.face->area) ||
-        outer_vertices.size() != tgt.face->vertices.size()) {
+        outer_vertices.size() < tgt.face->vertices.size()) {
       reason = face_name(tgt.face->id) + " is not " + src_name + " translated (areas or vertex counts differ)";
       return std::nullopt;
     }
+    std::size_t imaged = 0;
     for (int vid : outer_vertices) {
       const int vi = s_.vertex_index(vid);
       if (vi < 0) continue;
@@ -234,11 +238,27 @@ class Recogniser {
           break;
         }
       }
-      if (!found) {
+      if (found) {
+        ++imaged;
+        continue;
+      }
+      const std::vector<int>& links = outer_links[vid];
+      bool on_target_edge = false;
+      if (links.size() == 2 && links[0] == links[1])
+        for (int eid : tgt.face->edges) {
+          const int ei = s_.edge_index(eid);
+          if (ei >= 0 && distance_to_polyline(q, s_.edges[static_cast<std::size_t>(ei)].polyline) <= 10 * tol)
+            on_target_edge = true;
+        }
+      if (!on_target_edge) {
         reason = face_name(tgt.face->id) + " is not " + src_name + " translated (vertex " + std::to_string(vid) +
                  " has no image)";
         return std::nullopt;
       }
+    }
+    if (imaged != tgt.face->vertices.size()) {
+      reason = face_name(tgt.face->id) + " is not " + src_name + " translated (a target vertex is no source vertex's image)";
+      return std::nullopt;
     }
     return spec;
   }

@@ -26,6 +26,7 @@
 #include "meshing/mesh_assembly_check.hpp"
 #include "meshing/mesh_writers.hpp"
 #include "meshing/quality.hpp"
+#include "meshing/sweep_mesher.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "support/test_solids.hpp"
 
@@ -250,12 +251,13 @@ TEST(KernelMesher, BoxWithBossAllHex) {
   for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
   EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
   EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
-  // Without the joint assignment the plate's two source faces disagree on the circle: the plate
-  // goes to tets, with pyramids under the boss.
+  // Without the joint assignment each kernel takes its own counts (the plate's two source faces
+  // agree with each other through the plate's own assignment, not with the boss): they disagree on
+  // the face they share, and the smaller, the boss, goes to tets, with pyramids on the plate's quads.
   const Checked alone = check_part(p, 0.2, 0, false);
   const int boss = p.model.kernels[0].volume_value < p.model.kernels[1].volume_value ? 0 : 1;
-  EXPECT_EQ(alone.report.kernels[static_cast<std::size_t>(boss)].scheme, MeshScheme::Sweep);
-  EXPECT_EQ(alone.report.kernels[static_cast<std::size_t>(1 - boss)].scheme, MeshScheme::Tet);
+  EXPECT_EQ(alone.report.kernels[static_cast<std::size_t>(boss)].scheme, MeshScheme::Tet);
+  EXPECT_EQ(alone.report.kernels[static_cast<std::size_t>(1 - boss)].scheme, MeshScheme::Sweep);
   std::size_t pyramids = 0;
   for (CellType t : alone.mesh.cell_types) pyramids += t == CellType::Pyramid5;
   EXPECT_GT(pyramids, 0u);
@@ -444,6 +446,47 @@ TEST(KernelMesher, SweepWithASplitSourceSideJoinsItsFaces) {
   }
   EXPECT_EQ(split, 1);  // the plug
   const Checked c = check_part(p, 0.125);
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+}
+
+// A block with a boss standing flush with its side x = 0, and a plate beside it: the boss's
+// footprint splits the block's top into two faces and puts two vertices on the top edge of the
+// block's side x = 0, which the bottom (its target) does not have. The block is still a sweep from
+// its split top: those vertices' images fall on the bottom's edge (nodes there, no CAD vertex),
+// whose count is the sum of the three source curves swept onto it.
+const Part& flush_boss_part() {
+  static const Part p = make_part("flush_boss", 1e300, [] {
+    auto& occ = gmsh::model::occ::addBox;
+    return std::vector<int>{occ(0, 0, 0, 1.25, 1.5, 0.5, -1), occ(0, 0.3, 0.5, 0.9, 0.8, 0.9, -1),
+                            occ(1.25, 0, 0, 1.75, 1.5, 0.5, -1)};
+  });
+  return p;
+}
+
+TEST(KernelMesher, SourceSideVerticesWithoutTargetImagesLandOnTargetEdges) {
+  const Part& p = flush_boss_part();
+  ASSERT_EQ(p.model.kernels.size(), 3u);
+  const std::vector<Solid> solids = read_solids(p.model.brep_path);
+  int split = 0;
+  for (const Solid& s : solids) {
+    const auto rec = subdivide::recognise_sweep(s);
+    ASSERT_TRUE(rec.sweepable) << rec.reason;
+    if (rec.sweep.source_faces.size() != 2) continue;
+    ++split;  // the block, swept down from its top
+    EXPECT_NEAR(rec.sweep.direction.z, -1.0, 1e-12);
+    // Alone (its own interval assignment), it is all hex too.
+    SweepMeshOptions o;
+    o.size = 0.15;
+    const Mesh m = sweep_mesh(s, rec.sweep, o);
+    EXPECT_GT(m.num_cells(), 0u);
+    double v = 0;
+    for (std::size_t c = 0; c < m.num_cells(); ++c) v += signed_cell_volume(m, c);
+    EXPECT_NEAR(v, s.volume, 1e-9 * s.volume);
+  }
+  EXPECT_EQ(split, 1);
+  const Checked c = check_part(p, 0.15);
   EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
   for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
   EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
