@@ -3,8 +3,9 @@ output checked here independently of medmesh's own code (meshio, numpy and Gmsh'
 
 Generated parts (Gmsh OCC, written as STEP into the work folder): a plate, an L-bracket extrusion, a plate
 with holes, a box with a boss, a T-junction of two plates (an extrusion of a T profile), a T-junction
-whose upright plate is shorter than the base and an L of two plates of different thickness and width
-(neither one extrusion). For each part and model, at size =
+whose upright plate is shorter than the base, an L of two plates of different thickness and width, a
+plate with a square boss flush with its side and a plate with two crossing ribs (none of the last five
+one extrusion). For each part and model, at size =
 bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness, at least 2 layers):
 
 * medmesh exits 0 and writes .msh (4.1), .vtu and .inp; meshio reads all three, with the same number of
@@ -14,8 +15,8 @@ bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness
   boundary facets (triangles and quads) of the .msh, each once;
 * the cells' volume within 0.5% of OpenCASCADE's volume of the solid (Gmsh occ.getMass);
 * every element of dimension 2 and 3 of the .msh is in a physical group (Gmsh's reader);
-* the prismatic and plate-like parts come out all-hex (hex share of the volume 1), the L of two plates
-  at least 80% hex.
+* the prismatic and plate-like parts come out all-hex (hex share of the volume 1), the crossing ribs
+  at least 70% hex (the goal of issue 5 is 80%: not met there).
 
 Prints one line per part (cells, hex share, volume error, min hex scaled Jacobian, seconds).
 Usage: /usr/bin/python3 test_mesh_parts.py MEDMESH WORKDIR [MODELS_DIR]; exit 0 when everything holds.
@@ -87,18 +88,26 @@ def l_two():  # an L of two plates of thicknesses 0.5 and 1 and widths 4 and 2.5
     b = occ.addBox(0, 0, 0, 6, 4, 0.5)
     occ.fuse([(3, b)], [(3, occ.addBox(0, 0, 0.5, 1, 2.5, 4))])
 part("l_two", l_two)
+def edge_boss():  # a square boss flush with the plate's side: a vertex pair on a source-side edge
+    b = occ.addBox(0, 0, 0, 6, 4, 0.5)
+    occ.fuse([(3, b)], [(3, occ.addBox(0, 1.5, 0.5, 1.0, 1.0, 1.5))])
+part("edge_boss", edge_boss)
+def crossing_ribs():  # two ribs crossing on a plate
+    b = occ.addBox(0, 0, 0, 6, 6, 0.5)
+    occ.fuse([(3, b)], [(3, occ.addBox(2.75, 0.5, 0.5, 0.5, 5, 2)), (3, occ.addBox(0.5, 2.75, 0.5, 5, 0.5, 2))])
+part("crossing_ribs", crossing_ribs)
 gmsh.finalize()
 '''
 # All-hex: the extrusions (swept whole) and the plate-like parts (a box with a boss, the T with a short
 # upright: thin plates isolated, junctions capped, every kernel swept).
 # The L of two plates: its corner leaves a vertex part way along a strip's linking side, which the
 # strip's layers take in two bands.
-ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two"}
+ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two", "edge_boss"}
 # Thin-walled parts that are not all hex yet: at least this share of hex by volume (issue 5, item 12;
-# goal 80%). None at present.
-MOSTLY_HEX = {}
+# goal 80%). The crossing ribs miss the goal: the crossing and the ribs' feet are one tet kernel.
+MOSTLY_HEX = {"crossing_ribs": 0.7}
 GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4,
-             "l_two": 0.5}
+             "l_two": 0.5, "edge_boss": 0.5, "crossing_ribs": 0.5}
 
 
 def occ_volume_and_diagonal(path):
