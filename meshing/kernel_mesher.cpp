@@ -398,7 +398,13 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       // that the shared face is meshed in 2D (as its neighbour meshes it) rather than reached by
       // translating the other end's mesh.
       const auto shared = [&](int f) { return face_kernels.count(f) && face_kernels.at(f).size() > 1; };
-      if (rec.sweep.source_faces.size() <= 1 && shared(rec.sweep.target_face) && !shared(rec.sweep.source_face))
+      // Only where the two ends have the same vertices (no vertex imprinted on the source's edges).
+      const auto vertices = [&](int f) {
+        const int fi = solid[k]->face_index(f);
+        return fi < 0 ? std::size_t{0} : solid[k]->faces[static_cast<std::size_t>(fi)].vertices.size();
+      };
+      if (rec.sweep.source_faces.size() <= 1 && shared(rec.sweep.target_face) && !shared(rec.sweep.source_face) &&
+          vertices(rec.sweep.source_face) == vertices(rec.sweep.target_face))
         sweeps[ki] = subdivide::reversed_sweep(*solid[k], rec.sweep);
       continue;
     }

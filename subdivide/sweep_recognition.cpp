@@ -87,6 +87,12 @@ class Recogniser {
         const auto& tgt = a_source ? planes[b] : planes[a];
         std::string reason;
         std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason);
+        if (!spec && src.size() == 1 && tgt.size() == 1) {
+          // The other way: a vertex imprinted on one face's edge has no image on the other, which
+          // only the face that has it can be the source of.
+          std::string other;
+          spec = check_pair(tgt, src.front(), other);
+        }
         if (!spec) {
           double area = faces_[tgt.front()].face->area;
           for (std::size_t i : src) area += faces_[i].face->area;

@@ -57,7 +57,10 @@ struct SweepRecognition {
 /// Finds a translational sweep of `solid`. Planar faces in one plane form one side; a pair of
 /// opposite sides where at most one is split into several faces is a candidate. Among all valid
 /// pairs it prefers the smallest height (fewest layers), then the largest source area; the split
-/// side is the source, and of two single faces the one with the smaller id.
+/// side is the source, and of two single faces the one with the smaller id (the other if only that
+/// way is valid). A source-side vertex with no image on the target is allowed where it lies between
+/// two source edges of one linking face and its image lies on a target edge (a neighbour's corner
+/// imprinted on that edge: the mesh puts a node there).
 /// \pre solid.geometry set, solid.boundary tagged by face (as read_solids gives).
 /// \throw InvalidArgument if solid.geometry is null.
 SweepRecognition recognise_sweep(const Solid& solid, const SweepRecognitionOptions& options = {});

@@ -492,6 +492,32 @@ TEST(KernelMesher, SourceSideVerticesWithoutTargetImagesLandOnTargetEdges) {
   EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
 }
 
+// Boxes X and Y side by side and Z on Y's top over x 0 to 0.6: Z's footprint puts a vertex at
+// (0.6, 1, 0.4) on the edge of X's top that X shares with Y. X is a sweep in z from its top (the
+// face with that vertex; from the bottom, the vertex would have no preimage).
+const Part& imprinted_end_part() {
+  static const Part p = make_part("imprinted_end", 1e300, [] {
+    auto& occ = gmsh::model::occ::addBox;
+    return std::vector<int>{occ(0, 0, 0, 1, 1, 0.4, -1), occ(0, 1, 0, 1, 1, 0.4, -1), occ(0, 1, 0.4, 0.6, 1, 0.7, -1)};
+  });
+  return p;
+}
+
+TEST(KernelMesher, VertexImprintedOnAnEndMakesThatEndTheSource) {
+  const Part& p = imprinted_end_part();
+  ASSERT_EQ(p.model.kernels.size(), 3u);
+  for (const Solid& s : read_solids(p.model.brep_path)) {
+    const auto rec = subdivide::recognise_sweep(s);
+    ASSERT_TRUE(rec.sweepable) << rec.reason;
+    if (s.box_hi.y > 1.5 || s.box_hi.z > 0.5) continue;
+    EXPECT_NEAR(rec.sweep.direction.z, -1.0, 1e-12);  // X: down from its top
+  }
+  const Checked c = check_part(p, 0.15);
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+}
+
 TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
   // A surface mesher that cannot finish (no time at all): the sweep kernel falls back with a
   // warning, and every kernel is meshed with tets on the triangulation read with the kernels.
