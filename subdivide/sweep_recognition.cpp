@@ -102,8 +102,12 @@ class Recogniser {
           }
           continue;
         }
-        if (!best || spec->height < best->height - tol_d ||
-            (spec->height < best->height + tol_d && spec->source_area > best->source_area * (1 + 1e-9)))
+        // One-to-one ends first: a target curve graded by several source curves may disagree
+        // with a neighbour that meshes it uniformly.
+        if (!best || spec->unmatched_vertices < best->unmatched_vertices ||
+            (spec->unmatched_vertices == best->unmatched_vertices &&
+             (spec->height < best->height - tol_d ||
+              (spec->height < best->height + tol_d && spec->source_area > best->source_area * (1 + 1e-9)))))
           best = std::move(spec);
       }
     if (best) {
@@ -248,6 +252,7 @@ class Recogniser {
         ++imaged;
         continue;
       }
+      ++spec.unmatched_vertices;
       const std::vector<int>& links = outer_links[vid];
       bool on_target_edge = false;
       if (links.size() == 2 && links[0] == links[1])

@@ -43,6 +43,9 @@ struct SweepSpec {
   std::vector<int> linking_faces;           ///< every other face of the solid
   std::map<int, int> linking_face_of_edge;  ///< source-boundary object edge id -> its linking face
                                             ///< (edges between two source faces are not in it)
+  /// Source-side vertices with no image among the target's vertices (their images lie on target
+  /// edges, which the sweep then grades by the source curves swept onto them). 0: one to one.
+  int unmatched_vertices = 0;
 };
 
 struct SweepRecognition {
@@ -56,7 +59,8 @@ struct SweepRecognition {
 
 /// Finds a translational sweep of `solid`. Planar faces in one plane form one side; a pair of
 /// opposite sides where at most one is split into several faces is a candidate. Among all valid
-/// pairs it prefers the smallest height (fewest layers), then the largest source area; the split
+/// pairs it prefers one-to-one ends (no unmatched_vertices), then the smallest height (fewest
+/// layers), then the largest source area; the split
 /// side is the source, and of two single faces the one with the smaller id (the other if only that
 /// way is valid). A source-side vertex with no image on the target is allowed where it lies between
 /// two source edges of one linking face and its image lies on a target edge (a neighbour's corner

@@ -492,30 +492,41 @@ TEST(KernelMesher, SourceSideVerticesWithoutTargetImagesLandOnTargetEdges) {
   EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
 }
 
-// Boxes X and Y side by side and Z on Y's top over x 0 to 0.6: Z's footprint puts a vertex at
-// (0.6, 1, 0.4) on the edge of X's top that X shares with Y. X is a sweep in z from its top (the
-// face with that vertex; from the bottom, the vertex would have no preimage).
-const Part& imprinted_end_part() {
-  static const Part p = make_part("imprinted_end", 1e300, [] {
+// A block X with a hole through it in z (so z is its only sweep direction), a box Y beside it and
+// Z on Y's top (or, mirrored, under Y) over x 0 to 0.6: Z's footprint puts a vertex at x = 0.6 on
+// the edge of X's top (bottom) that X shares with Y. X is a sweep in z from the end with that
+// vertex (from the other end, the vertex would have no preimage), whichever face id is smaller.
+const Part& imprinted_end_part(bool mirrored) {
+  auto make = [](bool mirrored) {
     auto& occ = gmsh::model::occ::addBox;
-    return std::vector<int>{occ(0, 0, 0, 1, 1, 0.4, -1), occ(0, 1, 0, 1, 1, 0.4, -1), occ(0, 1, 0.4, 0.6, 1, 0.7, -1)};
-  });
-  return p;
+    const double z0 = mirrored ? 0.7 : 0.0, zz = mirrored ? 0.0 : 0.4;
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::cut({{3, occ(0, 0, z0, 1, 1, 0.4, -1)}}, {{3, gmsh::model::occ::addCylinder(0.5, 0.5, -1, 0, 0, 3, 0.2)}},
+                          out, map);
+    return std::vector<int>{out.at(0).second, occ(0, 1, z0, 1, 1, 0.4, -1), occ(0, 1, zz, 0.6, 1, 0.7, -1)};
+  };
+  static const Part top = make_part("imprinted_top", 0.2, [&] { return make(false); });
+  static const Part bottom = make_part("imprinted_bottom", 0.2, [&] { return make(true); });
+  return mirrored ? bottom : top;
 }
 
 TEST(KernelMesher, VertexImprintedOnAnEndMakesThatEndTheSource) {
-  const Part& p = imprinted_end_part();
-  ASSERT_EQ(p.model.kernels.size(), 3u);
-  for (const Solid& s : read_solids(p.model.brep_path)) {
-    const auto rec = subdivide::recognise_sweep(s);
-    ASSERT_TRUE(rec.sweepable) << rec.reason;
-    if (s.box_hi.y > 1.5 || s.box_hi.z > 0.5) continue;
-    EXPECT_NEAR(rec.sweep.direction.z, -1.0, 1e-12);  // X: down from its top
+  for (bool mirrored : {false, true}) {
+    const Part& p = imprinted_end_part(mirrored);
+    ASSERT_EQ(p.model.kernels.size(), 3u);
+    for (const Solid& s : read_solids(p.model.brep_path)) {
+      const auto rec = subdivide::recognise_sweep(s);
+      ASSERT_TRUE(rec.sweepable) << rec.reason;
+      if (s.box_hi.y > 1.5) continue;  // Y or Z
+      EXPECT_NEAR(rec.sweep.direction.z, mirrored ? 1.0 : -1.0, 1e-12);  // X: from the imprinted end
+      EXPECT_EQ(rec.sweep.unmatched_vertices, 1);
+    }
+    const Checked c = check_part(p, 0.15);
+    EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+    for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+    EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
   }
-  const Checked c = check_part(p, 0.15);
-  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
-  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
-  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
 }
 
 TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
