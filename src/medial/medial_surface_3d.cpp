@@ -206,6 +206,9 @@ struct Triangulation {
   DT dt;
   std::vector<DT::Cell_handle> cells;  // finite cells by index (cell info)
   std::vector<Cell> cell;
+  // The finite cells' samples and neighbours (-1: infinite), copied out of CGAL's cells once:
+  // the traversals below read these plain arrays instead of hopping through handles.
+  std::vector<std::array<int, 4>> cv, cn;
 };
 
 void build_triangulation(const std::vector<Sample>& samples, Triangulation& T) {
@@ -223,11 +226,17 @@ void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const 
     T.cells.push_back(c);
   }
   T.cell.assign(T.cells.size(), Cell{});
+  T.cv.resize(T.cells.size());
+  T.cn.resize(T.cells.size());
   const double diag = solid.diagonal();
   const long n = static_cast<long>(T.cells.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     auto ch = T.cells[i];
+    for (int k = 0; k < 4; ++k) {
+      T.cv[i][k] = ch->vertex(k)->info();
+      T.cn[i][k] = ch->neighbor(k)->info();
+    }
     Cell& C = T.cell[i];
     const Sample* s[4];
     for (int k = 0; k < 4; ++k) s[k] = &samples[ch->vertex(k)->info()];
@@ -244,6 +253,87 @@ void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const 
     for (int k = 0; k < 4 && in; ++k) in = dot(C.c - s[k]->p, s[k]->n) < 0;
     C.inner = in;
   }
+}
+
+std::uint64_t pair_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+         static_cast<std::uint32_t>(std::max(a, b));
+}
+
+/// A Delaunay edge (sample pair `key`) with one cell and the indices of its ends there.
+struct EdgeRef {
+  std::uint64_t key;
+  int cell;
+  std::int8_t i, j;
+  bool operator<(const EdgeRef& o) const { return key < o.key || (key == o.key && cell < o.cell); }
+};
+
+/// The Delaunay edges from the finite cells' six vertex pairs, sorted by key, each once (with its
+/// lowest cell). CGAL's edge iterator circulates around every edge: several times slower.
+/// Bucketed by the lower sample (a counting sort), then sorted within each small bucket: the same
+/// order as one global sort, several times faster.
+std::vector<EdgeRef> delaunay_edges(const Triangulation& T, std::size_t ns) {
+  const auto& cv = T.cv;
+  std::vector<std::size_t> start(ns + 1, 0);
+  auto lower = [&](std::size_t c, int i, int j) { return std::min(cv[c][i], cv[c][j]); };
+  for (std::size_t c = 0; c < cv.size(); ++c)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) ++start[lower(c, i, j) + 1];
+  for (std::size_t v = 0; v < ns; ++v) start[v + 1] += start[v];
+  std::vector<EdgeRef> all(start[ns]);
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t c = 0; c < cv.size(); ++c)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]), static_cast<int>(c), static_cast<std::int8_t>(i),
+                                       static_cast<std::int8_t>(j)};
+  std::vector<EdgeRef> out;
+  out.reserve(all.size() / 4);
+  for (std::size_t v = 0; v < ns; ++v) {
+    std::sort(all.begin() + static_cast<long>(start[v]), all.begin() + static_cast<long>(start[v + 1]));
+    for (std::size_t k = start[v]; k < start[v + 1]; ++k)
+      if (out.empty() || out.back().key != all[k].key) out.push_back(all[k]);
+  }
+  return out;
+}
+
+/// The samples' Delaunay neighbours in one array: those of sample v are list[start[v] .. start[v + 1]).
+struct Adjacency {
+  std::vector<int> start, list;
+  struct Range {
+    const int *b, *e;
+    const int* begin() const { return b; }
+    const int* end() const { return e; }
+  };
+  Adjacency(const std::vector<EdgeRef>& edges, std::size_t ns) : start(ns + 1, 0), list(2 * edges.size()) {
+    for (const EdgeRef& e : edges) {
+      ++start[(e.key >> 32) + 1];
+      ++start[(e.key & 0xFFFFFFFFu) + 1];
+    }
+    for (std::size_t v = 0; v < ns; ++v) start[v + 1] += start[v];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const EdgeRef& e : edges) {
+      int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
+      list[fill[a]++] = b;
+      list[fill[b]++] = a;
+    }
+  }
+  Range operator()(int v) const { return {list.data() + start[v], list.data() + start[v + 1]}; }
+};
+
+/// The sample nearest x by a greedy walk on the Delaunay graph from `from` (greedy routing on a
+/// Delaunay graph always reaches the nearest site).
+int nearest_sample(const std::vector<Sample>& samples, const Adjacency& adj, const Vec3& x, int from) {
+  int cur = from;
+  double dc = dist(samples[cur].p, x);
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int nb : adj(cur)) {
+      double d = dist(samples[nb].p, x);
+      if (d < dc) dc = d, cur = nb, moved = true;
+    }
+  }
+  return cur;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -372,11 +462,6 @@ struct UnionFind {
   }
   void unite(int a, int b) { p[find(a)] = find(b); }
 };
-
-std::uint64_t pair_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
-         static_cast<std::uint32_t>(std::max(a, b));
-}
 
 /// What a sheet node stands for: a sample near it (to start nearest-sample walks) and the cell
 /// whose Voronoi vertex it is (-1: a point added by splitting an edge, -2: such a point not yet
@@ -678,7 +763,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (std::size_t i = 0; i < coarse.cells.size(); ++i) {
       if (!coarse.cell[i].inner) continue;
       for (int k = 0; k < 4; ++k) {
-        int s = coarse.cells[i]->vertex(k)->info();
+        int s = coarse.cv[i][k];
         pole[s] = std::max(pole[s], coarse.cell[i].R);
       }
     }
@@ -686,17 +771,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     // and their neighbours.
     // Each corner is shared by about six triangles: the nearest sample of each mesh node and the
     // poles around each sample are looked up once.
-    std::vector<DT::Vertex_handle> handle(samples.size());
-    for (auto v : coarse.dt.finite_vertex_handles()) handle[v->info()] = v;
+    const Adjacency coarse_adj(delaunay_edges(coarse, samples.size()), samples.size());
     std::vector<std::vector<double>> ring_poles(samples.size());
     std::vector<char> ring_done(samples.size(), 0);
-    std::vector<int> node_nearest(mesh.nodes.size(), -2);  // -2: not looked up, -1: none
-    DT::Vertex_handle hint;
-    std::vector<DT::Vertex_handle> ring;
-    auto nearest = [&](const Vec3& p) {
-      hint = coarse.dt.nearest_vertex(to_cgal(p), hint == DT::Vertex_handle() ? DT::Cell_handle() : hint->cell());
-      return hint == DT::Vertex_handle() || coarse.dt.is_infinite(hint) ? -1 : hint->info();
-    };
+    std::vector<int> node_nearest(mesh.nodes.size(), -2);  // -2: not looked up
+    int hint = 0;  // walks start where the last one ended (the triangles come in mesh order)
+    auto nearest = [&](const Vec3& p) { return hint = nearest_sample(samples, coarse_adj, p, hint); };
     std::vector<double> near;
     for (std::size_t t = 0; t < nt; ++t) {
       near.clear();
@@ -711,15 +791,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         if (s < 0) continue;
         if (!ring_done[s]) {
           ring_done[s] = 1;
-          auto consider = [&](DT::Vertex_handle v) {
-            if (coarse.dt.is_infinite(v)) return;
-            double pr = pole[v->info()];
-            if (pr > 0) ring_poles[s].push_back(pr);
+          auto consider = [&](int v) {
+            if (pole[v] > 0) ring_poles[s].push_back(pole[v]);
           };
-          consider(handle[s]);
-          ring.clear();
-          coarse.dt.finite_adjacent_vertices(handle[s], std::back_inserter(ring));
-          for (auto v : ring) consider(v);
+          consider(s);
+          for (int v : coarse_adj(s)) consider(v);
         }
         near.insert(near.end(), ring_poles[s].begin(), ring_poles[s].end());
       }
@@ -767,7 +843,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     double lo = 1;
     for (int a = 0; a < 4; ++a)
       for (int b = a + 1; b < 4; ++b)
-        lo = std::min(lo, dot(samples[T.cells[i]->vertex(a)->info()].n, samples[T.cells[i]->vertex(b)->info()].n));
+        lo = std::min(lo, dot(samples[T.cv[i][a]].n, samples[T.cv[i][b]].n));
     degenerate[i] = lo < -0.5;
   }
   // Degenerate cells crowd along an axis or at a centre, and 5c below keeps about one point per
@@ -791,80 +867,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   t0 = Clock::now();
   progress("refinement", 0);
   Refiner ref{solid, tol, 4 * step};
-  // Sample adjacency, for the empty-ball check below (CGAL's own traversals mark cells: not
+  // Sample adjacency, for the empty-ball checks below (CGAL's own traversals mark cells: not
   // thread-safe).
-  // The Delaunay edges from the cells' six vertex pairs, sorted and unique (CGAL's edge iterator
-  // circulates around every edge: several times slower). Each with one cell and its two indices.
-  struct EdgeRef {
-    std::uint64_t key;
-    int cell;
-    std::int8_t i, j;
-    bool operator<(const EdgeRef& o) const { return key < o.key || (key == o.key && cell < o.cell); }
-  };
-  // Bucketed by the lower sample (a counting sort), then sorted within each small bucket: the
-  // same order as one global sort, several times faster.
-  std::vector<EdgeRef> dedges;
-  {
-    // The cells' samples, read once (each read is two pointer hops into CGAL's cells).
-    std::vector<std::array<int, 4>> cv(T.cells.size());
-    for (std::size_t c = 0; c < T.cells.size(); ++c)
-      for (int k = 0; k < 4; ++k) cv[c][k] = T.cells[c]->vertex(k)->info();
-    const std::size_t ns = samples.size();
-    std::vector<std::size_t> start(ns + 1, 0);
-    auto lower = [&](std::size_t c, int i, int j) { return std::min(cv[c][i], cv[c][j]); };
-    for (std::size_t c = 0; c < T.cells.size(); ++c)
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j) ++start[lower(c, i, j) + 1];
-    for (std::size_t v = 0; v < ns; ++v) start[v + 1] += start[v];
-    std::vector<EdgeRef> all(start[ns]);
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t c = 0; c < T.cells.size(); ++c)
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-          all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]),
-                                         static_cast<int>(c), static_cast<std::int8_t>(i), static_cast<std::int8_t>(j)};
-    dedges.reserve(all.size() / 4);
-    for (std::size_t v = 0; v < ns; ++v) {
-      std::sort(all.begin() + static_cast<long>(start[v]), all.begin() + static_cast<long>(start[v + 1]));
-      for (std::size_t k = start[v]; k < start[v + 1]; ++k)
-        if (dedges.empty() || dedges.back().key != all[k].key) dedges.push_back(all[k]);
-    }
-  }
-  // Sample adjacency in one array (the neighbours of sample v: adjacent_of(v)).
-  struct Neighbours {
-    const int *b, *e;
-    const int* begin() const { return b; }
-    const int* end() const { return e; }
-  };
-  std::vector<int> adj_start(samples.size() + 1, 0), adj_list(2 * dedges.size());
-  for (const EdgeRef& e : dedges) {
-    ++adj_start[(e.key >> 32) + 1];
-    ++adj_start[(e.key & 0xFFFFFFFFu) + 1];
-  }
-  for (std::size_t v = 0; v < samples.size(); ++v) adj_start[v + 1] += adj_start[v];
-  {
-    std::vector<int> fill(adj_start.begin(), adj_start.end() - 1);
-    for (const EdgeRef& e : dedges) {
-      int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
-      adj_list[fill[a]++] = b;
-      adj_list[fill[b]++] = a;
-    }
-  }
-  auto adjacent_of = [&](int v) { return Neighbours{adj_list.data() + adj_start[v], adj_list.data() + adj_start[v + 1]}; };
-  // The sample nearest x by a greedy walk on the Delaunay graph from `start` (greedy routing on a
-  // Delaunay graph always reaches the nearest site).
-  auto nearest_sample = [&](const Vec3& x, int start) {
-    int cur = start;
-    double dc = dist(samples[cur].p, x);
-    for (bool moved = true; moved;) {
-      moved = false;
-      for (int nb : adjacent_of(cur)) {
-        double d = dist(samples[nb].p, x);
-        if (d < dc) dc = d, cur = nb, moved = true;
-      }
-    }
-    return cur;
-  };
+  const std::vector<EdgeRef> dedges = delaunay_edges(T, samples.size());
+  const Adjacency adjacent_of(dedges, samples.size());
+  auto nearest_sample = [&](const Vec3& x, int start) { return medmesh::nearest_sample(samples, adjacent_of, x, start); };
   // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
   // around the one nearest x (a face nearer than r passes within a spacing of one of them).
   // The `nknown` faces at `known` are those x was refined to be at distance r from: not asked.
@@ -900,11 +907,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       return solid.geometry->closest_point(s.face, C.x).distance < C.r * (1 - 1e-4) - tol;
     };
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent_of(T.cells[i]->vertex(k)->info()))
+      for (int nb : adjacent_of(T.cv[i][k]))
         if (intrudes(nb)) return samples[nb].face;
     // The refined point may have moved away from the cell's samples: the samples around the one
     // nearest it too.
-    const int near = nearest_sample(C.x, T.cells[i]->vertex(0)->info());
+    const int near = nearest_sample(C.x, T.cv[i][0]);
     if (intrudes(near)) return samples[near].face;
     for (int nb : adjacent_of(near))
       if (intrudes(nb)) return samples[nb].face;
@@ -933,7 +940,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (C.ok && C.nlabels == 2 && dist(C.touch[0].point, C.touch[1].point) < 0.2 * C.r) C.ok = false;
     } else if (degenerate[i] && leader[i] == i) {
       std::vector<Vec3> hints;
-      for (int k = 0; k < 4; ++k) hints.push_back(samples[T.cells[i]->vertex(k)->info()].p);
+      for (int k = 0; k < 4; ++k) hints.push_back(samples[T.cv[i][k]].p);
       C.ok = local.degenerate(C.labels[0], hints, C.c, C.x, C.r, &C.touch);
     }
   };
@@ -946,10 +953,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   parallel_for(threads, ncell, [&](long i) {
     const Cell& C = T.cell[i];
     if (!C.inner || C.nlabels != 2) return;
-    const auto ch = T.cells[i];
     const double reach = C.R + 0.75 * step;
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent_of(ch->vertex(k)->info())) {
+      for (int nb : adjacent_of(T.cv[i][k])) {
         const Sample& s = samples[nb];
         if (s.face != C.labels[0] && s.face != C.labels[1] && dist(s.p, C.c) < reach) return;
       }
@@ -986,22 +992,24 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // round below keeps the candidates whose vertices are all still ok.
   std::vector<Facet> candidates;
   for (const EdgeRef& er : dedges) {
-    auto ch = T.cells[er.cell];
-    int sa = ch->vertex(er.i)->info(), sb = ch->vertex(er.j)->info();
+    const int sa = T.cv[er.cell][er.i], sb = T.cv[er.cell][er.j];
     int fa = samples[sa].face, fb = samples[sb].face;
     if (fa == fb) continue;
-    DT::Edge e(ch, er.i, er.j);
     Facet F{std::min(fa, fb), std::max(fa, fb), pair_key(sa, sb), {}};
     bool good = true;
-    auto cc = T.dt.incident_cells(e), done = cc;
+    // Around the edge as CGAL's cell circulator goes (same start, same direction), on the arrays.
+    int id = er.cell;
     do {
-      int id = cc->info();
       if (id < 0 || !T.cell[id].ok) {
         good = false;
         break;
       }
       F.cells.push_back(id);
-    } while (++cc != done);
+      const auto& v = T.cv[id];
+      const int i = static_cast<int>(std::find(v.begin(), v.end(), sa) - v.begin());
+      const int j = static_cast<int>(std::find(v.begin(), v.end(), sb) - v.begin());
+      id = T.cn[id][CGAL::Triangulation_utils_3::next_around_edge(i, j)];
+    } while (id != er.cell);
     if (!good || F.cells.size() < 3) continue;
     candidates.push_back(std::move(F));
   }
@@ -1087,7 +1095,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
           used.push_back(c);
           const Cell& C = T.cell[c];
           mf.points.push_back(provisional[c] ? MedialSample{C.c, C.R} : MedialSample{C.x, C.r});
-          point_tag[s].push_back({T.cells[c]->vertex(0)->info(), c});
+          point_tag[s].push_back({T.cv[c][0], c});
         }
         return node_of_cell[c];
       };
@@ -1258,13 +1266,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   std::vector<Link> links;
   for (int c0 = 0; c0 < static_cast<int>(ncell); ++c0) {
     if (!T.cell[c0].ok) continue;
-    auto ch = T.cells[c0];
     for (int i = 0; i < 4; ++i) {
-      const int c1 = ch->neighbor(i)->info();
+      const int c1 = T.cn[c0][i];
       if (c1 <= c0 || !T.cell[c1].ok) continue;
       int s[3], k = 0;
       for (int j = 0; j < 4; ++j)
-        if (j != i) s[k++] = ch->vertex(j)->info();
+        if (j != i) s[k++] = T.cv[c0][j];
       std::array<int, 3> l{samples[s[0]].face, samples[s[1]].face, samples[s[2]].face};
       if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) continue;
       std::array<int, 3> sorted = l;
@@ -1365,14 +1372,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     if (common.size() != 3) continue;
     std::copy(common.begin(), common.end(), triple_faces);
     // A sample near the chain, to start the nearest-sample walks from.
-    const int anchor = T.cells[cells[cells.size() / 2]]->vertex(0)->info();
+    const int anchor = T.cv[cells[cells.size() / 2]][0];
     // The chain's points; inner ones whose ball holds another face are off the medial edge (the
     // refinement slid along the locus past a face it did not know): dropped.
     std::vector<int> kept_cells;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const int c = cells[i];
       const bool end = i == 0 || i + 1 == cells.size();
-      if (!end && !ball_is_empty(T.cell[c].x, T.cell[c].r, T.cells[c]->vertex(0)->info(), T.cell[c].labels.data(),
+      if (!end && !ball_is_empty(T.cell[c].x, T.cell[c].r, T.cv[c][0], T.cell[c].labels.data(),
                                  T.cell[c].nlabels)) {
         continue;
       }
@@ -1591,7 +1598,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         for (int lead : cs)
           for (int c : followers[lead])
             for (int j = 0; j < 4; ++j) {
-              int nb = T.cells[c]->neighbor(j)->info();
+              int nb = T.cn[c][j];
               if (nb < 0) continue;
               for (int l = 0; l < T.cell[nb].nlabels; ++l)
                 if (T.cell[nb].labels[l] != face) others.push_back(T.cell[nb].labels[l]);

@@ -13,6 +13,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -86,6 +88,23 @@ int main(int argc, char** argv) {
         MedialSurfaceStats st;
         mo = compute_medial_surface(solid, opt, &st);
         if (r == 0 || st.seconds_total < best.seconds_total) best = st;
+      }
+      if (std::getenv("MEDMESH_BENCH_HASH")) {
+        // A digest of the result, to compare two builds (same input -> same output).
+        std::uint64_t h = 1469598103934665603ull;
+        auto mix = [&](double x) {
+          std::uint64_t b;
+          std::memcpy(&b, &x, sizeof b);
+          h = (h ^ b) * 1099511628211ull;
+        };
+        for (const auto& v : mo.vertices) mix(v.point.x), mix(v.point.y), mix(v.point.z);
+        for (const auto& e : mo.edges)
+          for (const auto& s : e.geometry) mix(s.p.x), mix(s.p.y), mix(s.p.z), mix(s.r);
+        for (const auto& f : mo.faces) {
+          for (const auto& s : f.points) mix(s.p.x), mix(s.p.y), mix(s.p.z), mix(s.r);
+          for (const auto& t : f.triangles) mix(t[0]), mix(t[1]), mix(t[2]);
+        }
+        std::fprintf(stderr, "%s digest %016llx\n", name.c_str(), static_cast<unsigned long long>(h));
       }
       double peak = peak_mb();
       double raw = raw_delaunay_seconds(samples, repeat);
