@@ -582,6 +582,10 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
         if (w == b) w = a;
       tris_of[a].push_back(t);
     }
+    // a's list without its dead triangles: a node that absorbs many collapses would otherwise
+    // scan ever more of them.
+    auto& la = tris_of[a];
+    la.erase(std::remove_if(la.begin(), la.end(), [&](int t) { return !alive[t]; }), la.end());
     gone[b] = 1;
     return true;
   };
@@ -946,19 +950,29 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   };
   // Most inner Voronoi vertices are inside sheets, several times closer than the step, and
   // coarsening (5a) drops most of them: those are refined only if they survive it. A two-face
-  // cell waits ("provisional": ok, at its circumcentre) if no sample of a third face lies near its
-  // ball (where the refinement could add that face: it tests samples within r + step / 2 of the
-  // refined point). 5a refines the whole sheet of any provisional node that then fails.
+  // cell waits ("provisional": ok, at its circumcentre) unless a third face may come into its
+  // ball: the refinement tests the faces of samples within r + step / 2 of the refined point, so
+  // the faces of samples within R + 3/4 step of the circumcentre are measured exactly, and the
+  // cell waits if each is farther than R + step / 4 from it (the refinement moves a point by
+  // much less: its samples lie on the faces). 5a refines the whole sheet of any provisional node
+  // that then fails.
   std::vector<char> provisional(ncell, 0);
   parallel_for(threads, ncell, [&](long i) {
     const Cell& C = T.cell[i];
     if (!C.inner || C.nlabels != 2) return;
     const double reach = C.R + 0.75 * step;
+    int near_faces[3], nnear = 0;
     for (int k = 0; k < 4; ++k)
       for (int nb : adjacent_of(T.cv[i][k])) {
         const Sample& s = samples[nb];
-        if (s.face != C.labels[0] && s.face != C.labels[1] && dist(s.p, C.c) < reach) return;
+        if (s.face == C.labels[0] || s.face == C.labels[1]) continue;
+        const double d = dist(s.p, C.c);
+        if (!(d < reach) || std::find(near_faces, near_faces + nnear, s.face) != near_faces + nnear) continue;
+        if (d < C.R + 0.25 * step || nnear == 3) return;  // that face is near enough already; a crowded corner
+        near_faces[nnear++] = s.face;
       }
+    for (int k = 0; k < nnear; ++k)
+      if (solid.geometry->closest_point(near_faces[k], C.c).distance < C.R + 0.25 * step) return;
     provisional[i] = 1;
   }, 512);
   parallel_for(threads, ncell, [&](long i) {
