@@ -206,9 +206,12 @@ struct Triangulation {
   DT dt;
   std::vector<DT::Cell_handle> cells;  // finite cells by index (cell info)
   std::vector<Cell> cell;
-  // The finite cells' samples and neighbours (-1: infinite), copied out of CGAL's cells once:
-  // the traversals below read these plain arrays instead of hopping through handles.
-  std::vector<std::array<int, 4>> cv, cn;
+  // The finite cells' samples, copied out of CGAL's cells once: most traversals below read this
+  // plain array instead of hopping through handles (the neighbours are read where needed: copying
+  // them all costs a cache miss per neighbour).
+  std::vector<std::array<int, 4>> cv;
+  /// The index of cell c's k-th neighbour (-1: infinite).
+  int neighbour(int c, int k) const { return cells[c]->neighbor(k)->info(); }
 };
 
 void build_triangulation(const std::vector<Sample>& samples, Triangulation& T) {
@@ -227,16 +230,12 @@ void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const 
   }
   T.cell.assign(T.cells.size(), Cell{});
   T.cv.resize(T.cells.size());
-  T.cn.resize(T.cells.size());
   const double diag = solid.diagonal();
   const long n = static_cast<long>(T.cells.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     auto ch = T.cells[i];
-    for (int k = 0; k < 4; ++k) {
-      T.cv[i][k] = ch->vertex(k)->info();
-      T.cn[i][k] = ch->neighbor(k)->info();
-    }
+    for (int k = 0; k < 4; ++k) T.cv[i][k] = ch->vertex(k)->info();
     Cell& C = T.cell[i];
     const Sample* s[4];
     for (int k = 0; k < 4; ++k) s[k] = &samples[ch->vertex(k)->info()];
@@ -1022,7 +1021,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       const auto& v = T.cv[id];
       const int i = static_cast<int>(std::find(v.begin(), v.end(), sa) - v.begin());
       const int j = static_cast<int>(std::find(v.begin(), v.end(), sb) - v.begin());
-      id = T.cn[id][CGAL::Triangulation_utils_3::next_around_edge(i, j)];
+      id = T.neighbour(id, CGAL::Triangulation_utils_3::next_around_edge(i, j));
     } while (id != er.cell);
     if (!good || F.cells.size() < 3) continue;
     candidates.push_back(std::move(F));
@@ -1281,7 +1280,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   for (int c0 = 0; c0 < static_cast<int>(ncell); ++c0) {
     if (!T.cell[c0].ok) continue;
     for (int i = 0; i < 4; ++i) {
-      const int c1 = T.cn[c0][i];
+      const int c1 = T.neighbour(c0, i);
       if (c1 <= c0 || !T.cell[c1].ok) continue;
       int s[3], k = 0;
       for (int j = 0; j < 4; ++j)
@@ -1612,7 +1611,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         for (int lead : cs)
           for (int c : followers[lead])
             for (int j = 0; j < 4; ++j) {
-              int nb = T.cn[c][j];
+              int nb = T.neighbour(c, j);
               if (nb < 0) continue;
               for (int l = 0; l < T.cell[nb].nlabels; ++l)
                 if (T.cell[nb].labels[l] != face) others.push_back(T.cell[nb].labels[l]);

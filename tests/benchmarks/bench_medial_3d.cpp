@@ -6,7 +6,8 @@
 // INPUT: box | cylinder | sphere | torus (analytic solids of tests/support/analytic_solids) or a
 // CAD/STL file (read with read_solids; every solid of the file in turn).
 // Prints one line per solid: name samples sampling delaunay grouping refinement assembly total
-// raw_delaunay ratio peak_MB vertices edges faces.
+// raw_delaunay ratio peak_MB vertices edges faces. With MEDMESH_BENCH_HASH set, also a digest of
+// each medial object on stderr (to check that a change keeps the output: same digest).
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <sys/resource.h>
