@@ -6,13 +6,16 @@
 // INPUT: box | cylinder | sphere | torus (analytic solids of tests/support/analytic_solids) or a
 // CAD/STL file (read with read_solids; every solid of the file in turn).
 // Prints one line per solid: name samples sampling delaunay grouping refinement assembly total
-// raw_delaunay ratio peak_MB vertices edges faces.
+// raw_delaunay ratio peak_MB vertices edges faces. With MEDMESH_BENCH_HASH set, also a digest of
+// each medial object on stderr (to check that a change keeps the output: same digest).
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <sys/resource.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -86,6 +89,23 @@ int main(int argc, char** argv) {
         MedialSurfaceStats st;
         mo = compute_medial_surface(solid, opt, &st);
         if (r == 0 || st.seconds_total < best.seconds_total) best = st;
+      }
+      if (std::getenv("MEDMESH_BENCH_HASH")) {
+        // A digest of the result, to compare two builds (same input -> same output).
+        std::uint64_t h = 1469598103934665603ull;
+        auto mix = [&](double x) {
+          std::uint64_t b;
+          std::memcpy(&b, &x, sizeof b);
+          h = (h ^ b) * 1099511628211ull;
+        };
+        for (const auto& v : mo.vertices) mix(v.point.x), mix(v.point.y), mix(v.point.z);
+        for (const auto& e : mo.edges)
+          for (const auto& s : e.geometry) mix(s.p.x), mix(s.p.y), mix(s.p.z), mix(s.r);
+        for (const auto& f : mo.faces) {
+          for (const auto& s : f.points) mix(s.p.x), mix(s.p.y), mix(s.p.z), mix(s.r);
+          for (const auto& t : f.triangles) mix(t[0]), mix(t[1]), mix(t[2]);
+        }
+        std::fprintf(stderr, "%s digest %016llx\n", name.c_str(), static_cast<unsigned long long>(h));
       }
       double peak = peak_mb();
       double raw = raw_delaunay_seconds(samples, repeat);
