@@ -1043,6 +1043,24 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
   return s;
 }
 
+/// A curve of non-zero length that bounds three or more faces of the volume (two pieces touching
+/// along an edge, a cut face ending on a curve): every triangulation has an edge in as many
+/// triangles there, so no attempt of the mesher can make the boundary a closed manifold surface.
+/// Found from the topology, before meshing (each failed attempt costs a surface mesh).
+void check_manifold(const std::string& path, int volume) {
+  std::map<int, std::set<int>> faces_of_curve;
+  for (int f : boundary_tags(3, volume))
+    for (int c : boundary_tags(2, f)) faces_of_curve[c].insert(f);
+  for (const auto& [c, fs] : faces_of_curve) {
+    if (fs.size() <= 2) continue;
+    double length = 0;
+    gmsh::model::occ::getMass(1, c, length);
+    if (!(length > 0)) continue;  // a degenerate curve (a pole) gets no mesh segments
+    throw InputError(path + ": volume " + std::to_string(volume) + ": the boundary is not a closed surface (non-manifold: curve " +
+                     std::to_string(c) + " bounds " + std::to_string(fs.size()) + " of its faces)");
+  }
+}
+
 /// Mesh sizes at the model's points from the curvature of the faces around them (an analytic
 /// model's radii, else Gmsh's principal curvatures on a grid): 2 pi R / per_circle, between
 /// size_max / 50 and size_max. Gmsh 4.8's own curvature sizing crashes on some STEP faces.
@@ -1142,6 +1160,7 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     std::vector<int> volume_tags;
     for (const auto& dt : volumes) volume_tags.push_back(dt.second);
     std::sort(volume_tags.begin(), volume_tags.end());
+    for (int v : volume_tags) check_manifold(path, v);
     // Frontal-Delaunay with our curvature sizes first; if the mesher crashes or leaves a face
     // broken, Gmsh's curvature sizes, a uniform finer mesh, then the other algorithms.
     struct Attempt {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -125,18 +126,54 @@ inline void check_file(const std::string& path) {
     throw InputError(path + ": not an OpenCASCADE BREP file (no \"CASCADE Topology\" header)");
 }
 
+// The file import_file loaded last (path and bytes) and the named model holding it: reading
+// several faces of one file (a sweep reads each source face, the interval assignment each sweep's)
+// imports it once. A model removed since (gmsh::clear by the solid reader) is imported again.
+struct ImportedFile {
+  std::string path, bytes, model;
+  long count = 0;
+};
+inline ImportedFile& last_import() {
+  static ImportedFile f;  // guarded by gmsh_mutex()
+  return f;
+}
+
+/// Makes the shapes of `path` Gmsh's current model, importing them unless the file (same bytes)
+/// is the one imported last and its model is still there. \pre the caller holds gmsh_mutex().
 inline void import_file(const std::string& path) {
   check_file(path);
+  std::string bytes;
+  {
+    std::ifstream in = open_input_file(path);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ImportedFile& last = last_import();
   try {
     ensure_gmsh();
+    if (!last.model.empty() && last.path == path && last.bytes == bytes) {
+      std::string current;
+      try {
+        gmsh::model::setCurrent(last.model);
+        gmsh::model::getCurrent(current);
+      } catch (...) {
+      }
+      if (current == last.model) return;
+    }
+    last.path.clear(), last.bytes.clear(), last.model.clear();
     gmsh::clear();
+    const std::string model = "medmesh-file-" + std::to_string(++last.count);
+    gmsh::model::add(model);
     gmsh::vectorpair out;
     {
       QuietTerminal quiet;
       gmsh::model::occ::importShapes(path, out, false);
       gmsh::model::occ::synchronize();
     }
+    last.path = path;
+    last.bytes = std::move(bytes);
+    last.model = model;
   } catch (...) {
+    last.path.clear(), last.bytes.clear(), last.model.clear();
     rethrow_as_input_error(path, "cannot read the CAD file");
   }
   gmsh::vectorpair all;

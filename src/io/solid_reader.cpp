@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <iterator>
+#include <list>
+#include <mutex>
 
 #include "core/errors.hpp"
 #include "io/cad_backend.hpp"
@@ -20,6 +23,60 @@ std::string lower_extension(const std::string& path) {
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
 }
+
+// The solids of the last few reads, keyed by path, options and the file's bytes. The mesh
+// pipeline reads the same kernels' BREP several times (the decomposition fills the kernels, plans
+// the junction caps from them, the kernel mesher reads them again); each read triangulates every
+// face with Gmsh, the largest cost of a decomposed part. The reader is deterministic, so a file
+// whose bytes are unchanged gives the same solids: they are copied from here. A rewritten file
+// (the same path with other bytes) is read again. Thread-safe.
+class SolidCache {
+ public:
+  static SolidCache& instance() {
+    static SolidCache c;
+    return c;
+  }
+  bool find(const std::string& path, const SolidReadOptions& o, const std::string& bytes, std::vector<Solid>& out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it)
+      if (it->path == path && same(it->options, o) && it->bytes == bytes) {
+        entries_.splice(entries_.begin(), entries_, it);  // most recent first
+        out = entries_.front().solids;
+        return true;
+      }
+    return false;
+  }
+  void insert(const std::string& path, const SolidReadOptions& o, std::string bytes, const std::vector<Solid>& solids) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.push_front({path, o, std::move(bytes), solids});
+    if (entries_.size() > kEntries) entries_.pop_back();
+  }
+
+ private:
+  // A few: the input (twice for tets, at two sizes), the kernels before and after a junction cap.
+  static constexpr std::size_t kEntries = 4;
+  struct Entry {
+    std::string path;
+    SolidReadOptions options;
+    std::string bytes;
+    std::vector<Solid> solids;
+  };
+  static bool same(const SolidReadOptions& a, const SolidReadOptions& b) {
+    return a.feature_angle == b.feature_angle && a.mesh_size == b.mesh_size &&
+           a.elements_per_circle == b.elements_per_circle && a.sample_free_form == b.sample_free_form;
+  }
+  std::mutex mutex_;
+  std::list<Entry> entries_;
+};
+
+std::vector<Solid> read_uncached(const std::string& path, const SolidReadOptions& options) {
+  if (lower_extension(path) == ".stl") {
+    std::vector<Solid> out;
+    out.push_back(read_stl_solid(path, options));
+    return out;
+  }
+  return detail::cad_backend().read_cad_solids(path, options);
+}
 }  // namespace
 
 bool is_solid_file(const std::string& path) { return is_cad_file(path) || lower_extension(path) == ".stl"; }
@@ -34,13 +91,17 @@ std::vector<Solid> read_solids(const std::string& path, const SolidReadOptions& 
     throw InputError(path + ": unknown solid file extension " + (ext.empty() ? std::string("(none)") : "\"" + ext + "\"") +
                      " (expected .step, .stp, .brep, .brp, .igs, .iges or .stl)");
   }
-  { open_input_file(path); }  // missing, a directory, unreadable: before loading Gmsh
-  if (lower_extension(path) == ".stl") {
-    std::vector<Solid> out;
-    out.push_back(read_stl_solid(path, options));
-    return out;
+  std::string bytes;
+  {
+    std::ifstream in = open_input_file(path);  // missing, a directory, unreadable: before loading Gmsh
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) throw InputError(path + ": cannot read the file");
   }
-  return detail::cad_backend().read_cad_solids(path, options);
+  std::vector<Solid> out;
+  if (SolidCache::instance().find(path, options, bytes, out)) return out;
+  out = read_uncached(path, options);
+  SolidCache::instance().insert(path, options, std::move(bytes), out);
+  return out;
 }
 
 }  // namespace medmesh
