@@ -557,6 +557,43 @@ TEST(SolidReader, BadInputsThrowOneLineInputErrors) {
   expect_input_error(non_manifold_edge_stl(), "non-manifold");
   expect_input_error(non_manifold_vertex_stl(), "non-manifold");
   expect_input_error(flat_stl(), "volume is not positive");
+  expect_input_error(edge_touching_boxes_brep(), "non-manifold");
+}
+
+// A non-manifold CAD volume is refused from its topology, naming the curve on four faces, before
+// the surface mesher runs (each of its attempts would fail the same way).
+TEST(SolidReader, NonManifoldCadVolumeNamesTheCurve) {
+  try {
+    read_solids(edge_touching_boxes_brep());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("bounds 4 of its faces"), std::string::npos) << m;
+  }
+}
+
+// A second read of an unchanged file gives the same solids (from the cache); the same path with
+// other bytes is read again.
+TEST(SolidReader, RereadOfUnchangedFileGivesSameSolids) {
+  const fs::path path = fs::path(solid_fixture_dir()) / "reread_box.step";
+  fs::copy_file(box_step(1, 2, 3), path, fs::copy_options::overwrite_existing);
+  std::vector<Solid> a = read_solids(path.string());
+  const std::vector<Solid> b = read_solids(path.string());
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_NEAR(b[0].volume, 6.0, 1e-9);
+  EXPECT_EQ(a[0].boundary.triangles, b[0].boundary.triangles);
+  EXPECT_EQ(a[0].boundary.triangle_face, b[0].boundary.triangle_face);
+  ASSERT_EQ(a[0].boundary.nodes.size(), b[0].boundary.nodes.size());
+  for (std::size_t i = 0; i < a[0].boundary.nodes.size(); ++i) EXPECT_EQ(dist(a[0].boundary.nodes[i], b[0].boundary.nodes[i]), 0.0);
+  a[0].boundary.nodes.clear();  // copies: changing one leaves the next read whole
+  EXPECT_EQ(read_solids(path.string())[0].boundary.nodes.size(), b[0].boundary.nodes.size());
+  // Other options: read again with them (a finer triangulation).
+  SolidReadOptions fine;
+  fine.mesh_size = 0.01;
+  EXPECT_GT(read_solids(path.string(), fine)[0].boundary.triangles.size(), b[0].boundary.triangles.size());
+  fs::copy_file(box_step(2, 2, 3), path, fs::copy_options::overwrite_existing);
+  EXPECT_NEAR(read_solids(path.string())[0].volume, 12.0, 1e-9);
 }
 
 TEST(SolidReader, SharedModels) {

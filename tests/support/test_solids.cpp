@@ -144,6 +144,23 @@ std::string torus_step(double R, double r) {
   return generate("torus_R" + num(R) + "_r" + num(r) + ".step", [&] { gmsh::model::occ::addTorus(0, 0, 0, R, r); });
 }
 
+std::string edge_touching_boxes_brep() {
+  return generate("edge_touching_boxes.brep", [] {
+    gmsh::model::occ::addBox(0, 0, 0, 1, 1, 1);
+    gmsh::model::occ::addBox(1, 1, 0, 1, 1, 1);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fragment({{3, 1}}, {{3, 2}}, out, map);  // the common edge becomes one curve
+    gmsh::model::occ::synchronize();
+    gmsh::vectorpair faces;
+    gmsh::model::getBoundary({{3, 1}, {3, 2}}, faces, false, false, false);
+    std::vector<int> tags;
+    for (const auto& f : faces) tags.push_back(std::abs(f.second));
+    gmsh::model::occ::remove({{3, 1}, {3, 2}});
+    gmsh::model::occ::addVolume({gmsh::model::occ::addSurfaceLoop(tags, -1, false)});
+  });
+}
+
 std::string plate_with_hole_step(double lx, double ly, double t, double hole_r) {
   return generate("plate_hole_" + num(lx) + "x" + num(ly) + "x" + num(t) + "_r" + num(hole_r) + ".step", [&] {
     int plate = gmsh::model::occ::addBox(0, 0, 0, lx, ly, t);

@@ -23,6 +23,9 @@ std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.
 std::string torus_step(double R = 2, double r = 0.5);
 /// Plate [0, lx] x [0, ly] x [0, t] with a through hole of radius hole_r at its centre.
+/// One volume bounded by the faces of two unit boxes touching along an edge (x = y = 1): a curve
+/// on four of its faces, a non-manifold solid (BREP).
+std::string edge_touching_boxes_brep();
 std::string plate_with_hole_step(double lx = 6, double ly = 4, double t = 0.5, double hole_r = 1);
 /// L-bracket: the L profile (legs a along x and b along z, thickness t) in the xz plane extruded
 /// by w along y.
