@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <set>
 
 #include "core/errors.hpp"
@@ -49,6 +50,65 @@ struct Builder {
     prob.kernels.push_back(std::move(k));
   }
 };
+
+// Heights along a sweep (from its source plane) that cut its linking sides: 0, the heights of
+// the vertices of linking curves that lie on neither the source nor the target side, and the
+// sweep's height; consecutive heights closer than `tol` are one.
+struct Bands {
+  std::vector<double> cuts;
+  double tol = 0;
+  Vec3 origin, dir;
+  double height(const Solid& s, int vertex) const {
+    const int vi = s.vertex_index(vertex);
+    return vi < 0 ? 0.0 : dot(s.vertices[static_cast<std::size_t>(vi)].point - origin, dir);
+  }
+  // The heights of an edge's ends, lower first (from its polyline if it has no vertices).
+  std::pair<double, double> span(const Solid& s, const SolidEdge& e) const {
+    double a = e.v0 >= 0 ? height(s, e.v0) : e.polyline.empty() ? 0.0 : dot(e.polyline.front() - origin, dir);
+    double c = e.v1 >= 0 ? height(s, e.v1) : e.polyline.empty() ? 0.0 : dot(e.polyline.back() - origin, dir);
+    return {std::min(a, c), std::max(a, c)};
+  }
+};
+
+Bands linking_bands(const Solid& s, const subdivide::SweepSpec& sw, const std::vector<int>& sources) {
+  Bands b;
+  b.dir = normalized(sw.direction);
+  b.tol = 1e-6 * std::max(sw.height, 1e-300);
+  std::set<int> ends;  // vertices on the source or target side
+  bool have_origin = false;
+  for (const SolidFace& f : s.faces) {
+    const bool src = std::find(sources.begin(), sources.end(), f.id) != sources.end();
+    if (!src && f.id != sw.target_face) continue;
+    for (int v : f.vertices) {
+      ends.insert(v);
+      const int vi = s.vertex_index(v);
+      if (src && !have_origin && vi >= 0) {
+        b.origin = s.vertices[static_cast<std::size_t>(vi)].point;
+        have_origin = true;
+      }
+    }
+  }
+  b.cuts = {0.0, sw.height};
+  if (!have_origin) return b;
+  for (const SolidEdge& e : s.edges) {
+    bool side = false;
+    for (int f : e.faces)
+      side |= f == sw.target_face || std::find(sources.begin(), sources.end(), f) != sources.end();
+    if (side) continue;
+    for (int v : {e.v0, e.v1}) {
+      if (v < 0 || ends.count(v)) continue;
+      const double h = b.height(s, v);
+      if (h > b.tol && h < sw.height - b.tol) b.cuts.push_back(h);
+    }
+  }
+  std::sort(b.cuts.begin(), b.cuts.end());
+  std::vector<double> kept;
+  for (double h : b.cuts)
+    if (kept.empty() || h - kept.back() > b.tol) kept.push_back(h);
+  kept.back() = sw.height;
+  b.cuts = std::move(kept);
+  return b;
+}
 
 // The source face of a sweep as the sweep mesher subdivides it, or null if it cannot be read.
 std::shared_ptr<subdivide::Subdivision2D> source_subdivision(const Solid& s, int face, std::string& why) {
@@ -109,6 +169,17 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     std::vector<std::pair<int, int>> row_face;  // per row: the (kernel, face) whose own row it is
     Builder b;
     std::map<int, int> layer_var;
+    std::map<int, std::pair<std::vector<double>, std::vector<int>>> bands_of;  // kernel -> heights, band variables
+    struct Graded {
+      int edge, start_vertex, kernel;
+    };
+    std::vector<Graded> graded;  // linking curves spanning several bands
+    struct SweptOnto {
+      const SolidEdge* target;
+      std::vector<const SolidEdge*> pieces;
+      Vec3 shift;
+    };
+    std::vector<SweptOnto> swept_onto;  // target curves of several source curves
     for (const HexKernelIntervals& k : kernels) {
       const Solid& s = *k.solid;
       if (!k.sweep) {
@@ -133,13 +204,37 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       for (const SolidEdge& e : s.edges)
         if (std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end()) target_edges.push_back(&e);
       const std::vector<int> sources = source_faces(sw);
+      std::map<const SolidEdge*, std::vector<const SolidEdge*>> onto;  // target curve -> source curves
+      const Bands bands = linking_bands(s, sw, sources);
+      std::vector<int> band_var;
+      if (bands.cuts.size() > 2) {
+        // A vertex part way along a linking side (a neighbour's corner imprinted on it): the
+        // layers run in bands between the heights of such vertices, each band its own count.
+        for (std::size_t j = 0; j + 1 < bands.cuts.size(); ++j)
+          band_var.push_back(b.add((bands.cuts[j + 1] - bands.cuts[j]) / options.size));
+        b.equal({L}, band_var);
+        bands_of[k.kernel] = {bands.cuts, band_var};
+      }
       for (const SolidEdge& e : s.edges) {
         bool on_source = false;
         for (int f : e.faces) on_source |= std::find(sources.begin(), sources.end(), f) != sources.end();
         const bool on_target = std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end();
         const int v = b.edge(e, options.size);
         if (!on_source && !on_target) {
-          b.equal({v}, {L});
+          if (band_var.empty()) {
+            b.equal({v}, {L});
+            continue;
+          }
+          // The bands this linking curve spans; none: it lies across the sweep (left free).
+          auto [lo, hi] = bands.span(s, e);
+          std::vector<int> spanned;
+          for (std::size_t j = 0; j < band_var.size(); ++j)
+            if (bands.cuts[j] >= lo - bands.tol && bands.cuts[j + 1] <= hi + bands.tol) spanned.push_back(band_var[j]);
+          if (!spanned.empty()) b.equal({v}, spanned);
+          if (spanned.size() > 1) {  // its nodes follow the bands' spacings
+            const int start = bands.height(s, e.v0) <= bands.height(s, e.v1) ? e.v0 : e.v1;
+            graded.push_back({e.id, start, k.kernel});
+          }
           continue;
         }
         // Edges between two source faces are inside the swept section: no target curve.
@@ -152,7 +247,15 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
           const double d = distance_to_polyline(mid, t->polyline);
           if (d < bd) bd = d, best = t;
         }
-        if (best) b.equal({v}, {b.edge(*best, options.size)});
+        if (best) onto[best].push_back(&e);
+      }
+      // Each target curve = the source curves swept onto it (several where a neighbour's corner
+      // splits the source side's edge; their nodes then grade the target curve).
+      for (const auto& [t, pieces] : onto) {
+        std::vector<int> vars;
+        for (const SolidEdge* e : pieces) vars.push_back(b.edge(*e, options.size));
+        b.equal(vars, {b.edge(*t, options.size)});
+        if (pieces.size() > 1) swept_onto.push_back({t, pieces, shift});
       }
       // The source faces' own 2D rows, tied to their curves by their pieces. A face whose rows
       // have no solution on their own (its quad mesher adds corners to them) and every face in the
@@ -237,6 +340,77 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     out.cost = sol.cost;
     for (const auto& [id, v] : b.edge_var) out.edge_intervals[id] = sol.intervals[static_cast<std::size_t>(v)];
     for (const auto& [k, v] : layer_var) out.layers[k] = sol.intervals[static_cast<std::size_t>(v)];
+    for (const auto& [k, hv] : bands_of) {
+      const auto& [cuts, vars] = hv;
+      std::vector<double>& f = out.layer_fractions[k];
+      const double H = cuts.back() - cuts.front();
+      for (std::size_t j = 0; j < vars.size(); ++j) {
+        const int m = sol.intervals[static_cast<std::size_t>(vars[j])];
+        for (int i = 0; i < m; ++i) f.push_back((cuts[j] - cuts.front() + (cuts[j + 1] - cuts[j]) * i / m) / H);
+      }
+      f.push_back(1.0);
+    }
+    for (const SweptOnto& so : swept_onto) {
+      // The pieces' nodes (uniform on each) translated onto the target curve, as fractions of
+      // its length from its first vertex (the pieces ordered by where they land on it).
+      const std::vector<Vec3>& line = so.target->polyline;
+      if (line.size() < 2 || so.target->v0 < 0) continue;
+      auto param = [&](Vec3 p) {  // arc length of the point of `line` nearest to p
+        double best = 1e300, at = 0, run = 0;
+        for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+          const Vec3 a = line[i], ab = line[i + 1] - line[i];
+          const double l2 = dot(ab, ab), l = std::sqrt(l2);
+          const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+          const double dd = dist(a + ab * t, p);
+          if (dd < best) best = dd, at = run + t * l;
+          run += l;
+        }
+        return at;
+      };
+      const double total = polyline_length(line);
+      if (!(total > 0)) continue;
+      std::vector<std::pair<double, double>> spans;  // per piece: fractions of its ends, lower first
+      std::vector<int> counts;
+      for (const SolidEdge* e : so.pieces) {
+        const double a = param(e->polyline.front() + so.shift) / total, c = param(e->polyline.back() + so.shift) / total;
+        spans.push_back({std::min(a, c), std::max(a, c)});
+        counts.push_back(out.edge_intervals.at(e->id));
+      }
+      std::vector<std::size_t> order(spans.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return spans[x].first < spans[y].first; });
+      QuadMeshOptions::EdgeGrading gr;
+      gr.start_vertex = so.target->v0;
+      for (std::size_t i : order) {
+        const auto [a, c] = spans[i];
+        for (int k = 0; k < counts[i]; ++k) gr.fractions.push_back(a + (c - a) * k / counts[i]);
+      }
+      gr.fractions.push_back(1.0);
+      gr.fractions.front() = 0.0;
+      bool increasing = true;
+      for (std::size_t i = 1; i < gr.fractions.size(); ++i) increasing &= gr.fractions[i] > gr.fractions[i - 1];
+      if (increasing) out.edge_gradings[so.target->id] = std::move(gr);
+    }
+    for (const Graded& g : graded) {
+      // The fractions of the layer planes between the curve's two ends, from its lower end.
+      const HexKernelIntervals* hk = nullptr;
+      for (const HexKernelIntervals& k : kernels)
+        if (k.kernel == g.kernel) hk = &k;
+      const SolidEdge& e = hk->solid->edges[static_cast<std::size_t>(hk->solid->edge_index(g.edge))];
+      const std::vector<double>& f = out.layer_fractions.at(g.kernel);
+      const Bands bands = linking_bands(*hk->solid, hk->sweep_spec, source_faces(hk->sweep_spec));
+      auto [lo, hi] = bands.span(*hk->solid, e);
+      const double H = hk->sweep_spec.height;
+      QuadMeshOptions::EdgeGrading gr;
+      gr.start_vertex = g.start_vertex;
+      for (double x : f)
+        if (x * H >= lo - bands.tol && x * H <= hi + bands.tol) gr.fractions.push_back(std::clamp((x * H - lo) / (hi - lo), 0.0, 1.0));
+      if (gr.fractions.size() >= 2) {
+        gr.fractions.front() = 0.0;
+        gr.fractions.back() = 1.0;
+        out.edge_gradings[g.edge] = std::move(gr);
+      }
+    }
     for (const HexKernelIntervals& k : kernels) {
       if (k.sweep) continue;
       std::array<int, 3> n{};
