@@ -27,6 +27,10 @@ Run with Debian's interpreter:
     /usr/bin/python3 tests/benchmarks/mesh_vs_gmsh.py --medmesh build/medmesh --out out/bench-mesh-vs-gmsh.md
 (the .md gets the full table and the README's compact one; `--table-from OUT.json` prints the compact one
 again from the JSON summary.)
+
+`--baseline OTHER_MEDMESH` also runs another build (e.g. main's) on each model in the same loop, right
+before this one, and adds a table of both times, the speed-up and whether the two meshes have the same
+element count and hex share (a faster build must not change the result).
 """
 import argparse
 import glob
@@ -171,9 +175,29 @@ def compact_table(summary):
     return "\n".join(rows)
 
 
+def baseline_table(summary):
+    """This build against the baseline build, model by model (same loop, same load)."""
+    rows = ["| model | baseline s | medmesh s | speed-up | baseline / Gmsh tets (in-process) | "
+            "medmesh / Gmsh tets (in-process) | same elements and hex share |",
+            "|---|---:|---:|---:|---:|---:|---|"]
+    for r in summary:
+        if "baseline" not in r:
+            continue
+        m, b = r["medmesh"], r["baseline"]
+        ms, bs, ts = r["medmesh_seconds"], r["baseline_seconds"], r["gmsh_tet_seconds"]
+        same = "yes" if m and b and m["elements"] == b["elements"] and abs(m["hex_share"] - b["hex_share"]) < 1e-9 else "no"
+        rows.append("| %s | %s | %s | %s | %s | %s | %s |" % (
+            r["model"], "%.2f" % bs if bs else "-", "%.2f" % ms if ms else "-", "%.2fx" % (bs / ms) if bs and ms else "-",
+            "%.1fx" % (bs / ts) if bs and ts else "-", "%.1fx" % (ms / ts) if ms and ts else "-", same))
+    return "\n".join(rows)
+
+
 def main():
     if len(sys.argv) > 1 and sys.argv[1] == "--table-from":
-        print(compact_table(json.load(open(sys.argv[2]))))
+        summary = json.load(open(sys.argv[2]))
+        print(compact_table(summary))
+        if any("baseline" in r for r in summary):
+            print("\n" + baseline_table(summary))
         return 0
     if len(sys.argv) > 1 and sys.argv[1] == "--gmsh-run":
         gmsh_run(sys.argv[2], float(sys.argv[3]), sys.argv[4], sys.argv[5])
@@ -183,6 +207,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("models", nargs="*")
     ap.add_argument("--medmesh", default=os.path.join(root, "build", "medmesh"))
+    ap.add_argument("--baseline", default=None, help="another medmesh build to time in the same loop")
     ap.add_argument("--divisions", type=float, default=25)
     ap.add_argument("--timeout", type=float, default=600)
     ap.add_argument("--work", default=os.path.join(root, "out", "bench-mesh-vs-gmsh"))
@@ -201,6 +226,8 @@ def main():
         name = os.path.splitext(os.path.basename(model))[0]
         size = float("%.3g" % (diagonal(model) / a.divisions))
         base = os.path.join(a.work, name)
+        if a.baseline:
+            bs, berr = run_medmesh(a.baseline, model, size, base + "-baseline.msh", base + "-baseline.json", a.timeout)
         ms, merr = run_medmesh(a.medmesh, model, size, base + "-medmesh.msh", base + "-medmesh.json", a.timeout)
         ts, twall, terr = run_gmsh(model, size, "tet", base + "-gmsh-tet.msh", a.timeout)
         hs, _, herr = run_gmsh(model, size, "hex", base + "-gmsh-hex.msh", a.timeout)
@@ -212,8 +239,12 @@ def main():
                                      cell(hm, hs, herr) + [ratio]) + " |")
         summary.append({"model": name, "size": size, "medmesh": mm, "medmesh_seconds": ms, "gmsh_tet": tm,
                         "gmsh_tet_seconds": ts, "gmsh_tet_process_seconds": twall, "gmsh_hex": hm, "gmsh_hex_seconds": hs})
+        if a.baseline:
+            summary[-1]["baseline"] = measure(base + "-baseline.msh") if not berr else None
+            summary[-1]["baseline_seconds"] = bs
         print(rows[-1], flush=True)
-    open(a.out, "w").write("\n".join(rows) + "\n\n" + compact_table(summary) + "\n")
+    open(a.out, "w").write("\n".join(rows) + "\n\n" + compact_table(summary) + "\n" +
+                           ("\n" + baseline_table(summary) + "\n" if a.baseline else ""))
     json.dump(summary, open(os.path.splitext(a.out)[0] + ".json", "w"), indent=1)
     print("\n".join(rows))
     return 0
