@@ -31,7 +31,9 @@ struct SolidReadOptions {
 /// True for the extensions read_solids reads (.step .stp .brep .brp .igs .iges .stl, any case).
 bool is_solid_file(const std::string& path);
 
-/// Every solid of the file, one by one, in volume-tag order.
+/// Every solid of the file, one by one, in volume-tag order. A file read again with the same
+/// options and unchanged bytes gives copies of the solids of that earlier read (the last few reads
+/// are kept: no second triangulation); a rewritten file is read again.
 /// \throw InputError (one line naming the file and the problem) for a missing, empty, unreadable
 ///        or garbage file, a file with surfaces but no solid, an open or non-manifold STL, or a
 ///        solid whose volume is not positive.
