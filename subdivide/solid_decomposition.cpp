@@ -866,13 +866,13 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     rep.cuts_planned = static_cast<int>(cuts.size());
     if (why.empty()) why = attempt(cuts);
     // All cuts together failed (a sliver face OCC or the mesher cannot take): keep the cuts one by
-    // one, each only if the kernels with it still hold (a few cuts only: each try re-reads the part).
+    // one, each only if the kernels with it still hold (a few cuts only: each try re-cuts and
+    // re-reads the part; at most 12 tries, and no time limit, so that the result does not depend
+    // on the machine's speed).
     if (!why.empty() && cuts.size() > 1 && cuts.size() <= 12) {
       std::vector<CutSheet> kept;
       int applied = 0;
       for (const CutSheet& c : cuts) {
-        // Each try re-reads the kernels: give up on the rest after two minutes.
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > 120) break;
         kept.push_back(c);
         if (attempt(kept).empty() && rep.cuts_applied > applied) applied = rep.cuts_applied;
         else kept.pop_back();  // it fails, or it splits nothing
