@@ -18,12 +18,6 @@
 namespace medmesh::meshing {
 namespace {
 
-double polyline_length(const std::vector<Vec3>& p) {
-  double l = 0;
-  for (std::size_t i = 0; i + 1 < p.size(); ++i) l += dist(p[i], p[i + 1]);
-  return l;
-}
-
 // The problem under construction: variables with targets, and rows.
 struct Builder {
   IntervalProblem prob;
@@ -172,6 +166,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     std::map<int, std::pair<std::vector<double>, std::vector<int>>> bands_of;  // kernel -> heights, band variables
     struct Graded {
       int edge, start_vertex, kernel;
+      double lo, hi, tol;  // heights of its ends along the sweep
     };
     std::vector<Graded> graded;  // linking curves spanning several bands
     struct SweptOnto {
@@ -233,7 +228,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
           if (!spanned.empty()) b.equal({v}, spanned);
           if (spanned.size() > 1) {  // its nodes follow the bands' spacings
             const int start = bands.height(s, e.v0) <= bands.height(s, e.v1) ? e.v0 : e.v1;
-            graded.push_back({e.id, start, k.kernel});
+            graded.push_back({e.id, start, k.kernel, lo, hi, bands.tol});
           }
           continue;
         }
@@ -355,18 +350,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       // its length from its first vertex (the pieces ordered by where they land on it).
       const std::vector<Vec3>& line = so.target->polyline;
       if (line.size() < 2 || so.target->v0 < 0) continue;
-      auto param = [&](Vec3 p) {  // arc length of the point of `line` nearest to p
-        double best = 1e300, at = 0, run = 0;
-        for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-          const Vec3 a = line[i], ab = line[i + 1] - line[i];
-          const double l2 = dot(ab, ab), l = std::sqrt(l2);
-          const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-          const double dd = dist(a + ab * t, p);
-          if (dd < best) best = dd, at = run + t * l;
-          run += l;
-        }
-        return at;
-      };
+      auto param = [&](Vec3 p) { return closest_on_polyline(p, line).arc_length; };
       const double total = polyline_length(line);
       if (!(total > 0)) continue;
       std::vector<std::pair<double, double>> spans;  // per piece: fractions of its ends, lower first
@@ -393,18 +377,13 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     }
     for (const Graded& g : graded) {
       // The fractions of the layer planes between the curve's two ends, from its lower end.
-      const HexKernelIntervals* hk = nullptr;
-      for (const HexKernelIntervals& k : kernels)
-        if (k.kernel == g.kernel) hk = &k;
-      const SolidEdge& e = hk->solid->edges[static_cast<std::size_t>(hk->solid->edge_index(g.edge))];
       const std::vector<double>& f = out.layer_fractions.at(g.kernel);
-      const Bands bands = linking_bands(*hk->solid, hk->sweep_spec, source_faces(hk->sweep_spec));
-      auto [lo, hi] = bands.span(*hk->solid, e);
-      const double H = hk->sweep_spec.height;
+      const double H = bands_of.at(g.kernel).first.back();
       QuadMeshOptions::EdgeGrading gr;
       gr.start_vertex = g.start_vertex;
       for (double x : f)
-        if (x * H >= lo - bands.tol && x * H <= hi + bands.tol) gr.fractions.push_back(std::clamp((x * H - lo) / (hi - lo), 0.0, 1.0));
+        if (x * H >= g.lo - g.tol && x * H <= g.hi + g.tol)
+          gr.fractions.push_back(std::clamp((x * H - g.lo) / (g.hi - g.lo), 0.0, 1.0));
       if (gr.fractions.size() >= 2) {
         gr.fractions.front() = 0.0;
         gr.fractions.back() = 1.0;
@@ -421,6 +400,17 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+bool use_kernel_intervals(const KernelIntervals& iv, int kernel, SweepMeshOptions& options) {
+  const auto it = iv.layers.find(kernel);
+  if (it == iv.layers.end()) return false;
+  options.layers = it->second;
+  if (auto f = iv.layer_fractions.find(kernel); f != iv.layer_fractions.end()) options.layer_fractions = f->second;
+  options.quad.edge_intervals = iv.edge_intervals;
+  options.quad.edge_gradings = iv.edge_gradings;
+  options.source_subdivisions = iv.source_subdivisions;
+  return true;
 }
 
 }  // namespace medmesh::meshing

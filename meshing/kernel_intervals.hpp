@@ -35,6 +35,7 @@
 
 #include "geometry/solid.hpp"
 #include "meshing/quad_mesher_2d.hpp"
+#include "meshing/sweep_mesher.hpp"
 #include "subdivide/mapped_recognition.hpp"
 #include "subdivide/sweep_recognition.hpp"
 
@@ -89,5 +90,10 @@ struct KernelIntervals {
 ///        integer solution (e.g. a fixed layer count that two kernels' shared curves forbid).
 KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& kernels,
                                         const KernelIntervalOptions& options = {});
+
+/// Puts what `iv` assigned to sweep kernel `kernel` into the sweep mesher's options: its layers
+/// (and their fractions), every curve's total and grading, the source faces' subdivisions.
+/// \return false (options unchanged) if `iv` has no layers for that kernel.
+bool use_kernel_intervals(const KernelIntervals& iv, int kernel, SweepMeshOptions& options);
 
 }  // namespace medmesh::meshing

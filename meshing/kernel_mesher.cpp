@@ -398,13 +398,9 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       // that the shared face is meshed in 2D (as its neighbour meshes it) rather than reached by
       // translating the other end's mesh.
       const auto shared = [&](int f) { return face_kernels.count(f) && face_kernels.at(f).size() > 1; };
-      // Only where the two ends have the same vertices (no vertex imprinted on the source's edges).
-      const auto vertices = [&](int f) {
-        const int fi = solid[k]->face_index(f);
-        return fi < 0 ? std::size_t{0} : solid[k]->faces[static_cast<std::size_t>(fi)].vertices.size();
-      };
-      if (rec.sweep.source_faces.size() <= 1 && shared(rec.sweep.target_face) && !shared(rec.sweep.source_face) &&
-          vertices(rec.sweep.source_face) == vertices(rec.sweep.target_face))
+      // Only a one-to-one sweep (no source vertex without an image: the other way would lack one).
+      if (rec.sweep.source_faces.size() <= 1 && rec.sweep.unmatched_vertices == 0 && shared(rec.sweep.target_face) &&
+          !shared(rec.sweep.source_face))
         sweeps[ki] = subdivide::reversed_sweep(*solid[k], rec.sweep);
       continue;
     }
@@ -459,13 +455,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     so.layers = options.layers;
     so.quad = options.quad;
     so.kernel = ki;
-    if (auto it = iv.layers.find(ki); it != iv.layers.end()) {
-      so.layers = it->second;
-      if (auto f = iv.layer_fractions.find(ki); f != iv.layer_fractions.end()) so.layer_fractions = f->second;
-      so.quad.edge_intervals = iv.edge_intervals;
-      so.quad.edge_gradings = iv.edge_gradings;
-      so.source_subdivisions = iv.source_subdivisions;
-    }
+    use_kernel_intervals(iv, ki, so);
     try {
       say(rep.kernels[static_cast<std::size_t>(ki)].name + ": sweeping from face " + std::to_string(sw.source_face) +
           " to face " + std::to_string(sw.target_face) +

@@ -15,12 +15,6 @@ namespace {
 constexpr int kEdgeCorners[12][2] = {{0, 1}, {3, 2}, {4, 5}, {7, 6}, {0, 3}, {1, 2},
                                      {4, 7}, {5, 6}, {0, 4}, {1, 5}, {3, 7}, {2, 6}};
 
-double polyline_length(const std::vector<Vec3>& p) {
-  double l = 0;
-  for (std::size_t i = 1; i < p.size(); ++i) l += dist(p[i - 1], p[i]);
-  return l;
-}
-
 // n + 1 points at equal arc-length steps along the curve through the polyline's points (ends
 // included). The polyline's points lie on the CAD curve; between them the curve is taken as the
 // Catmull-Rom cubic through the four nearest points, whose distance to a smooth curve shrinks with

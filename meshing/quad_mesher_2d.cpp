@@ -30,7 +30,6 @@ double quad_sj(const Mesh& m, const std::array<int, 4>& q) {
   return quad_scaled_jacobian(std::span<const Vec3, 4>(p));
 }
 
-/// Builds the mesh: curve nodes, kernel interiors, quads.
 // The assignment row of a kernel: mapped with 4 sides, else midpoint; its sides' curves.
 IntervalKernel interval_kernel(const Kernel& k) {
   IntervalKernel ik;
@@ -43,6 +42,7 @@ IntervalKernel interval_kernel(const Kernel& k) {
   return ik;
 }
 
+/// Builds the mesh: curve nodes, kernel interiors, quads.
 class QuadBuilder {
  public:
   QuadBuilder(const Subdivision2D& sd, std::vector<Kernel> kernels, const QuadMeshOptions& opt)

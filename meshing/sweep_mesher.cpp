@@ -1,8 +1,6 @@
 // One-to-one translational sweep of a medial quad mesh (see sweep_mesher.hpp).
 #include "meshing/sweep_mesher.hpp"
 
-#include "meshing/kernel_intervals.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <algorithm>
@@ -12,6 +10,7 @@
 #include "io/cad_face.hpp"
 #include "medial/medial_axis_2d.hpp"
 #include "meshing/cell_topology.hpp"
+#include "meshing/kernel_intervals.hpp"
 #include "meshing/quality.hpp"
 #include "subdivide/medial_subdivision_2d.hpp"
 
@@ -171,12 +170,6 @@ int layer_count(const subdivide::SweepSpec& sweep, const SweepMeshOptions& optio
   return options.layers > 0 ? options.layers : std::max(1, static_cast<int>(std::lround(sweep.height / options.size)));
 }
 
-// The given fractions if they fit `layers`, else none (uniform layers).
-const std::vector<double>& layer_fractions(int layers, const SweepMeshOptions& options) {
-  static const std::vector<double> none;
-  return static_cast<int>(options.layer_fractions.size()) == layers + 1 ? options.layer_fractions : none;
-}
-
 void check_options(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
   if (!(options.size > 0) || !std::isfinite(options.size))
     throw InvalidArgument("sweep_mesh: the size must be positive");
@@ -209,7 +202,7 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
   subdivide::SweepSpec one = sweep;
   one.source_faces = {sweep.source_face};
   add_to_layer(L, quads, frame, sweep.source_face, normalized(sweep.direction), one, 0);
-  Mesh m = extrude(L, one, st.layers, options.kernel, layer_fractions(st.layers, options));
+  Mesh m = extrude(L, one, st.layers, options.kernel, options.layer_fractions);
   st.seconds_extrude = seconds_since(t);
   if (stats) {
     const double r = stats->seconds_read;
@@ -236,12 +229,7 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
     io.layers = options.layers;
     io.quad = options.quad;
     try {
-      KernelIntervals iv = assign_kernel_intervals({k}, io);
-      options.layers = iv.layers.at(0);
-      if (auto f = iv.layer_fractions.find(0); f != iv.layer_fractions.end()) options.layer_fractions = f->second;
-      options.quad.edge_intervals = iv.edge_intervals;
-      options.quad.edge_gradings = iv.edge_gradings;
-      options.source_subdivisions = iv.source_subdivisions;
+      use_kernel_intervals(assign_kernel_intervals({k}, io), 0, options);
     } catch (const InputError&) {
       // each face on its own below (their meshes may then not match: InternalError)
     }
@@ -283,7 +271,7 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
   st.layers = layer_count(sweep, options);
   subdivide::SweepSpec spec = sweep;
   spec.source_faces = faces;
-  Mesh m = extrude(L, spec, st.layers, options.kernel, layer_fractions(st.layers, options));
+  Mesh m = extrude(L, spec, st.layers, options.kernel, options.layer_fractions);
   st.seconds_extrude = seconds_since(t);
   if (stats) *stats = st;
   return m;

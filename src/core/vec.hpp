@@ -64,16 +64,34 @@ struct Box2 {
   double diagonal() const { return hi.x >= lo.x ? dist(lo, hi) : 0.0; }
 };
 
-/// Distance from p to a polyline (its segments; a single point: to that point; empty: huge).
-inline double distance_to_polyline(Vec3 p, const std::vector<Vec3>& line) {
-  double best = line.size() == 1 ? dist(p, line[0]) : 1e300;
+/// Length of a polyline (0 for fewer than two points).
+inline double polyline_length(const std::vector<Vec3>& line) {
+  double l = 0;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) l += dist(line[i], line[i + 1]);
+  return l;
+}
+
+/// The point of a polyline nearest to p: its distance and its arc length from the first point
+/// (a single point: that point; empty: distance huge).
+struct PolylinePoint {
+  double distance = 1e300;
+  double arc_length = 0;
+};
+inline PolylinePoint closest_on_polyline(Vec3 p, const std::vector<Vec3>& line) {
+  PolylinePoint best;
+  if (line.size() == 1) best.distance = dist(p, line[0]);
+  double run = 0;
   for (std::size_t i = 0; i + 1 < line.size(); ++i) {
     const Vec3 a = line[i], d = line[i + 1] - a;
-    const double l2 = dot(d, d);
+    const double l2 = dot(d, d), l = std::sqrt(l2);
     const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
-    best = std::min(best, dist(p, a + d * t));
+    if (const double dd = dist(p, a + d * t); dd < best.distance) best = {dd, run + t * l};
+    run += l;
   }
   return best;
 }
+
+/// Distance from p to a polyline (its segments; a single point: to that point; empty: huge).
+inline double distance_to_polyline(Vec3 p, const std::vector<Vec3>& line) { return closest_on_polyline(p, line).distance; }
 
 }  // namespace medmesh

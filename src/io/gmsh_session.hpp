@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -142,11 +141,7 @@ inline ImportedFile& last_import() {
 /// is the one imported last and its model is still there. \pre the caller holds gmsh_mutex().
 inline void import_file(const std::string& path) {
   check_file(path);
-  std::string bytes;
-  {
-    std::ifstream in = open_input_file(path);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = read_input_file(path);
   ImportedFile& last = last_import();
   try {
     ensure_gmsh();

@@ -2,6 +2,7 @@
 #pragma once
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/errors.hpp"
@@ -19,6 +20,14 @@ inline std::ifstream open_input_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file for reading");
   return in;
+}
+
+/// The whole content of `path`. \throw InputError as open_input_file, or if reading fails.
+inline std::string read_input_file(const std::string& path) {
+  std::ifstream in = open_input_file(path);
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": cannot read the file");
+  return data;
 }
 
 }  // namespace medmesh

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <iterator>
 #include <list>
 #include <mutex>
 
@@ -91,12 +90,7 @@ std::vector<Solid> read_solids(const std::string& path, const SolidReadOptions& 
     throw InputError(path + ": unknown solid file extension " + (ext.empty() ? std::string("(none)") : "\"" + ext + "\"") +
                      " (expected .step, .stp, .brep, .brp, .igs, .iges or .stl)");
   }
-  std::string bytes;
-  {
-    std::ifstream in = open_input_file(path);  // missing, a directory, unreadable: before loading Gmsh
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) throw InputError(path + ": cannot read the file");
-  }
+  std::string bytes = read_input_file(path);  // missing, a directory, unreadable: before loading Gmsh
   std::vector<Solid> out;
   if (SolidCache::instance().find(path, options, bytes, out)) return out;
   out = read_uncached(path, options);

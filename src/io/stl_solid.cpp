@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <iterator>
 #include <map>
 #include <numbers>
 #include <set>
@@ -23,13 +22,6 @@ namespace medmesh {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-std::string read_all(const std::string& path) {
-  std::ifstream in = open_input_file(path);
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path + ": cannot read the file");
-  return data;
-}
 
 bool finite(const Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
@@ -158,7 +150,7 @@ class MeshGeometry final : public SurfaceGeometry {
 }  // namespace
 
 std::vector<std::array<Vec3, 3>> read_stl_triangles(const std::string& path) {
-  std::string data = read_all(path);
+  std::string data = read_input_file(path);
   if (data.empty()) throw InputError(path + ": the file is empty");
   // Binary: an 80-byte header, a count, 50 bytes per triangle; the size must match exactly.
   if (data.size() >= 84) {
