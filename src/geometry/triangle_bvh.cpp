@@ -152,4 +152,42 @@ TriangleBVH::Hit TriangleBVH::closest(const Vec3& p) const {
   return best;
 }
 
+bool TriangleBVH::within(const Vec3& p, double tol, int* hint) const {
+  if (tree_.empty() || !(tol >= 0)) return false;
+  auto near = [&](int t) {
+    const auto& tr = tris_[t];
+    Vec3 d = closest_point_on_triangle(p, nodes_[tr[0]], nodes_[tr[1]], nodes_[tr[2]]) - p;
+    return std::sqrt(dot(d, d)) <= tol;
+  };
+  if (hint && *hint >= 0 && *hint < static_cast<int>(tris_.size()) && near(*hint)) return true;
+  // A box is skipped only when clearly farther than tol: its distance is a lower bound of its
+  // triangles' (rounding must not skip the one triangle near enough).
+  const double reach2 = tol * tol * (1 + 1e-9) + 1e-300;
+  int stack[128];
+  int top = 0;
+  if (box_dist2(p, tree_[0].lo, tree_[0].hi) > reach2) return false;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& n = tree_[stack[--top]];
+    if (n.count > 0) {
+      for (int i = n.first; i < n.first + n.count; ++i)
+        if (near(order_[i])) {
+          if (hint) *hint = order_[i];
+          return true;
+        }
+      continue;
+    }
+    int a = n.first, b = n.right;
+    double da = box_dist2(p, tree_[a].lo, tree_[a].hi), db = box_dist2(p, tree_[b].lo, tree_[b].hi);
+    if (da < db) {
+      std::swap(a, b);
+      std::swap(da, db);
+    }
+    // The nearer child is popped first.
+    if (da <= reach2 && top < 128) stack[top++] = a;
+    if (db <= reach2 && top < 128) stack[top++] = b;
+  }
+  return false;
+}
+
 }  // namespace medmesh

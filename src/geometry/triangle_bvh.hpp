@@ -32,6 +32,11 @@ class TriangleBVH {
   Hit closest(const Vec3& p) const;
   /// Only the distance.
   double distance(const Vec3& p) const { return closest(p).distance; }
+  /// Whether some triangle lies within `tol` of p: the same answer as distance(p) <= tol, found
+  /// with less work (the first triangle near enough ends the search; boxes farther than tol are
+  /// skipped). `hint`, if not null, is a triangle to try first and receives the one found: the
+  /// queries of one caller come in runs near one place.
+  bool within(const Vec3& p, double tol, int* hint = nullptr) const;
 
   const std::vector<Vec3>& nodes() const { return nodes_; }
   const std::vector<std::array<int, 3>>& triangles() const { return tris_; }

@@ -13,6 +13,7 @@
 // re-importing the file into its own named model if another caller has replaced it.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -456,13 +457,25 @@ class CadGeometry final : public SurfaceGeometry {
   }
   std::vector<Face>& faces() { return faces_; }
 
+  /// Whether q lies on face f (within its tolerance of the face's triangles). A triangle per
+  /// face and thread is remembered: the queries of one medial point come in runs near one place.
+  /// A hint left by another solid's faces only costs one triangle test.
+  static bool on_face(const Face& f, const Vec3& q) {
+    thread_local std::array<int, 64> hint = [] {
+      std::array<int, 64> h;
+      h.fill(-1);
+      return h;
+    }();
+    return f.triangles.within(q, f.tolerance, &hint[static_cast<unsigned>(f.tag) & 63u]);
+  }
+
   SurfacePoint closest_point(int face_id, const Vec3& p) const override {
     const Face& f = face(face_id);
     SurfacePoint out;
     if (f.model.type != Analytic::None) {
       Vec3 n;
       Vec3 foot = f.model.project(p, out.u, out.v, &n);
-      if (!(f.triangles.distance(foot) <= f.tolerance)) {
+      if (!on_face(f, foot)) {
         // The foot is off the face: the closest point is on its boundary; the nearest point of
         // the face's triangles, snapped onto the surface.
         TriangleBVH::Hit h = f.triangles.closest(p);
@@ -519,7 +532,7 @@ class CadGeometry final : public SurfaceGeometry {
     double uq = u, vq = v;
     Vec3 foot = S.project(p, u, v);
     SurfacePoint out;
-    if (!(f.triangles.distance(foot) <= f.tolerance && dist(p, foot) <= h.distance + f.tolerance)) {
+    if (!(on_face(f, foot) && dist(p, foot) <= h.distance + f.tolerance)) {
       u = uq, v = vq;
       foot = S.project(h.point, u, v);
     }
@@ -565,7 +578,7 @@ class CadGeometry final : public SurfaceGeometry {
       Vec3 foot = h.point, f0, f1;
       double u = 0, v = 0, u0, v0, u1, v1;
       double best = INFINITY;
-      if (project(p, f0, u0, v0) && f.triangles.distance(f0) <= f.tolerance) {
+      if (project(p, f0, u0, v0) && on_face(f, f0)) {
         best = dist(p, f0);
         foot = f0, u = u0, v = v0;
       }

@@ -740,6 +740,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     throw InvalidArgument("compute_medial_surface: solid without a tagged boundary mesh");
   const auto t_start = Clock::now();
   MedialSurfaceStats st;
+  auto t_lap = t_start;
+  auto lap = [&](const char* name) {  // one step of st.detail: the time since the last lap
+    const auto now = Clock::now();
+    st.detail.emplace_back(name, std::chrono::duration<double>(now - t_lap).count());
+    t_lap = now;
+  };
   const double diag = solid.diagonal();
   const double step = options.sample_step > 0 ? options.sample_step : 0.01 * diag;
   const double tol = 1e-9 * diag;
@@ -761,6 +767,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   {
     Triangulation coarse;
     build_triangulation(samples, coarse);
+    lap("coarse: sampling");
     classify_cells(samples, coarse, solid, threads);
     std::vector<double> pole(samples.size(), 0);
     for (std::size_t i = 0; i < coarse.cells.size(); ++i) {
@@ -774,7 +781,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     // and their neighbours.
     // Each corner is shared by about six triangles: the nearest sample of each mesh node and the
     // poles around each sample are looked up once.
+    lap("coarse: triangulation, cells, poles");
     const Adjacency coarse_adj(delaunay_edges(coarse, samples.size()), samples.size());
+    lap("coarse: adjacency");
     std::vector<std::vector<double>> ring_poles(samples.size());
     std::vector<char> ring_done(samples.size(), 0);
     std::vector<int> node_nearest(mesh.nodes.size(), -2);  // -2: not looked up
@@ -810,6 +819,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       }
       spacing[t] = std::isfinite(rho) ? std::clamp(0.5 * rho, 0.25 * step, step) : step;
     }
+    lap("coarse: spacing");
   }
   if (std::getenv("MEDMESH_DEBUG3D")) {
     std::map<int, int> hist;
@@ -824,6 +834,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (const Sample& s : samples) options.samples_out->push_back(s.p);
   }
   st.seconds_sampling = seconds_since(t0);
+  lap("final sampling");
 
   // 2. Delaunay triangulation.
   t0 = Clock::now();
@@ -831,12 +842,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   Triangulation T;
   build_triangulation(samples, T);
   st.seconds_delaunay = seconds_since(t0);
+  lap("delaunay");
 
   // 3. Inner Voronoi vertices and their defining faces.
   t0 = Clock::now();
   progress("grouping", 0);
   classify_cells(samples, T, solid, threads);
   const long ncell = static_cast<long>(T.cells.size());
+  lap("cells");
   // One-face cells whose samples face each other (normals more than 120 degrees apart): the ball
   // touches that face around a curve or at a circle (a cylinder's axis, a sphere's centre).
   std::vector<char> degenerate(ncell, 0);
@@ -865,6 +878,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
   st.seconds_grouping = seconds_since(t0);
+  lap("degenerate cells");
 
   // 4. Refinement (parallel).
   t0 = Clock::now();
@@ -874,6 +888,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // thread-safe).
   const std::vector<EdgeRef> dedges = delaunay_edges(T, samples.size());
   const Adjacency adjacent_of(dedges, samples.size());
+  lap("delaunay edges, adjacency");
   auto nearest_sample = [&](const Vec3& x, int start) { return medmesh::nearest_sample(samples, adjacent_of, x, start); };
   // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
   // around the one nearest x (a face nearer than r passes within a spacing of one of them).
@@ -974,6 +989,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (solid.geometry->closest_point(near_faces[k], C.c).distance < C.R + 0.25 * step) return;
     provisional[i] = 1;
   }, 512);
+  lap("waiting test");
   parallel_for(threads, ncell, [&](long i) {
     Cell& C = T.cell[i];
     if (!C.inner) return;
@@ -986,6 +1002,19 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     refine_cell(i);
   });
   st.seconds_refinement = seconds_since(t0);
+  lap("refinement before coarsening");
+  {
+    long inner = 0, two = 0, waiting = 0;
+    for (long i = 0; i < ncell; ++i) {
+      inner += T.cell[i].inner;
+      two += T.cell[i].inner && T.cell[i].nlabels == 2;
+      waiting += provisional[i];
+    }
+    st.counts.emplace_back("cells", ncell);
+    st.counts.emplace_back("inner cells", inner);
+    st.counts.emplace_back("two-face inner cells", two);
+    st.counts.emplace_back("waiting cells", waiting);
+  }
 
   // 5. Assembly.
   t0 = Clock::now();
@@ -1026,6 +1055,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     if (!good || F.cells.size() < 3) continue;
     candidates.push_back(std::move(F));
   }
+  lap("voronoi facets");
   std::vector<int> facets;                 // candidates in this round
   std::vector<int> sheet_of_facet;         // per candidate (-1: none)
   std::vector<std::vector<NodeTag>> point_tag;  // per sheet point: a sample near it, its cell
@@ -1147,6 +1177,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       sheet_first = std::move(kept_first);
       for (std::size_t k = 0; k < nf; ++k) sheet_of_facet[facets[k]] = new_id[sheet_of[k]];
     }
+    lap("sheets");
+    {
+      long nodes = 0;
+      for (const auto& f : mo.faces) nodes += static_cast<long>(f.points.size());
+      st.counts.emplace_back("sheet nodes before coarsening", nodes);
+    }
     // Coarsened on the provisional points, then the provisional nodes left are refined.
     parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
       auto it = settled.find(sheet_first[fi]);
@@ -1169,6 +1205,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       point_tag[fi] = std::move(it->second.second);
     }, 1);
     settled.clear();
+    lap("split and coarsen");
     const auto t_late = Clock::now();
     std::vector<int> todo;
     std::vector<std::pair<int, int>> midpoints;  // (sheet, node) not yet refined
@@ -1180,6 +1217,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       }
     parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
     for (int c : todo) refined_late[c] = 1;
+    st.counts.emplace_back("refined after coarsening", static_cast<long>(todo.size()));
+    st.counts.emplace_back("midpoints refined", static_cast<long>(midpoints.size()));
     std::vector<char> midpoint_ok(midpoints.size(), 0);
     parallel_for(threads, static_cast<long>(midpoints.size()), [&](long k) {
       MedialFace& mf = mo.faces[midpoints[k].first];
@@ -1212,6 +1251,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       }
     if (std::find(rebuild.begin(), rebuild.end(), 1) == rebuild.end()) {
       late_seconds += seconds_since(t_late);
+      lap("refinement after coarsening");
       break;
     }
     for (std::size_t f = 0; f < mo.faces.size(); ++f)
@@ -1231,6 +1271,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     parallel_for(threads, static_cast<long>(todo.size()), [&](long k) { refine_cell(todo[k]); }, 16);
     for (int c : todo) refined_late[c] = 1;
     late_seconds += seconds_since(t_late);
+    lap("refinement after coarsening");
     // Unreachable: from the third round on no edge is split before refinement, so a sheet is
     // built again only to be refined in full, and then has no provisional cells left.
     if (round > 3) throw InternalError("compute_medial_surface: sheets do not settle");
@@ -1267,6 +1308,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     if (mf.points.size() > points_before) coarsen_sheet(mf, anchor, step);
   }, 1);
 
+  lap("final split and coarsen");
   // 5b. Medial edges: chains of Voronoi edges dual to Delaunay triangles with three faces.
   // Chain graph per face triple; four-face cells are vertices.
   struct Link {
@@ -1500,6 +1542,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   }
   // Lone four-face cells (not on a chain) are vertices too only if some sheet uses them; skip.
 
+  lap("medial edges");
   // 5c. Degenerate touches of one face: components of adjacent degenerate cells collapse onto a
   // point (a vertex) or a curve (an edge).
   {
@@ -1704,6 +1747,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
+  lap("degenerate touches");
   // 5d. Merge vertices at the same point (a point equidistant from five or more faces is found by
   // several four-face cells).
   {
@@ -1787,8 +1831,10 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
   }
 
+  lap("vertices, flaps");
   mo.build_index();
   mo.validate();
+  lap("index, validation");
   st.seconds_refinement += late_seconds;
   st.seconds_assembly = seconds_since(t0) - late_seconds;
   st.seconds_total = seconds_since(t_start);

@@ -6,6 +6,7 @@
 #pragma once
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/solid.hpp"
@@ -36,6 +37,10 @@ struct MedialSurfaceStats {
   double seconds_assembly = 0;    ///< sheets, chains, vertices, triangulation splitting (without
                                   ///< those refinements)
   double seconds_total = 0;
+  /// The same time in finer steps, in order (name, seconds): where the stages spend it.
+  std::vector<std::pair<std::string, double>> detail;
+  /// Counts of a run (name, count): cells, sheet nodes, refinements.
+  std::vector<std::pair<std::string, long>> counts;
 };
 
 /// The medial object (dimension 3) of `solid`: medial faces with triangulations and radii,

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <exception>
 #include <string>
 #include <vector>
@@ -106,6 +107,18 @@ int main(int argc, char** argv) {
           for (const auto& t : f.triangles) mix(t[0]), mix(t[1]), mix(t[2]);
         }
         std::fprintf(stderr, "%s digest %016llx\n", name.c_str(), static_cast<unsigned long long>(h));
+      }
+      if (std::getenv("MEDMESH_BENCH_DETAIL")) {
+        // The finer steps, summed by name (the sheet rounds repeat some), in order of first use.
+        std::vector<std::pair<std::string, double>> sum;
+        for (const auto& [what, s] : best.detail) {
+          auto it = std::find_if(sum.begin(), sum.end(), [&](const auto& x) { return x.first == what; });
+          if (it == sum.end()) sum.emplace_back(what, s);
+          else it->second += s;
+        }
+        for (const auto& [what, n] : best.counts) std::fprintf(stderr, "%s  %-36s %8ld\n", name.c_str(), what.c_str(), n);
+        for (const auto& [what, s] : sum)
+          std::fprintf(stderr, "%s  %-36s %7.3f s %5.1f%%\n", name.c_str(), what.c_str(), s, 100 * s / best.seconds_total);
       }
       double peak = peak_mb();
       double raw = raw_delaunay_seconds(samples, repeat);
