@@ -186,6 +186,22 @@ void snap_samples(const Solid& solid, std::vector<Sample>& samples, const std::v
   if (failure) std::rethrow_exception(failure);
 }
 
+/// f(0) ... f(n - 1) on `threads` threads, handed out `chunk` at a time (1 for a few big items).
+template <class F>
+void parallel_for(int threads, long n, F&& f, int chunk = 64) {
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, chunk) num_threads(threads)
+  for (long i = 0; i < n; ++i) {
+    try {
+      f(i);
+    } catch (...) {
+#pragma omp critical(medial3d_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
 // ------------------------------------------------------------------------------------------------
 // The triangulation and its inner Voronoi vertices
 
@@ -271,7 +287,7 @@ struct EdgeRef {
 /// lowest cell). CGAL's edge iterator circulates around every edge: several times slower.
 /// Bucketed by the lower sample (a counting sort), then sorted within each small bucket: the same
 /// order as one global sort, several times faster.
-std::vector<EdgeRef> delaunay_edges(const Triangulation& T, std::size_t ns) {
+std::vector<EdgeRef> delaunay_edges(const Triangulation& T, std::size_t ns, int threads) {
   const auto& cv = T.cv;
   std::vector<std::size_t> start(ns + 1, 0);
   auto lower = [&](std::size_t c, int i, int j) { return std::min(cv[c][i], cv[c][j]); };
@@ -286,13 +302,22 @@ std::vector<EdgeRef> delaunay_edges(const Triangulation& T, std::size_t ns) {
       for (int j = i + 1; j < 4; ++j)
         all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]), static_cast<int>(c), static_cast<std::int8_t>(i),
                                        static_cast<std::int8_t>(j)};
-  std::vector<EdgeRef> out;
-  out.reserve(all.size() / 4);
-  for (std::size_t v = 0; v < ns; ++v) {
-    std::sort(all.begin() + static_cast<long>(start[v]), all.begin() + static_cast<long>(start[v + 1]));
+  // Each bucket sorted and counted (in parallel), then its distinct edges written at its offset.
+  std::vector<std::size_t> first(ns + 1, 0);
+  parallel_for(threads, static_cast<long>(ns), [&](long v) {
+    auto b = all.begin() + static_cast<long>(start[v]), e = all.begin() + static_cast<long>(start[v + 1]);
+    std::sort(b, e);
+    std::size_t n = 0;
+    for (auto it = b; it != e; ++it) n += it == b || (it - 1)->key != it->key;
+    first[v + 1] = n;
+  }, 4096);
+  for (std::size_t v = 0; v < ns; ++v) first[v + 1] += first[v];
+  std::vector<EdgeRef> out(first[ns]);
+  parallel_for(threads, static_cast<long>(ns), [&](long v) {
+    std::size_t o = first[v];
     for (std::size_t k = start[v]; k < start[v + 1]; ++k)
-      if (out.empty() || out.back().key != all[k].key) out.push_back(all[k]);
-  }
+      if (k == start[v] || all[k - 1].key != all[k].key) out[o++] = all[k];
+  }, 4096);
   return out;
 }
 
@@ -303,6 +328,8 @@ struct Adjacency {
     const int *b, *e;
     const int* begin() const { return b; }
     const int* end() const { return e; }
+    int operator[](std::size_t k) const { return b[k]; }
+    std::size_t size() const { return static_cast<std::size_t>(e - b); }
   };
   Adjacency(const std::vector<EdgeRef>& edges, std::size_t ns) : start(ns + 1, 0), list(2 * edges.size()) {
     for (const EdgeRef& e : edges) {
@@ -709,21 +736,6 @@ void split_long_edges(MedialFace& mf, std::vector<NodeTag>& anchor, double step,
   }
 }
 
-/// f(0) ... f(n - 1) on `threads` threads, handed out `chunk` at a time (1 for a few big items).
-template <class F>
-void parallel_for(int threads, long n, F&& f, int chunk = 64) {
-  std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, chunk) num_threads(threads)
-  for (long i = 0; i < n; ++i) {
-    try {
-      f(i);
-    } catch (...) {
-#pragma omp critical(medial3d_failure)
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
-}
 
 }  // namespace
 
@@ -782,7 +794,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     // Each corner is shared by about six triangles: the nearest sample of each mesh node and the
     // poles around each sample are looked up once.
     lap("coarse: triangulation, cells, poles");
-    const Adjacency coarse_adj(delaunay_edges(coarse, samples.size()), samples.size());
+    const Adjacency coarse_adj(delaunay_edges(coarse, samples.size(), threads), samples.size());
     lap("coarse: adjacency");
     std::vector<std::vector<double>> ring_poles(samples.size());
     std::vector<char> ring_done(samples.size(), 0);
@@ -886,7 +898,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   Refiner ref{solid, tol, 4 * step};
   // Sample adjacency, for the empty-ball checks below (CGAL's own traversals mark cells: not
   // thread-safe).
-  const std::vector<EdgeRef> dedges = delaunay_edges(T, samples.size());
+  const std::vector<EdgeRef> dedges = delaunay_edges(T, samples.size(), threads);
   const Adjacency adjacent_of(dedges, samples.size());
   lap("delaunay edges, adjacency");
   auto nearest_sample = [&](const Vec3& x, int start) { return medmesh::nearest_sample(samples, adjacent_of, x, start); };
@@ -1028,33 +1040,69 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   struct Facet {
     int a, b;                // face ids, a < b
     std::uint64_t edge;      // its Delaunay edge (sample pair)
-    std::vector<int> cells;  // polygon
+    std::size_t first = 0;   // its polygon: facet_cells[first .. first + count)
+    int count = 0;
   };
   // Candidates: every vertex ok now. A provisional cell can only turn not ok later, so each
-  // round below keeps the candidates whose vertices are all still ok.
+  // round below keeps the candidates whose vertices are all still ok. Built in blocks of edges
+  // (in parallel), then joined in edge order.
   std::vector<Facet> candidates;
-  for (const EdgeRef& er : dedges) {
-    const int sa = T.cv[er.cell][er.i], sb = T.cv[er.cell][er.j];
-    int fa = samples[sa].face, fb = samples[sb].face;
-    if (fa == fb) continue;
-    Facet F{std::min(fa, fb), std::max(fa, fb), pair_key(sa, sb), {}};
-    bool good = true;
-    // Around the edge as CGAL's cell circulator goes (same start, same direction), on the arrays.
-    int id = er.cell;
-    do {
-      if (id < 0 || !T.cell[id].ok) {
-        good = false;
-        break;
+  std::vector<int> facet_cells;
+  {
+    const long block = 8192;
+    const long nblocks = (static_cast<long>(dedges.size()) + block - 1) / block;
+    std::vector<std::vector<Facet>> part(nblocks);
+    std::vector<std::vector<int>> part_cells(nblocks);
+    parallel_for(threads, nblocks, [&](long q) {
+      std::vector<Facet>& out = part[q];
+      std::vector<int>& cells = part_cells[q];
+      const std::size_t end = std::min(dedges.size(), static_cast<std::size_t>((q + 1) * block));
+      for (std::size_t e = static_cast<std::size_t>(q * block); e < end; ++e) {
+        const EdgeRef& er = dedges[e];
+        const int sa = T.cv[er.cell][er.i], sb = T.cv[er.cell][er.j];
+        int fa = samples[sa].face, fb = samples[sb].face;
+        if (fa == fb) continue;
+        Facet F{std::min(fa, fb), std::max(fa, fb), pair_key(sa, sb), cells.size(), 0};
+        bool good = true;
+        // Around the edge as CGAL's cell circulator goes (same start, same direction), on the arrays.
+        int id = er.cell;
+        do {
+          if (id < 0 || !T.cell[id].ok) {
+            good = false;
+            break;
+          }
+          cells.push_back(id);
+          const auto& v = T.cv[id];
+          const int i = static_cast<int>(std::find(v.begin(), v.end(), sa) - v.begin());
+          const int j = static_cast<int>(std::find(v.begin(), v.end(), sb) - v.begin());
+          id = T.neighbour(id, CGAL::Triangulation_utils_3::next_around_edge(i, j));
+        } while (id != er.cell);
+        F.count = static_cast<int>(cells.size() - F.first);
+        if (!good || F.count < 3) {
+          cells.resize(F.first);
+          continue;
+        }
+        out.push_back(F);
       }
-      F.cells.push_back(id);
-      const auto& v = T.cv[id];
-      const int i = static_cast<int>(std::find(v.begin(), v.end(), sa) - v.begin());
-      const int j = static_cast<int>(std::find(v.begin(), v.end(), sb) - v.begin());
-      id = T.neighbour(id, CGAL::Triangulation_utils_3::next_around_edge(i, j));
-    } while (id != er.cell);
-    if (!good || F.cells.size() < 3) continue;
-    candidates.push_back(std::move(F));
+    }, 1);
+    std::size_t nfacet = 0, ncells = 0;
+    for (long q = 0; q < nblocks; ++q) nfacet += part[q].size(), ncells += part_cells[q].size();
+    candidates.reserve(nfacet);
+    facet_cells.reserve(ncells);
+    for (long q = 0; q < nblocks; ++q) {
+      const std::size_t offset = facet_cells.size();
+      for (Facet F : part[q]) {
+        F.first += offset;
+        candidates.push_back(F);
+      }
+      facet_cells.insert(facet_cells.end(), part_cells[q].begin(), part_cells[q].end());
+    }
   }
+  // The cells of candidate f, as a range.
+  auto cells_of = [&](int f) {
+    const Facet& F = candidates[f];
+    return Adjacency::Range{facet_cells.data() + F.first, facet_cells.data() + F.first + F.count};
+  };
   lap("voronoi facets");
   std::vector<int> facets;                 // candidates in this round
   std::vector<int> sheet_of_facet;         // per candidate (-1: none)
@@ -1066,11 +1114,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   std::vector<int> sheet_first;  // per sheet, its first facet (candidate index)
   std::unordered_set<int> split_late;  // sheets (first facets) whose long edges wait for refinement
   double late_seconds = 0;  // refinement of provisional cells, counted as refinement
+  std::vector<std::vector<int>> node_scratch(threads, std::vector<int>(ncell, -1));  // cell -> node, per thread
   for (int round = 0;; ++round) {
     facets.clear();
     for (std::size_t f = 0; f < candidates.size(); ++f) {
       bool good = true;
-      for (int c : candidates[f].cells) good = good && T.cell[c].ok;
+      for (int c : cells_of(static_cast<int>(f))) good = good && T.cell[c].ok;
       if (good) facets.push_back(static_cast<int>(f));
     }
     const std::size_t nf = facets.size();
@@ -1081,12 +1130,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       // A counting sort by cell (facets in increasing order within each cell, as a full sort).
       std::vector<std::size_t> start(ncell + 1, 0);
       for (int f : facets)
-        for (int c : candidates[f].cells) ++start[c + 1];
+        for (int c : cells_of(f)) ++start[c + 1];
       for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
       std::vector<int> cf(start[ncell]);  // facet (position in `facets`) per entry
       std::vector<std::size_t> fill(start.begin(), start.end() - 1);
       for (std::size_t k = 0; k < nf; ++k)
-        for (int c : candidates[facets[k]].cells) cf[fill[c]++] = static_cast<int>(k);
+        for (int c : cells_of(facets[k])) cf[fill[c]++] = static_cast<int>(k);
       for (long c = 0; c < ncell; ++c)
         for (std::size_t a = start[c]; a < start[c + 1]; ++a)
           for (std::size_t b = start[c]; b < a; ++b) {
@@ -1128,22 +1177,37 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       std::vector<std::size_t> fill(first.begin(), first.end() - 1);
       for (std::size_t k = 0; k < nf; ++k) by_sheet[fill[sheet_of[k]]++] = static_cast<int>(k);
     }
-    std::vector<int> node_of_cell(ncell, -1);
-    std::vector<int> used;
-    for (std::size_t s = 0; s < ns; ++s) {
+    // Each sheet's nodes and triangles (in parallel: a node id array per thread). A sheet that
+    // an earlier round settled is taken from there below; only its area is needed here.
+    std::vector<double> sheet_area(ns, 0);
+    parallel_for(threads, static_cast<long>(ns), [&](long s) {
       MedialFace& mf = mo.faces[s];
+      const bool keep_settled = settled.count(sheet_first[s]) > 0;
+      std::vector<int>& node_of_cell = node_scratch[omp_get_thread_num()];
+      std::vector<int> used;
+      auto at = [&](int c) {
+        const Cell& C = T.cell[c];
+        return provisional[c] ? MedialSample{C.c, C.R} : MedialSample{C.x, C.r};
+      };
       auto node = [&](int c) {
         if (node_of_cell[c] < 0) {
           node_of_cell[c] = static_cast<int>(mf.points.size());
           used.push_back(c);
-          const Cell& C = T.cell[c];
-          mf.points.push_back(provisional[c] ? MedialSample{C.c, C.R} : MedialSample{C.x, C.r});
+          mf.points.push_back(at(c));
           point_tag[s].push_back({T.cv[c][0], c});
         }
         return node_of_cell[c];
       };
+      double area = 0;
       for (std::size_t q = first[s]; q < first[s + 1]; ++q) {
-        const auto& cs = candidates[facets[by_sheet[q]]].cells;
+        const auto cs = cells_of(facets[by_sheet[q]]);
+        if (keep_settled) {
+          // The same sum as over the triangles below (the cells of a polygon are distinct).
+          const Vec3 p0 = at(cs[0]).p;
+          for (std::size_t k = 1; k + 1 < cs.size(); ++k)
+            area += 0.5 * norm(cross(at(cs[k]).p - p0, at(cs[k + 1]).p - p0));
+          continue;
+        }
         int n0 = node(cs[0]);
         for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
           int n1 = node(cs[k]), n2 = node(cs[k + 1]);
@@ -1151,8 +1215,11 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         }
       }
       for (int c : used) node_of_cell[c] = -1;
-      used.clear();
-    }
+      if (!keep_settled)
+        for (const auto& t : mf.triangles)
+          area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
+      sheet_area[s] = area;
+    }, 1);
 
     // Sheets of a few sample spacings are sampling noise at corners (a real sheet spans at least
     // the step): drop them.
@@ -1163,10 +1230,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       std::vector<int> kept_first;
       for (std::size_t f = 0; f < mo.faces.size(); ++f) {
         MedialFace& mf = mo.faces[f];
-        double area = 0;
-        for (const auto& t : mf.triangles)
-          area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
-        if (area < 0.5 * step * step) continue;
+        if (sheet_area[f] < 0.5 * step * step) continue;
         new_id[f] = static_cast<int>(kept.size());
         kept.push_back(std::move(mf));
         kept_tag.push_back(std::move(point_tag[f]));
@@ -1260,7 +1324,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (std::size_t k = 0; k < nf; ++k) {
       const int s = sheet_of_facet[facets[k]];
       if (s < 0 || !refine_all[s]) continue;
-      for (int c : candidates[facets[k]].cells)
+      for (int c : cells_of(facets[k]))
         if (provisional[c]) {
           provisional[c] = 0;
           if (!refined_late[c]) todo.push_back(c);
