@@ -512,35 +512,36 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
   for (std::size_t t = 0; t < tris.size(); ++t)
     for (int v : tris[t]) tris_of[v].push_back(static_cast<int>(t));
   std::vector<char> alive(tris.size(), 1), gone(np, 0), pinned(np, 0), border(np, 0);
+  // Neighbours by stamps (a node is a neighbour of v's ring if its stamp is v's turn).
+  std::vector<int> stamp(np, -1), stamp_b(np, -1), count_of(np, 0);
   {
     // Border edges have one triangle; a node with other than two of them, or at an edge of more
-    // than two triangles, stays.
-    std::vector<std::uint64_t> et;
-    et.reserve(3 * tris.size());
-    for (const auto& t : tris)
-      for (int k = 0; k < 3; ++k) et.push_back(pair_key(t[k], t[(k + 1) % 3]));
-    std::sort(et.begin(), et.end());
-    std::vector<int> border_edges(np, 0);
-    for (std::size_t i = 0; i < et.size();) {
-      std::size_t j = i;
-      while (j < et.size() && et[j] == et[i]) ++j;
-      const int a = static_cast<int>(et[i] >> 32), b = static_cast<int>(et[i] & 0xFFFFFFFFu);
-      if (j - i == 1) ++border_edges[a], ++border_edges[b];
-      else if (j - i > 2) pinned[a] = pinned[b] = 1;
-      i = j;
+    // than two triangles, stays. Each edge (v, w), v < w, is counted at v over v's triangles.
+    std::vector<int> border_edges(np, 0), seen;
+    for (int v = 0; v < np; ++v) {
+      seen.clear();
+      for (int t : tris_of[v])
+        for (int w : tris[t])
+          if (w > v) {
+            if (stamp[w] != v) stamp[w] = v, count_of[w] = 0, seen.push_back(w);
+            ++count_of[w];
+          }
+      for (int w : seen) {
+        if (count_of[w] == 1) ++border_edges[v], ++border_edges[w];
+        else if (count_of[w] > 2) pinned[v] = pinned[w] = 1;
+      }
     }
     for (int v = 0; v < np; ++v) {
       if (border_edges[v] != 0 && border_edges[v] != 2) pinned[v] = 1;
       border[v] = border_edges[v] == 2;
     }
+    std::fill(stamp.begin(), stamp.end(), -1);
   }
   auto P = [&](int v) -> const Vec3& { return mf.points[v].p; };
   auto normal = [&](const std::array<int, 3>& t) { return cross(P(t[1]) - P(t[0]), P(t[2]) - P(t[0])); };
   const double cos_max_turn = std::cos(3.14159265358979323846 / 4);
   const double cos_max_bend = std::cos(3.14159265358979323846 / 9);
   std::vector<int> nb_b, opposite;
-  // Neighbours by stamps (a node is a neighbour of v's ring if its stamp is v's turn).
-  std::vector<int> stamp(np, -1), stamp_b(np, -1);
   int turn = 0;
   // Moves node b onto node a if that keeps the sheet valid.
   auto collapse = [&](int b, int a) {
@@ -618,17 +619,24 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
   for (int pass = 0; pass < 4; ++pass) {
     // The short edges, shortest first (ties by key: the result does not depend on the order
     // the triangles came in).
+    // Each edge of the live triangles once: (v, w), v < w, found over v's triangles.
+    // (stamp_b holds turns of the collapses: cleared first.)
     std::vector<std::pair<double, std::uint64_t>> edges;
-    for (std::size_t t = 0; t < tris.size(); ++t) {
-      if (!alive[t]) continue;
-      for (int k = 0; k < 3; ++k) {
-        int a = tris[t][k], b = tris[t][(k + 1) % 3];
-        double l = dist(P(a), P(b));
-        if (l < 0.5 * step && !(pinned[a] && pinned[b])) edges.push_back({l, pair_key(a, b)});
+    std::fill(stamp_b.begin(), stamp_b.end(), -1);
+    for (int v = 0; v < np; ++v) {
+      if (gone[v]) continue;
+      for (int t : tris_of[v]) {
+        if (!alive[t]) continue;
+        for (int w : tris[t])
+          if (w > v && stamp_b[w] != v) {
+            stamp_b[w] = v;
+            double l = dist(P(v), P(w));
+            if (l < 0.5 * step && !(pinned[v] && pinned[w])) edges.push_back({l, pair_key(v, w)});
+          }
       }
     }
+    std::fill(stamp_b.begin(), stamp_b.end(), -1);
     std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     int done = 0;
     for (const auto& [l, key] : edges) {
       int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xFFFFFFFFu);
