@@ -52,14 +52,16 @@ struct Bands {
   std::vector<double> cuts;
   double tol = 0;
   Vec3 origin, dir;
+  const subdivide::SweepSpec* rotation = nullptr;  // a rotational sweep: heights by its progress
+  double at(const Vec3& p) const { return rotation ? rotation->progress(p) : dot(p - origin, dir); }
   double height(const Solid& s, int vertex) const {
     const int vi = s.vertex_index(vertex);
-    return vi < 0 ? 0.0 : dot(s.vertices[static_cast<std::size_t>(vi)].point - origin, dir);
+    return vi < 0 ? 0.0 : at(s.vertices[static_cast<std::size_t>(vi)].point);
   }
   // The heights of an edge's ends, lower first (from its polyline if it has no vertices).
   std::pair<double, double> span(const Solid& s, const SolidEdge& e) const {
-    double a = e.v0 >= 0 ? height(s, e.v0) : e.polyline.empty() ? 0.0 : dot(e.polyline.front() - origin, dir);
-    double c = e.v1 >= 0 ? height(s, e.v1) : e.polyline.empty() ? 0.0 : dot(e.polyline.back() - origin, dir);
+    double a = e.v0 >= 0 ? height(s, e.v0) : e.polyline.empty() ? 0.0 : at(e.polyline.front());
+    double c = e.v1 >= 0 ? height(s, e.v1) : e.polyline.empty() ? 0.0 : at(e.polyline.back());
     return {std::min(a, c), std::max(a, c)};
   }
 };
@@ -67,6 +69,7 @@ struct Bands {
 Bands linking_bands(const Solid& s, const subdivide::SweepSpec& sw, const std::vector<int>& sources) {
   Bands b;
   b.dir = normalized(sw.direction);
+  if (sw.rotational) b.rotation = &sw;
   b.tol = 1e-6 * std::max(sw.height, 1e-300);
   std::set<int> ends;  // vertices on the source or target side
   bool have_origin = false;
@@ -173,6 +176,8 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       const SolidEdge* target;
       std::vector<const SolidEdge*> pieces;
       Vec3 shift;
+      const subdivide::SweepSpec* rotation;  // a rotational sweep (then not shift)
+      Vec3 image(const Vec3& p) const { return rotation ? rotation->moved(p, 1) : p + shift; }
     };
     std::vector<SweptOnto> swept_onto;  // target curves of several source curves
     for (const HexKernelIntervals& k : kernels) {
@@ -235,7 +240,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         // Edges between two source faces are inside the swept section: no target curve.
         if (!on_source || e.polyline.empty() || (sources.size() > 1 && !sw.linking_face_of_edge.count(e.id))) continue;
         // The target curve this one is swept onto: the one nearest to its translated middle.
-        const Vec3 mid = e.polyline[e.polyline.size() / 2] + shift;
+        const Vec3 mid = sw.rotational ? sw.moved(e.polyline[e.polyline.size() / 2], 1) : e.polyline[e.polyline.size() / 2] + shift;
         const SolidEdge* best = nullptr;
         double bd = 1e300;
         for (const SolidEdge* t : target_edges) {
@@ -250,7 +255,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         std::vector<int> vars;
         for (const SolidEdge* e : pieces) vars.push_back(b.edge(*e, options.size));
         b.equal(vars, {b.edge(*t, options.size)});
-        if (pieces.size() > 1) swept_onto.push_back({t, pieces, shift});
+        if (pieces.size() > 1) swept_onto.push_back({t, pieces, shift, sw.rotational ? &sw : nullptr});
       }
       // The source faces' own 2D rows, tied to their curves by their pieces. A face whose rows
       // have no solution on their own (its quad mesher adds corners to them) and every face in the
@@ -356,7 +361,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       std::vector<std::pair<double, double>> spans;  // per piece: fractions of its ends, lower first
       std::vector<int> counts;
       for (const SolidEdge* e : so.pieces) {
-        const double a = param(e->polyline.front() + so.shift) / total, c = param(e->polyline.back() + so.shift) / total;
+        const double a = param(so.image(e->polyline.front())) / total, c = param(so.image(e->polyline.back())) / total;
         spans.push_back({std::min(a, c), std::max(a, c)});
         counts.push_back(out.edge_intervals.at(e->id));
       }

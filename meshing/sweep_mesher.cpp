@@ -111,6 +111,11 @@ Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers
   for (int k = 0; k <= layers; ++k) {
     // Layer 0 and the last layer are exactly on the source and target planes.
     const double f = fractions.empty() ? static_cast<double>(k) / layers : fractions[static_cast<std::size_t>(k)];
+    if (sweep.rotational) {
+      // Turned about the axis: the linking faces (surfaces of revolution about it) are met.
+      for (const Vec3& p : L.nodes) m.add_node(sweep.moved(p, k == layers ? 1.0 : f));
+      continue;
+    }
     const Vec3 shift = d * (k == layers ? sweep.height : sweep.height * f);
     for (const Vec3& p : L.nodes) m.add_node(p + shift);
   }

@@ -4,7 +4,8 @@
 // sweep direction to the target face (one-to-one sweeping, Blacker 1996). Every node of layer k is
 // the source node translated by k * height / layers (or by the given fraction of the height for
 // layer k: SweepMeshOptions::layer_fractions): the linking faces (which contain the sweep
-// direction) are met exactly, and the side quads are structured.
+// direction) are met exactly, and the side quads are structured. A rotational sweep (a bend) turns
+// the source nodes about its axis by the same fractions of its angle instead.
 #pragma once
 #include <array>
 #include <map>

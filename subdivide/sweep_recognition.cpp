@@ -1,4 +1,4 @@
-// Translational sweep recognition (see sweep_recognition.hpp).
+// Translational and rotational sweep recognition (see sweep_recognition.hpp).
 #include "subdivide/sweep_recognition.hpp"
 
 #include <algorithm>
@@ -15,6 +15,8 @@ struct FaceData {
   const SolidFace* face = nullptr;
   std::vector<int> nodes;   // boundary-mesh nodes on the face
   std::vector<Vec3> triangle_normals;  // of its boundary triangles (cheap early rejection)
+  std::vector<Vec3> triangle_centres;
+  std::vector<double> triangle_areas;
   std::vector<Vec3> normals;  // exact outward normals there (filled lazily)
   bool normals_done = false;
   Vec3 plane_normal;        // planar faces: the outward unit normal
@@ -38,6 +40,9 @@ class Recogniser {
       const auto& tr = s.boundary.triangles[t];
       faces_[fi].triangle_normals.push_back(normalized(cross(s.boundary.nodes[tr[1]] - s.boundary.nodes[tr[0]],
                                                              s.boundary.nodes[tr[2]] - s.boundary.nodes[tr[0]])));
+      faces_[fi].triangle_centres.push_back((s.boundary.nodes[tr[0]] + s.boundary.nodes[tr[1]] + s.boundary.nodes[tr[2]]) / 3.0);
+      faces_[fi].triangle_areas.push_back(0.5 * norm(cross(s.boundary.nodes[tr[1]] - s.boundary.nodes[tr[0]],
+                                                           s.boundary.nodes[tr[2]] - s.boundary.nodes[tr[0]])));
       for (int v : s.boundary.triangles[t])
         if (!seen[fi][v]) {
           seen[fi][v] = 1;
@@ -110,11 +115,40 @@ class Recogniser {
               (spec->height < best->height + tol_d && spec->source_area > best->source_area * (1 + 1e-9)))))
           best = std::move(spec);
       }
+    if (!best) {
+      // No translation: a rotation between two sides whose planes meet (a bend, a revolved
+      // section). The same preferences, the angle in place of the height.
+      for (std::size_t a = 0; a < planes.size(); ++a)
+        for (std::size_t b = a + 1; b < planes.size(); ++b) {
+          if (std::fabs(dot(faces_[planes[a].front()].plane_normal, faces_[planes[b].front()].plane_normal)) > 1 - o_.angle_tolerance)
+            continue;
+          if (planes[a].size() > 1 && planes[b].size() > 1) continue;
+          ++out.candidates;
+          bool a_source = planes[a].size() > 1 || (planes[b].size() == 1 && faces_[planes[a].front()].face->id < faces_[planes[b].front()].face->id);
+          const auto& src = a_source ? planes[a] : planes[b];
+          const auto& tgt = a_source ? planes[b] : planes[a];
+          std::string reason;
+          std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason, true);
+          if (!spec && src.size() == 1 && tgt.size() == 1) {
+            std::string other;
+            spec = check_pair(tgt, src.front(), other, true);
+          }
+          if (!spec) {
+            if (first_reason.empty()) first_reason = reason;
+            continue;
+          }
+          if (!best || spec->unmatched_vertices < best->unmatched_vertices ||
+              (spec->unmatched_vertices == best->unmatched_vertices &&
+               (spec->angle < best->angle - 1e-9 ||
+                (spec->angle < best->angle + 1e-9 && spec->source_area > best->source_area * (1 + 1e-9)))))
+            best = std::move(spec);
+        }
+    }
     if (best) {
       out.sweepable = true;
       out.sweep = std::move(*best);
     } else if (out.candidates == 0) {
-      out.reason = "no two planar faces are parallel and opposite";
+      out.reason = "no two planar faces are parallel and opposite, or meet in an axis of rotation";
     } else {
       out.reason = first_reason;
     }
@@ -138,7 +172,71 @@ class Recogniser {
     return -1;
   }
 
-  std::optional<SweepSpec> check_pair(const std::vector<std::size_t>& sources, std::size_t b, std::string& reason) {
+  /// The rotation that turns the source side's plane onto the target's about their common line,
+  /// moving the source into the solid (spec: direction, axis, angle, height); false with a
+  /// reason if the source touches or crosses that line or the target lies across it.
+  bool rotation(const std::vector<std::size_t>& sources, const FaceData& src, const FaceData& tgt, SweepSpec& spec,
+                const std::string& pair, std::string& reason) const {
+    const Vec3 ns = src.plane_normal, nt = tgt.plane_normal;
+    Vec3 a = cross(ns, nt);
+    if (!(norm(a) > 1e-9)) return false;
+    a = normalized(a);
+    // The point of both planes with a . x = 0 (three planes' intersection).
+    const double det = dot(ns, cross(nt, a));
+    const Vec3 c = (cross(nt, a) * src.plane_offset + cross(a, ns) * tgt.plane_offset) / det;
+    const double tol = o_.distance_tolerance * s_.diagonal();
+    auto radial = [&](const Vec3& p) {
+      const Vec3 q = p - c;
+      return q - a * dot(q, a);
+    };
+    // The source side's centroid (area-weighted over its triangles).
+    Vec3 mean{};
+    double area = 0;
+    for (std::size_t i : sources)
+      for (std::size_t t = 0; t < faces_[i].triangle_areas.size(); ++t) {
+        mean = mean + faces_[i].triangle_centres[t] * faces_[i].triangle_areas[t];
+        area += faces_[i].triangle_areas[t];
+      }
+    if (!(area > 0)) return false;
+    mean = mean / area;
+    const Vec3 u = normalized(radial(mean));
+    for (std::size_t i : sources)
+      for (int v : faces_[i].nodes)
+        if (!(dot(radial(s_.boundary.nodes[v]), u) > 10 * tol)) {
+          reason = "with " + pair + " as source and target of a rotation, the source touches or crosses the axis";
+          return false;
+        }
+    // Turning about a moves u towards a x u: that must be into the solid (-ns).
+    if (dot(cross(a, u), ns) > 0) a = -a;
+    const Vec3 w = cross(a, u);
+    double phi = -1;
+    for (int v : tgt.nodes) {
+      const Vec3 q = s_.boundary.nodes[v] - c;
+      if (norm(radial(s_.boundary.nodes[v])) <= 10 * tol) continue;  // on the axis
+      double f = std::atan2(dot(q, w), dot(q, u));
+      if (f <= 0) f += 2 * M_PI;
+      if (phi < 0) phi = f;
+      else if (std::fabs(f - phi) > 1e-6) {
+        reason = "with " + pair + " as source and target of a rotation, the target lies across the axis";
+        return false;
+      }
+    }
+    if (!(phi > o_.angle_tolerance && phi < 2 * M_PI - o_.angle_tolerance)) {
+      reason = pair + " meet, but no rotation turns one onto the other through the solid";
+      return false;
+    }
+    spec.rotational = true;
+    spec.axis = a;
+    spec.axis_point = c;
+    spec.angle = phi;
+    spec.direction = -ns;
+    spec.source_point = s_.boundary.nodes[faces_[sources.front()].nodes.front()];
+    spec.height = phi * dot(radial(mean), u);
+    return true;
+  }
+
+  std::optional<SweepSpec> check_pair(const std::vector<std::size_t>& sources, std::size_t b, std::string& reason,
+                                      bool rotational = false) {
     // The direction points into the solid from the source side.
     FaceData& src = faces_[sources.front()];
     FaceData& tgt = faces_[b];
@@ -153,42 +251,53 @@ class Recogniser {
     for (std::size_t i = 1; i < source_ids.size(); ++i) src_name += (i + 1 == source_ids.size() ? " and " : ", ") + std::to_string(source_ids[i]);
     if (source_ids.size() > 1) src_name = "faces " + src_name.substr(5);
     const std::string pair = src_name + " and " + face_name(tgt.face->id);
-    if (!(h > tol)) {
-      reason = pair + " are parallel but the solid does not lie between them";
-      return std::nullopt;
-    }
-    // Every other face contains the direction at every sampled point.
     SweepSpec spec;
     spec.source_face = src.face->id;
     spec.source_faces = source_ids;
     spec.target_face = tgt.face->id;
-    spec.direction = d;
-    spec.height = h;
     spec.source_area = source_area;
+    if (rotational) {
+      if (!rotation(sources, src, tgt, spec, pair, reason)) return std::nullopt;
+    } else {
+      if (!(h > tol)) {
+        reason = pair + " are parallel but the solid does not lie between them";
+        return std::nullopt;
+      }
+      spec.direction = d;
+      spec.height = h;
+      spec.source_point = s_.boundary.nodes[src.nodes.front()];
+    }
+    // The direction of the motion at p (unit).
+    auto motion = [&](const Vec3& p) { return rotational ? normalized(cross(spec.axis, p - spec.axis_point)) : d; };
+    const char* kind = rotational ? "rotation" : "sweep direction";
+    // Every other face contains the direction at every sampled point.
     for (std::size_t i = 0; i < faces_.size(); ++i) {
       if (i == b || is_source(faces_[i].face->id)) continue;
       FaceData& f = faces_[i];
       // Cheap rejection first (exact normals of free-form faces are slow): a face containing the
       // direction has no boundary triangle nearly facing it.
       bool facing = false;
-      for (const Vec3& tn : f.triangle_normals) facing |= std::fabs(dot(tn, d)) > 0.7;
+      for (std::size_t k = 0; k < f.triangle_normals.size(); ++k)
+        facing |= std::fabs(dot(f.triangle_normals[k], motion(f.triangle_centres[k]))) > 0.7;
       if (facing) {
         reason = "with " + pair + " as source and target, " + face_name(f.face->id) +
-                 " is not a linking face (it does not contain the sweep direction)";
+                 " is not a linking face (it does not contain the " + kind + ")";
         return std::nullopt;
       }
+      // A plane's one normal serves every point of a translation; a rotation's direction turns.
       std::vector<Vec3> plane_n;
-      if (f.face->kind == SurfaceKind::Plane) plane_n.push_back(f.plane_normal);
+      if (f.face->kind == SurfaceKind::Plane) plane_n.assign(rotational ? f.nodes.size() : 1, f.plane_normal);
       const auto& n = f.face->kind == SurfaceKind::Plane ? plane_n : normals(f);
-      for (std::size_t k = 0; k < n.size(); ++k)
-        if (std::fabs(dot(n[k], d)) > o_.angle_tolerance) {
+      for (std::size_t k = 0; k < n.size(); ++k) {
+        const double off = std::fabs(dot(n[k], motion(s_.boundary.nodes[f.nodes[k]])));
+        if (off > o_.angle_tolerance) {
           std::ostringstream m;
           m << "with " << pair << " as source and target, " << face_name(f.face->id)
-            << " is not a linking face (it does not contain the sweep direction: |n.d| = " << std::fabs(dot(n[k], d))
-            << ")";
+            << " is not a linking face (it does not contain the " << kind << ": |n.d| = " << off << ")";
           reason = m.str();
           return std::nullopt;
         }
+      }
       // A linking face runs from the source to the target: it has edges on both.
       bool on_src = false, on_tgt = false;
       for (int eid : f.face->edges) {
@@ -232,14 +341,14 @@ class Recogniser {
     // on the source side's edge): its image lies on a target edge, where the mesh puts a node.
     if (std::fabs(source_area - tgt.face->area) > 1e-6 * std::max(source_area, tgt.face->area) ||
         outer_vertices.size() < tgt.face->vertices.size()) {
-      reason = face_name(tgt.face->id) + " is not " + src_name + " translated (areas or vertex counts differ)";
+      reason = face_name(tgt.face->id) + " is not " + src_name + (rotational ? " turned" : " translated") + " (areas or vertex counts differ)";
       return std::nullopt;
     }
     std::size_t imaged = 0;
     for (int vid : outer_vertices) {
       const int vi = s_.vertex_index(vid);
       if (vi < 0) continue;
-      const Vec3 q = s_.vertices[vi].point + h * d;
+      const Vec3 q = spec.moved(s_.vertices[vi].point, 1);
       bool found = false;
       for (int wid : tgt.face->vertices) {
         const int wi = s_.vertex_index(wid);
@@ -262,13 +371,14 @@ class Recogniser {
             on_target_edge = true;
         }
       if (!on_target_edge) {
-        reason = face_name(tgt.face->id) + " is not " + src_name + " translated (vertex " + std::to_string(vid) +
-                 " has no image)";
+        reason = face_name(tgt.face->id) + " is not " + src_name + (rotational ? " turned" : " translated") + " (vertex " +
+                 std::to_string(vid) + " has no image)";
         return std::nullopt;
       }
     }
     if (imaged != tgt.face->vertices.size()) {
-      reason = face_name(tgt.face->id) + " is not " + src_name + " translated (a target vertex is no source vertex's image)";
+      reason = face_name(tgt.face->id) + " is not " + src_name + (rotational ? " turned" : " translated") +
+               " (a target vertex is no source vertex's image)";
       return std::nullopt;
     }
     return spec;
@@ -293,6 +403,12 @@ SweepSpec reversed_sweep(const Solid& solid, const SweepSpec& sweep) {
   r.source_faces = {sweep.target_face};
   r.target_face = sweep.source_face;
   r.direction = -sweep.direction;
+  if (sweep.rotational) {
+    // Back about the reversed axis; the motion at the new source is the old one's at the end.
+    r.axis = -sweep.axis;
+    r.direction = -normalized(sweep.moved(sweep.axis_point + sweep.direction, 1) - sweep.moved(sweep.axis_point, 1));
+  }
+  r.source_point = sweep.moved(sweep.source_point, 1);
   const int fi = solid.face_index(sweep.target_face);
   if (fi >= 0) r.source_area = solid.faces[static_cast<std::size_t>(fi)].area;
   r.linking_face_of_edge.clear();
@@ -302,6 +418,27 @@ SweepSpec reversed_sweep(const Solid& solid, const SweepSpec& sweep) {
       if (g != r.source_face) r.linking_face_of_edge[e.id] = g;
   }
   return r;
+}
+
+Vec3 SweepSpec::moved(const Vec3& p, double f) const {
+  if (!rotational) return p + direction * (height * f);
+  // Rodrigues' rotation about the axis by f * angle.
+  const double t = angle * f, c = std::cos(t), s = std::sin(t);
+  const Vec3 q = p - axis_point;
+  return axis_point + q * c + cross(axis, q) * s + axis * (dot(axis, q) * (1 - c));
+}
+
+double SweepSpec::progress(const Vec3& p) const {
+  if (!rotational) return dot(p - source_point, direction);
+  auto radial = [&](const Vec3& x) {
+    const Vec3 q = x - axis_point;
+    return q - axis * dot(q, axis);
+  };
+  const Vec3 u = normalized(radial(source_point)), w = cross(axis, u);
+  const Vec3 q = radial(p);
+  double phi = std::atan2(dot(q, w), dot(q, u));
+  if (phi < -1e-9) phi += 2 * M_PI;
+  return phi / angle * height;
 }
 
 }  // namespace medmesh::subdivide

@@ -29,7 +29,9 @@ struct SweepRecognitionOptions {
   double distance_tolerance = 1e-6;
 };
 
-/// A translational sweep of a solid.
+/// A sweep of a solid: translational (the source moves along `direction` by `height`) or
+/// rotational (the source turns about an axis in its plane by `angle`, as a pipe bend or a
+/// revolved section; the recognition prefers a translation where both exist).
 struct SweepSpec {
   int source_face = -1;      ///< object face id of the source (planar; the first of source_faces)
   /// Every face of the source side, in one plane: one face in a one-to-one sweep; several where
@@ -46,6 +48,22 @@ struct SweepSpec {
   /// Source-side vertices with no image among the target's vertices (their images lie on target
   /// edges, which the sweep then grades by the source curves swept onto them). 0: one to one.
   int unmatched_vertices = 0;
+
+  /// A point of the source side's plane (the origin of progress()).
+  Vec3 source_point;
+  /// Rotational sweeps: the source turns right-handedly about the line through axis_point along
+  /// the unit `axis` (which lies in the source plane) by `angle` radians (0 < angle < 2 pi) onto
+  /// the target. `direction` is then the motion at the source (its inward normal) and `height`
+  /// the arc length through the source face's centroid (the layer count comes from it).
+  bool rotational = false;
+  Vec3 axis_point, axis;
+  double angle = 0;
+
+  /// The source-side point p moved by the fraction f of the sweep (f = 1: onto the target).
+  Vec3 moved(const Vec3& p, double f) const;
+  /// How far p lies along the sweep, in units of `height`: 0 on the source plane, height on
+  /// the target's (rotational: the angle about the axis from the source plane, scaled).
+  double progress(const Vec3& p) const;
 };
 
 struct SweepRecognition {
@@ -57,7 +75,11 @@ struct SweepRecognition {
   int candidates = 0;        ///< pairs of opposite parallel planar faces examined
 };
 
-/// Finds a translational sweep of `solid`. Planar faces in one plane form one side; a pair of
+/// Finds a sweep of `solid`: a translational one first (below); where there is none, a rotational
+/// one, between two planar sides whose planes meet in a line that no source point touches, every
+/// other face containing the direction of rotation at every sampled point (a torus, a plane
+/// normal to the axis, a cylinder or cone about it), the target the source turned about that
+/// line, with the same vertex rules. Translational: Planar faces in one plane form one side; a pair of
 /// opposite sides where at most one is split into several faces is a candidate. Among all valid
 /// pairs it prefers one-to-one ends (no unmatched_vertices), then the smallest height (fewest
 /// layers), then the largest source area; the split

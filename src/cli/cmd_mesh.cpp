@@ -347,13 +347,18 @@ class MeshRun {
                          {"direction", {sw.direction.x, sw.direction.y, sw.direction.z}},
                          {"height", sw.height},
                          {"linking_faces", sw.linking_faces}};
+        if (sw.rotational)
+          info["sweep"]["rotation"] = {{"axis_point", {sw.axis_point.x, sw.axis_point.y, sw.axis_point.z}},
+                                       {"axis", {sw.axis.x, sw.axis.y, sw.axis.z}},
+                                       {"angle_degrees", sw.angle * 180 / M_PI}};
         meshing::SweepMeshOptions o;
         o.size = a_.size;
         o.layers = a_.layers;
         meshing::SweepMeshStats st;
         if (!a_.quiet)
           print_progress(solid_name(i) + ": sweepable from face " + std::to_string(sw.source_face) + " to face " +
-                         std::to_string(sw.target_face) + "; meshing the source face and sweeping");
+                         std::to_string(sw.target_face) + (sw.rotational ? " (a rotation)" : "") +
+                         "; meshing the source face and sweeping");
         try {
           meshing::Mesh m = meshing::sweep_mesh(s, sw, o, &st);
           info["sweep"]["layers"] = st.layers;

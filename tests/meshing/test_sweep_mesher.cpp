@@ -160,6 +160,70 @@ TEST(SweepMesher, CylinderVolume) {
   EXPECT_EQ(s.stats.layers, 10);
 }
 
+// Rotational sweeps: a pipe bend and a revolved L section are turned about the z axis; the hex
+// mesh meets the torus and ring faces (check_hex_mesh: nodes on their faces) and holds the
+// exact volume to the chord error.
+TEST(SweepMesher, PipeBendIsARotationalSweep) {
+  Swept s = sweep_file(test::bent_pipe_step(5, 1, 0.8, 90), 0.25);
+  ASSERT_TRUE(s.rec.sweepable);
+  const subdivide::SweepSpec& sw = s.rec.sweep;
+  EXPECT_TRUE(sw.rotational);
+  EXPECT_NEAR(sw.angle, M_PI / 2, 1e-9);
+  EXPECT_NEAR(std::fabs(sw.axis.z), 1, 1e-9);
+  EXPECT_NEAR(std::hypot(sw.axis_point.x, sw.axis_point.y), 0, 1e-9);
+  EXPECT_NEAR(sw.height, M_PI / 2 * 5, 1e-6);  // the arc through the annulus' centre
+  EXPECT_EQ(sw.linking_faces.size(), 2u);
+  EXPECT_EQ(s.stats.layers, static_cast<int>(std::lround(sw.height / 0.25)));
+  // (Distances to the trimmed faces are checked at 1% of 1, not of the size: the reader's
+  // closest point near a face's edge follows its triangulation's chords, whose sagitta on these
+  // radii exceeds 1% of the size; the normal offsets are checked exactly.)
+  const Checked c = check_hex_mesh(s.solid, s.mesh, 1.0);
+  const double exact = M_PI / 2 * 5 * M_PI * (1 - 0.64);
+  EXPECT_NEAR(c.volume, exact, 0.005 * exact);
+  EXPECT_NEAR(c.volume, s.solid.volume, 0.005 * s.solid.volume);
+  // Every node at its distance from the core circle: between the tube's radii.
+  for (const Vec3& p : s.mesh.nodes) {
+    const double rho = std::hypot(std::hypot(p.x, p.y) - 5, p.z);
+    EXPECT_GT(rho, 0.8 - 1e-9);
+    EXPECT_LT(rho, 1 + 1e-9);
+  }
+  // The other way round: the same mesh from the target end.
+  SweepMeshOptions o;
+  o.size = 0.25;
+  const Mesh back = sweep_mesh(s.solid, subdivide::reversed_sweep(s.solid, sw), o);
+  const Checked cb = check_hex_mesh(s.solid, back, 1.0);
+  EXPECT_NEAR(cb.volume, c.volume, 1e-9 * c.volume);
+  EXPECT_EQ(back.num_cells(), s.mesh.num_cells());
+}
+
+TEST(SweepMesher, RevolvedSectionWithPlanarRings) {
+  for (double degrees : {120.0, 270.0}) {
+    SCOPED_TRACE(degrees);
+    Swept s = sweep_file(test::revolved_l_step(degrees), 0.2);
+    ASSERT_TRUE(s.rec.sweepable);
+    EXPECT_TRUE(s.rec.sweep.rotational);
+    EXPECT_NEAR(s.rec.sweep.angle, degrees * M_PI / 180, 1e-9);
+    const Checked c = check_hex_mesh(s.solid, s.mesh, 1.0);  // as above
+    // Pappus: the L's area (1 + 0.75) times the path of its centroid.
+    const double area = 2 * 0.5 + 0.5 * 1.5;
+    const double xc = (1.0 * 3 + 0.75 * 2.25) / area;
+    const double exact = area * xc * degrees * M_PI / 180;
+    EXPECT_NEAR(c.volume, exact, 0.005 * exact);
+  }
+}
+
+TEST(SweepRecognition, BentPipeWithAFlatSideIsNoRotation) {
+  // A bend whose outer wall is cut flat by a plane x = const: no surface of revolution about the
+  // axis (a plane z = const is one, and is meshed).
+  const std::string path = test::flattened_bent_pipe_step();
+  auto solids = read_solids(path);
+  ASSERT_EQ(solids.size(), 1u);
+  const subdivide::SweepRecognition rec = subdivide::recognise_sweep(solids[0]);
+  EXPECT_FALSE(rec.sweepable);
+  EXPECT_FALSE(rec.reason.empty());
+  EXPECT_EQ(rec.reason.find('\n'), std::string::npos);
+}
+
 TEST(SweepMesher, BadArguments) {
   subdivide::SweepSpec spec;
   spec.height = 1;

@@ -144,6 +144,41 @@ std::string torus_step(double R, double r) {
   return generate("torus_R" + num(R) + "_r" + num(r) + ".step", [&] { gmsh::model::occ::addTorus(0, 0, 0, R, r); });
 }
 
+std::string bent_pipe_step(double R, double r_out, double r_in, double degrees) {
+  return generate("bent_pipe_" + num(R) + "_" + num(r_out) + "_" + num(r_in) + "_" + num(degrees) + ".step", [&] {
+    const double a = degrees * M_PI / 180;
+    const int outer = gmsh::model::occ::addTorus(0, 0, 0, R, r_out, -1, a);
+    const int inner = gmsh::model::occ::addTorus(0, 0, 0, R, r_in, -1, a);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::cut({{3, outer}}, {{3, inner}}, out, map);
+  });
+}
+
+std::string flattened_bent_pipe_step() {
+  return generate("bent_pipe_flattened_x.step", [] {
+    const int outer = gmsh::model::occ::addTorus(0, 0, 0, 5, 1, -1, M_PI / 2);
+    const int inner = gmsh::model::occ::addTorus(0, 0, 0, 5, 0.8, -1, M_PI / 2);
+    const int cutter = gmsh::model::occ::addBox(5.9, -10, -10, 10, 20, 20);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::cut({{3, outer}}, {{3, inner}, {3, cutter}}, out, map);
+  });
+}
+
+std::string revolved_l_step(double degrees) {
+  return generate("revolved_l_" + num(degrees) + ".step", [&] {
+    std::vector<int> pts;
+    for (auto [x, z] : std::vector<std::pair<double, double>>{{2, 0}, {4, 0}, {4, 0.5}, {2.5, 0.5}, {2.5, 2}, {2, 2}})
+      pts.push_back(gmsh::model::occ::addPoint(x, 0, z));
+    std::vector<int> lines;
+    for (std::size_t i = 0; i < pts.size(); ++i) lines.push_back(gmsh::model::occ::addLine(pts[i], pts[(i + 1) % pts.size()]));
+    const int s = gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop(lines)});
+    gmsh::vectorpair out;
+    gmsh::model::occ::revolve({{2, s}}, 0, 0, 0, 0, 0, 1, degrees * M_PI / 180, out);
+  });
+}
+
 std::string edge_touching_boxes_brep() {
   return generate("edge_touching_boxes.brep", [] {
     gmsh::model::occ::addBox(0, 0, 0, 1, 1, 1);

@@ -52,6 +52,15 @@ std::string ribbed_plate_step();
 std::string loft_step();
 /// A flat closed surface (a triangle and its reverse): closed and manifold but of zero volume.
 std::string flat_stl();
+/// A pipe bend: the annulus of radii r_in < r_out centred at (R, 0, 0) in the xz plane, turned
+/// about the z axis by `degrees` (a part of a hollow torus).
+std::string bent_pipe_step(double R = 5, double r_out = 1, double r_in = 0.8, double degrees = 90);
+/// bent_pipe_step(5, 1, 0.8, 90) with its outer wall cut flat at x = 5.9 near the start (a plane
+/// that is no surface of revolution about the bend's axis, unlike a plane z = const): no sweep.
+std::string flattened_bent_pipe_step();
+/// An L-shaped section in the xz plane (x in [2, 4], z in [0, 0.5], plus x in [2, 2.5],
+/// z in [0.5, 2]) revolved about the z axis by `degrees`: planar, cylindrical and ring faces.
+std::string revolved_l_step(double degrees = 120);
 /// Two disjoint unit boxes in one file (two volumes).
 std::string two_boxes_step();
 /// The six faces of a box as surfaces, without a solid.
