@@ -75,6 +75,7 @@ add_library(medmesh_subdivide
   subdivide/sweep_recognition.cpp
   subdivide/mapped_recognition.cpp
   subdivide/solid_decomposition.cpp
+  subdivide/coplanar_cuts.cpp
   subdivide/occ_cuts.cpp
 )
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -23,6 +23,7 @@
 #include "geometry/triangle_bvh.hpp"
 #include "io/solid_reader.hpp"
 #include "medial/medial_surface_3d.hpp"
+#include "subdivide/coplanar_cuts.hpp"
 #include "subdivide/occ_cuts.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "toolkit/toolkit.hpp"
@@ -126,11 +127,26 @@ class Decomposer {
   std::vector<CutSheet> plan() {
     find_regions();
     std::vector<CutSheet> cuts;
+    std::vector<double> radius;  // of each cut's region
     for (Region& reg : regions_) {
       if (reg.info.thin && reg.info.planar_parallel) plan_region(reg, cuts);
+      radius.resize(cuts.size(), 0.5 * reg.info.thickness);
       r_.regions.push_back(reg.info);
     }
-    return cuts;
+    if (!o_.merge_coplanar_cuts || cuts.size() < 2) return cuts;
+    // Cuts of different regions in one plane (the feet of crossing ribs) become one face.
+    std::vector<PlannedCut> planned;
+    for (std::size_t i = 0; i < cuts.size(); ++i) planned.push_back({cuts[i], radius[i]});
+    CoplanarCutOptions co;
+    co.distance_tolerance = 1e-6 * diag_;
+    CoplanarCutResult merged = merge_coplanar_cuts(planned, [&](const Vec3& p) { return inside_solid(s_, p); }, co);
+    r_.snapped_cuts = merged.snapped;
+    r_.merged_cuts = merged.merged;
+    if (merged.sections > 0)
+      r_.notes.push_back(std::to_string(merged.merged) + " coplanar cuts merged into " + std::to_string(merged.sections) +
+                         " section" + (merged.sections == 1 ? "" : "s") +
+                         (merged.snapped > 0 ? " (" + std::to_string(merged.snapped) + " moved onto a parallel cut's plane)" : ""));
+    return merged.cuts;
   }
 
  private:
@@ -662,7 +678,8 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
 // source side is the face and the cap) and the piece standing on it. One cap per loop found.
 // sections = false: caps on closed loops only; true: sections only (largest face first).
 // Only planes of `plate_faces` (input faces of thin regions: the plates).
-// Tet kernels of at most 24 faces that share a face with a plate's sweep kernel only.
+// Tet kernels that share a face with a plate's sweep kernel only, of at most 24 faces or of no more
+// volume than those plates.
 std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km, bool sections,
                                          const std::set<int>& plate_faces) {
   std::vector<CutSheet> caps;
@@ -673,23 +690,25 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
   };
   if (std::none_of(km.kernels.begin(), km.kernels.end(), is_plate)) return caps;
   const std::vector<Solid> kernels = read_solids(km.brep_path);
-  std::set<int> plate_kernel_faces;
-  for (const SolidKernel& sk : km.kernels)
-    if (is_plate(sk))
-      for (const Solid& k : kernels)
-        if (k.id == sk.volume)
-          for (const SolidFace& f : k.faces) plate_kernel_faces.insert(f.id);
   const double eps = 1e-6 * solid.diagonal();
   for (const SolidKernel& sk : km.kernels) {
     if (sk.scheme != KernelScheme::Tet) continue;
     const Solid* K = nullptr;
     for (const Solid& k : kernels)
       if (k.id == sk.volume) K = &k;
-    // A junction block is small and next to a plate: a kernel of many faces is a part's body.
-    if (!K || K->faces.size() > 24) continue;
-    bool next_to_plate = false;
-    for (const SolidFace& f : K->faces) next_to_plate |= plate_kernel_faces.count(f.id) > 0;
-    if (!next_to_plate) continue;
+    if (!K) continue;
+    // A junction block is next to a plate and small: of few faces, or (where many walls meet, as
+    // at a crossing of ribs: 27 faces) of no more volume than the plates next to it; a kernel of
+    // many faces and more volume is a part's body.
+    double plates_next = 0;
+    for (const SolidKernel& pk : km.kernels)
+      if (is_plate(pk))
+        for (const Solid& k : kernels)
+          if (k.id == pk.volume && std::any_of(k.faces.begin(), k.faces.end(), [&](const SolidFace& f) {
+                return std::any_of(K->faces.begin(), K->faces.end(), [&](const SolidFace& g) { return g.id == f.id; });
+              }))
+            plates_next += pk.volume_value;
+    if (!(plates_next > 0) || (K->faces.size() > 24 && sk.volume_value > plates_next)) continue;
     // Boundary nodes per face (for "which side of the plane a face lies on").
     std::map<int, std::vector<Vec3>> face_nodes;
     for (std::size_t t = 0; t < K->boundary.triangles.size(); ++t)

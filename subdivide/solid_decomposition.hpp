@@ -17,6 +17,7 @@
 //    solid does not go on just beyond the rim (a wall closing the region, a hole through it);
 //  - an open cut curve is extended along its end tangents until it leaves the solid, so it splits
 //    it; a cut that still leaves a face inside a kernel is dropped (occ_cuts.hpp);
+//  - cuts of different regions in one plane that overlap become one face (coplanar_cuts.hpp);
 //  - the cuts are applied with occ::fragment (occ_cuts.hpp): the kernels share their faces.
 // Thin regions between other faces (coaxial cylinders, tapered walls) are reported but not cut.
 // A solid that is one translational sweep as a whole (sweep_recognition.hpp) is not cut.
@@ -47,6 +48,10 @@ struct DecompositionOptions {
   /// loop where the plate's face meets the walls rising from it), so that both pieces can be
   /// swept; kept only when the hex share of the volume grows. Default true.
   bool junction_caps = true;
+  /// Merge the straight cuts of different regions that lie in one plane and overlap into one
+  /// face, after moving parallel overlapping cuts closer than a radius onto one plane
+  /// (coplanar_cuts.hpp: the feet of crossing ribs). Default true.
+  bool merge_coplanar_cuts = true;
   /// The convenience overload: medial surface sample step (0 = 1% of the diagonal, its default).
   double sample_step = 0;
   /// Folder of the kernels' BREP file. Empty = the system's temporary folder.
@@ -75,6 +80,8 @@ struct DecompositionReport {
   int cuts_planned = 0, cuts_applied = 0, cuts_dropped = 0;
   int junction_caps = 0;          ///< caps applied at junctions (DecompositionOptions::junction_caps)
   int straight_cuts = 0, curved_cuts = 0, closed_cuts = 0;
+  int merged_cuts = 0;            ///< planned cuts merged into coplanar sections (coplanar_cuts.hpp)
+  int snapped_cuts = 0;           ///< planned cuts moved onto a parallel cut's plane first
   /// Remarks on the run (cuts left out and why).
   std::vector<std::string> notes;
   /// Set when the decomposition fell back to one tet kernel: why.
