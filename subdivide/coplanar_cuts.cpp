@@ -2,6 +2,7 @@
 #include "subdivide/coplanar_cuts.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -154,9 +155,40 @@ CoplanarCutResult merge_coplanar_cuts(const std::vector<PlannedCut>& cuts, const
       u = std::move(next);
     }
     if (u.size() != 1 || !u.front().inners().empty()) continue;  // several pieces or a hole: leave them
+    // Boost.Geometry may round the union's corners (its robustness rescaling, ~1e-8 relative): each
+    // corner is put back on the exact point it stands for, a rectangle's corner or the crossing of
+    // two rectangles' sides.
+    std::vector<P2> exact;
+    std::vector<std::array<P2, 4>> sides;
+    double extent = 0;
+    for (std::size_t a : g) {
+      const Poly q = project(rects[a], n);
+      std::array<P2, 4> c{q.outer()[0], q.outer()[1], q.outer()[2], q.outer()[3]};
+      for (const P2& p : c) exact.push_back(p), extent = std::max({extent, std::fabs(p.x()), std::fabs(p.y())});
+      sides.push_back(c);
+    }
+    for (std::size_t a = 0; a < sides.size(); ++a)
+      for (std::size_t b = a + 1; b < sides.size(); ++b)
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 4; ++j) {
+            const P2 &p = sides[a][i], &p2 = sides[a][(i + 1) % 4], &q = sides[b][j], &q2 = sides[b][(j + 1) % 4];
+            const double rx = p2.x() - p.x(), ry = p2.y() - p.y(), sx = q2.x() - q.x(), sy = q2.y() - q.y();
+            const double den = rx * sy - ry * sx;
+            if (std::fabs(den) <= 1e-12 * std::hypot(rx, ry) * std::hypot(sx, sy)) continue;
+            const double t = ((q.x() - p.x()) * sy - (q.y() - p.y()) * sx) / den;
+            if (t >= -1e-9 && t <= 1 + 1e-9) exact.push_back(P2(p.x() + t * rx, p.y() + t * ry));
+          }
+    Poly& shape = u.front();
+    for (P2& c : shape.outer()) {
+      const P2* best = nullptr;
+      double bd = 1e-6 * std::max(extent, 1.0);
+      for (const P2& e : exact)
+        if (const double d = std::hypot(e.x() - c.x(), e.y() - c.y()); d <= bd) bd = d, best = &e;
+      if (best) c = *best;
+    }
     const auto [eu, ev] = frame(n);
     std::vector<Vec3> ring;
-    const auto& outer = u.front().outer();
+    const auto& outer = shape.outer();
     const std::size_t m = outer.size() - 1;  // closed ring: last point repeats the first
     for (std::size_t i = 0; i < m; ++i) {
       // Drop points in line with their neighbours (the rectangles' edges meeting end to end).

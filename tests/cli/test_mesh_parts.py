@@ -4,8 +4,10 @@ output checked here independently of medmesh's own code (meshio, numpy and Gmsh'
 Generated parts (Gmsh OCC, written as STEP into the work folder): a plate, an L-bracket extrusion, a plate
 with holes, a box with a boss, a T-junction of two plates (an extrusion of a T profile), a T-junction
 whose upright plate is shorter than the base, an L of two plates of different thickness and width, a
-plate with a square boss flush with its side and a plate with two crossing ribs (none of the last five
-one extrusion). For each part and model, at size =
+plate with a square boss flush with its side, a plate with two crossing ribs, ribs crossing at 60
+degrees, crossing ribs of two thicknesses, a rib from edge to edge crossed by another, a rib at 60
+degrees ending inside the plate, a T of three plates (two ribs on a base, one ending on the other's side)
+and a rib from the plate's edge ending inside it (none of the last eleven one extrusion). For each part and model, at size =
 bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness, at least 2 layers):
 
 * medmesh exits 0 and writes .msh (4.1), .vtu and .inp; meshio reads all three, with the same number of
@@ -15,8 +17,8 @@ bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness
   boundary facets (triangles and quads) of the .msh, each once;
 * the cells' volume within 0.5% of OpenCASCADE's volume of the solid (Gmsh occ.getMass);
 * every element of dimension 2 and 3 of the .msh is in a physical group (Gmsh's reader);
-* the prismatic and plate-like parts come out all-hex (hex share of the volume 1), the crossing ribs
-  at least 70% hex (the goal of issue 5 is 80%: not met there).
+* the prismatic and plate-like parts come out all-hex (hex share of the volume 1), the two that are not
+  yet at least 95% hex (the goal of issue 5 is 80%).
 
 Prints one line per part (cells, hex share, volume error, min hex scaled Jacobian, seconds).
 Usage: /usr/bin/python3 test_mesh_parts.py MEDMESH WORKDIR [MODELS_DIR]; exit 0 when everything holds.
@@ -51,7 +53,7 @@ TETS = {  # split into tets for the volume
 }
 
 MAKE_PARTS = r'''
-import sys, gmsh
+import math, sys, gmsh
 out = sys.argv[1]
 gmsh.initialize()
 gmsh.option.setNumber("General.Terminal", 0)
@@ -96,18 +98,47 @@ def crossing_ribs():  # two ribs crossing on a plate
     b = occ.addBox(0, 0, 0, 6, 6, 0.5)
     occ.fuse([(3, b)], [(3, occ.addBox(2.75, 0.5, 0.5, 0.5, 5, 2)), (3, occ.addBox(0.5, 2.75, 0.5, 5, 0.5, 2))])
 part("crossing_ribs", crossing_ribs)
+def rib(x0, y0, length, width, height, angle):  # a rib on the plate's top from (x0, y0), turned by angle (degrees)
+    b = occ.addBox(0, -width / 2, 0.5, length, width, height)
+    occ.rotate([(3, b)], 0, 0, 0, 0, 0, 1, math.radians(angle))
+    occ.translate([(3, b)], x0, y0, 0)
+    return (3, b)
+def crossing_60():  # two ribs crossing at 60 degrees
+    b = occ.addBox(0, 0, 0, 8, 6, 0.5)
+    occ.fuse([(3, b)], [rib(1, 3, 6, 0.5, 2, 0), rib(4 - 2.5 * math.cos(math.radians(60)), 3 - 2.5 * math.sin(math.radians(60)), 5, 0.5, 2, 60)])
+part("crossing_60", crossing_60)
+def crossing_thick():  # crossing ribs of thickness 0.5 and 0.8
+    b = occ.addBox(0, 0, 0, 6, 6, 0.5)
+    occ.fuse([(3, b)], [(3, occ.addBox(2.75, 0.5, 0.5, 0.5, 5, 2)), (3, occ.addBox(0.5, 2.6, 0.5, 5, 0.8, 2))])
+part("crossing_thick", crossing_thick)
+def crossing_edge():  # one rib runs from edge to edge of the plate, crossed by another
+    b = occ.addBox(0, 0, 0, 6, 6, 0.5)
+    occ.fuse([(3, b)], [(3, occ.addBox(2.75, 0, 0.5, 0.5, 6, 2)), (3, occ.addBox(0.5, 2.75, 0.5, 5, 0.5, 2))])
+part("crossing_edge", crossing_edge)
+part("rib_60", lambda: occ.fuse([(3, occ.addBox(0, 0, 0, 6, 6, 0.5))], [rib(2, 1.2, 4, 0.5, 1.5, 60)]))  # ends inside
+def t_ribs():  # a T of three plates: a base and two ribs, the stem ending on the bar's side
+    b = occ.addBox(0, 0, 0, 6, 6, 0.5)
+    occ.fuse([(3, b)], [(3, occ.addBox(0.5, 4.0, 0.5, 5, 0.5, 2)), (3, occ.addBox(2.75, 0.5, 0.5, 0.5, 3.5, 2))])
+part("t_ribs", t_ribs)
+part("rib_from_edge", lambda: occ.fuse([(3, occ.addBox(0, 0, 0, 6, 4, 0.5))], [(3, occ.addBox(0, 1.75, 0.5, 4, 0.5, 1.5))]))
 gmsh.finalize()
 '''
 # All-hex: the extrusions (swept whole) and the plate-like parts (a box with a boss, the T with a short
 # upright: thin plates isolated, junctions capped, every kernel swept).
 # The L of two plates: its corner leaves a vertex part way along a strip's linking side, which the
 # strip's layers take in two bands.
-ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two", "edge_boss"}
+# The crossing ribs (also of two thicknesses), the T of three plates, the ribs ending inside the plate:
+# the ribs' feet cuts in one plane are one face (coplanar_cuts.hpp), the crossing is capped and swept.
+ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two", "edge_boss",
+           "crossing_ribs", "crossing_thick", "rib_60", "t_ribs", "rib_from_edge"}
 # Thin-walled parts that are not all hex yet: at least this share of hex by volume (issue 5, item 12;
-# goal 80%). The crossing ribs miss the goal: the crossing and the ribs' feet are one tet kernel.
-MOSTLY_HEX = {"crossing_ribs": 0.7}
+# goal 80%). Ribs crossing at 60 degrees: one foot's sweep disagrees with the rib above it on their
+# shared face and takes tets (96.2%); a rib from edge to edge crossed by another: one junction piece
+# stays a tet kernel (97.6%).
+MOSTLY_HEX = {"crossing_60": 0.95, "crossing_edge": 0.95}
 GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4,
-             "l_two": 0.5, "edge_boss": 0.5, "crossing_ribs": 0.5}
+             "l_two": 0.5, "edge_boss": 0.5, "crossing_ribs": 0.5, "crossing_60": 0.5, "crossing_thick": 0.5,
+             "crossing_edge": 0.5, "rib_60": 0.5, "t_ribs": 0.5, "rib_from_edge": 0.5}
 
 
 def occ_volume_and_diagonal(path):

@@ -253,6 +253,71 @@ TEST(SolidDecomposition, LCornerIsCappedByASection) {
   EXPECT_LT(hex_share(km2), 0.95);
 }
 
+// The cut faces of the kernels (on no input face) that lie in the plane z = `z`: id -> area.
+std::map<int, double> cut_faces_at_z(const KernelModel& km, double z) {
+  std::map<int, double> out;
+  for (const Solid& k : read_solids(km.brep_path)) {
+    std::map<int, bool> on;
+    for (std::size_t t = 0; t < k.boundary.triangles.size(); ++t) {
+      bool all = true;
+      for (int v : k.boundary.triangles[t]) all = all && std::abs(k.boundary.nodes[static_cast<std::size_t>(v)].z - z) < 1e-9;
+      const int f = k.boundary.triangle_face[t];
+      on[f] = (on.count(f) ? on[f] : true) && all;
+    }
+    for (const SolidFace& f : k.faces)
+      if (on[f.id] && !km.original_face.count(f.id)) out[f.id] = f.area;
+  }
+  return out;
+}
+
+// Two ribs crossing on a plate: each rib's foot is cut one radius above the plate (z = 0.75), the
+// cut running on through the crossing and a little wider than its rib. Merged into one face, the
+// feet's cut is the ribs' whole section there (no strips 0.025 wide imprinted by the other rib's
+// cut), and the crossing block below it is capped on the plate: every kernel is a sweep.
+TEST(SolidDecomposition, CrossingRibsFeetCutIsOneFaceAndEveryKernelSweeps) {
+  const Solid s = read_one(test::crossing_ribs_step(0.5));
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  EXPECT_GE(rep.merged_cuts, 2);
+  EXPECT_EQ(rep.snapped_cuts, 0);
+  EXPECT_GE(rep.junction_caps, 1);
+  const std::map<int, double> feet = cut_faces_at_z(km, 0.75);
+  ASSERT_EQ(feet.size(), 1u);
+  EXPECT_NEAR(feet.begin()->second, 2 * 5 * 0.5 - 0.5 * 0.5, 1e-6);  // the ribs' section
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  EXPECT_NEAR(hex_share(km), 1.0, 1e-12);
+  // Each rib's cut on its own: the other rib's cut edges are imprinted on it, pieces 0.025 wide.
+  DecompositionOptions o;
+  o.merge_coplanar_cuts = false;
+  DecompositionReport rep2;
+  KernelModel km2 = decompose_solid(s, o, &rep2);
+  Cleanup c2{km2.brep_path};
+  check_model(s, km2);
+  EXPECT_EQ(rep2.merged_cuts, 0);
+  EXPECT_GT(cut_faces_at_z(km2, 0.75).size(), 1u);
+}
+
+// Crossing ribs of thickness 0.5 and 0.8: their feet cuts are at z = 0.75 and 0.9, each crossing
+// the other rib; the thinner rib's cut is moved onto the thicker one's plane and merged with it.
+TEST(SolidDecomposition, CrossingRibsOfTwoThicknessesShareOneFeetCut) {
+  const Solid s = read_one(test::crossing_ribs_step(0.8));
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_GE(rep.snapped_cuts, 1);
+  EXPECT_GE(rep.merged_cuts, 2);
+  EXPECT_TRUE(cut_faces_at_z(km, 0.75).empty());
+  const std::map<int, double> feet = cut_faces_at_z(km, 0.9);
+  ASSERT_EQ(feet.size(), 1u);
+  EXPECT_NEAR(feet.begin()->second, 5 * 0.5 + 5 * 0.8 - 0.5 * 0.8, 1e-6);
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  EXPECT_NEAR(hex_share(km), 1.0, 1e-12);
+}
+
 TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRib) {
   const Solid s = read_one(test::ribbed_plate_step());
   DecompositionReport rep;

@@ -240,6 +240,12 @@ std::string two_thickness_l_step() {
   return generate("two_thickness_l.step", [] { fuse_boxes({{0, 0, 0, 6, 4, 0.5}, {0, 0, 0.5, 1, 2.5, 4}}); });
 }
 
+std::string crossing_ribs_step(double t2) {
+  return generate("crossing_ribs_" + std::to_string(t2) + ".step", [t2] {
+    fuse_boxes({{0, 0, 0, 6, 6, 0.5}, {2.75, 0.5, 0.5, 0.5, 5, 2}, {0.5, 3 - t2 / 2, 0.5, 5, t2, 2}});
+  });
+}
+
 std::string loft_step() {
   return generate("loft.step", [] {
     int c0 = gmsh::model::occ::addCircle(0, 0, 0, 1);

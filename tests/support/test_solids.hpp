@@ -44,6 +44,9 @@ std::string short_web_t_junction_step();
 /// L of two plates of different thickness and width: base [0, 6] x [0, 4] x [0, 0.5], upright
 /// x in [0, 1], y in [0, 2.5], z in [0.5, 4.5] (not one extrusion).
 std::string two_thickness_l_step();
+/// Two ribs crossing on a plate [0, 6] x [0, 6] x [0, 0.5]: one x in [2.75, 3.25], y in [0.5, 5.5],
+/// the other of thickness t2 centred on y = 3, x in [0.5, 5.5]; both z in [0.5, 2.5].
+std::string crossing_ribs_step(double t2 = 0.5);
 /// Plate [0, 12] x [0, 8] x [0, 0.6] with two bosses (radius 0.8, height 1.2, at (3, 4) and (9, 4))
 /// joined by a rib (y in [3.85, 4.15], height 0.8), and a through hole of radius 0.5 at (6, 1.5).
 std::string ribbed_plate_step();
