@@ -199,6 +199,17 @@ class Recogniser {
           on_tgt |= g == tgt.face->id;
         }
       }
+      // Linking sides stacked along the sweep (a side split into faces by curves across the
+      // direction) are refused even where every split curve lies at one height on all sides, the
+      // layer planes that kernel_intervals.cpp puts through vertices part way along linking sides.
+      // Accepting them needs the meshers to follow: the sweep mesher tags each side quad with the
+      // face of its source edge (SweepSpec::linking_face_of_edge), one face per edge, where it would
+      // need the face of each band; and the interval assignment would have to tie each split curve
+      // to the source curve it is the image of. Refusing here keeps the decomposition's hex share
+      // (from this recognition) true to what the mesher makes. Measured on the generated plate and
+      // rib parts of tests/cli/test_mesh_parts.py: the only kernel refused for this is the foot of
+      // a rib crossing with its plate piece (crossing_edge), which is no sweep anyway (its two ends
+      // differ), so none of them would gain.
       if (!on_src || !on_tgt) {
         reason = "with " + pair + " as source and target, linking " + face_name(f.face->id) + " does not run from the " +
                  "source to the target (it is split along the sweep direction)";
