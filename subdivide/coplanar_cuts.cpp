@@ -7,6 +7,8 @@
 #include <numeric>
 
 #include <boost/geometry.hpp>
+#include <boost/geometry/geometries/linestring.hpp>
+#include <boost/geometry/geometries/multi_linestring.hpp>
 #include <boost/geometry/geometries/multi_polygon.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
@@ -52,12 +54,17 @@ Poly project(const Rect& r, const Vec3& n) {
 
 bool parallel(const Rect& a, const Rect& b, double tol) { return 1 - dot(a.n, b.n) <= tol; }
 
-// Overlap with a positive area (snapping), or any contact (merging).
-bool overlap(const Poly& a, const Poly& b, double min_area) {
-  if (min_area <= 0) return bg::intersects(a, b);
+// Overlap with an area above min_area, or with touch_length > 0 contact along a side of at least
+// that length too (two rectangles meeting only at a corner would make a pinched union).
+bool overlap(const Poly& a, const Poly& b, double min_area, double touch_length = 0) {
   Multi both;
   bg::intersection(a, b, both);
-  return bg::area(both) > min_area;
+  if (bg::area(both) > min_area) return true;
+  if (!(touch_length > 0)) return false;
+  bg::model::linestring<P2> ring(a.outer().begin(), a.outer().end());
+  bg::model::multi_linestring<bg::model::linestring<P2>> shared;
+  bg::intersection(ring, b, shared);
+  return bg::length(shared) >= touch_length;
 }
 
 }  // namespace
@@ -127,7 +134,9 @@ CoplanarCutResult merge_coplanar_cuts(const std::vector<PlannedCut>& cuts, const
       if (!parallel(rects[a], rects[b], options.parallel_tolerance) ||
           std::fabs(rects[a].offset - rects[b].offset) > options.distance_tolerance)
         continue;
-      if (overlap(project(rects[a], rects[a].n), project(rects[b], rects[a].n), 0)) root[find(b)] = find(a);
+      const Poly pa = project(rects[a], rects[a].n), pb = project(rects[b], rects[a].n);
+      const double scale = std::sqrt(std::min(bg::area(pa), bg::area(pb)));
+      if (overlap(pa, pb, 1e-9 * scale * scale, 1e-6 * scale)) root[find(b)] = find(a);
     }
   std::vector<std::vector<std::size_t>> groups(rects.size());
   for (std::size_t a = 0; a < rects.size(); ++a) groups[find(a)].push_back(a);
@@ -154,7 +163,8 @@ CoplanarCutResult merge_coplanar_cuts(const std::vector<PlannedCut>& cuts, const
       bg::union_(u, project(rects[a], n), next);
       u = std::move(next);
     }
-    if (u.size() != 1 || !u.front().inners().empty()) continue;  // several pieces or a hole: leave them
+    // Several pieces, a hole or a pinch: no one section polygon; left as they are.
+    if (u.size() != 1 || !u.front().inners().empty() || !bg::is_valid(u.front())) continue;
     // Boost.Geometry may round the union's corners (its robustness rescaling, ~1e-8 relative): each
     // corner is put back on the exact point it stands for, a rectangle's corner or the crossing of
     // two rectangles' sides.
@@ -211,9 +221,19 @@ CoplanarCutResult merge_coplanar_cuts(const std::vector<PlannedCut>& cuts, const
     out.merged += static_cast<int>(members.size());
     ++out.sections;
   }
+  std::vector<std::vector<std::size_t>> group_of(cuts.size());
+  for (const auto& g : groups)
+    for (std::size_t a : g)
+      for (std::size_t b : g) group_of[rects[a].cut].push_back(rects[b].cut);
   for (std::size_t i = 0; i < cuts.size(); ++i) {
-    if (state[i] == 0) out.cuts.push_back(cuts[i].sheet);
-    else if (state[i] != 3) out.cuts.push_back(std::move(replacement[i]));
+    if (state[i] == 3) continue;
+    out.cuts.push_back(state[i] == 0 ? cuts[i].sheet : std::move(replacement[i]));
+    std::vector<std::size_t> m{i};
+    if (state[i] == 2) {
+      m = group_of[i];
+      std::sort(m.begin(), m.end());
+    }
+    out.members.push_back(std::move(m));
   }
   return out;
 }

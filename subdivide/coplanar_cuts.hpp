@@ -36,6 +36,8 @@ struct PlannedCut {
 /// Result of merge_coplanar_cuts.
 struct CoplanarCutResult {
   std::vector<CutSheet> cuts;  ///< the cuts after merging (unmerged ones unchanged, in their order)
+  /// For each of `cuts`: the indices of the input cuts it stands for (one, or a merged group's).
+  std::vector<std::vector<std::size_t>> members;
   int snapped = 0;             ///< cuts moved onto a parallel plane
   int merged = 0;              ///< input cuts that became part of a merged section
   int sections = 0;            ///< merged sections made

@@ -124,7 +124,9 @@ class Decomposer {
     diag_ = s.diagonal();
   }
 
-  std::vector<CutSheet> plan() {
+  /// The planned cuts. `unmerged`, if given, gets for each of them the cuts it was merged from
+  /// (coplanar_cuts.hpp; empty for a cut that was not merged).
+  std::vector<CutSheet> plan(std::vector<std::vector<CutSheet>>* unmerged = nullptr) {
     find_regions();
     std::vector<CutSheet> cuts;
     std::vector<double> radius;  // of each cut's region
@@ -140,6 +142,12 @@ class Decomposer {
     CoplanarCutOptions co;
     co.distance_tolerance = 1e-6 * diag_;
     CoplanarCutResult merged = merge_coplanar_cuts(planned, [&](const Vec3& p) { return inside_solid(s_, p); }, co);
+    if (unmerged)
+      for (const auto& m : merged.members) {
+        unmerged->emplace_back();
+        if (m.size() > 1)
+          for (std::size_t i : m) unmerged->back().push_back(cuts[i]);
+      }
     r_.snapped_cuts = merged.snapped;
     r_.merged_cuts = merged.merged;
     if (merged.sections > 0)
@@ -844,12 +852,15 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     whole(KernelScheme::Sweep, "");
   } else {
     // One try with a set of cuts: fragment, read the kernels back, check the volumes; "" when it holds.
+    std::vector<int> last_dropped;  // cuts the last attempt left out (occ_cuts.hpp)
     auto attempt = [&](const std::vector<CutSheet>& cuts) -> std::string {
       std::string why;
+      last_dropped.clear();
       try {
         km.kernels.clear();
         km.original_face.clear();
         FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
+        last_dropped = fr.dropped_cuts;
         rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
         rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
         fill_kernels(solid, km);
@@ -876,14 +887,43 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     };
     std::string why;
     std::vector<CutSheet> cuts;
+    std::vector<std::vector<CutSheet>> unmerged;
     try {
       Decomposer d(solid, medial, options, rep);
-      cuts = d.plan();
+      cuts = d.plan(&unmerged);
     } catch (const Error& e) {
       why = std::string("planning the cuts failed: ") + e.what();
     }
     rep.cuts_planned = static_cast<int>(cuts.size());
     if (why.empty()) why = attempt(cuts);
+    // A merged cut left out as a whole (a piece of it inside a kernel): its members on their own
+    // instead, as they were before merging, where some of them may still split the solid.
+    if (why.empty() && unmerged.size() == cuts.size()) {
+      std::vector<CutSheet> split;
+      bool any = false;
+      for (std::size_t i = 0; i < cuts.size(); ++i) {
+        const bool dropped = std::count(last_dropped.begin(), last_dropped.end(), static_cast<int>(i)) > 0;
+        if (dropped && !unmerged[i].empty()) {
+          split.insert(split.end(), unmerged[i].begin(), unmerged[i].end());
+          any = true;
+        } else {
+          split.push_back(cuts[i]);
+        }
+      }
+      if (any) {
+        const KernelModel merged_km = km;
+        const DecompositionReport merged_rep = rep;
+        if (attempt(split).empty() && hex_volume(km) > hex_volume(merged_km) * (1 + 1e-9)) {
+          cuts = std::move(split);
+          rep.cuts_planned = static_cast<int>(cuts.size());
+          rep.notes.push_back("a merged coplanar cut did not split the solid: its cuts taken one by one");
+        } else if (!attempt(cuts).empty()) {
+          why = "the merged cuts could not be applied again";
+        } else {
+          rep.notes = merged_rep.notes;
+        }
+      }
+    }
     // All cuts together failed (a sliver face OCC or the mesher cannot take): keep the cuts one by
     // one, each only if the kernels with it still hold (a few cuts only: each try re-cuts and
     // re-reads the part; at most 12 tries, and no time limit, so that the result does not depend

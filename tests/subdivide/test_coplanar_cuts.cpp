@@ -43,6 +43,8 @@ TEST(CoplanarCuts, CrossOfTwoStripsBecomesOneTwelveCornerSection) {
   EXPECT_EQ(r.sections, 1);
   EXPECT_EQ(r.merged, 2);
   EXPECT_EQ(r.snapped, 0);
+  ASSERT_EQ(r.members.size(), 1u);
+  EXPECT_EQ(r.members.front(), (std::vector<std::size_t>{0, 1}));
   const CutSheet& s = r.cuts.front();
   EXPECT_TRUE(s.section);
   ASSERT_EQ(s.directrix.size(), 12u);  // a cross: no points in line with their neighbours
@@ -57,6 +59,8 @@ TEST(CoplanarCuts, DisjointOrNonParallelCutsAreLeftAsTheyAre) {
       horizontal(0, 0, 1, 0, {0, 0, 1}, 0, 0.25)};           // the plane y = 0 (not parallel)
   const CoplanarCutResult r = merge_coplanar_cuts(cuts, everywhere, CoplanarCutOptions{});
   ASSERT_EQ(r.cuts.size(), 3u);
+  ASSERT_EQ(r.members.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(r.members[i], std::vector<std::size_t>{i});
   EXPECT_EQ(r.sections, 0);
   EXPECT_EQ(r.snapped, 0);
   for (std::size_t i = 0; i < 3; ++i) {
@@ -98,6 +102,18 @@ TEST(CoplanarCuts, RingOfStripsWithAHoleIsLeftAlone) {
   const CoplanarCutResult r = merge_coplanar_cuts(cuts, everywhere, CoplanarCutOptions{});
   EXPECT_EQ(r.sections, 0);
   EXPECT_EQ(r.cuts.size(), 4u);
+}
+
+TEST(CoplanarCuts, SideContactMergesCornerContactDoesNot) {
+  // [0, 1] x [0, 1] and [1, 2] x [0, 1] share a side: one section, the rectangle [0, 2] x [0, 1].
+  std::vector<PlannedCut> side = {horizontal(0, 0, 1, 0, {0, 1, 0}, 0, 0.25), horizontal(1, 0, 2, 0, {0, 1, 0}, 0, 0.25)};
+  const CoplanarCutResult r = merge_coplanar_cuts(side, everywhere, CoplanarCutOptions{});
+  ASSERT_EQ(r.cuts.size(), 1u);
+  ASSERT_EQ(r.cuts.front().directrix.size(), 4u);
+  EXPECT_NEAR(area_xy(r.cuts.front().directrix), 2.0, 1e-12);
+  // [1, 2] x [1, 2] meets the first only at the corner (1, 1): left apart.
+  std::vector<PlannedCut> corner = {horizontal(0, 0, 1, 0, {0, 1, 0}, 0, 0.25), horizontal(1, 1, 2, 1, {0, 1, 0}, 0, 0.25)};
+  EXPECT_EQ(merge_coplanar_cuts(corner, everywhere, CoplanarCutOptions{}).sections, 0);
 }
 
 TEST(CoplanarCuts, BadOptions) {
