@@ -1008,6 +1008,64 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       } catch (const Error& e) {
         rep.notes.push_back(std::string("junction caps: ") + e.what());
       }
+      // A merged feet cut above a cap (crossing ribs: the ribs' feet cut one radius above the
+      // plate, the crossing capped on the plate) may now only split one sweep into two stacked
+      // ones, whose shared face is meshed twice in 2D (once as the upper sweep's source, once as
+      // the lower's swept image) and need not agree. Each such cut is left out when that joins
+      // kernels (fewer of them) at no loss of hex share (a few tries: each re-cuts the part).
+      int removed = 0;
+      // A planar cut parallel to a kept cap: every point of the cap at one height along its normal.
+      auto parallel_to_a_cap = [&](const CutSheet& c) {
+        if (c.directrix.size() < 3) return false;
+        Vec3 n{};
+        for (std::size_t k = 1; k + 1 < c.directrix.size(); ++k)
+          n = n + cross(c.directrix[k] - c.directrix[0], c.directrix[k + 1] - c.directrix[0]);
+        if (!(norm(n) > 0)) return false;
+        n = normalized(n);
+        for (const CutSheet& cap : kept_caps) {
+          const std::vector<Vec3>& pts = cap.cap_curves.empty() ? cap.directrix : cap.cap_curves;
+          bool level = !pts.empty();
+          for (const Vec3& p : pts) level = level && std::abs(dot(n, p - pts.front())) <= 1e-6 * solid.diagonal();
+          if (level) return true;
+        }
+        return false;
+      };
+      try {
+        for (std::size_t i = 0; !kept_caps.empty() && unmerged.size() == cuts.size() && i < cuts.size() && tries < 10; ++i) {
+          if (unmerged[i].empty() || !parallel_to_a_cap(cuts[i])) continue;  // merged sections over a cap only
+          ++tries;
+          const KernelModel before = km;
+          const DecompositionReport rep_before = rep;
+          const std::string aside = km.brep_path + ".before-removal";
+          std::error_code ec;
+          std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
+          if (ec) break;
+          std::vector<CutSheet> fewer;
+          for (std::size_t j = 0; j < cuts.size(); ++j)
+            if (j != i) fewer.push_back(cuts[j]);
+          std::vector<CutSheet> all = fewer;
+          all.insert(all.end(), kept_caps.begin(), kept_caps.end());
+          if (attempt(all).empty() && km.kernels.size() < before.kernels.size() &&
+              hex_volume(km) >= hex_volume(before) * (1 - 1e-9)) {
+            std::filesystem::remove(aside, ec);
+            cuts = std::move(fewer);
+            unmerged.erase(unmerged.begin() + static_cast<std::ptrdiff_t>(i));
+            --i;
+            ++removed;
+            continue;
+          }
+          km = before;
+          rep = rep_before;
+          std::filesystem::rename(aside, km.brep_path, ec);
+        }
+      } catch (const Error& e) {
+        rep.notes.push_back(std::string("leaving out merged cuts: ") + e.what());
+      }
+      if (removed > 0) {
+        rep.cuts_planned = static_cast<int>(cuts.size() + kept_caps.size());
+        rep.notes.push_back(std::to_string(removed) + " merged cut" + (removed == 1 ? "" : "s") +
+                            " left out above the caps (the sweeps on both sides are one)");
+      }
       rep.junction_caps = static_cast<int>(kept_caps.size());
       if (!kept_caps.empty())
         rep.notes.push_back(std::to_string(kept_caps.size()) + " junction cap" + (kept_caps.size() == 1 ? "" : "s") +

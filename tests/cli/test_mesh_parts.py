@@ -17,7 +17,7 @@ bounding-box diagonal / 25 (generated parts: a quarter of the smallest thickness
   boundary facets (triangles and quads) of the .msh, each once;
 * the cells' volume within 0.5% of OpenCASCADE's volume of the solid (Gmsh occ.getMass);
 * every element of dimension 2 and 3 of the .msh is in a physical group (Gmsh's reader);
-* the prismatic and plate-like parts come out all-hex (hex share of the volume 1), the two that are not
+* the prismatic and plate-like parts come out all-hex (hex share of the volume 1), the one that is not
   yet at least 95% hex (the goal of issue 5 is 80%).
 
 Prints one line per part (cells, hex share, volume error, min hex scaled Jacobian, seconds).
@@ -127,15 +127,15 @@ gmsh.finalize()
 # upright: thin plates isolated, junctions capped, every kernel swept).
 # The L of two plates: its corner leaves a vertex part way along a strip's linking side, which the
 # strip's layers take in two bands.
-# The crossing ribs (also of two thicknesses), the T of three plates, the ribs ending inside the plate:
-# the ribs' feet cuts in one plane are one face (coplanar_cuts.hpp), the crossing is capped and swept.
+# The crossing ribs (also at 60 degrees and of two thicknesses), the T of three plates, the ribs ending
+# inside the plate: the ribs' feet cuts in one plane are one face (coplanar_cuts.hpp), the crossing is
+# capped on the plate and swept.
 ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two", "edge_boss",
-           "crossing_ribs", "crossing_thick", "rib_60", "t_ribs", "rib_from_edge"}
+           "crossing_ribs", "crossing_60", "crossing_thick", "rib_60", "t_ribs", "rib_from_edge"}
 # Thin-walled parts that are not all hex yet: at least this share of hex by volume (issue 5, item 12;
-# goal 80%). Ribs crossing at 60 degrees: one foot's sweep disagrees with the rib above it on their
-# shared face and takes tets (96.2%); a rib from edge to edge crossed by another: one junction piece
-# stays a tet kernel (97.6%).
-MOSTLY_HEX = {"crossing_60": 0.95, "crossing_edge": 0.95}
+# goal 80%). A rib from edge to edge crossed by another: the crossing's foot with its piece of the
+# plate stays a tet kernel (97.6%).
+MOSTLY_HEX = {"crossing_edge": 0.95}
 GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4,
              "l_two": 0.5, "edge_boss": 0.5, "crossing_ribs": 0.5, "crossing_60": 0.5, "crossing_thick": 0.5,
              "crossing_edge": 0.5, "rib_60": 0.5, "t_ribs": 0.5, "rib_from_edge": 0.5}

@@ -530,11 +530,11 @@ TEST(KernelMesher, VertexImprintedOnAnEndMakesThatEndTheSource) {
   }
 }
 
-// Two ribs crossing on a plate, decomposed by the medial decomposition: the ribs' feet cut (one
-// face, coplanar_cuts.hpp) is the target of the crossing's foot and the source of the ribs above;
-// all sweeps, meshed all hex. (With each rib's cut on its own, DecompositionOptions::
-// merge_coplanar_cuts = false, the other's edges imprinted on it leave strips 0.025 wide, the cuts'
-// overshoot, on those sweeps' source side, which the quad mesher cannot mesh: 47.3% hex here.)
+// Two ribs crossing on a plate, decomposed by the medial decomposition: the plate round the
+// crossing, the crossing's plug in the plate and the ribs standing on its cap, all sweeps, meshed
+// all hex. (With each rib's feet cut on its own, DecompositionOptions::merge_coplanar_cuts = false,
+// the other's edges imprinted on it leave strips 0.025 wide, the cuts' overshoot, on the sweeps'
+// source side, which the quad mesher cannot mesh: 47.3% hex here.)
 TEST(KernelMesher, CrossingRibsDecomposedMeshAllHex) {
   Part p;
   p.original = test::crossing_ribs_step(0.5);
@@ -542,7 +542,7 @@ TEST(KernelMesher, CrossingRibsDecomposedMeshAllHex) {
   const Checked c = check_part(p, 0.25);
   std::error_code ec;
   fs::remove(p.model.brep_path, ec);
-  ASSERT_GE(c.report.kernels.size(), 4u);
+  ASSERT_GE(c.report.kernels.size(), 3u);
   for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
   EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
 }

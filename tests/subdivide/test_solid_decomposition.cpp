@@ -12,6 +12,7 @@
 
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
+#include "medial/medial_surface_3d.hpp"
 #include "subdivide/solid_decomposition.hpp"
 #include "support/test_solids.hpp"
 
@@ -273,49 +274,70 @@ std::map<int, double> cut_faces_at_z(const KernelModel& km, double z) {
 // Two ribs crossing on a plate: each rib's foot is cut one radius above the plate (z = 0.75), the
 // cut running on through the crossing and a little wider than its rib. Merged into one face, the
 // feet's cut is the ribs' whole section there (no strips 0.025 wide imprinted by the other rib's
-// cut), and the crossing block below it is capped on the plate: every kernel is a sweep.
+// cut). With junction caps (the default) the crossing is capped on the plate, and the feet cut is
+// then left out: the ribs above the cap are one sweep. Every kernel is a sweep.
 TEST(SolidDecomposition, CrossingRibsFeetCutIsOneFaceAndEveryKernelSweeps) {
-  const Solid s = read_one(test::crossing_ribs_step(0.5));
+  const auto s = std::make_shared<const Solid>(read_one(test::crossing_ribs_step(0.5)));
+  const MedialObject medial = compute_medial_surface(s);
+  DecompositionOptions no_caps;
+  no_caps.junction_caps = false;
   DecompositionReport rep;
-  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  KernelModel km = decompose_solid(*s, medial, no_caps, &rep);
   Cleanup c{km.brep_path};
-  check_model(s, km);
+  check_model(*s, km);
   EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
   EXPECT_GE(rep.merged_cuts, 2);
   EXPECT_EQ(rep.snapped_cuts, 0);
-  EXPECT_GE(rep.junction_caps, 1);
   const std::map<int, double> feet = cut_faces_at_z(km, 0.75);
   ASSERT_EQ(feet.size(), 1u);
   EXPECT_NEAR(feet.begin()->second, 2 * 5 * 0.5 - 0.5 * 0.5, 1e-6);  // the ribs' section
-  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
-  EXPECT_NEAR(hex_share(km), 1.0, 1e-12);
   // Each rib's cut on its own: the other rib's cut edges are imprinted on it, pieces 0.025 wide.
-  DecompositionOptions o;
-  o.merge_coplanar_cuts = false;
+  DecompositionOptions apart = no_caps;
+  apart.merge_coplanar_cuts = false;
   DecompositionReport rep2;
-  KernelModel km2 = decompose_solid(s, o, &rep2);
+  KernelModel km2 = decompose_solid(*s, medial, apart, &rep2);
   Cleanup c2{km2.brep_path};
-  check_model(s, km2);
+  check_model(*s, km2);
   EXPECT_EQ(rep2.merged_cuts, 0);
   EXPECT_GT(cut_faces_at_z(km2, 0.75).size(), 1u);
+  // Capped: the plate round the crossing, the crossing's plug in the plate and the ribs on it.
+  DecompositionReport rep3;
+  KernelModel km3 = decompose_solid(*s, medial, DecompositionOptions{}, &rep3);
+  Cleanup c3{km3.brep_path};
+  check_model(*s, km3);
+  EXPECT_GE(rep3.junction_caps, 1);
+  EXPECT_TRUE(cut_faces_at_z(km3, 0.75).empty());
+  const std::map<int, double> cap = cut_faces_at_z(km3, 0.5);
+  ASSERT_EQ(cap.size(), 1u);
+  EXPECT_NEAR(cap.begin()->second, 2 * 5 * 0.5 - 0.5 * 0.5, 1e-6);  // the ribs' footprint
+  EXPECT_EQ(km3.kernels.size(), 3u);
+  for (const auto& k : km3.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  EXPECT_NEAR(hex_share(km3), 1.0, 1e-12);
 }
 
 // Crossing ribs of thickness 0.5 and 0.8: their feet cuts are at z = 0.75 and 0.9, each crossing
 // the other rib; the thinner rib's cut is moved onto the thicker one's plane and merged with it.
 TEST(SolidDecomposition, CrossingRibsOfTwoThicknessesShareOneFeetCut) {
-  const Solid s = read_one(test::crossing_ribs_step(0.8));
+  const auto s = std::make_shared<const Solid>(read_one(test::crossing_ribs_step(0.8)));
+  const MedialObject medial = compute_medial_surface(s);
+  DecompositionOptions no_caps;
+  no_caps.junction_caps = false;
   DecompositionReport rep;
-  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  KernelModel km = decompose_solid(*s, medial, no_caps, &rep);
   Cleanup c{km.brep_path};
-  check_model(s, km);
+  check_model(*s, km);
   EXPECT_GE(rep.snapped_cuts, 1);
   EXPECT_GE(rep.merged_cuts, 2);
   EXPECT_TRUE(cut_faces_at_z(km, 0.75).empty());
   const std::map<int, double> feet = cut_faces_at_z(km, 0.9);
   ASSERT_EQ(feet.size(), 1u);
   EXPECT_NEAR(feet.begin()->second, 5 * 0.5 + 5 * 0.8 - 0.5 * 0.8, 1e-6);
-  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
-  EXPECT_NEAR(hex_share(km), 1.0, 1e-12);
+  DecompositionReport rep2;
+  KernelModel km2 = decompose_solid(*s, medial, DecompositionOptions{}, &rep2);
+  Cleanup c2{km2.brep_path};
+  check_model(*s, km2);
+  for (const auto& k : km2.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  EXPECT_NEAR(hex_share(km2), 1.0, 1e-12);
 }
 
 TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRib) {
