@@ -18,6 +18,7 @@
 //  - an open cut curve is extended along its end tangents until it leaves the solid, so it splits
 //    it; a cut that still leaves a face inside a kernel is dropped (occ_cuts.hpp);
 //  - cuts of different regions in one plane that overlap become one face (coplanar_cuts.hpp);
+//  - junctions left to tets are capped where a rib or boss meets its plate (junction_caps);
 //  - the cuts are applied with occ::fragment (occ_cuts.hpp): the kernels share their faces.
 // Thin regions between other faces (coaxial cylinders, tapered walls) are reported but not cut.
 // A solid that is one translational sweep as a whole (sweep_recognition.hpp) is not cut.
@@ -50,7 +51,10 @@ struct DecompositionOptions {
   bool junction_caps = true;
   /// Merge the straight cuts of different regions that lie in one plane and overlap into one
   /// face, after moving parallel overlapping cuts closer than a radius onto one plane
-  /// (coplanar_cuts.hpp: the feet of crossing ribs). Default true.
+  /// (coplanar_cuts.hpp: the feet of crossing ribs). A merged cut that the fragment drops as a
+  /// whole is tried as its members again; one parallel to a kept junction cap is left out when
+  /// that joins kernels at no loss of hex share (the ribs above a capped crossing: one sweep).
+  /// Default true.
   bool merge_coplanar_cuts = true;
   /// The convenience overload: medial surface sample step (0 = 1% of the diagonal, its default).
   double sample_step = 0;
