@@ -23,6 +23,7 @@
 #include "geometry/triangle_bvh.hpp"
 #include "io/solid_reader.hpp"
 #include "medial/medial_surface_3d.hpp"
+#include "subdivide/coplanar_cuts.hpp"
 #include "subdivide/occ_cuts.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "toolkit/toolkit.hpp"
@@ -123,14 +124,37 @@ class Decomposer {
     diag_ = s.diagonal();
   }
 
-  std::vector<CutSheet> plan() {
+  /// The planned cuts. `unmerged`, if given, gets for each of them the cuts it was merged from
+  /// (coplanar_cuts.hpp; empty for a cut that was not merged).
+  std::vector<CutSheet> plan(std::vector<std::vector<CutSheet>>* unmerged = nullptr) {
     find_regions();
     std::vector<CutSheet> cuts;
+    std::vector<double> radius;  // of each cut's region
     for (Region& reg : regions_) {
       if (reg.info.thin && reg.info.planar_parallel) plan_region(reg, cuts);
+      radius.resize(cuts.size(), 0.5 * reg.info.thickness);
       r_.regions.push_back(reg.info);
     }
-    return cuts;
+    if (!o_.merge_coplanar_cuts || cuts.size() < 2) return cuts;
+    // Cuts of different regions in one plane (the feet of crossing ribs) become one face.
+    std::vector<PlannedCut> planned;
+    for (std::size_t i = 0; i < cuts.size(); ++i) planned.push_back({cuts[i], radius[i]});
+    CoplanarCutOptions co;
+    co.distance_tolerance = 1e-6 * diag_;
+    CoplanarCutResult merged = merge_coplanar_cuts(planned, [&](const Vec3& p) { return inside_solid(s_, p); }, co);
+    if (unmerged)
+      for (const auto& m : merged.members) {
+        unmerged->emplace_back();
+        if (m.size() > 1)
+          for (std::size_t i : m) unmerged->back().push_back(cuts[i]);
+      }
+    r_.snapped_cuts = merged.snapped;
+    r_.merged_cuts = merged.merged;
+    if (merged.sections > 0)
+      r_.notes.push_back(std::to_string(merged.merged) + " coplanar cuts merged into " + std::to_string(merged.sections) +
+                         " section" + (merged.sections == 1 ? "" : "s") +
+                         (merged.snapped > 0 ? " (" + std::to_string(merged.snapped) + " moved onto a parallel cut's plane)" : ""));
+    return merged.cuts;
   }
 
  private:
@@ -662,7 +686,8 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
 // source side is the face and the cap) and the piece standing on it. One cap per loop found.
 // sections = false: caps on closed loops only; true: sections only (largest face first).
 // Only planes of `plate_faces` (input faces of thin regions: the plates).
-// Tet kernels of at most 24 faces that share a face with a plate's sweep kernel only.
+// Tet kernels that share a face with a plate's sweep kernel only, of at most 24 faces or of no more
+// volume than those plates.
 std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& km, bool sections,
                                          const std::set<int>& plate_faces) {
   std::vector<CutSheet> caps;
@@ -673,23 +698,25 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
   };
   if (std::none_of(km.kernels.begin(), km.kernels.end(), is_plate)) return caps;
   const std::vector<Solid> kernels = read_solids(km.brep_path);
-  std::set<int> plate_kernel_faces;
-  for (const SolidKernel& sk : km.kernels)
-    if (is_plate(sk))
-      for (const Solid& k : kernels)
-        if (k.id == sk.volume)
-          for (const SolidFace& f : k.faces) plate_kernel_faces.insert(f.id);
   const double eps = 1e-6 * solid.diagonal();
   for (const SolidKernel& sk : km.kernels) {
     if (sk.scheme != KernelScheme::Tet) continue;
     const Solid* K = nullptr;
     for (const Solid& k : kernels)
       if (k.id == sk.volume) K = &k;
-    // A junction block is small and next to a plate: a kernel of many faces is a part's body.
-    if (!K || K->faces.size() > 24) continue;
-    bool next_to_plate = false;
-    for (const SolidFace& f : K->faces) next_to_plate |= plate_kernel_faces.count(f.id) > 0;
-    if (!next_to_plate) continue;
+    if (!K) continue;
+    // A junction block is next to a plate and small: of few faces, or (where many walls meet, as
+    // at a crossing of ribs: 27 faces) of no more volume than the plates next to it; a kernel of
+    // many faces and more volume is a part's body.
+    double plates_next = 0;
+    for (const SolidKernel& pk : km.kernels)
+      if (is_plate(pk))
+        for (const Solid& k : kernels)
+          if (k.id == pk.volume && std::any_of(k.faces.begin(), k.faces.end(), [&](const SolidFace& f) {
+                return std::any_of(K->faces.begin(), K->faces.end(), [&](const SolidFace& g) { return g.id == f.id; });
+              }))
+            plates_next += pk.volume_value;
+    if (!(plates_next > 0) || (K->faces.size() > 24 && sk.volume_value > plates_next)) continue;
     // Boundary nodes per face (for "which side of the plane a face lies on").
     std::map<int, std::vector<Vec3>> face_nodes;
     for (std::size_t t = 0; t < K->boundary.triangles.size(); ++t)
@@ -825,12 +852,15 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     whole(KernelScheme::Sweep, "");
   } else {
     // One try with a set of cuts: fragment, read the kernels back, check the volumes; "" when it holds.
+    std::vector<int> last_dropped;  // cuts the last attempt left out (occ_cuts.hpp)
     auto attempt = [&](const std::vector<CutSheet>& cuts) -> std::string {
       std::string why;
+      last_dropped.clear();
       try {
         km.kernels.clear();
         km.original_face.clear();
         FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
+        last_dropped = fr.dropped_cuts;
         rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
         rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
         fill_kernels(solid, km);
@@ -857,14 +887,43 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     };
     std::string why;
     std::vector<CutSheet> cuts;
+    std::vector<std::vector<CutSheet>> unmerged;
     try {
       Decomposer d(solid, medial, options, rep);
-      cuts = d.plan();
+      cuts = d.plan(&unmerged);
     } catch (const Error& e) {
       why = std::string("planning the cuts failed: ") + e.what();
     }
     rep.cuts_planned = static_cast<int>(cuts.size());
     if (why.empty()) why = attempt(cuts);
+    // A merged cut left out as a whole (a piece of it inside a kernel): its members on their own
+    // instead, as they were before merging, where some of them may still split the solid.
+    if (why.empty() && unmerged.size() == cuts.size()) {
+      std::vector<CutSheet> split;
+      bool any = false;
+      for (std::size_t i = 0; i < cuts.size(); ++i) {
+        const bool dropped = std::count(last_dropped.begin(), last_dropped.end(), static_cast<int>(i)) > 0;
+        if (dropped && !unmerged[i].empty()) {
+          split.insert(split.end(), unmerged[i].begin(), unmerged[i].end());
+          any = true;
+        } else {
+          split.push_back(cuts[i]);
+        }
+      }
+      if (any) {
+        const KernelModel merged_km = km;
+        const DecompositionReport merged_rep = rep;
+        if (attempt(split).empty() && hex_volume(km) > hex_volume(merged_km) * (1 + 1e-9)) {
+          cuts = std::move(split);
+          rep.cuts_planned = static_cast<int>(cuts.size());
+          rep.notes.push_back("a merged coplanar cut did not split the solid: its cuts taken one by one");
+        } else if (!attempt(cuts).empty()) {
+          why = "the merged cuts could not be applied again";
+        } else {
+          rep.notes = merged_rep.notes;
+        }
+      }
+    }
     // All cuts together failed (a sliver face OCC or the mesher cannot take): keep the cuts one by
     // one, each only if the kernels with it still hold (a few cuts only: each try re-cuts and
     // re-reads the part; at most 12 tries, and no time limit, so that the result does not depend
@@ -948,6 +1007,64 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         }
       } catch (const Error& e) {
         rep.notes.push_back(std::string("junction caps: ") + e.what());
+      }
+      // A merged feet cut above a cap (crossing ribs: the ribs' feet cut one radius above the
+      // plate, the crossing capped on the plate) may now only split one sweep into two stacked
+      // ones, whose shared face is meshed twice in 2D (once as the upper sweep's source, once as
+      // the lower's swept image) and need not agree. Each such cut is left out when that joins
+      // kernels (fewer of them) at no loss of hex share (a few tries: each re-cuts the part).
+      int removed = 0;
+      // A planar cut parallel to a kept cap: every point of the cap at one height along its normal.
+      auto parallel_to_a_cap = [&](const CutSheet& c) {
+        if (c.directrix.size() < 3) return false;
+        Vec3 n{};
+        for (std::size_t k = 1; k + 1 < c.directrix.size(); ++k)
+          n = n + cross(c.directrix[k] - c.directrix[0], c.directrix[k + 1] - c.directrix[0]);
+        if (!(norm(n) > 0)) return false;
+        n = normalized(n);
+        for (const CutSheet& cap : kept_caps) {
+          const std::vector<Vec3>& pts = cap.cap_curves.empty() ? cap.directrix : cap.cap_curves;
+          bool level = !pts.empty();
+          for (const Vec3& p : pts) level = level && std::abs(dot(n, p - pts.front())) <= 1e-6 * solid.diagonal();
+          if (level) return true;
+        }
+        return false;
+      };
+      try {
+        for (std::size_t i = 0; !kept_caps.empty() && unmerged.size() == cuts.size() && i < cuts.size() && tries < 10; ++i) {
+          if (unmerged[i].empty() || !parallel_to_a_cap(cuts[i])) continue;  // merged sections over a cap only
+          ++tries;
+          const KernelModel before = km;
+          const DecompositionReport rep_before = rep;
+          const std::string aside = km.brep_path + ".before-removal";
+          std::error_code ec;
+          std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
+          if (ec) break;
+          std::vector<CutSheet> fewer;
+          for (std::size_t j = 0; j < cuts.size(); ++j)
+            if (j != i) fewer.push_back(cuts[j]);
+          std::vector<CutSheet> all = fewer;
+          all.insert(all.end(), kept_caps.begin(), kept_caps.end());
+          if (attempt(all).empty() && km.kernels.size() < before.kernels.size() &&
+              hex_volume(km) >= hex_volume(before) * (1 - 1e-9)) {
+            std::filesystem::remove(aside, ec);
+            cuts = std::move(fewer);
+            unmerged.erase(unmerged.begin() + static_cast<std::ptrdiff_t>(i));
+            --i;
+            ++removed;
+            continue;
+          }
+          km = before;
+          rep = rep_before;
+          std::filesystem::rename(aside, km.brep_path, ec);
+        }
+      } catch (const Error& e) {
+        rep.notes.push_back(std::string("leaving out merged cuts: ") + e.what());
+      }
+      if (removed > 0) {
+        rep.cuts_planned = static_cast<int>(cuts.size() + kept_caps.size());
+        rep.notes.push_back(std::to_string(removed) + " merged cut" + (removed == 1 ? "" : "s") +
+                            " left out above the caps (the sweeps on both sides are one)");
       }
       rep.junction_caps = static_cast<int>(kept_caps.size());
       if (!kept_caps.empty())
