@@ -289,19 +289,39 @@ struct EdgeRef {
 /// order as one global sort, several times faster.
 std::vector<EdgeRef> delaunay_edges(const Triangulation& T, std::size_t ns, int threads) {
   const auto& cv = T.cv;
-  std::vector<std::size_t> start(ns + 1, 0);
   auto lower = [&](std::size_t c, int i, int j) { return std::min(cv[c][i], cv[c][j]); };
-  for (std::size_t c = 0; c < cv.size(); ++c)
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) ++start[lower(c, i, j) + 1];
-  for (std::size_t v = 0; v < ns; ++v) start[v + 1] += start[v];
+  // The cells in `parts` ranges, one per thread: each counts and then fills its own slice of every
+  // bucket, the slices in cell order (the same buckets as one pass over all cells).
+  const int parts = std::max(1, threads);
+  const std::size_t nc = cv.size();
+  auto range = [&](int t) { return std::pair<std::size_t, std::size_t>{nc * t / parts, nc * (t + 1) / parts}; };
+  std::vector<std::vector<std::size_t>> count(parts, std::vector<std::size_t>(ns, 0));
+  parallel_for(parts, parts, [&](long t) {
+    auto [c0, c1] = range(static_cast<int>(t));
+    for (std::size_t c = c0; c < c1; ++c)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) ++count[t][lower(c, i, j)];
+  }, 1);
+  std::vector<std::size_t> start(ns + 1, 0);
+  for (std::size_t v = 0; v < ns; ++v) {
+    std::size_t at = start[v];
+    for (int t = 0; t < parts; ++t) {
+      const std::size_t n = count[t][v];
+      count[t][v] = at;  // now the slice's first slot
+      at += n;
+    }
+    start[v + 1] = at;
+  }
   std::vector<EdgeRef> all(start[ns]);
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t c = 0; c < cv.size(); ++c)
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j)
-        all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]), static_cast<int>(c), static_cast<std::int8_t>(i),
-                                       static_cast<std::int8_t>(j)};
+  parallel_for(parts, parts, [&](long t) {
+    auto [c0, c1] = range(static_cast<int>(t));
+    std::vector<std::size_t>& fill = count[t];
+    for (std::size_t c = c0; c < c1; ++c)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]), static_cast<int>(c), static_cast<std::int8_t>(i),
+                                         static_cast<std::int8_t>(j)};
+  }, 1);
   // Each bucket sorted and counted (in parallel), then its distinct edges written at its offset.
   std::vector<std::size_t> first(ns + 1, 0);
   parallel_for(threads, static_cast<long>(ns), [&](long v) {
