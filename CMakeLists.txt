@@ -76,6 +76,7 @@ add_library(medmesh_subdivide
   subdivide/mapped_recognition.cpp
   subdivide/solid_decomposition.cpp
   subdivide/coplanar_cuts.cpp
+  subdivide/seam_split.cpp
   subdivide/occ_cuts.cpp
 )
 target_include_directories(medmesh_subdivide PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

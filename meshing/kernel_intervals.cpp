@@ -177,7 +177,11 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       std::vector<const SolidEdge*> pieces;
       Vec3 shift;
       const subdivide::SweepSpec* rotation;  // a rotational sweep (then not shift)
-      Vec3 image(const Vec3& p) const { return rotation ? rotation->moved(p, 1) : p + shift; }
+      bool backwards = false;  // `target` is a source curve, the pieces target curves (moved back onto it)
+      Vec3 image(const Vec3& p) const {
+        if (rotation) return rotation->moved(p, backwards ? -1 : 1);
+        return backwards ? p - shift : p + shift;
+      }
     };
     std::vector<SweptOnto> swept_onto;  // target curves of several source curves
     for (const HexKernelIntervals& k : kernels) {
@@ -249,13 +253,41 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         }
         if (best) onto[best].push_back(&e);
       }
+      // A source curve whose image is split into several target curves (a target vertex with no
+      // source vertex: a neighbour's seam vertex on the shared end): count = the pieces' sum, its
+      // nodes graded by them so that one lands on the preimage of each such vertex.
+      if (sw.unmatched_target_vertices > 0) {
+        std::map<const SolidEdge*, std::vector<const SolidEdge*>> from;  // source curve -> target curves
+        for (const SolidEdge* t : target_edges) {
+          if (t->polyline.empty()) continue;
+          const Vec3 mid = sw.moved(t->polyline[t->polyline.size() / 2], -1);
+          const SolidEdge* best = nullptr;
+          double bd = 1e300;
+          for (const auto& [eid, g] : sw.linking_face_of_edge) {
+            const int ei = s.edge_index(eid);
+            if (ei < 0) continue;
+            const double d = distance_to_polyline(mid, s.edges[static_cast<std::size_t>(ei)].polyline);
+            if (d < bd) bd = d, best = &s.edges[static_cast<std::size_t>(ei)];
+          }
+          if (best) from[best].push_back(t);
+        }
+        for (const auto& [src, pieces] : from) {
+          if (pieces.size() < 2) continue;
+          for (auto& [t, list] : onto) list.erase(std::remove(list.begin(), list.end(), src), list.end());
+          std::vector<int> vars;
+          for (const SolidEdge* t : pieces) vars.push_back(b.edge(*t, options.size));
+          b.equal({b.edge(*src, options.size)}, vars);
+          swept_onto.push_back({src, pieces, shift, sw.rotational ? &sw : nullptr, true});
+        }
+      }
       // Each target curve = the source curves swept onto it (several where a neighbour's corner
       // splits the source side's edge; their nodes then grade the target curve).
       for (const auto& [t, pieces] : onto) {
+        if (pieces.empty()) continue;
         std::vector<int> vars;
         for (const SolidEdge* e : pieces) vars.push_back(b.edge(*e, options.size));
         b.equal(vars, {b.edge(*t, options.size)});
-        if (pieces.size() > 1) swept_onto.push_back({t, pieces, shift, sw.rotational ? &sw : nullptr});
+        if (pieces.size() > 1) swept_onto.push_back({t, pieces, shift, sw.rotational ? &sw : nullptr, false});
       }
       // The source faces' own 2D rows, tied to their curves by their pieces. A face whose rows
       // have no solution on their own (its quad mesher adds corners to them) and every face in the

@@ -399,7 +399,8 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       // translating the other end's mesh.
       const auto shared = [&](int f) { return face_kernels.count(f) && face_kernels.at(f).size() > 1; };
       // Only a one-to-one sweep (no source vertex without an image: the other way would lack one).
-      if (rec.sweep.source_faces.size() <= 1 && rec.sweep.unmatched_vertices == 0 && shared(rec.sweep.target_face) &&
+      if (rec.sweep.source_faces.size() <= 1 && rec.sweep.unmatched_vertices == 0 && rec.sweep.unmatched_target_vertices == 0 &&
+          shared(rec.sweep.target_face) &&
           !shared(rec.sweep.source_face))
         sweeps[ki] = subdivide::reversed_sweep(*solid[k], rec.sweep);
       continue;
@@ -449,13 +450,50 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     }
     rep.seconds_intervals = iv.seconds;
   }
-  for (const auto& [ki, sw] : sweeps) {
+  // Sweeps stacked on one face (one's target is the next one's source: a pipe run) share its
+  // quads: a sweep waits while its source face is the target of another pending sweep, and takes
+  // the quads of a face another sweep has meshed instead of meshing it again.
+  std::vector<int> order;
+  {
+    std::set<int> pending;
+    for (const auto& [ki, sw] : sweeps) pending.insert(ki);
+    while (!pending.empty()) {
+      int next = *pending.begin();  // in a cycle: the first
+      for (int k : pending) {
+        bool waits = false;
+        for (int j : pending)
+          if (j != k && sweeps.at(j).target_face == sweeps.at(k).source_face && sweeps.at(k).source_faces.size() <= 1) waits = true;
+        if (!waits) {
+          next = k;
+          break;
+        }
+      }
+      order.push_back(next);
+      pending.erase(next);
+    }
+  }
+  for (const int ki : order) {
+    const subdivide::SweepSpec& sw = sweeps.at(ki);
     SweepMeshOptions so;
     so.size = options.size;
     so.layers = options.layers;
     so.quad = options.quad;
     so.kernel = ki;
     use_kernel_intervals(iv, ki, so);
+    // (Only with the joint interval assignment: without it each kernel keeps its own counts, and a
+    // pair that disagrees loses the smaller one to tets, as KernelMeshOptions::assign_intervals says.)
+    if (options.assign_intervals && sw.source_faces.size() <= 1)
+      for (const auto& [hk, hm] : hex) {
+        std::vector<std::array<Vec3, 4>> quads;
+        for (std::size_t f = 0; f < hm.num_facets(); ++f) {
+          if (hm.facet_entity[f] != sw.source_face || hm.facet_types[f] != CellType::Quad4) continue;
+          const auto q = hm.facet(f);
+          quads.push_back({hm.nodes[q[0]], hm.nodes[q[1]], hm.nodes[q[2]], hm.nodes[q[3]]});
+        }
+        if (quads.empty()) continue;
+        so.source_quads[sw.source_face] = std::move(quads);
+        break;
+      }
     try {
       say(rep.kernels[static_cast<std::size_t>(ki)].name + ": sweeping from face " + std::to_string(sw.source_face) +
           " to face " + std::to_string(sw.target_face) +

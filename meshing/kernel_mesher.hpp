@@ -51,8 +51,10 @@ struct KernelMeshOptions {
   /// false: every kernel with tets (the CLI's --scheme tet). Default true.
   bool hex = true;
   /// Interval assignment over all hex kernels together (kernel_intervals.hpp), so that shared
-  /// curves get one node count. false: each hex kernel takes its counts on its own (and a pair
-  /// that disagrees loses the smaller one to tets). Default true.
+  /// curves get one node count; a sweep whose source face another sweep meshed already then
+  /// sweeps those quads (stacked sweeps share the face). false: each hex kernel takes its counts
+  /// and meshes its source on its own (and a pair that disagrees loses the smaller one to tets).
+  /// Default true.
   bool assign_intervals = true;
   /// Options of the source-face quad mesher (its size is replaced by `size`).
   QuadMeshOptions quad;

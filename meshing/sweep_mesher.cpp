@@ -171,6 +171,56 @@ Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers
   return m;
 }
 
+// A neighbour's quads of planar face `face` as a 2D quad mesh in `frame`: nodes shared by position,
+// quads counter-clockwise, boundary edges (used by one quad) tagged with the nearest CAD edge of
+// the face.
+Mesh given_quads(const Solid& solid, int face, const std::array<Vec3, 3>& frame, const std::vector<std::array<Vec3, 4>>& given,
+                 double tol) {
+  Mesh m;
+  m.dimension = 2;
+  const Vec3 o = frame[0], u = frame[1], v = frame[2];
+  std::map<std::array<long long, 2>, std::vector<int>> grid;  // nodes by cell of size 4 tol
+  auto node = [&](const Vec3& p) {
+    const Vec3 q{dot(p - o, u), dot(p - o, v), 0};
+    const std::array<long long, 2> key{static_cast<long long>(std::floor(q.x / (4 * tol))),
+                                       static_cast<long long>(std::floor(q.y / (4 * tol)))};
+    for (long long i = -1; i <= 1; ++i)
+      for (long long j = -1; j <= 1; ++j)
+        if (auto it = grid.find({key[0] + i, key[1] + j}); it != grid.end())
+          for (int n : it->second)
+            if (dist(m.nodes[static_cast<std::size_t>(n)], q) <= tol) return n;
+    const int n = m.add_node(q);
+    grid[key].push_back(n);
+    return n;
+  };
+  std::map<std::pair<int, int>, int> uses;
+  for (const auto& q : given) {
+    std::array<int, 4> ids{node(q[0]), node(q[1]), node(q[2]), node(q[3])};
+    const Vec3 a = m.nodes[ids[0]], b = m.nodes[ids[1]], c = m.nodes[ids[2]], d = m.nodes[ids[3]];
+    if (cross(c - a, d - b).z < 0) std::swap(ids[1], ids[3]);
+    m.add_cell(CellType::Quad4, ids, 0);
+    for (int k = 0; k < 4; ++k) ++uses[{std::min(ids[k], ids[(k + 1) % 4]), std::max(ids[k], ids[(k + 1) % 4])}];
+  }
+  const int fi = solid.face_index(face);
+  if (fi < 0) throw InternalError("sweep_mesh: the solid has no face " + std::to_string(face));
+  for (const auto& [e, n] : uses) {
+    if (n != 1) continue;
+    const Vec3 a = m.nodes[e.first], b = m.nodes[e.second];
+    const Vec3 mid = o + u * (0.5 * (a.x + b.x)) + v * (0.5 * (a.y + b.y));
+    int best = -1;
+    double bd = 1e300;
+    for (int eid : solid.faces[static_cast<std::size_t>(fi)].edges) {
+      const int ei = solid.edge_index(eid);
+      if (ei < 0) continue;
+      const double dd = distance_to_polyline(mid, solid.edges[static_cast<std::size_t>(ei)].polyline);
+      if (dd < bd) bd = dd, best = eid;
+    }
+    const std::array<int, 2> ids{e.first, e.second};
+    m.add_facet(CellType::Line2, ids, best);
+  }
+  return m;
+}
+
 int layer_count(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
   return options.layers > 0 ? options.layers : std::max(1, static_cast<int>(std::lround(sweep.height / options.size)));
 }
@@ -256,7 +306,11 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
     const QuadMeshOptions fopt = source_face_quad_options(qopt, face->area(), sweep.source_area);
     Mesh quads;
     bool done = false;
-    if (auto it = options.source_subdivisions.find(f); it != options.source_subdivisions.end() && it->second) {
+    if (auto it = options.source_quads.find(f); it != options.source_quads.end() && !it->second.empty()) {
+      quads = given_quads(solid, f, frame, it->second, tol > 0 ? tol : 1e-9);
+      done = true;
+    }
+    if (auto it = options.source_subdivisions.find(f); !done && it != options.source_subdivisions.end() && it->second) {
       try {  // the subdivision made for the interval assignment; infeasible: subdivided again below
         quads = mesh_quads(*it->second, fopt);
         kernels = it->second->kernels.size();

@@ -37,6 +37,11 @@ struct SweepMeshOptions {
   /// Source face id -> its medial subdivision, made already (KernelIntervals::source_subdivisions);
   /// a face not in it is read and subdivided here. Default none.
   std::map<int, std::shared_ptr<const subdivide::Subdivision2D>> source_subdivisions;
+  /// Source face id -> its quads as corner points in space, given by a neighbouring kernel that
+  /// meshed that face already (a sweep stacked on another: its source is the other's target). Such
+  /// a face is not meshed again: its quads are swept as they are, so both kernels share them.
+  /// Their boundary edges take the face's CAD edge they lie on. Default none.
+  std::map<int, std::vector<std::array<Vec3, 4>>> source_quads;
 };
 
 struct SweepMeshStats {

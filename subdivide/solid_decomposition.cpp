@@ -25,6 +25,7 @@
 #include "medial/medial_surface_3d.hpp"
 #include "subdivide/coplanar_cuts.hpp"
 #include "subdivide/occ_cuts.hpp"
+#include "subdivide/seam_split.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "toolkit/toolkit.hpp"
 
@@ -1084,6 +1085,55 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
   }
   name_kernels(km);
   rep.volume_error = km.kernels.empty() ? 0 : volume_error(km);
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return km;
+}
+
+KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& options, DecompositionReport* report) {
+  if (!solid.geometry) throw InvalidArgument("decompose_at_seams: the solid has no surface geometry");
+  check_cad_source(solid);
+  const auto start = std::chrono::steady_clock::now();
+  DecompositionReport local;
+  DecompositionReport& rep = report ? *report : local;
+  rep = DecompositionReport{};
+  KernelModel km;
+  km.solid_id = solid.id;
+  km.solid_volume = solid.volume;
+  auto none = [&](const std::string& why) {
+    std::error_code ec;
+    if (!km.brep_path.empty() && !std::getenv("MEDMESH_KEEP_SEAMS")) std::filesystem::remove(km.brep_path, ec);
+    km.kernels.clear();
+    km.original_face.clear();
+    km.brep_path.clear();
+    rep.fallback_reason = why;
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return km;
+  };
+  const std::vector<CutSheet> cuts = seam_sections(solid);
+  rep.cuts_planned = static_cast<int>(cuts.size());
+  if (cuts.empty()) return none("no smooth planar seam");
+  km.brep_path = new_brep_path(options);
+  try {
+    const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
+    rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
+    rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
+    fill_kernels(solid, km);
+  } catch (const InputError&) {
+    throw;
+  } catch (const Error& e) {
+    return none(std::string("the seam sections could not be cut (") + e.what() + ")");
+  }
+  rep.volume_error = km.kernels.empty() ? 1 : volume_error(km);
+  if (km.kernels.size() < 2) return none("the seam sections do not split the solid");
+  if (rep.volume_error > 1e-5) return none("the pieces' volumes do not sum to the solid's");
+  for (const auto& k : km.kernels)
+    if (k.scheme != KernelScheme::Sweep) {
+      std::string why;
+      for (const Solid& piece : read_solids(km.brep_path))
+        if (piece.id == k.volume) why = recognise_sweep(piece).reason;
+      return none("a piece between the seam sections is no sweep (" + why + ")");
+    }
+  name_kernels(km);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return km;
 }

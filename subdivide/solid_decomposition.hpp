@@ -113,6 +113,16 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
 /// \pre solid.boundary tagged by face (as read_solids gives).
 bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& options = {});
 
+/// A solid that is a chain of sweeps (a pipe run: straight, bend, straight) cut at the planar
+/// sections of its smooth seams (seam_split.hpp) into kernels that are all sweeps (translational
+/// or rotational), sharing their faces. The model has no kernels (and no file is left) when the
+/// solid has no such seam, the cut fails, or a piece is no sweep; report->fallback_reason then
+/// says why. Needs no medial surface. The caller owns km.brep_path.
+/// \pre as decompose_solid.
+/// \throw InputError as decompose_solid.
+KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& options = {},
+                               DecompositionReport* report = nullptr);
+
 /// The same, computing the medial surface first (options.sample_step).
 KernelModel decompose_solid(const Solid& solid, const DecompositionOptions& options = {},
                             DecompositionReport* report = nullptr);

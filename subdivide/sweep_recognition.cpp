@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "core/errors.hpp"
@@ -92,11 +93,12 @@ class Recogniser {
         const auto& tgt = a_source ? planes[b] : planes[a];
         std::string reason;
         std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason);
-        if (!spec && src.size() == 1 && tgt.size() == 1) {
-          // The other way: a vertex imprinted on one face's edge has no image on the other, which
-          // only the face that has it can be the source of.
+        if ((!spec || spec->unmatched_target_vertices > 0) && src.size() == 1 && tgt.size() == 1) {
+          // The other way: a vertex imprinted on one face's edge has no image on the other; the
+          // face that has it is preferred as the source (its images then grade the target).
           std::string other;
-          spec = check_pair(tgt, src.front(), other);
+          std::optional<SweepSpec> back = check_pair(tgt, src.front(), other);
+          if (back && (!spec || back->unmatched_target_vertices == 0)) spec = std::move(back);
         }
         if (!spec) {
           double area = faces_[tgt.front()].face->area;
@@ -109,8 +111,10 @@ class Recogniser {
         }
         // One-to-one ends first: a target curve graded by several source curves may disagree
         // with a neighbour that meshes it uniformly.
-        if (!best || spec->unmatched_vertices < best->unmatched_vertices ||
-            (spec->unmatched_vertices == best->unmatched_vertices &&
+        const int su = spec->unmatched_vertices + spec->unmatched_target_vertices;
+        const int bu = best ? best->unmatched_vertices + best->unmatched_target_vertices : 0;
+        if (!best || su < bu ||
+            (su == bu &&
              (spec->height < best->height - tol_d ||
               (spec->height < best->height + tol_d && spec->source_area > best->source_area * (1 + 1e-9)))))
           best = std::move(spec);
@@ -129,16 +133,19 @@ class Recogniser {
           const auto& tgt = a_source ? planes[b] : planes[a];
           std::string reason;
           std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason, true);
-          if (!spec && src.size() == 1 && tgt.size() == 1) {
+          if ((!spec || spec->unmatched_target_vertices > 0) && src.size() == 1 && tgt.size() == 1) {
             std::string other;
-            spec = check_pair(tgt, src.front(), other, true);
+            std::optional<SweepSpec> back = check_pair(tgt, src.front(), other, true);
+            if (back && (!spec || back->unmatched_target_vertices == 0)) spec = std::move(back);
           }
           if (!spec) {
             if (first_reason.empty()) first_reason = reason;
             continue;
           }
-          if (!best || spec->unmatched_vertices < best->unmatched_vertices ||
-              (spec->unmatched_vertices == best->unmatched_vertices &&
+          const int su = spec->unmatched_vertices + spec->unmatched_target_vertices;
+          const int bu = best ? best->unmatched_vertices + best->unmatched_target_vertices : 0;
+          if (!best || su < bu ||
+              (su == bu &&
                (spec->angle < best->angle - 1e-9 ||
                 (spec->angle < best->angle + 1e-9 && spec->source_area > best->source_area * (1 + 1e-9)))))
             best = std::move(spec);
@@ -350,12 +357,11 @@ class Recogniser {
     // The target is the source side translated by h d: same area, outer vertices matched one to one,
     // except a vertex between two outer edges of one linking face (a neighbour's corner imprinted
     // on the source side's edge): its image lies on a target edge, where the mesh puts a node.
-    if (std::fabs(source_area - tgt.face->area) > 1e-6 * std::max(source_area, tgt.face->area) ||
-        outer_vertices.size() < tgt.face->vertices.size()) {
+    if (std::fabs(source_area - tgt.face->area) > 1e-6 * std::max(source_area, tgt.face->area)) {
       reason = face_name(tgt.face->id) + " is not " + src_name + (rotational ? " turned" : " translated") + " (areas or vertex counts differ)";
       return std::nullopt;
     }
-    std::size_t imaged = 0;
+    std::set<int> imaged;  // target vertices that are a source vertex's image
     for (int vid : outer_vertices) {
       const int vi = s_.vertex_index(vid);
       if (vi < 0) continue;
@@ -365,21 +371,25 @@ class Recogniser {
         const int wi = s_.vertex_index(wid);
         if (wi >= 0 && dist(s_.vertices[wi].point, q) <= 10 * tol) {
           found = true;
+          imaged.insert(wid);
           break;
         }
       }
-      if (found) {
-        ++imaged;
-        continue;
-      }
+      if (found) continue;
       ++spec.unmatched_vertices;
       const std::vector<int>& links = outer_links[vid];
       bool on_target_edge = false;
+      // On a target edge: near its polyline, or exactly on the linking face and the target plane
+      // (the polyline's chords may pass a curved edge by more than the tolerance).
+      const bool on_link_and_target =
+          links.size() == 2 && s_.geometry->closest_point(links[0], q).distance <= 10 * tol &&
+          std::fabs(dot(tgt.plane_normal, q) - tgt.plane_offset) <= 10 * tol;
       if (links.size() == 2 && links[0] == links[1])
         for (int eid : tgt.face->edges) {
           const int ei = s_.edge_index(eid);
-          if (ei >= 0 && distance_to_polyline(q, s_.edges[static_cast<std::size_t>(ei)].polyline) <= 10 * tol)
-            on_target_edge = true;
+          if (ei < 0) continue;
+          const double d = distance_to_polyline(q, s_.edges[static_cast<std::size_t>(ei)].polyline);
+          if (d <= 10 * tol || (on_link_and_target && d <= 0.01 * s_.diagonal())) on_target_edge = true;
         }
       if (!on_target_edge) {
         reason = face_name(tgt.face->id) + " is not " + src_name + (rotational ? " turned" : " translated") + " (vertex " +
@@ -387,10 +397,37 @@ class Recogniser {
         return std::nullopt;
       }
     }
-    if (imaged != tgt.face->vertices.size()) {
-      reason = face_name(tgt.face->id) + " is not " + src_name + (rotational ? " turned" : " translated") +
-               " (a target vertex is no source vertex's image)";
-      return std::nullopt;
+    // A target vertex that is no source vertex's image: allowed (one source face) where it lies
+    // between two target edges of one linking face and its preimage on a source edge (the seam
+    // vertex of a neighbouring piece): the mesh grades that source edge to put a node there.
+    for (int wid : tgt.face->vertices) {
+      if (imaged.count(wid)) continue;
+      const int wi = s_.vertex_index(wid);
+      std::vector<int> links;
+      for (int eid : tgt.face->edges) {
+        const int ei = s_.edge_index(eid);
+        if (ei < 0) continue;
+        const SolidEdge& e = s_.edges[static_cast<std::size_t>(ei)];
+        if (e.v0 == wid || e.v1 == wid) links.push_back(other_face(e, tgt.face->id));
+      }
+      bool on_source_edge = false;
+      if (wi >= 0 && sources.size() == 1 && links.size() == 2 && links[0] == links[1] && links[0] >= 0) {
+        const Vec3 q = spec.moved(s_.vertices[static_cast<std::size_t>(wi)].point, -1);
+        const bool on_link_and_source = s_.geometry->closest_point(links[0], q).distance <= 10 * tol &&
+                                        std::fabs(dot(src.plane_normal, q) - src.plane_offset) <= 10 * tol;
+        for (const auto& [eid, g] : spec.linking_face_of_edge) {
+          const int ei = s_.edge_index(eid);
+          if (ei < 0 || g != links[0]) continue;
+          const double d = distance_to_polyline(q, s_.edges[static_cast<std::size_t>(ei)].polyline);
+          if (d <= 10 * tol || (on_link_and_source && d <= 0.01 * s_.diagonal())) on_source_edge = true;
+        }
+      }
+      if (!on_source_edge) {
+        reason = face_name(tgt.face->id) + " is not " + src_name + (rotational ? " turned" : " translated") +
+                 " (a target vertex is no source vertex's image)";
+        return std::nullopt;
+      }
+      ++spec.unmatched_target_vertices;
     }
     return spec;
   }
@@ -420,6 +457,7 @@ SweepSpec reversed_sweep(const Solid& solid, const SweepSpec& sweep) {
     r.direction = -normalized(sweep.moved(sweep.axis_point + sweep.direction, 1) - sweep.moved(sweep.axis_point, 1));
   }
   r.source_point = sweep.moved(sweep.source_point, 1);
+  std::swap(r.unmatched_vertices, r.unmatched_target_vertices);
   const int fi = solid.face_index(sweep.target_face);
   if (fi >= 0) r.source_area = solid.faces[static_cast<std::size_t>(fi)].area;
   r.linking_face_of_edge.clear();

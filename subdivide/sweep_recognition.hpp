@@ -48,6 +48,10 @@ struct SweepSpec {
   /// Source-side vertices with no image among the target's vertices (their images lie on target
   /// edges, which the sweep then grades by the source curves swept onto them). 0: one to one.
   int unmatched_vertices = 0;
+  /// Target vertices that are no source vertex's image (one source face): each lies between two
+  /// target edges of one linking face, its preimage on a source edge, which the sweep then grades
+  /// so that a node lands there (a neighbour's seam vertex on a shared end). 0: one to one.
+  int unmatched_target_vertices = 0;
 
   /// A point of the source side's plane (the origin of progress()).
   Vec3 source_point;

@@ -387,6 +387,10 @@ class MeshRun {
           scheme = meshing::MeshScheme::Mapped;
           return std::move(*m);
         }
+        if (std::optional<meshing::Mesh> m = mesh_at_seams(i, info, seconds)) {
+          scheme = meshing::MeshScheme::Unspecified;  // several sweeps
+          return std::move(*m);
+        }
         if (std::optional<meshing::Mesh> m = mesh_decomposed(i, info, seconds)) {
           scheme = meshing::MeshScheme::Unspecified;  // several kernels, each with its scheme
           return std::move(*m);
@@ -483,11 +487,6 @@ class MeshRun {
                              {"cuts_applied", rep.cuts_applied},   {"cuts_planned", rep.cuts_planned},
                              {"junction_caps", rep.junction_caps}, {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
                              {"notes", rep.notes}};
-    if (a_.kernels_opt->count()) {
-      std::vector<std::pair<int, std::string>> names;
-      for (const auto& k : km.kernels) names.push_back({k.volume, k.name});
-      kernels_step_ = subdivide::named_step_text(km.brep_path, names);
-    }
     if (km.kernels.size() < 2) {
       if (!a_.quiet)
         print_progress(solid_name(i) + ": no thin extruded region to cut out" +
@@ -505,7 +504,54 @@ class MeshRun {
     }
     if (!a_.quiet)
       print_progress(solid_name(i) + ": " + std::to_string(km.kernels.size()) + " kernels; meshing them conformally");
-    t = clock_type::now();
+    return mesh_model(km, info, seconds);
+  }
+
+  // A chain of sweeps (a pipe run) cut at its smooth planar seams (decompose_at_seams), the sweeps
+  // meshed conformally; nothing when the solid is no such chain.
+  std::optional<meshing::Mesh> mesh_at_seams(std::size_t i, json& info, json& seconds) {
+    const Solid& s = solids_[i];
+    if (lower_ext(s.source) == ".stl") return std::nullopt;
+    auto t = clock_type::now();
+    subdivide::DecompositionReport rep;
+    subdivide::KernelModel km;
+    try {
+      km = subdivide::decompose_at_seams(s, {}, &rep);
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      const std::string w = solid_name(i) + ": cutting at the seams failed (" + e.what() + ")";
+      if (!a_.quiet) print_warning(w);
+      info["fallback"] = w;
+      return std::nullopt;
+    }
+    seconds["seams"] = seconds_since(t);
+    info["seams"] = {{"sections", rep.cuts_planned}, {"kernels", km.kernels.size()}};
+    if (km.kernels.empty()) {
+      info["seams"]["not_split"] = rep.fallback_reason;
+      return std::nullopt;
+    }
+    struct Cleanup {
+      std::string path;
+      ~Cleanup() {
+        std::error_code ec;
+        if (!path.empty()) std::filesystem::remove(path, ec);
+      }
+    } cleanup{km.brep_path};
+    if (!a_.quiet)
+      print_progress(solid_name(i) + ": a chain of " + std::to_string(km.kernels.size()) + " sweeps cut at " +
+                     std::to_string(rep.cuts_applied) + " seam sections; meshing them conformally");
+    return mesh_model(km, info, seconds);
+  }
+
+  // The kernels of `km` meshed conformally (mesh_kernel_model), written to --kernels if asked.
+  meshing::Mesh mesh_model(const subdivide::KernelModel& km, json& info, json& seconds) {
+    if (a_.kernels_opt->count()) {
+      std::vector<std::pair<int, std::string>> names;
+      for (const auto& k : km.kernels) names.push_back({k.volume, k.name});
+      kernels_step_ = subdivide::named_step_text(km.brep_path, names);
+    }
+    auto t = clock_type::now();
     json kinfo;
     meshing::Mesh m = mesh_kernel_model(km, a_.size, a_.layers, true, a_.quiet, kinfo);
     for (auto it = kinfo.begin(); it != kinfo.end(); ++it) {

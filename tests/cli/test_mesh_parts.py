@@ -121,6 +121,17 @@ def t_ribs():  # a T of three plates: a base and two ribs, the stem ending on th
     occ.fuse([(3, b)], [(3, occ.addBox(0.5, 4.0, 0.5, 5, 0.5, 2)), (3, occ.addBox(2.75, 0.5, 0.5, 0.5, 3.5, 2))])
 part("t_ribs", t_ribs)
 part("rib_from_edge", lambda: occ.fuse([(3, occ.addBox(0, 0, 0, 6, 4, 0.5))], [(3, occ.addBox(0, 1.75, 0.5, 4, 0.5, 1.5))]))
+def tube(x, y, z, dx, dy, dz, r_out, r_in):
+    t = occ.addCylinder(x, y, z, dx, dy, dz, r_out)
+    return occ.cut([(3, t)], [(3, occ.addCylinder(x, y, z, dx, dy, dz, r_in))])[0]
+def bend(R, r_out, r_in, angle):
+    t = occ.addTorus(0, 0, 0, R, r_out, -1, angle)
+    return occ.cut([(3, t)], [(3, occ.addTorus(0, 0, 0, R, r_in, -1, angle))])[0]
+part("pipe_bend", lambda: bend(4, 1, 0.85, math.radians(120)))  # a rotational sweep
+def pipe_run():  # straight, 90-degree bend, straight: three sweeps cut at the bend's seams
+    b = bend(4, 1, 0.85, math.pi / 2)
+    occ.fuse(b, tube(4, 0, 0, 0, -3, 0, 1, 0.85) + tube(0, 4, 0, -2, 0, 0, 1, 0.85))
+part("pipe_run", pipe_run)
 gmsh.finalize()
 '''
 # All-hex: the extrusions (swept whole) and the plate-like parts (a box with a boss, the T with a short
@@ -130,15 +141,17 @@ gmsh.finalize()
 # The crossing ribs (also at 60 degrees and of two thicknesses), the T of three plates, the ribs ending
 # inside the plate: the ribs' feet cuts in one plane are one face (coplanar_cuts.hpp), the crossing is
 # capped on the plate and swept.
+# A pipe bend: a rotational sweep; a pipe run: cut at the bend's smooth seams into three sweeps, stacked.
 ALL_HEX = {"plate", "l_bracket", "plate_holes", "t_junction", "box_boss", "t_short", "l_two", "edge_boss",
-           "crossing_ribs", "crossing_60", "crossing_thick", "rib_60", "t_ribs", "rib_from_edge"}
+           "crossing_ribs", "crossing_60", "crossing_thick", "rib_60", "t_ribs", "rib_from_edge", "pipe_bend", "pipe_run"}
 # Thin-walled parts that are not all hex yet: at least this share of hex by volume (issue 5, item 12;
 # goal 80%). A rib from edge to edge crossed by another: the crossing's foot with its piece of the
 # plate stays a tet kernel (97.6%).
 MOSTLY_HEX = {"crossing_edge": 0.95}
 GENERATED = {"plate": 0.5, "l_bracket": 0.5, "plate_holes": 0.6, "box_boss": 0.8, "t_junction": 0.5, "t_short": 0.4,
              "l_two": 0.5, "edge_boss": 0.5, "crossing_ribs": 0.5, "crossing_60": 0.5, "crossing_thick": 0.5,
-             "crossing_edge": 0.5, "rib_60": 0.5, "t_ribs": 0.5, "rib_from_edge": 0.5}
+             "crossing_edge": 0.5, "rib_60": 0.5, "t_ribs": 0.5, "rib_from_edge": 0.5, "pipe_bend": 0.6,
+             "pipe_run": 0.6}
 
 
 def occ_volume_and_diagonal(path):

@@ -547,6 +547,29 @@ TEST(KernelMesher, CrossingRibsDecomposedMeshAllHex) {
   EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
 }
 
+// A pipe run cut at its bend's seams: three sweeps stacked end to end (the bend a rotational one).
+// Each sweep whose source is a neighbour's target takes that neighbour's quads, so the seams are
+// shared faces of one mesh: all hex, conformal (check_part), volume within 0.5%. With the second
+// tube turned about its axis, the bend's ends carry each other's seam vertices at no vertex of
+// their own (an unmatched vertex on each end) and the two sections are not congruent: meshed on
+// its own, the second section's quads would not be the bend's turned ones.
+TEST(KernelMesher, PipeRunStackedSweepsShareTheirSeams) {
+  for (double turned : {0.0, 1.0}) {
+    SCOPED_TRACE(turned);
+    Part p;
+    p.original = test::pipe_run_step(turned);
+    p.min_radius = 0.8;  // the inner wall
+    p.model = subdivide::decompose_at_seams(read_solids(p.original).at(0));
+    ASSERT_EQ(p.model.kernels.size(), 3u);
+    const Checked c = check_part(p, 0.25);
+    std::error_code ec;
+    fs::remove(p.model.brep_path, ec);
+    for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+    EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+    EXPECT_TRUE(c.report.warnings.empty());
+  }
+}
+
 TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
   // A surface mesher that cannot finish (no time at all): the sweep kernel falls back with a
   // warning, and every kernel is meshed with tets on the triangulation read with the kernels.

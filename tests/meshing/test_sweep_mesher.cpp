@@ -224,6 +224,41 @@ TEST(SweepRecognition, BentPipeWithAFlatSideIsNoRotation) {
   EXPECT_EQ(rec.reason.find('\n'), std::string::npos);
 }
 
+// Quads given for the source face (a neighbour's) are swept as they are: the source facets of the
+// mesh are exactly those quads, not the quad mesher's.
+TEST(SweepMesher, GivenSourceQuadsAreSweptAsTheyAre) {
+  Swept s = sweep_file(test::box_step(4, 3, 1), 0.25);
+  ASSERT_TRUE(s.rec.sweepable);
+  const subdivide::SweepSpec& sw = s.rec.sweep;
+  // A 5 x 3 grid of the source face z = 0 (the quad mesher makes 16 x 12 at this size), with one
+  // row of nodes moved off the uniform spacing.
+  SweepMeshOptions o;
+  o.size = 0.25;
+  std::vector<std::array<Vec3, 4>> given;
+  auto x_at = [](int i) { return i == 2 ? 1.3 : 0.8 * i; };
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 3; ++j)
+      given.push_back({Vec3{x_at(i), 1.0 * j, 0}, Vec3{x_at(i + 1), 1.0 * j, 0}, Vec3{x_at(i + 1), 1.0 * j + 1, 0},
+                       Vec3{x_at(i), 1.0 * j + 1, 0}});
+  ASSERT_NEAR(std::fabs(sw.direction.z), 1, 1e-12);
+  o.source_quads[sw.source_face] = given;
+  const Mesh m = sweep_mesh(s.solid, sw, o);
+  const Checked c = check_hex_mesh(s.solid, m, 0.25);
+  EXPECT_NEAR(c.volume, 12.0, 1e-9);
+  EXPECT_EQ(m.num_cells(), 15u * 4u);  // 4 layers of the 15 given quads
+  std::size_t on_source = 0;
+  for (std::size_t f = 0; f < m.num_facets(); ++f) {
+    if (m.facet_entity[f] != sw.source_face) continue;
+    ++on_source;
+    Vec3 lo{1e9, 1e9, 1e9};
+    for (int v : m.facet(f)) lo = {std::min(lo.x, m.nodes[v].x), std::min(lo.y, m.nodes[v].y), std::min(lo.z, m.nodes[v].z)};
+    bool found = false;  // its lowest corner is a given quad's
+    for (const auto& q : given) found = found || dist(q[0], lo) < 1e-12;
+    EXPECT_TRUE(found);
+  }
+  EXPECT_EQ(on_source, 15u);
+}
+
 TEST(SweepMesher, BadArguments) {
   subdivide::SweepSpec spec;
   spec.height = 1;

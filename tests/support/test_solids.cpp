@@ -166,6 +166,26 @@ std::string flattened_bent_pipe_step() {
   });
 }
 
+std::string pipe_run_step(double turned) {
+  return generate("pipe_run_" + num(turned) + ".step", [&] {
+    auto hollow = [](int outer, int inner) {
+      gmsh::vectorpair out;
+      std::vector<gmsh::vectorpair> map;
+      gmsh::model::occ::cut({{3, outer}}, {{3, inner}}, out, map);
+      return out;
+    };
+    gmsh::vectorpair bend = hollow(gmsh::model::occ::addTorus(0, 0, 0, 5, 1, -1, M_PI / 2),
+                                   gmsh::model::occ::addTorus(0, 0, 0, 5, 0.8, -1, M_PI / 2));
+    gmsh::vectorpair a = hollow(gmsh::model::occ::addCylinder(5, 0, 0, 0, -3, 0, 1), gmsh::model::occ::addCylinder(5, 0, 0, 0, -3, 0, 0.8));
+    gmsh::vectorpair b = hollow(gmsh::model::occ::addCylinder(0, 5, 0, -2, 0, 0, 1), gmsh::model::occ::addCylinder(0, 5, 0, -2, 0, 0, 0.8));
+    if (turned != 0) gmsh::model::occ::rotate(b, 0, 5, 0, 1, 0, 0, turned);
+    a.insert(a.end(), b.begin(), b.end());
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fuse(bend, a, out, map);
+  });
+}
+
 std::string revolved_l_step(double degrees) {
   return generate("revolved_l_" + num(degrees) + ".step", [&] {
     std::vector<int> pts;

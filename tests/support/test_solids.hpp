@@ -61,6 +61,12 @@ std::string bent_pipe_step(double R = 5, double r_out = 1, double r_in = 0.8, do
 /// bent_pipe_step(5, 1, 0.8, 90) with its outer wall cut flat at x = 5.9 near the start (a plane
 /// that is no surface of revolution about the bend's axis, unlike a plane z = const): no sweep.
 std::string flattened_bent_pipe_step();
+/// A pipe run (radii 1 and 0.8): a straight length 3 along -y from (5, 0, 0), the 90-degree bend of
+/// bent_pipe_step(5, 1, 0.8, 90), a straight length 2 along -x from (0, 5, 0); one solid, its
+/// straight and bent faces meeting at smooth seams in the planes y = 0 and x = 0. The second straight
+/// tube is turned about its axis by `turned` radians (then its seam vertices are not where the
+/// bend's other end has them).
+std::string pipe_run_step(double turned = 0);
 /// An L-shaped section in the xz plane (x in [2, 4], z in [0, 0.5], plus x in [2, 2.5],
 /// z in [0.5, 2]) revolved about the z axis by `degrees`: planar, cylindrical and ring faces.
 std::string revolved_l_step(double degrees = 120);

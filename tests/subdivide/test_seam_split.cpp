@@ -1,0 +1,86 @@
+// Seam sections (seam_split.hpp) and the cut at them (decompose_at_seams): a pipe run is cut at the
+// two smooth planar seams of its bend into three sweeps, two straight and one rotational, whose
+// volumes sum to the solid's; parts without such seams are left whole.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/solid_reader.hpp"
+#include "subdivide/seam_split.hpp"
+#include "subdivide/solid_decomposition.hpp"
+#include "subdivide/sweep_recognition.hpp"
+#include "support/test_solids.hpp"
+
+namespace medmesh::subdivide {
+namespace {
+
+TEST(SeamSplit, PipeRunHasTwoSectionsAtTheBendsSeams) {
+  const std::vector<Solid> solids = read_solids(test::pipe_run_step());
+  ASSERT_EQ(solids.size(), 1u);
+  EXPECT_FALSE(recognise_sweep(solids[0]).sweepable);
+  const std::vector<CutSheet> cuts = seam_sections(solids[0]);
+  ASSERT_EQ(cuts.size(), 2u);
+  int at_y0 = 0, at_x0 = 0;
+  for (const CutSheet& c : cuts) {
+    EXPECT_TRUE(c.section);
+    ASSERT_GE(c.directrix.size(), 3u);
+    bool y0 = true, x0 = true;
+    for (const Vec3& p : c.directrix) y0 = y0 && std::fabs(p.y) < 1e-6, x0 = x0 && std::fabs(p.x) < 1e-6;
+    at_y0 += y0, at_x0 += x0;
+    // The polygon holds the outer circle (radius 1 about the seam's centre) and
+    // little more.
+    const Vec3 centre = y0 ? Vec3{5, 0, 0} : Vec3{0, 5, 0};
+    for (const Vec3& p : c.directrix) {
+      EXPECT_GT(dist(p, centre), 1.0);
+      EXPECT_LT(dist(p, centre), 1.2);
+    }
+  }
+  EXPECT_EQ(at_y0, 1);
+  EXPECT_EQ(at_x0, 1);
+}
+
+TEST(SeamSplit, PipeRunCutIntoThreeSweeps) {
+  for (double turned : {0.0, 1.0}) {
+    SCOPED_TRACE(turned);
+    const std::vector<Solid> solids = read_solids(test::pipe_run_step(turned));
+    DecompositionReport rep;
+    KernelModel km = decompose_at_seams(solids.at(0), {}, &rep);
+    ASSERT_EQ(km.kernels.size(), 3u) << rep.fallback_reason;
+    EXPECT_EQ(rep.cuts_applied, 2);
+    double sum = 0;
+    for (const SolidKernel& k : km.kernels) {
+      EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+      sum += k.volume_value;
+    }
+    EXPECT_NEAR(sum, solids[0].volume, 1e-6 * solids[0].volume);
+    const double exact = M_PI * (1 - 0.64) * (3 + 2 + M_PI / 2 * 5);
+    EXPECT_NEAR(sum, exact, 1e-4 * exact);
+    int rotational = 0;
+    for (const Solid& k : read_solids(km.brep_path)) {
+      const SweepRecognition r = recognise_sweep(k);
+      ASSERT_TRUE(r.sweepable) << r.reason;
+      rotational += r.sweep.rotational;
+    }
+    EXPECT_EQ(rotational, 1);
+    std::error_code ec;
+    std::filesystem::remove(km.brep_path, ec);
+  }
+}
+
+TEST(SeamSplit, PartsWithoutSmoothPlanarSeamsStayWhole) {
+  // A box (sharp edges only), a plate with a hole (its circles are sharp
+  // edges), a torus (no planar curve between two faces).
+  for (const std::string& path : {test::box_step(), test::plate_with_hole_step(), test::torus_step()}) {
+    const std::vector<Solid> solids = read_solids(path);
+    EXPECT_TRUE(seam_sections(solids.at(0)).empty()) << path;
+    DecompositionReport rep;
+    const KernelModel km = decompose_at_seams(solids[0], {}, &rep);
+    EXPECT_TRUE(km.kernels.empty()) << path;
+    EXPECT_TRUE(km.brep_path.empty()) << path;
+    EXPECT_FALSE(rep.fallback_reason.empty()) << path;
+  }
+}
+
+}  // namespace
+}  // namespace medmesh::subdivide
