@@ -41,6 +41,15 @@
 namespace medmesh::cli {
 namespace {
 
+// Removes a temporary file (the kernels' BREP) when the scope ends.
+struct RemovedOnExit {
+  std::string path;
+  ~RemovedOnExit() {
+    std::error_code ec;
+    if (!path.empty()) std::filesystem::remove(path, ec);
+  }
+};
+
 using clock_type = std::chrono::steady_clock;
 double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
 using nlohmann::json;
@@ -474,13 +483,7 @@ class MeshRun {
       return std::nullopt;
     }
     seconds["decomposition"] = seconds_since(t);
-    struct Cleanup {
-      std::string path;
-      ~Cleanup() {
-        std::error_code ec;
-        if (!path.empty()) std::filesystem::remove(path, ec);
-      }
-    } cleanup{km.brep_path};
+    const RemovedOnExit cleanup{km.brep_path};
     int thin = 0;
     for (const auto& r : rep.regions) thin += r.thin ? 1 : 0;
     info["decomposition"] = {{"kernels", km.kernels.size()},       {"thin_regions", thin},
@@ -531,13 +534,7 @@ class MeshRun {
       info["seams"]["not_split"] = rep.fallback_reason;
       return std::nullopt;
     }
-    struct Cleanup {
-      std::string path;
-      ~Cleanup() {
-        std::error_code ec;
-        if (!path.empty()) std::filesystem::remove(path, ec);
-      }
-    } cleanup{km.brep_path};
+    const RemovedOnExit cleanup{km.brep_path};
     if (!a_.quiet)
       print_progress(solid_name(i) + ": a chain of " + std::to_string(km.kernels.size()) + " sweeps cut at " +
                      std::to_string(rep.cuts_applied) + " seam sections; meshing them conformally");
