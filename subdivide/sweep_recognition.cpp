@@ -81,76 +81,53 @@ class Recogniser {
       }
       if (!placed) planes.push_back({a});
     }
-    for (std::size_t a = 0; a < planes.size(); ++a)
-      for (std::size_t b = a + 1; b < planes.size(); ++b) {
-        if (dot(faces_[planes[a].front()].plane_normal, faces_[planes[b].front()].plane_normal) > -1 + o_.angle_tolerance)
-          continue;
-        if (planes[a].size() > 1 && planes[b].size() > 1) continue;  // both sides split: not one-to-many
-        ++out.candidates;
-        // The split side (several faces) is the source; of two single faces the smaller id.
-        bool a_source = planes[a].size() > 1 || (planes[b].size() == 1 && faces_[planes[a].front()].face->id < faces_[planes[b].front()].face->id);
-        const auto& src = a_source ? planes[a] : planes[b];
-        const auto& tgt = a_source ? planes[b] : planes[a];
-        std::string reason;
-        std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason);
-        if ((!spec || spec->unmatched_target_vertices > 0) && src.size() == 1 && tgt.size() == 1) {
-          // The other way: a vertex imprinted on one face's edge has no image on the other; the
-          // face that has it is preferred as the source (its images then grade the target).
-          std::string other;
-          std::optional<SweepSpec> back = check_pair(tgt, src.front(), other);
-          if (back && (!spec || back->unmatched_target_vertices == 0)) spec = std::move(back);
-        }
-        if (!spec) {
-          double area = faces_[tgt.front()].face->area;
-          for (std::size_t i : src) area += faces_[i].face->area;
-          if (area > reason_area) {
-            first_reason = reason;
-            reason_area = area;
-          }
-          continue;
-        }
-        // One-to-one ends first: a target curve graded by several source curves may disagree
-        // with a neighbour that meshes it uniformly.
-        const int su = spec->unmatched_vertices + spec->unmatched_target_vertices;
-        const int bu = best ? best->unmatched_vertices + best->unmatched_target_vertices : 0;
-        if (!best || su < bu ||
-            (su == bu &&
-             (spec->height < best->height - tol_d ||
-              (spec->height < best->height + tol_d && spec->source_area > best->source_area * (1 + 1e-9)))))
-          best = std::move(spec);
-      }
-    if (!best) {
-      // No translation: a rotation between two sides whose planes meet (a bend, a revolved
-      // section). The same preferences, the angle in place of the height.
+    // Translations between opposite parallel sides first; where there is none, rotations between
+    // sides whose planes meet (a bend, a revolved section), the angle in place of the height.
+    auto examine = [&](bool rotational) {
       for (std::size_t a = 0; a < planes.size(); ++a)
         for (std::size_t b = a + 1; b < planes.size(); ++b) {
-          if (std::fabs(dot(faces_[planes[a].front()].plane_normal, faces_[planes[b].front()].plane_normal)) > 1 - o_.angle_tolerance)
-            continue;
-          if (planes[a].size() > 1 && planes[b].size() > 1) continue;
+          const double c = dot(faces_[planes[a].front()].plane_normal, faces_[planes[b].front()].plane_normal);
+          if (rotational ? std::fabs(c) > 1 - o_.angle_tolerance : c > -1 + o_.angle_tolerance) continue;
+          if (planes[a].size() > 1 && planes[b].size() > 1) continue;  // both sides split: not one-to-many
           ++out.candidates;
-          bool a_source = planes[a].size() > 1 || (planes[b].size() == 1 && faces_[planes[a].front()].face->id < faces_[planes[b].front()].face->id);
+          // The split side (several faces) is the source; of two single faces the smaller id.
+          bool a_source = planes[a].size() > 1 ||
+                          (planes[b].size() == 1 && faces_[planes[a].front()].face->id < faces_[planes[b].front()].face->id);
           const auto& src = a_source ? planes[a] : planes[b];
           const auto& tgt = a_source ? planes[b] : planes[a];
           std::string reason;
-          std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason, true);
+          std::optional<SweepSpec> spec = check_pair(src, tgt.front(), reason, rotational);
           if ((!spec || spec->unmatched_target_vertices > 0) && src.size() == 1 && tgt.size() == 1) {
+            // The other way: a vertex imprinted on one face's edge has no image on the other; the
+            // face that has it is preferred as the source (its images then grade the target).
             std::string other;
-            std::optional<SweepSpec> back = check_pair(tgt, src.front(), other, true);
+            std::optional<SweepSpec> back = check_pair(tgt, src.front(), other, rotational);
             if (back && (!spec || back->unmatched_target_vertices == 0)) spec = std::move(back);
           }
           if (!spec) {
-            if (first_reason.empty()) first_reason = reason;
+            // The reason of the rejected translation with the largest faces (a rotation's only
+            // where no translation was a candidate).
+            double area = faces_[tgt.front()].face->area;
+            for (std::size_t i : src) area += faces_[i].face->area;
+            if (rotational ? first_reason.empty() : area > reason_area) {
+              first_reason = reason;
+              reason_area = area;
+            }
             continue;
           }
+          // One-to-one ends first: a target curve graded by several source curves may disagree
+          // with a neighbour that meshes it uniformly. Then the fewest layers, the largest source.
           const int su = spec->unmatched_vertices + spec->unmatched_target_vertices;
           const int bu = best ? best->unmatched_vertices + best->unmatched_target_vertices : 0;
+          const double ks = rotational ? spec->angle : spec->height, kb = best ? (rotational ? best->angle : best->height) : 0;
+          const double kt = rotational ? 1e-9 : tol_d;
           if (!best || su < bu ||
-              (su == bu &&
-               (spec->angle < best->angle - 1e-9 ||
-                (spec->angle < best->angle + 1e-9 && spec->source_area > best->source_area * (1 + 1e-9)))))
+              (su == bu && (ks < kb - kt || (ks < kb + kt && spec->source_area > best->source_area * (1 + 1e-9)))))
             best = std::move(spec);
         }
-    }
+    };
+    examine(false);
+    if (!best) examine(true);
     if (best) {
       out.sweepable = true;
       out.sweep = std::move(*best);
