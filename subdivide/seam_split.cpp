@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/errors.hpp"
 
@@ -13,6 +14,7 @@ struct Plane {
   Vec3 n;      // unit normal
   double d;    // dot(n, x) on the plane
   std::vector<Vec3> points;  // the seams' polyline points
+  std::map<int, int> degree;  // vertex -> seam curves of this plane ending there
 };
 
 // The plane of a polyline (Newell's normal of the closed point loop; for an open curve, of the
@@ -79,11 +81,21 @@ std::vector<CutSheet> seam_sections(const Solid& solid, const SeamSplitOptions& 
     auto same = std::find_if(planes.begin(), planes.end(), [&](const Plane& p) {
       return std::fabs(std::fabs(dot(p.n, n)) - 1) <= options.angle_tolerance && std::fabs(dot(p.n, e.polyline.front()) - p.d) <= tol;
     });
-    if (same == planes.end()) planes.push_back({n, d, e.polyline});
-    else same->points.insert(same->points.end(), e.polyline.begin(), e.polyline.end());
+    if (same == planes.end()) {
+      planes.push_back({n, d, e.polyline, {}});
+      same = planes.end() - 1;
+    } else {
+      same->points.insert(same->points.end(), e.polyline.begin(), e.polyline.end());
+    }
+    if (e.v0 >= 0 && e.v0 != e.v1) ++same->degree[e.v0], ++same->degree[e.v1];
   }
   std::vector<CutSheet> out;
   for (const Plane& p : planes) {
+    // The section's whole boundary must be seams: closed loops of them (each vertex on two),
+    // else it would cut across faces (a fillet's arcs ending on straight edges).
+    bool closed = true;
+    for (const auto& [v, n] : p.degree) closed = closed && n == 2;
+    if (!closed) continue;
     // The hull in the plane's frame, grown about its centroid.
     const Vec3 u = normalized(std::fabs(p.n.x) < 0.9 ? cross(p.n, Vec3{1, 0, 0}) : cross(p.n, Vec3{0, 1, 0}));
     const Vec3 v = cross(p.n, u);

@@ -29,8 +29,9 @@ struct SeamSplitOptions {
   double margin = 0.05;
 };
 
-/// The section cuts at the smooth planar seams of `solid`, one per plane (CutSheet::section with
-/// the grown hull as its directrix), in the order of their first curve; empty if there is none.
+/// The section cuts at the smooth planar seams of `solid`, one per plane whose seams form closed
+/// loops (the section's whole boundary is seams: no cut across a face), each a CutSheet::section
+/// with the grown hull as its directrix, in the order of their first curve; empty if there is none.
 /// \pre solid.geometry set (as read_solids gives).
 /// \throw InvalidArgument if solid.geometry is null or an option is negative.
 std::vector<CutSheet> seam_sections(const Solid& solid, const SeamSplitOptions& options = {});

@@ -69,9 +69,11 @@ TEST(SeamSplit, PipeRunCutIntoThreeSweeps) {
 }
 
 TEST(SeamSplit, PartsWithoutSmoothPlanarSeamsStayWhole) {
-  // A box (sharp edges only), a plate with a hole (its circles are sharp
-  // edges), a torus (no planar curve between two faces).
-  for (const std::string& path : {test::box_step(), test::plate_with_hole_step(), test::torus_step()}) {
+  // A box (sharp edges only), a plate with a hole (its circles are sharp edges), a torus (no
+  // planar curve between two faces), a rounded box (its fillets' arcs are smooth planar seams, but
+  // they end on straight curves: no closed loop, a section would cut across faces).
+  for (const std::string& path :
+       {test::box_step(), test::plate_with_hole_step(), test::torus_step(), test::rounded_box_step()}) {
     const std::vector<Solid> solids = read_solids(path);
     EXPECT_TRUE(seam_sections(solids.at(0)).empty()) << path;
     DecompositionReport rep;

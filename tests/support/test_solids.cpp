@@ -5,6 +5,7 @@
 
 #include <cstdio>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -183,6 +184,22 @@ std::string pipe_run_step(double turned) {
     gmsh::vectorpair out;
     std::vector<gmsh::vectorpair> map;
     gmsh::model::occ::fuse(bend, a, out, map);
+  });
+}
+
+std::string rounded_box_step() {
+  return generate("rounded_box.step", [] {
+    const int b = gmsh::model::occ::addBox(0, 0, 0, 3, 2, 1);
+    gmsh::model::occ::synchronize();
+    gmsh::vectorpair faces, edges;
+    gmsh::model::getBoundary({{3, b}}, faces, false, false, false);
+    gmsh::model::getBoundary(faces, edges, false, false, false);
+    std::vector<int> curves;
+    for (const auto& [dim, tag] : edges) curves.push_back(std::abs(tag));
+    std::sort(curves.begin(), curves.end());
+    curves.erase(std::unique(curves.begin(), curves.end()), curves.end());
+    gmsh::vectorpair out;
+    gmsh::model::occ::fillet({b}, curves, {0.2}, out);
   });
 }
 

@@ -67,6 +67,9 @@ std::string flattened_bent_pipe_step();
 /// tube is turned about its axis by `turned` radians (then its seam vertices are not where the
 /// bend's other end has them).
 std::string pipe_run_step(double turned = 0);
+/// Box [0, 3] x [0, 2] x [0, 1] with every edge rounded (radius 0.2): its fillets' arcs are smooth
+/// planar curves ending on straight ones.
+std::string rounded_box_step();
 /// An L-shaped section in the xz plane (x in [2, 4], z in [0, 0.5], plus x in [2, 2.5],
 /// z in [0.5, 2]) revolved about the z axis by `degrees`: planar, cylindrical and ring faces.
 std::string revolved_l_step(double degrees = 120);
