@@ -21,7 +21,8 @@
 //  - junctions left to tets are capped where a rib or boss meets its plate (junction_caps);
 //  - the cuts are applied with occ::fragment (occ_cuts.hpp): the kernels share their faces.
 // Thin regions between other faces (coaxial cylinders, tapered walls) are reported but not cut.
-// A solid that is one translational sweep as a whole (sweep_recognition.hpp) is not cut.
+// A solid that is one sweep as a whole (sweep_recognition.hpp: translational or rotational) is not
+// cut; a chain of sweeps (a pipe run) is cut at its seams instead (decompose_at_seams).
 #pragma once
 #include <string>
 #include <vector>

@@ -4,8 +4,9 @@
 // surface extruded along it), each linking face running from the source to the target. This is the
 // one-to-one sweep of the sweeping literature (e.g. Blacker, "The Cooper Tool", 1996; Roca & Sarrate,
 // "An automatic and general least-squares projection procedure for sweep meshing", 2010) restricted
-// to translational sweeps, with the source side allowed to be several coplanar faces (a side that a
-// neighbouring kernel imprints) when the target is one face.
+// to translational and rotational sweeps (a rigid motion of the source: along a direction, or about
+// an axis in the source's plane), with the source side allowed to be several coplanar faces (a side
+// that a neighbouring kernel imprints) when the target is one face.
 //
 // Works on the Solid data structure only: the face kinds, the topology (Gmsh tags for CAD files), the
 // boundary triangulation and the exact surface normals of SurfaceGeometry (OpenCASCADE for CAD
