@@ -51,9 +51,8 @@ struct Builder {
 struct Bands {
   std::vector<double> cuts;
   double tol = 0;
-  Vec3 origin, dir;
-  const subdivide::SweepSpec* rotation = nullptr;  // a rotational sweep: heights by its progress
-  double at(const Vec3& p) const { return rotation ? rotation->progress(p) : dot(p - origin, dir); }
+  const subdivide::SweepSpec* sweep = nullptr;
+  double at(const Vec3& p) const { return sweep->progress(p); }
   double height(const Solid& s, int vertex) const {
     const int vi = s.vertex_index(vertex);
     return vi < 0 ? 0.0 : at(s.vertices[static_cast<std::size_t>(vi)].point);
@@ -68,25 +67,13 @@ struct Bands {
 
 Bands linking_bands(const Solid& s, const subdivide::SweepSpec& sw, const std::vector<int>& sources) {
   Bands b;
-  b.dir = normalized(sw.direction);
-  if (sw.rotational) b.rotation = &sw;
+  b.sweep = &sw;
   b.tol = 1e-6 * std::max(sw.height, 1e-300);
   std::set<int> ends;  // vertices on the source or target side
-  bool have_origin = false;
-  for (const SolidFace& f : s.faces) {
-    const bool src = std::find(sources.begin(), sources.end(), f.id) != sources.end();
-    if (!src && f.id != sw.target_face) continue;
-    for (int v : f.vertices) {
-      ends.insert(v);
-      const int vi = s.vertex_index(v);
-      if (src && !have_origin && vi >= 0) {
-        b.origin = s.vertices[static_cast<std::size_t>(vi)].point;
-        have_origin = true;
-      }
-    }
-  }
+  for (const SolidFace& f : s.faces)
+    if (f.id == sw.target_face || std::find(sources.begin(), sources.end(), f.id) != sources.end())
+      ends.insert(f.vertices.begin(), f.vertices.end());
   b.cuts = {0.0, sw.height};
-  if (!have_origin) return b;
   for (const SolidEdge& e : s.edges) {
     bool side = false;
     for (int f : e.faces)
@@ -175,13 +162,9 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
     struct SweptOnto {
       const SolidEdge* target;
       std::vector<const SolidEdge*> pieces;
-      Vec3 shift;
-      const subdivide::SweepSpec* rotation;  // a rotational sweep (then not shift)
+      const subdivide::SweepSpec* sweep;
       bool backwards = false;  // `target` is a source curve, the pieces target curves (moved back onto it)
-      Vec3 image(const Vec3& p) const {
-        if (rotation) return rotation->moved(p, backwards ? -1 : 1);
-        return backwards ? p - shift : p + shift;
-      }
+      Vec3 image(const Vec3& p) const { return sweep->moved(p, backwards ? -1 : 1); }
     };
     std::vector<SweptOnto> swept_onto;  // target curves of several source curves
     for (const HexKernelIntervals& k : kernels) {
@@ -203,7 +186,6 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       const subdivide::SweepSpec& sw = k.sweep_spec;
       const int L = b.add(sw.height / options.size, 1, options.layers > 0 ? options.layers : -1);
       layer_var[k.kernel] = L;
-      const Vec3 shift = normalized(sw.direction) * sw.height;
       std::vector<const SolidEdge*> target_edges;
       for (const SolidEdge& e : s.edges)
         if (std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end()) target_edges.push_back(&e);
@@ -243,8 +225,8 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         }
         // Edges between two source faces are inside the swept section: no target curve.
         if (!on_source || e.polyline.empty() || (sources.size() > 1 && !sw.linking_face_of_edge.count(e.id))) continue;
-        // The target curve this one is swept onto: the one nearest to its translated middle.
-        const Vec3 mid = sw.rotational ? sw.moved(e.polyline[e.polyline.size() / 2], 1) : e.polyline[e.polyline.size() / 2] + shift;
+        // The target curve this one is swept onto: the one nearest to its moved middle.
+        const Vec3 mid = sw.moved(e.polyline[e.polyline.size() / 2], 1);
         const SolidEdge* best = nullptr;
         double bd = 1e300;
         for (const SolidEdge* t : target_edges) {
@@ -277,7 +259,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
           std::vector<int> vars;
           for (const SolidEdge* t : pieces) vars.push_back(b.edge(*t, options.size));
           b.equal({b.edge(*src, options.size)}, vars);
-          swept_onto.push_back({src, pieces, shift, sw.rotational ? &sw : nullptr, true});
+          swept_onto.push_back({src, pieces, &sw, true});
         }
       }
       // Each target curve = the source curves swept onto it (several where a neighbour's corner
@@ -287,7 +269,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         std::vector<int> vars;
         for (const SolidEdge* e : pieces) vars.push_back(b.edge(*e, options.size));
         b.equal(vars, {b.edge(*t, options.size)});
-        if (pieces.size() > 1) swept_onto.push_back({t, pieces, shift, sw.rotational ? &sw : nullptr, false});
+        if (pieces.size() > 1) swept_onto.push_back({t, pieces, &sw, false});
       }
       // The source faces' own 2D rows, tied to their curves by their pieces. A face whose rows
       // have no solution on their own (its quad mesher adds corners to them) and every face in the

@@ -1,4 +1,4 @@
-// One-to-one translational sweep of a medial quad mesh (see sweep_mesher.hpp).
+// One-to-one sweep (translational or rotational) of a medial quad mesh (see sweep_mesher.hpp).
 #include "meshing/sweep_mesher.hpp"
 
 #include <chrono>
@@ -103,7 +103,6 @@ void add_to_layer(SourceLayer& L, const Mesh& quads, const std::array<Vec3, 3>& 
 // Extrudes the layer in `layers` layers along the sweep (see sweep_mesh).
 Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers, int kernel,
              const std::vector<double>& fractions) {
-  const Vec3 d = normalized(sweep.direction);
   const std::size_t n2 = L.nodes.size();
   Mesh m;
   m.dimension = 3;
@@ -111,13 +110,8 @@ Mesh extrude(const SourceLayer& L, const subdivide::SweepSpec& sweep, int layers
   for (int k = 0; k <= layers; ++k) {
     // Layer 0 and the last layer are exactly on the source and target planes.
     const double f = fractions.empty() ? static_cast<double>(k) / layers : fractions[static_cast<std::size_t>(k)];
-    if (sweep.rotational) {
-      // Turned about the axis: the linking faces (surfaces of revolution about it) are met.
-      for (const Vec3& p : L.nodes) m.add_node(sweep.moved(p, k == layers ? 1.0 : f));
-      continue;
-    }
-    const Vec3 shift = d * (k == layers ? sweep.height : sweep.height * f);
-    for (const Vec3& p : L.nodes) m.add_node(p + shift);
+    // Translated or turned (SweepSpec::moved): the linking faces, which contain the motion, are met.
+    for (const Vec3& p : L.nodes) m.add_node(sweep.moved(p, k == layers ? 1.0 : f));
   }
   auto at = [&](int node, int layer) { return static_cast<int>(static_cast<std::size_t>(layer) * n2) + node; };
   // Every directed edge of the oriented quads; an undirected edge used once must be a boundary edge.

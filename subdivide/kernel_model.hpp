@@ -31,6 +31,7 @@ struct SolidKernel {
   /// Sweep kernels: the two object faces of the input solid the region lies between (-1 if none).
   int source_face = -1, target_face = -1;
   double volume_value = 0;               ///< OCC mass-properties volume of the kernel
+  std::string not_sweep;                 ///< why sweep recognition refused it (empty: it is a sweep)
 };
 
 struct KernelModel {

@@ -671,6 +671,7 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
       if (match >= 0) km.original_face[f] = match;
     }
     SweepRecognition sw = recognise_sweep(k);
+    sk.not_sweep = sw.reason;
     if (sw.sweepable) {
       sk.scheme = KernelScheme::Sweep;
       auto src = km.original_face.find(sw.sweep.source_face), dst = km.original_face.find(sw.sweep.target_face);
@@ -1011,9 +1012,10 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       }
       // A merged feet cut above a cap (crossing ribs: the ribs' feet cut one radius above the
       // plate, the crossing capped on the plate) may now only split one sweep into two stacked
-      // ones, whose shared face is meshed twice in 2D (once as the upper sweep's source, once as
-      // the lower's swept image) and need not agree. Each such cut is left out when that joins
-      // kernels (fewer of them) at no loss of hex share (a few tries: each re-cuts the part).
+      // ones. Each such cut is left out when that joins kernels (fewer of them) at no loss of hex
+      // share (a few tries: each re-cuts the part). (It was added when stacked sweeps meshed their
+      // shared face twice and could disagree; the kernel mesher now sweeps the upper one from the
+      // lower one's quads, and one kernel fewer still saves a sweep.)
       int removed = 0;
       // A planar cut parallel to a kept cap: every point of the cap at one height along its normal.
       auto parallel_to_a_cap = [&](const CutSheet& c) {
@@ -1101,7 +1103,7 @@ KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& o
   km.solid_volume = solid.volume;
   auto none = [&](const std::string& why) {
     std::error_code ec;
-    if (!km.brep_path.empty() && !std::getenv("MEDMESH_KEEP_SEAMS")) std::filesystem::remove(km.brep_path, ec);
+    if (!km.brep_path.empty()) std::filesystem::remove(km.brep_path, ec);
     km.kernels.clear();
     km.original_face.clear();
     km.brep_path.clear();
@@ -1127,12 +1129,7 @@ KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& o
   if (km.kernels.size() < 2) return none("the seam sections do not split the solid");
   if (rep.volume_error > 1e-5) return none("the pieces' volumes do not sum to the solid's");
   for (const auto& k : km.kernels)
-    if (k.scheme != KernelScheme::Sweep) {
-      std::string why;
-      for (const Solid& piece : read_solids(km.brep_path))
-        if (piece.id == k.volume) why = recognise_sweep(piece).reason;
-      return none("a piece between the seam sections is no sweep (" + why + ")");
-    }
+    if (k.scheme != KernelScheme::Sweep) return none("a piece between the seam sections is no sweep (" + k.not_sweep + ")");
   name_kernels(km);
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return km;
