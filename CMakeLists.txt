@@ -61,7 +61,7 @@ target_compile_definitions(medmesh_core PRIVATE MEDMESH_CAD_MODULE="$<TARGET_FIL
 # The Gmsh (OpenCASCADE) CAD reader: a module loaded by src/io/cad_face.cpp on the first CAD file,
 # so that programs reading JSON faces do not load Gmsh's ~90 shared libraries at start-up.
 add_library(medmesh_cad MODULE src/io/cad_face_gmsh.cpp src/io/cad_solid_gmsh.cpp)
-target_link_libraries(medmesh_cad PRIVATE medmesh_core Eigen3::Eigen ${GMSH_LIBRARY})
+target_link_libraries(medmesh_cad PRIVATE medmesh_core Eigen3::Eigen OpenMP::OpenMP_CXX ${GMSH_LIBRARY})
 target_include_directories(medmesh_cad PRIVATE ${GMSH_INCLUDE_DIR})
 target_link_options(medmesh_cad PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 set_target_properties(medmesh_cad PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -88,7 +88,7 @@ add_dependencies(medmesh_subdivide medmesh_occ)
 # subdivide/occ_cuts.cpp, like the CAD reader.
 add_library(medmesh_occ MODULE subdivide/occ_cuts_gmsh.cpp)
 target_include_directories(medmesh_occ PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
-target_link_libraries(medmesh_occ PRIVATE medmesh_core ${GMSH_LIBRARY})
+target_link_libraries(medmesh_occ PRIVATE medmesh_core OpenMP::OpenMP_CXX ${GMSH_LIBRARY})
 target_link_options(medmesh_occ PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 set_target_properties(medmesh_occ PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -656,6 +656,7 @@ class MeshOptions {
     gmsh::option::getNumber(name, v);
     return v;
   }
+  KeepOpenMPThreads keep_threads_;  // destroyed after the options are restored (General.NumThreads)
   static constexpr const char* kNames[] = {"Mesh.MeshSizeMax",         "Mesh.MeshSizeMin",
                                            "Mesh.MeshSizeFromCurvature", "Mesh.MeshSizeFromPoints",
                                            "Mesh.MeshSizeExtendFromBoundary", "Mesh.RecombineAll",

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <gmsh.h>
+#include <omp.h>
 
 #include "core/errors.hpp"
 #include "io/cad_face.hpp"
@@ -82,9 +83,25 @@ class QuietTerminal {
   int out_ = -1, err_ = -1;
 };
 
+// Gmsh sets OpenMP's thread count for the whole process (omp_set_num_threads) when it
+// initialises and whenever General.NumThreads is set (1 by default, and we ask for 1 while it
+// meshes): the count the process had is put back when this goes out of scope, so that medmesh's
+// own parallel loops (the medial surface, the 2D medial axis) keep every core after a CAD read.
+class KeepOpenMPThreads {
+ public:
+  KeepOpenMPThreads() : threads_(omp_get_max_threads()) {}
+  ~KeepOpenMPThreads() { omp_set_num_threads(threads_); }
+  KeepOpenMPThreads(const KeepOpenMPThreads&) = delete;
+  KeepOpenMPThreads& operator=(const KeepOpenMPThreads&) = delete;
+
+ private:
+  int threads_;
+};
+
 // Gmsh 4.8 has no gmsh::isInitialized; initialize() on an initialised Gmsh only warns, and the
 // warning is not printed with General.Terminal = 0 (options can be set before initialising).
 inline void ensure_gmsh() {
+  KeepOpenMPThreads keep;
   gmsh::option::setNumber("General.Terminal", 0);
   gmsh::initialize(0, nullptr, false);
   gmsh::option::setNumber("General.Terminal", 0);

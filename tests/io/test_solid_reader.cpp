@@ -15,6 +15,7 @@
 
 #include <gmsh.h>
 
+#include "core/child_process.hpp"
 #include "core/errors.hpp"
 #include "geometry/closed_surface.hpp"
 #include "geometry/triangle_bvh.hpp"
@@ -212,6 +213,24 @@ TEST(SolidReader, BoxTagsVolumeTopology) {
 }
 
 // Gmsh 4.8 writes STEP and BREP but not IGES, so IGES is only checked for bad input here.
+// Gmsh sets OpenMP's thread count for the whole process (to 1) when it initialises: after a CAD
+// read, medmesh's own parallel loops must still get the count the process had (the medial
+// surface ran on one core after every CAD read before). The fixture is written in a child, so
+// that the read below is what initialises Gmsh in this process (ctest runs each test in a
+// process of its own; in a run of the whole binary an earlier test may have done it).
+TEST(SolidReader, KeepsTheProcessOpenMPThreadCount) {
+  const ChildResult fixture = run_in_child([] { return box_step(4.25, 3, 1); }, 60);
+  ASSERT_TRUE(fixture.ok) << fixture.why;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(3);
+  const std::vector<Solid> solids = read_solids(fixture.bytes);
+  const int after = omp_get_max_threads();
+  omp_set_num_threads(saved);
+  EXPECT_EQ(after, 3);
+  ASSERT_EQ(solids.size(), 1u);
+  EXPECT_NEAR(solids[0].volume, 4.25 * 3, 1e-6);
+}
+
 TEST(SolidReader, BrepBox) {
   {
     std::string path = box_file("brep");
