@@ -202,6 +202,18 @@ void parallel_for(int threads, long n, F&& f, int chunk = 64) {
   if (failure) std::rethrow_exception(failure);
 }
 
+/// The indices 0 ... n - 1, largest `size(i)` first: handed out in that order, a few big items
+/// (one sheet often holds most nodes) start first instead of last, and the threads finish together.
+template <class Size>
+std::vector<long> largest_first(long n, Size&& size) {
+  std::vector<std::pair<std::size_t, long>> by_size(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) by_size[i] = {size(i), i};
+  std::sort(by_size.begin(), by_size.end(), [](const auto& x, const auto& y) { return x.first > y.first || (x.first == y.first && x.second < y.second); });
+  std::vector<long> order(by_size.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = by_size[k].second;
+  return order;
+}
+
 // ------------------------------------------------------------------------------------------------
 // The triangulation and its inner Voronoi vertices
 
@@ -824,41 +836,44 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     lap("coarse: triangulation, cells, poles");
     const Adjacency coarse_adj(delaunay_edges(coarse, samples.size(), threads), samples.size());
     lap("coarse: adjacency");
-    std::vector<std::vector<double>> ring_poles(samples.size());
-    std::vector<char> ring_done(samples.size(), 0);
-    std::vector<int> node_nearest(mesh.nodes.size(), -2);  // -2: not looked up
-    int hint = 0;  // walks start where the last one ended (the triangles come in mesh order)
-    auto nearest = [&](const Vec3& p) { return hint = nearest_sample(samples, coarse_adj, p, hint); };
-    std::vector<double> near;
-    for (std::size_t t = 0; t < nt; ++t) {
-      near.clear();
-      const auto& tr = mesh.triangles[t];
-      int found[4];
-      for (int k = 0; k < 3; ++k) {
-        if (node_nearest[tr[k]] == -2) node_nearest[tr[k]] = nearest(mesh.nodes[tr[k]]);
-        found[k] = node_nearest[tr[k]];
-      }
-      found[3] = nearest((mesh.nodes[tr[0]] + mesh.nodes[tr[1]] + mesh.nodes[tr[2]]) / 3.0);
-      for (int s : found) {
-        if (s < 0) continue;
-        if (!ring_done[s]) {
-          ring_done[s] = 1;
-          auto consider = [&](int v) {
-            if (pole[v] > 0) ring_poles[s].push_back(pole[v]);
-          };
-          consider(s);
-          for (int v : coarse_adj(s)) consider(v);
-        }
-        near.insert(near.end(), ring_poles[s].begin(), ring_poles[s].end());
-      }
-      // The lower quartile: robust to the odd shallow pole next to an edge.
-      double rho = INFINITY;
-      if (!near.empty()) {
-        std::nth_element(near.begin(), near.begin() + near.size() / 4, near.end());
-        rho = near[near.size() / 4];
-      }
-      spacing[t] = std::isfinite(rho) ? std::clamp(0.5 * rho, 0.25 * step, step) : step;
+    // In parallel, each thread's walks starting where its last one ended (the triangles come in
+    // mesh order; greedy routing ends at the nearest sample from any start).
+    std::vector<int> node_nearest(mesh.nodes.size(), -1);
+    {
+      std::vector<char> used(mesh.nodes.size(), 0);
+      for (const auto& tr : mesh.triangles)
+        for (int a : tr) used[a] = 1;
+      const long nn = static_cast<long>(mesh.nodes.size()), block = 1024;
+      parallel_for(threads, (nn + block - 1) / block, [&](long q) {
+        int hint = 0;
+        for (long a = q * block; a < std::min(nn, (q + 1) * block); ++a)
+          if (used[a]) node_nearest[a] = hint = nearest_sample(samples, coarse_adj, mesh.nodes[a], hint);
+      }, 1);
     }
+    const long ntri = static_cast<long>(nt), block = 1024;
+    parallel_for(threads, (ntri + block - 1) / block, [&](long q) {
+      std::vector<double> near;
+      int hint = 0;
+      for (long t = q * block; t < std::min(ntri, (q + 1) * block); ++t) {
+        near.clear();
+        const auto& tr = mesh.triangles[t];
+        const int found[4] = {node_nearest[tr[0]], node_nearest[tr[1]], node_nearest[tr[2]],
+                              hint = nearest_sample(samples, coarse_adj, (mesh.nodes[tr[0]] + mesh.nodes[tr[1]] + mesh.nodes[tr[2]]) / 3.0, hint)};
+        for (int smp : found) {
+          if (smp < 0) continue;
+          if (pole[smp] > 0) near.push_back(pole[smp]);
+          for (int v : coarse_adj(smp))
+            if (pole[v] > 0) near.push_back(pole[v]);
+        }
+        // The lower quartile: robust to the odd shallow pole next to an edge.
+        double rho = INFINITY;
+        if (!near.empty()) {
+          std::nth_element(near.begin(), near.begin() + near.size() / 4, near.end());
+          rho = near[near.size() / 4];
+        }
+        spacing[t] = std::isfinite(rho) ? std::clamp(0.5 * rho, 0.25 * step, step) : step;
+      }
+    }, 1);
     lap("coarse: spacing");
   }
   if (std::getenv("MEDMESH_DEBUG3D")) {
@@ -1208,7 +1223,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     // Each sheet's nodes and triangles (in parallel: a node id array per thread). A sheet that
     // an earlier round settled is taken from there below; only its area is needed here.
     std::vector<double> sheet_area(ns, 0);
-    parallel_for(threads, static_cast<long>(ns), [&](long s) {
+    const std::vector<long> big_first = largest_first(static_cast<long>(ns), [&](long s) { return first[s + 1] - first[s]; });
+    parallel_for(threads, static_cast<long>(ns), [&](long q) {
+      const long s = big_first[q];
       MedialFace& mf = mo.faces[s];
       const bool keep_settled = settled.count(sheet_first[s]) > 0;
       std::vector<int>& node_of_cell = node_scratch[omp_get_thread_num()];
@@ -1276,7 +1293,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       st.counts.emplace_back("sheet nodes before coarsening", nodes);
     }
     // Coarsened on the provisional points, then the provisional nodes left are refined.
-    parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
+    const std::vector<long> big_sheets = largest_first(static_cast<long>(mo.faces.size()), [&](long f) { return mo.faces[f].points.size(); });
+    parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long q) {
+      const long fi = big_sheets[q];
       auto it = settled.find(sheet_first[fi]);
       if (it == settled.end()) {
         MedialFace& mf = mo.faces[fi];
@@ -1380,7 +1399,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
 
   // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet;
   // then collapse the short ones.
-  parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long fi) {
+  const std::vector<long> big_sheets = largest_first(static_cast<long>(mo.faces.size()), [&](long f) { return mo.faces[f].points.size(); });
+  parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long q) {
+    const long fi = big_sheets[q];
     MedialFace& mf = mo.faces[fi];
     std::vector<NodeTag>& anchor = point_tag[fi];
     int def[2] = {mf.defining[0].id, mf.defining[1].id};
