@@ -25,6 +25,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <Eigen/Dense>
+#include <boost/container/small_vector.hpp>
 
 #include <algorithm>
 #include <array>
@@ -540,7 +541,9 @@ struct NodeTag {
 void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
   const int np = static_cast<int>(mf.points.size());
   auto& tris = mf.triangles;
-  std::vector<std::vector<int>> tris_of(np);
+  // Small inline lists: a node has about six triangles, and a heap block each would cost more than
+  // the collapses.
+  std::vector<boost::container::small_vector<int, 8>> tris_of(np);
   for (std::size_t t = 0; t < tris.size(); ++t)
     for (int v : tris[t]) tris_of[v].push_back(static_cast<int>(t));
   std::vector<char> alive(tris.size(), 1), gone(np, 0), pinned(np, 0), border(np, 0);
