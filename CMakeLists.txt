@@ -32,6 +32,7 @@ add_library(medmesh_core
   src/geometry/face_validation.cpp
   src/geometry/solid.cpp
   src/geometry/triangle_bvh.cpp
+  src/geometry/curvature_size.cpp
   src/geometry/closed_surface.cpp
   src/io/face_json.cpp
   src/io/cad_face.cpp

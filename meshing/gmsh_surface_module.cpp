@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -18,12 +19,16 @@
 #include <gmsh.h>
 
 #include "core/child_process.hpp"
+#include "geometry/curvature_size.hpp"
 #include "meshing/detail/gmsh_surface_call.hpp"
 
 namespace {
 
 using medmesh::meshing::detail::GmshSurfaceInput;
 using medmesh::meshing::detail::GmshSurfaceOutput;
+using medmesh::CurvedFace;
+using medmesh::curved_face_size;
+using medmesh::volume_chord_lengths;
 
 // Flat byte encoding of the output, child -> parent.
 struct Writer {
@@ -126,15 +131,16 @@ bool chain(const std::vector<std::size_t>& seg, std::vector<long>& out, int& clo
   return out.size() == adj.size();
 }
 
-// Mesh sizes at the points: 2 pi R / per_circle, R the smallest radius of curvature of the faces
-// around the point (Gmsh's principal curvatures on a 7 x 7 grid of each face), between size / 50 and
-// size. Chords on holes and fillets then keep the volume within the tet kernels' budget.
-void set_curvature_point_sizes(double size, double per_circle) {
+// Mesh sizes at the points: curved_face_size of the smallest radius of curvature of the faces
+// around the point (Gmsh's principal curvatures on a 7 x 7 grid of each face), 2 pi R / per_circle
+// or, with a volume tolerance, the budget's chords, kernel by kernel (geometry/curvature_size.hpp). Chords on holes
+// and fillets then keep the volume within the tet kernels' budget.
+void set_curvature_point_sizes(double size, double per_circle, double volume_tolerance, double min_per_circle) {
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
   gmsh::vectorpair faces;
   gmsh::model::getEntities(faces, 2);
-  std::map<int, double> face_size;
+  std::vector<CurvedFace> curved;
   for (const auto& [dim, f] : faces) {
     std::vector<double> lo, hi, uv, kmax, kmin, dmax, dmin;
     double k = 0;
@@ -152,8 +158,35 @@ void set_curvature_point_sizes(double size, double per_circle) {
       if (std::isfinite(x)) k = std::max(k, std::fabs(x));
     for (double x : kmin)
       if (std::isfinite(x)) k = std::max(k, std::fabs(x));
-    face_size[f] = k > 0 ? std::clamp(2 * 3.14159265358979 / (k * per_circle), size / 50, size) : size;
+    double area = 0;
+    if (k > 0 && volume_tolerance > 0) gmsh::model::occ::getMass(2, f, area);
+    curved.push_back({k > 0 ? 1 / k : INFINITY, area});
   }
+  std::vector<double> chord(curved.size(), 0);
+  if (volume_tolerance > 0) {
+    // Each kernel keeps its own volume (a small one next to a big one too).
+    std::map<int, int> index_of;
+    for (std::size_t i = 0; i < faces.size(); ++i) index_of[faces[i].second] = static_cast<int>(i);
+    gmsh::vectorpair volumes;
+    gmsh::model::getEntities(volumes, 3);
+    std::vector<std::vector<int>> volume_faces;
+    std::vector<double> volume;
+    for (const auto& [dim, v] : volumes) {
+      std::vector<int> up, down;
+      gmsh::model::getAdjacencies(3, v, up, down);
+      volume_faces.emplace_back();
+      for (int f : down)
+        if (index_of.count(f)) volume_faces.back().push_back(index_of[f]);
+      double m = 0;
+      gmsh::model::occ::getMass(3, v, m);
+      volume.push_back(std::fabs(m));
+    }
+    chord = volume_chord_lengths(curved, volume_faces, volume, volume_tolerance);
+  }
+  std::map<int, double> face_size;
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    face_size[faces[i].second] =
+        curved_face_size(curved[i].radius, size, per_circle, chord[i], std::min(min_per_circle, per_circle));
   gmsh::vectorpair points;
   gmsh::model::getEntities(points, 0);
   for (const auto& [dim, p] : points) {
@@ -191,7 +224,8 @@ void mesh_and_collect(const GmshSurfaceInput& in, GmshSurfaceOutput& o) {
   gmsh::option::setNumber("Mesh.MaxNumThreads1D", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
   gmsh::option::setNumber("General.AbortOnError", 0);
-  if (in.points_per_circle > 0) set_curvature_point_sizes(in.size, in.points_per_circle);
+  if (in.points_per_circle > 0)
+    set_curvature_point_sizes(in.size, in.points_per_circle, in.volume_tolerance, in.min_points_per_circle);
   gmsh::vectorpair curves;
   gmsh::model::getEntities(curves, 1);
   for (std::size_t i = 0; i < in.curves.size(); ++i) {

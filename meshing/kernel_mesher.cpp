@@ -333,6 +333,11 @@ Mesh tets_on_reader_surfaces(const subdivide::KernelModel& model, const std::vec
 Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& options, KernelMeshReport* report) {
   if (!(options.size > 0) || !std::isfinite(options.size)) throw InvalidArgument("mesh_kernels: the size must be positive");
   if (options.layers < 0) throw InvalidArgument("mesh_kernels: layers must be >= 0");
+  if (!(options.min_elements_per_circle >= 3) || !(options.elements_per_circle >= options.min_elements_per_circle) ||
+      !std::isfinite(options.elements_per_circle))
+    throw InvalidArgument("mesh_kernels: need 3 <= min_elements_per_circle <= elements_per_circle");
+  if (!(options.volume_tolerance >= 0) || !std::isfinite(options.volume_tolerance))
+    throw InvalidArgument("mesh_kernels: volume_tolerance must not be negative");
   if (model.kernels.empty()) throw InputError("mesh_kernels: " + model.brep_path + " has no kernel");
   auto say = [&](const std::string& s) {
     if (options.progress) options.progress(s);
@@ -597,15 +602,19 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       }
       say("meshing the faces of " + std::to_string(tets.size()) + " tet kernel" + (tets.size() == 1 ? "" : "s") +
           " (Gmsh, " + std::to_string(in.curves.size()) + " curves fixed by the hex kernels)");
-      // Our curvature sizes at the points first (26 per circle: the chords on holes and fillets
-      // keep the volume within 0.5%, as for whole tet solids); Gmsh 4.8's own curvature sizing
-      // crashes on some faces: then uniform sizes, then other algorithms (as the solid reader does).
+      // Our curvature sizes at the points first (options.elements_per_circle and volume budget:
+      // the chords on holes and fillets keep the volume within 0.5%, as for whole tet solids);
+      // Gmsh 4.8's own curvature sizing crashes on some faces: then uniform sizes, then other
+      // algorithms (as the solid reader does).
       std::string first_failure;
       struct Attempt {
         int algorithm;
         double curvature, per_circle;
       };
-      for (const Attempt& a : {Attempt{6, 0, 26}, Attempt{6, 20, 0}, Attempt{6, 0, 0}, Attempt{5, 0, 0}, Attempt{1, 0, 0}}) {
+      in.volume_tolerance = options.volume_tolerance;
+      in.min_points_per_circle = options.min_elements_per_circle;
+      for (const Attempt& a : {Attempt{6, 0, options.elements_per_circle}, Attempt{6, 20, 0}, Attempt{6, 0, 0}, Attempt{5, 0, 0},
+                               Attempt{1, 0, 0}}) {
         in.algorithm = a.algorithm;
         in.curvature = a.curvature;
         in.points_per_circle = a.per_circle;

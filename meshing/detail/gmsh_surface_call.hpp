@@ -21,6 +21,11 @@ struct GmshSurfaceInput {
   /// (R from Gmsh's principal curvatures on a grid of each face; at least size / 50), used with
   /// Mesh.MeshSizeFromPoints. 0: off. (Gmsh 4.8's own curvature sizing crashes on some faces.)
   double points_per_circle = 0;
+  /// With points_per_circle: > 0 takes the curved faces' chords from a volume budget instead (the
+  /// faceted kernels keep their volume within this share; geometry/curvature_size.hpp), between
+  /// min_points_per_circle and points_per_circle per circle. 0: points_per_circle alone.
+  double volume_tolerance = 0;
+  double min_points_per_circle = 8;
   double timeout_seconds = 120;
 };
 

@@ -572,7 +572,11 @@ class MeshRun {
       for (const Solid& s : solids_) diag = std::max(diag, s.diagonal());
       SolidReadOptions ro;
       ro.mesh_size = std::clamp(a_.size / diag, 1e-3, 0.1);
-      ro.elements_per_circle = 26;  // chords on holes and fillets: volume within 0.5% (issue 5, item 10)
+      // Chords on holes and fillets: volume within 0.5% (issue 5, item 10), as for tet kernels.
+      const meshing::KernelMeshOptions k;
+      ro.elements_per_circle = k.elements_per_circle;
+      ro.min_elements_per_circle = k.min_elements_per_circle;
+      ro.volume_tolerance = k.volume_tolerance;
       fine_ = read_solids(a_.input, ro);
       if (fine_.size() != solids_.size()) throw InternalError("mesh: " + a_.input + " gave a different number of solids");
     }

@@ -31,6 +31,7 @@
 #include "geometry/solid.hpp"
 #include "geometry/triangle_bvh.hpp"
 #include "core/child_process.hpp"
+#include "geometry/curvature_size.hpp"
 #include "io/gmsh_session.hpp"
 
 namespace medmesh::gmsh_io {
@@ -1076,12 +1077,16 @@ void check_manifold(const std::string& path, int volume) {
 }
 
 /// Mesh sizes at the model's points from the curvature of the faces around them (an analytic
-/// model's radii, else Gmsh's principal curvatures on a grid): 2 pi R / per_circle, between
-/// size_max / 50 and size_max. Gmsh 4.8's own curvature sizing crashes on some STEP faces.
-void set_curvature_point_sizes(double size_max, double fit_tolerance, double per_circle) {
+/// model's radii, else Gmsh's principal curvatures on a grid): curved_face_size with 2 pi R /
+/// per_circle or, for volume_tolerance > 0, the chords that keep each solid's faceted volume within
+/// that share of its own with the fewest triangles, between min_per_circle and per_circle
+/// elements per circle (geometry/curvature_size.hpp). Gmsh 4.8's own curvature
+/// sizing crashes on some STEP faces.
+void set_curvature_point_sizes(double size_max, double fit_tolerance, double per_circle, double volume_tolerance,
+                               double min_per_circle) {
   gmsh::vectorpair faces;
   gmsh::model::getEntities(faces, 2);
-  std::map<int, double> face_size;
+  std::map<int, double> face_radius, face_size;
   for (const auto& [dim, f] : faces) {
     std::string type;
     gmsh::model::getType(2, f, type);
@@ -1118,8 +1123,37 @@ void set_curvature_point_sizes(double size_max, double fit_tolerance, double per
         if (k > 0) radius = 1 / k;
       }
     }
-    face_size[f] = std::clamp(2 * kPi * radius / per_circle, size_max / 50, size_max);
+    face_radius[f] = radius;
   }
+  std::vector<CurvedFace> curved;
+  std::map<int, int> index_of;  // face tag -> index in curved
+  for (const auto& [f, radius] : face_radius) {
+    double area = 0;
+    if (volume_tolerance > 0 && std::isfinite(radius)) gmsh::model::occ::getMass(2, f, area);
+    index_of[f] = static_cast<int>(curved.size());
+    curved.push_back({radius, area});
+  }
+  std::vector<double> chord(curved.size(), 0);
+  if (volume_tolerance > 0) {
+    // Each solid keeps its own volume.
+    gmsh::vectorpair volumes;
+    gmsh::model::getEntities(volumes, 3);
+    std::vector<std::vector<int>> volume_faces;
+    std::vector<double> volume;
+    for (const auto& [dim, v] : volumes) {
+      std::vector<int> up, down;
+      gmsh::model::getAdjacencies(3, v, up, down);
+      volume_faces.emplace_back();
+      for (int f : down)
+        if (index_of.count(f)) volume_faces.back().push_back(index_of[f]);
+      double m = 0;
+      gmsh::model::occ::getMass(3, v, m);
+      volume.push_back(std::fabs(m));
+    }
+    chord = volume_chord_lengths(curved, volume_faces, volume, volume_tolerance);
+  }
+  std::size_t k = 0;
+  for (const auto& [f, radius] : face_radius) face_size[f] = curved_face_size(radius, size_max, per_circle, chord[k++], min_per_circle);
   gmsh::vectorpair points;
   gmsh::model::getEntities(points, 0);
   for (const auto& [dim, p] : points) {
@@ -1143,6 +1177,10 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     throw InvalidArgument("read_solids: mesh_size must be positive");
   if (!(options.elements_per_circle >= 3) || !std::isfinite(options.elements_per_circle))
     throw InvalidArgument("read_solids: elements_per_circle must be at least 3");
+  if (!(options.volume_tolerance >= 0) || !std::isfinite(options.volume_tolerance))
+    throw InvalidArgument("read_solids: volume_tolerance must not be negative");
+  if (!(options.min_elements_per_circle >= 3) || !std::isfinite(options.min_elements_per_circle))
+    throw InvalidArgument("read_solids: min_elements_per_circle must be at least 3");
   std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   check_file(path);
   const std::string model = "medmesh-solids-" + std::to_string(++g_model_counter);
@@ -1184,7 +1222,8 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
       bool point_sizes;  // our curvature sizes at the points
     };
     const Attempt attempts[] = {{6, 0, 1, true}, {6, options.elements_per_circle, 1, false}, {6, 0, 0.5, false}, {5, 0, 1, true}, {1, 0, 1, false}};
-    set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal, options.elements_per_circle);
+    set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal, options.elements_per_circle,
+                              options.volume_tolerance, std::min(options.min_elements_per_circle, options.elements_per_circle));
     std::string failure;
     for (const Attempt& a : attempts) {
       mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal, a.point_sizes);

@@ -21,6 +21,14 @@ struct SolidReadOptions {
   /// 20. Tet meshes take the triangles as they are: their chords on a hole of radius R cut the
   /// hole's cross-section by about (2 pi^2 / 3) / n^2, so meshing asks for more.
   double elements_per_circle = 20;
+  /// CAD files: when positive, the chords on curved faces come from a volume budget instead:
+  /// short enough that the faceted boundary keeps the solids' volume within this share of it
+  /// (0.0025: 0.25%), spent where it costs the fewest triangles (geometry/curvature_size.hpp), but
+  /// with at most elements_per_circle and at least min_elements_per_circle per circle. Small holes
+  /// and fillets, which hardly move the volume, then get few elements. Default 0: off.
+  double volume_tolerance = 0;
+  /// CAD files, with volume_tolerance: the fewest elements per full circle. Default 8.
+  double min_elements_per_circle = 8;
   /// CAD files: free-form faces (B-splines, surfaces of revolution, ...) answer closest points
   /// from a sampled bicubic Hermite surface checked against Gmsh within 1e-6 of the diagonal
   /// (thread-parallel, ~20 us a query). false: ask Gmsh (OpenCASCADE's projection) under a lock

@@ -282,6 +282,32 @@ TEST(SolidReader, CylinderExactClosestPoints) {
   for (const SolidFace& f : s.faces) check_closest_points(s, f.id, 40, 0.03);
 }
 
+// SolidReadOptions::volume_tolerance: the chords from the budget keep the boundary
+// triangulation's volume within the tolerance of the CAD volume; 12 elements per circle miss it.
+TEST(SolidReader, VolumeToleranceBoundsTheFacetedVolume) {
+  const std::string paths[] = {cylinder_step(1, 5), sphere_step(1), torus_step(2, 0.5), plate_with_hole_step()};
+  for (const std::string& path : paths) {
+    SCOPED_TRACE(path);
+    SolidReadOptions coarse;
+    coarse.mesh_size = 0.1;
+    coarse.elements_per_circle = 12;
+    SolidReadOptions bounded = coarse;
+    bounded.volume_tolerance = 2e-3;
+    bounded.elements_per_circle = 200;  // the budget alone, from 8 up to 200 per circle
+    bounded.min_elements_per_circle = 8;
+    const Solid a = read_solids(path, coarse).at(0), b = read_solids(path, bounded).at(0);
+    const double ea = std::fabs(signed_volume(a.boundary.nodes, a.boundary.triangles) - a.volume) / a.volume;
+    const double eb = std::fabs(signed_volume(b.boundary.nodes, b.boundary.triangles) - b.volume) / b.volume;
+    EXPECT_GT(ea, 2e-3);
+    EXPECT_LE(eb, 2e-3);
+    EXPECT_GT(b.boundary.triangles.size(), a.boundary.triangles.size());
+    check_invariants(b, 1e-6 * b.diagonal(), 2e-3);
+  }
+  SolidReadOptions bad;
+  bad.volume_tolerance = -1;
+  EXPECT_THROW(read_solids(paths[0], bad), InvalidArgument);
+}
+
 TEST(SolidReader, SphereAndTorusExactClosestPoints) {
   {
     auto solids = read_solids(sphere_step(1));
