@@ -41,6 +41,7 @@ add_library(medmesh_core
   src/io/atomic_file.cpp
   src/core/module_loader.cpp
   src/core/child_process.cpp
+  src/core/process_heap.cpp
   src/io/medial_json.cpp
   src/io/medial_svg.cpp
   src/io/medial_vtu.cpp

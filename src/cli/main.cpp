@@ -2,11 +2,6 @@
 // exits. Exit codes: 0 ok, 1 internal failure, 2 usage, 3 bad input; an error is one line on
 // stderr, "medmesh: error: <message>" (or "medmesh: internal error: <message>").
 #include <CLI/CLI.hpp>
-#include <malloc.h>
-#if defined(__linux__)
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
 
 #include <chrono>
 #include <cstdint>
@@ -21,6 +16,7 @@
 
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
+#include "core/process_heap.hpp"
 #include "io/atomic_file.hpp"
 #include "io/cad_face.hpp"
 #include "io/face_json.hpp"
@@ -139,41 +135,13 @@ std::function<void(const std::string&, double)> progress_printer(bool quiet) {
   };
 }
 
-// Grows the heap once by a large reservation (address space only: pages come as they are
-// touched) and asks the kernel for transparent huge pages there (madvise mode, the usual
-// default). A 100k-segment run touches about 220 MB: 2 MB pages take its page faults from about
-// 53k to about 5k, which on a virtual machine is a tenth of the run. Does nothing where the
-// kernel offers no huge pages or the heap cannot grow (then malloc works as before).
-static void heap_in_huge_pages() {
-#if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(M_TOP_PAD)
-  if (const char* off = std::getenv("MEDMESH_NO_HUGE_PAGES"); off && *off && *off != '0') return;
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  constexpr int kReserve = 1 << 30;
-  const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  mallopt(M_TOP_PAD, kReserve);
-  // A block beyond the current top: the heap grows by it and the reserve (kept after the free:
-  // the trim threshold is at its maximum). Volatile, or the compiler drops the pair.
-  void* volatile p = std::malloc(kHuge);
-  std::free(p);
-  mallopt(M_TOP_PAD, 128 * 1024);  // glibc's default again for any later growth
-  const auto after = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  const std::uintptr_t lo = (before + kHuge - 1) & ~(kHuge - 1), hi = after & ~(kHuge - 1);
-  if (before != static_cast<std::uintptr_t>(-1) && hi > lo)
-    madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-#endif
-}
-
 }  // namespace medmesh::cli
 
 int main(int argc, char** argv) {
   using namespace medmesh;
-  // A run allocates a few hundred MB in steps (the Voronoi diagram, then the medial object) and
-  // exits. glibc's defaults give large blocks their own mappings and return freed memory to the
-  // system, so every step touches fresh pages (page faults: 85k of them at 100k segments). Kept
-  // in the heap, freed memory is reused instead (59k faults; same peak).
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
-  cli::heap_in_huge_pages();
+  // A run allocates a few hundred MB in steps and exits: freed memory stays in the heap, in huge
+  // pages where the kernel offers them (core/process_heap.hpp).
+  configure_process_heap();
   CLI::App app{"medmesh: medial objects of planar faces and solids, and the reports and meshes built on them", "medmesh"};
   app.set_version_flag("--version", std::string("medmesh 0.1.0 (layers: core, ") +
                                         std::string(subdivide::layer_name()) + ", " +

@@ -7,7 +7,8 @@
 // CAD/STL file (read with read_solids; every solid of the file in turn).
 // Prints one line per solid: name samples sampling delaunay grouping refinement assembly total
 // raw_delaunay ratio peak_MB vertices edges faces. With MEDMESH_BENCH_HASH set, also a digest of
-// each medial object on stderr (to check that a change keeps the output: same digest).
+// each medial object on stderr (to check that a change keeps the output: same digest). The process
+// heap is set up as the medmesh command's (configure_process_heap), for both runs.
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <sys/resource.h>
@@ -22,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/process_heap.hpp"
 #include "io/solid_reader.hpp"
 #include "medial/medial_surface_3d.hpp"
 #include "support/analytic_solids.hpp"
@@ -61,6 +63,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_medial_3d INPUT [--step S] [--repeat N]\n");
     return 2;
   }
+  // The heap as the medmesh command has it (core/process_heap.hpp), for both runs alike: freed
+  // memory kept, huge pages where the kernel offers them (MEDMESH_NO_HUGE_PAGES=1: without them).
+  configure_process_heap();
   std::string input = argv[1];
   double step = 0;
   int repeat = 1;
