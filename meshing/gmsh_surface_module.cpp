@@ -20,6 +20,7 @@
 
 #include "core/child_process.hpp"
 #include "geometry/curvature_size.hpp"
+#include "io/gmsh_curvature_sizes.hpp"
 #include "meshing/detail/gmsh_surface_call.hpp"
 
 namespace {
@@ -28,7 +29,6 @@ using medmesh::meshing::detail::GmshSurfaceInput;
 using medmesh::meshing::detail::GmshSurfaceOutput;
 using medmesh::CurvedFace;
 using medmesh::curved_face_size;
-using medmesh::volume_chord_lengths;
 
 // Flat byte encoding of the output, child -> parent.
 struct Writer {
@@ -162,45 +162,14 @@ void set_curvature_point_sizes(double size, double per_circle, double volume_tol
     if (k > 0 && volume_tolerance > 0) gmsh::model::occ::getMass(2, f, area);
     curved.push_back({k > 0 ? 1 / k : INFINITY, area});
   }
+  std::vector<int> tags;
+  for (const auto& [dim, f] : faces) tags.push_back(f);
   std::vector<double> chord(curved.size(), 0);
-  if (volume_tolerance > 0) {
-    // Each kernel keeps its own volume (a small one next to a big one too).
-    std::map<int, int> index_of;
-    for (std::size_t i = 0; i < faces.size(); ++i) index_of[faces[i].second] = static_cast<int>(i);
-    gmsh::vectorpair volumes;
-    gmsh::model::getEntities(volumes, 3);
-    std::vector<std::vector<int>> volume_faces;
-    std::vector<double> volume;
-    for (const auto& [dim, v] : volumes) {
-      std::vector<int> up, down;
-      gmsh::model::getAdjacencies(3, v, up, down);
-      volume_faces.emplace_back();
-      for (int f : down)
-        if (index_of.count(f)) volume_faces.back().push_back(index_of[f]);
-      double m = 0;
-      gmsh::model::occ::getMass(3, v, m);
-      volume.push_back(std::fabs(m));
-    }
-    chord = volume_chord_lengths(curved, volume_faces, volume, volume_tolerance);
-  }
+  if (volume_tolerance > 0) chord = medmesh::gmsh_io::model_volume_chords(tags, curved, volume_tolerance);
   std::map<int, double> face_size;
   for (std::size_t i = 0; i < faces.size(); ++i)
-    face_size[faces[i].second] =
-        curved_face_size(curved[i].radius, size, per_circle, chord[i], std::min(min_per_circle, per_circle));
-  gmsh::vectorpair points;
-  gmsh::model::getEntities(points, 0);
-  for (const auto& [dim, p] : points) {
-    double sz = size;
-    std::vector<int> up, down;
-    gmsh::model::getAdjacencies(0, p, up, down);
-    for (int c : up) {
-      std::vector<int> fs, d2;
-      gmsh::model::getAdjacencies(1, c, fs, d2);
-      for (int f : fs)
-        if (face_size.count(f)) sz = std::min(sz, face_size[f]);
-    }
-    gmsh::model::mesh::setSize({{0, p}}, sz);
-  }
+    face_size[tags[i]] = curved_face_size(curved[i].radius, size, per_circle, chord[i], std::min(min_per_circle, per_circle));
+  medmesh::gmsh_io::set_point_sizes_from_faces(face_size, size);
 }
 
 void mesh_and_collect(const GmshSurfaceInput& in, GmshSurfaceOutput& o) {

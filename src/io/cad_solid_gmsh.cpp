@@ -32,6 +32,7 @@
 #include "geometry/triangle_bvh.hpp"
 #include "core/child_process.hpp"
 #include "geometry/curvature_size.hpp"
+#include "io/gmsh_curvature_sizes.hpp"
 #include "io/gmsh_session.hpp"
 
 namespace medmesh::gmsh_io {
@@ -1125,49 +1126,19 @@ void set_curvature_point_sizes(double size_max, double fit_tolerance, double per
     }
     face_radius[f] = radius;
   }
+  std::vector<int> tags;
   std::vector<CurvedFace> curved;
-  std::map<int, int> index_of;  // face tag -> index in curved
   for (const auto& [f, radius] : face_radius) {
     double area = 0;
     if (volume_tolerance > 0 && std::isfinite(radius)) gmsh::model::occ::getMass(2, f, area);
-    index_of[f] = static_cast<int>(curved.size());
+    tags.push_back(f);
     curved.push_back({radius, area});
   }
   std::vector<double> chord(curved.size(), 0);
-  if (volume_tolerance > 0) {
-    // Each solid keeps its own volume.
-    gmsh::vectorpair volumes;
-    gmsh::model::getEntities(volumes, 3);
-    std::vector<std::vector<int>> volume_faces;
-    std::vector<double> volume;
-    for (const auto& [dim, v] : volumes) {
-      std::vector<int> up, down;
-      gmsh::model::getAdjacencies(3, v, up, down);
-      volume_faces.emplace_back();
-      for (int f : down)
-        if (index_of.count(f)) volume_faces.back().push_back(index_of[f]);
-      double m = 0;
-      gmsh::model::occ::getMass(3, v, m);
-      volume.push_back(std::fabs(m));
-    }
-    chord = volume_chord_lengths(curved, volume_faces, volume, volume_tolerance);
-  }
-  std::size_t k = 0;
-  for (const auto& [f, radius] : face_radius) face_size[f] = curved_face_size(radius, size_max, per_circle, chord[k++], min_per_circle);
-  gmsh::vectorpair points;
-  gmsh::model::getEntities(points, 0);
-  for (const auto& [dim, p] : points) {
-    double size = size_max;
-    std::vector<int> curves, down;
-    gmsh::model::getAdjacencies(0, p, curves, down);
-    for (int c : curves) {
-      std::vector<int> fs;
-      gmsh::model::getAdjacencies(1, c, fs, down);
-      for (int f : fs)
-        if (face_size.count(f)) size = std::min(size, face_size[f]);
-    }
-    gmsh::model::mesh::setSize({{0, p}}, size);
-  }
+  if (volume_tolerance > 0) chord = model_volume_chords(tags, curved, volume_tolerance);
+  for (std::size_t i = 0; i < tags.size(); ++i)
+    face_size[tags[i]] = curved_face_size(curved[i].radius, size_max, per_circle, chord[i], min_per_circle);
+  set_point_sizes_from_faces(face_size, size_max);
 }
 
 }  // namespace
