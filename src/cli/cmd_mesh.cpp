@@ -59,6 +59,10 @@ struct MeshArgs {
   std::string input, output, vtu, inp, report, kernels, scheme = "auto";
   double size = 0;
   double thin_ratio = 0.25, sample_step = 0;
+  // Curved faces of the tets (meshing::KernelMeshOptions): at most this many elements per circle,
+  // and the volume budget's chords.
+  double per_circle = meshing::KernelMeshOptions{}.elements_per_circle;
+  double volume_tolerance = meshing::KernelMeshOptions{}.volume_tolerance;
   int layers = 0;
   double msh_version = 4.1;
   bool force = false, quiet = false;
@@ -191,7 +195,7 @@ class MeshRun {
       if (!a_.quiet)
         print_progress("the solids of " + a_.input + " share faces: meshing them as the kernels of one part, conformally");
       json info;
-      all = mesh_kernel_model(kernel_model(), a_.size, a_.layers, a_.scheme == "auto", a_.quiet, info);
+      all = mesh_kernel_model(kernel_model(), kernel_options(a_.scheme == "auto"), a_.quiet, info);
       solids.push_back(info);
     }
     for (std::size_t i = 0; i < solids_.size() && !conformal; ++i) {
@@ -296,6 +300,9 @@ class MeshRun {
     }
     if (!(a_.thin_ratio >= 0) || !std::isfinite(a_.thin_ratio)) throw UsageError("mesh: --thin-ratio must be >= 0");
     if (!(a_.sample_step >= 0) || !std::isfinite(a_.sample_step)) throw UsageError("mesh: --sample-step must be > 0");
+    if (!(a_.per_circle >= 3) || !std::isfinite(a_.per_circle)) throw UsageError("mesh: --per-circle must be at least 3");
+    if (!(a_.volume_tolerance >= 0 && a_.volume_tolerance < 1))
+      throw UsageError("mesh: --volume-tolerance must be in [0, 1) (a share of the volume: 0.0025 is 0.25%)");
   }
 
   // True when two solids of the file have a face in common (a fragmented multi-volume file).
@@ -338,7 +345,7 @@ class MeshRun {
   }
 
   // Seam (issue 5): with the medial decomposition, a solid cut into several kernels goes to
-  // mesh_kernel_model(decompose_solid(...), a_.size, a_.layers, a_.scheme == "auto", a_.quiet, info).
+  // mesh_kernel_model(decompose_solid(...), kernel_options(...), a_.quiet, info).
   meshing::Mesh mesh_solid(std::size_t i, json& info, meshing::MeshScheme& scheme) {
     const Solid& s = solids_[i];
     info["id"] = s.id;
@@ -550,7 +557,7 @@ class MeshRun {
     }
     auto t = clock_type::now();
     json kinfo;
-    meshing::Mesh m = mesh_kernel_model(km, a_.size, a_.layers, true, a_.quiet, kinfo);
+    meshing::Mesh m = mesh_kernel_model(km, kernel_options(true), a_.quiet, kinfo);
     for (auto it = kinfo.begin(); it != kinfo.end(); ++it) {
       if (it.key() == "seconds") {
         for (auto st = it->begin(); st != it->end(); ++st) seconds["kernels_" + st.key()] = *st;
@@ -573,9 +580,9 @@ class MeshRun {
       SolidReadOptions ro;
       ro.mesh_size = std::clamp(a_.size / diag, 1e-3, 0.1);
       // Chords on holes and fillets: volume within 0.5% (issue 5, item 10), as for tet kernels.
-      const meshing::KernelMeshOptions k;
+      const meshing::KernelMeshOptions k = kernel_options(false);
       ro.elements_per_circle = k.elements_per_circle;
-      ro.min_elements_per_circle = k.min_elements_per_circle;
+      ro.min_elements_per_circle = std::min(k.min_elements_per_circle, k.elements_per_circle);
       ro.volume_tolerance = k.volume_tolerance;
       fine_ = read_solids(a_.input, ro);
       if (fine_.size() != solids_.size()) throw InternalError("mesh: " + a_.input + " gave a different number of solids");
@@ -585,6 +592,18 @@ class MeshRun {
     meshing::Mesh m = meshing::mesh_solid_tets(fine_[i], a_.size, to, &ts);
     info["tets"] = {{"min_dihedral_degrees", ts.min_dihedral_degrees}, {"tetgen_seconds", ts.tetgen_seconds}};
     return m;
+  }
+
+  // The kernel mesher's options from the arguments (hex: sweeps and mapped kernels allowed).
+  meshing::KernelMeshOptions kernel_options(bool hex) const {
+    meshing::KernelMeshOptions o;
+    o.size = a_.size;
+    o.layers = a_.layers;
+    o.hex = hex;
+    o.elements_per_circle = a_.per_circle;
+    o.min_elements_per_circle = std::min(o.min_elements_per_circle, a_.per_circle);
+    o.volume_tolerance = a_.volume_tolerance;
+    return o;
   }
 
   static void summarise(const meshing::Mesh& part, const Solid& s, json& info) {
@@ -611,12 +630,9 @@ class MeshRun {
 
 }  // namespace
 
-meshing::Mesh mesh_kernel_model(const subdivide::KernelModel& model, double size, int layers, bool hex, bool quiet,
+meshing::Mesh mesh_kernel_model(const subdivide::KernelModel& model, const meshing::KernelMeshOptions& options, bool quiet,
                                 json& info) {
-  meshing::KernelMeshOptions o;
-  o.size = size;
-  o.layers = layers;
-  o.hex = hex;
+  meshing::KernelMeshOptions o = options;
   if (!quiet)
     o.progress = [](const std::string& line) {
       if (line.rfind("warning: ", 0) == 0)
@@ -669,6 +685,11 @@ void register_mesh(CLI::App& app) {
   sub->add_option("--sample-step", args->sample_step,
                   "Medial decomposition: medial surface sample step (default: 1% of the bounding-box diagonal)");
   sub->add_option("--scheme", args->scheme, "auto (sweep, mapped or kernels where possible, else tets; default) or tet");
+  sub->add_option("--per-circle", args->per_circle,
+                  "Tets: at most N elements per full circle on curved faces (holes, fillets; default 26)");
+  sub->add_option("--volume-tolerance", args->volume_tolerance,
+                  "Tets: curved faces get the coarsest chords (down to 8 per circle) that keep the volume within this "
+                  "share of the CAD volume (default 0.0025; 0: --per-circle everywhere)");
   sub->add_option("--msh-version", args->msh_version, "Gmsh format version for .msh output: 4.1 (default) or 2.2");
   sub->add_flag("--force", args->force, "Mesh even if more than 20 million elements are expected");
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");

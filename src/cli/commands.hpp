@@ -21,6 +21,7 @@ struct KernelModel;
 }
 namespace medmesh::meshing {
 struct Mesh;
+struct KernelMeshOptions;
 }
 
 namespace medmesh::cli {
@@ -37,13 +38,14 @@ void register_quad(CLI::App& app);
 /// Adds `medmesh mesh SOLID ...` to `app` (cmd_mesh.cpp).
 void register_mesh(CLI::App& app);
 
-/// The kernels of one solid meshed conformally and assembled (meshing/kernel_mesher.hpp), with
-/// progress lines and one warning per fallback on stderr unless `quiet` (cmd_mesh.cpp). `info`
-/// receives "kernels" (per kernel: id, volume, name, requested and taken scheme, cells, volumes,
-/// fallback reason), "hex_share", "warnings" and "seconds". This is the seam for the medial
-/// decomposition of issue 5: `medmesh mesh` calls it with the KernelModel of each solid.
-/// 	hrow as mesh_kernels.
-meshing::Mesh mesh_kernel_model(const subdivide::KernelModel& model, double size, int layers, bool hex, bool quiet,
+/// The kernels of one solid meshed conformally and assembled (meshing/kernel_mesher.hpp) with
+/// `options` (its progress is replaced), with progress lines and one warning per fallback on stderr
+/// unless `quiet` (cmd_mesh.cpp). `info` receives "kernels" (per kernel: id, volume, name,
+/// requested and taken scheme, cells, volumes, fallback reason), "hex_share", "warnings" and
+/// "seconds". This is the seam for the medial decomposition of issue 5: `medmesh mesh` calls it
+/// with the KernelModel of each solid.
+/// \throw as mesh_kernels.
+meshing::Mesh mesh_kernel_model(const subdivide::KernelModel& model, const meshing::KernelMeshOptions& options, bool quiet,
                                 nlohmann::json& info);
 
 /// Prints "medmesh: warning: <message>" on stderr (one line).

@@ -2,6 +2,7 @@
 // read back independently (meshio, and Gmsh for .msh, under /usr/bin/python3) with every element
 // in a physical group, the report's figures, and bad input (exit 3, one line, no file).
 #include <algorithm>
+#include <cmath>
 
 #include "support/cli_fixture.hpp"
 
@@ -185,7 +186,9 @@ TEST_F(CliMesh, UsageErrorsAndHelp) {
   for (const std::string& args : {"mesh " + in + " --size 0.2 -o " + quote(path("o.stl").string()),
                                   "mesh " + in + " --size 0.2 -o " + out + " --scheme hex",
                                   "mesh " + in + " --size 0.2 -o " + out + " --vtu " + quote(path("o.msh2").string()),
-                                  "mesh " + in + " -o " + out}) {
+                                  "mesh " + in + " -o " + out,
+                                  "mesh " + in + " --size 0.2 -o " + out + " --per-circle 2",
+                                  "mesh " + in + " --size 0.2 -o " + out + " --volume-tolerance -0.1"}) {
     SCOPED_TRACE(args);
     Result r = medmesh(args);
     EXPECT_EQ(r.code, 2) << r.err;
@@ -212,6 +215,34 @@ TEST_F(CliMesh, NonSweepableSolidGoesToTets) {
   EXPECT_DOUBLE_EQ(report.at("volume").at("hex_share").get<double>(), 0.0);
   EXPECT_GT(report.at("quality").at("tetra").at("min_scaled_jacobian").get<double>(), 0.0);
   EXPECT_TRUE(report.at("quality").at("tetra").contains("min_dihedral_degrees"));
+}
+
+// --per-circle and --volume-tolerance size the tets' curved faces: more elements per circle, more
+// tets and a smaller volume error; with the volume budget alone (a high cap) the error of a sphere
+// stays within the tolerance asked for.
+TEST_F(CliMesh, CurvedFaceSizingOptionsChangeTheTets) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make.py";
+  spit(make, kMakeSolids);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
+  auto run = [&](const std::string& opts) {
+    const fs::path out = path("s.msh"), rep = path("s.json");
+    Result r = medmesh("mesh " + quote((dir_ / "sphere.step").string()) + " --size 0.5 -q -o " + quote(out.string()) +
+                       " --report " + quote(rep.string()) + " " + opts);
+    EXPECT_EQ(r.code, 0) << opts << ": " << r.err;
+    const json report = json::parse(slurp(rep));
+    return std::pair<long, double>{report.at("cells").at("tetra").get<long>(),
+                                   std::fabs(report.at("solids")[0].at("volume_relative_error").get<double>())};
+  };
+  const auto [n12, e12] = run("--per-circle 12 --volume-tolerance 0");
+  const auto [n40, e40] = run("--per-circle 40 --volume-tolerance 0");
+  EXPECT_GT(n40, n12);
+  EXPECT_LT(e40, e12);
+  const auto [n2, e2] = run("--per-circle 200 --volume-tolerance 0.002");
+  const auto [n05, e05] = run("--per-circle 200 --volume-tolerance 0.0005");
+  EXPECT_LE(e2, 0.002);
+  EXPECT_LE(e05, 0.0005);
+  EXPECT_GT(n05, n2);
 }
 
 // A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;
