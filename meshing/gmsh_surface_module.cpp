@@ -159,7 +159,11 @@ void set_curvature_point_sizes(double size, double per_circle, double volume_tol
     for (double x : kmin)
       if (std::isfinite(x)) k = std::max(k, std::fabs(x));
     double area = 0;
-    if (k > 0 && volume_tolerance > 0) gmsh::model::occ::getMass(2, f, area);
+    if (k > 0 && volume_tolerance > 0) try {
+        gmsh::model::occ::getMass(2, f, area);
+      } catch (...) {
+        area = 0;  // left out of the budget: the per-circle size
+      }
     curved.push_back({k > 0 ? 1 / k : INFINITY, area});
   }
   std::vector<int> tags;

@@ -1130,7 +1130,11 @@ void set_curvature_point_sizes(double size_max, double fit_tolerance, double per
   std::vector<CurvedFace> curved;
   for (const auto& [f, radius] : face_radius) {
     double area = 0;
-    if (volume_tolerance > 0 && std::isfinite(radius)) gmsh::model::occ::getMass(2, f, area);
+    if (volume_tolerance > 0 && std::isfinite(radius)) try {
+        gmsh::model::occ::getMass(2, f, area);
+      } catch (...) {
+        area = 0;  // left out of the budget: the per-circle size
+      }
     tags.push_back(f);
     curved.push_back({radius, area});
   }

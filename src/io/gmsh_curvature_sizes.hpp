@@ -16,8 +16,10 @@ namespace medmesh::gmsh_io {
 
 /// volume_chord_lengths for the current model: face `tags[i]` is `faces[i]`; every volume keeps its
 /// own volume within `volume_tolerance` (a small kernel next to a big one, each solid of a file).
+/// Where Gmsh cannot tell a volume's faces or mass, no chord bound (infinite chords: the per-circle
+/// sizes alone, as before the budget).
 inline std::vector<double> model_volume_chords(const std::vector<int>& tags, const std::vector<CurvedFace>& faces,
-                                               double volume_tolerance) {
+                                               double volume_tolerance) try {
   std::map<int, int> index_of;
   for (std::size_t i = 0; i < tags.size(); ++i) index_of[tags[i]] = static_cast<int>(i);
   gmsh::vectorpair volumes;
@@ -35,6 +37,8 @@ inline std::vector<double> model_volume_chords(const std::vector<int>& tags, con
     volume.push_back(std::fabs(m));
   }
   return volume_chord_lengths(faces, volume_faces, volume, volume_tolerance);
+} catch (...) {
+  return std::vector<double>(faces.size(), INFINITY);
 }
 
 /// Mesh sizes at the model's points: the smallest of `face_size` over the faces of the curves at
