@@ -250,6 +250,12 @@ class MeshRun {
       r["size"] = a_.size;
       r["scheme"] = a_.scheme;
       r["layers"] = a_.layers;
+      {
+        const meshing::KernelMeshOptions k = kernel_options(false);
+        r["curved_faces"] = {{"per_circle", k.elements_per_circle},
+                             {"min_per_circle", k.min_elements_per_circle},
+                             {"volume_tolerance", k.volume_tolerance}};
+      }
       r["solids"] = solids;
       r["nodes"] = all.nodes.size();
       r["cells"] = cell_counts(all);

@@ -231,6 +231,7 @@ TEST_F(CliMesh, CurvedFaceSizingOptionsChangeTheTets) {
                        " --report " + quote(rep.string()) + " " + opts);
     EXPECT_EQ(r.code, 0) << opts << ": " << r.err;
     const json report = json::parse(slurp(rep));
+    EXPECT_TRUE(report.at("curved_faces").contains("per_circle")) << opts;
     return std::pair<long, double>{report.at("cells").at("tetra").get<long>(),
                                    std::fabs(report.at("solids")[0].at("volume_relative_error").get<double>())};
   };
@@ -240,6 +241,9 @@ TEST_F(CliMesh, CurvedFaceSizingOptionsChangeTheTets) {
   EXPECT_LT(e40, e12);
   const auto [n2, e2] = run("--per-circle 200 --volume-tolerance 0.002");
   const auto [n05, e05] = run("--per-circle 200 --volume-tolerance 0.0005");
+  const json last = json::parse(slurp(path("s.json")));
+  EXPECT_EQ(last.at("curved_faces").at("per_circle").get<double>(), 200);
+  EXPECT_EQ(last.at("curved_faces").at("volume_tolerance").get<double>(), 0.0005);
   EXPECT_LE(e2, 0.002);
   EXPECT_LE(e05, 0.0005);
   EXPECT_GT(n05, n2);
