@@ -133,8 +133,9 @@ bool chain(const std::vector<std::size_t>& seg, std::vector<long>& out, int& clo
 
 // Mesh sizes at the points: curved_face_size of the smallest radius of curvature of the faces
 // around the point (Gmsh's principal curvatures on a 7 x 7 grid of each face), 2 pi R / per_circle
-// or, with a volume tolerance, the budget's chords, kernel by kernel (geometry/curvature_size.hpp). Chords on holes
-// and fillets then keep the volume within the tet kernels' budget.
+// or, with a volume tolerance, the budget's chords, kernel by kernel (geometry/curvature_size.hpp).
+// Chords on holes and fillets then keep the volume within the tet kernels' budget.
+// \pre 3 <= min_per_circle <= per_circle (mesh_kernels checks its options).
 void set_curvature_point_sizes(double size, double per_circle, double volume_tolerance, double min_per_circle) {
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
@@ -172,7 +173,7 @@ void set_curvature_point_sizes(double size, double per_circle, double volume_tol
   if (volume_tolerance > 0) chord = medmesh::gmsh_io::model_volume_chords(tags, curved, volume_tolerance);
   std::map<int, double> face_size;
   for (std::size_t i = 0; i < faces.size(); ++i)
-    face_size[tags[i]] = curved_face_size(curved[i].radius, size, per_circle, chord[i], std::min(min_per_circle, per_circle));
+    face_size[tags[i]] = curved_face_size(curved[i].radius, size, per_circle, chord[i], min_per_circle);
   medmesh::gmsh_io::set_point_sizes_from_faces(face_size, size);
 }
 

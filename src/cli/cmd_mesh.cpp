@@ -588,7 +588,7 @@ class MeshRun {
       // Chords on holes and fillets: volume within 0.5% (issue 5, item 10), as for tet kernels.
       const meshing::KernelMeshOptions k = kernel_options(false);
       ro.elements_per_circle = k.elements_per_circle;
-      ro.min_elements_per_circle = std::min(k.min_elements_per_circle, k.elements_per_circle);
+      ro.min_elements_per_circle = k.min_elements_per_circle;
       ro.volume_tolerance = k.volume_tolerance;
       fine_ = read_solids(a_.input, ro);
       if (fine_.size() != solids_.size()) throw InternalError("mesh: " + a_.input + " gave a different number of solids");

@@ -27,7 +27,8 @@ struct SolidReadOptions {
   /// with at most elements_per_circle and at least min_elements_per_circle per circle. Small holes
   /// and fillets, which hardly move the volume, then get few elements. Default 0: off.
   double volume_tolerance = 0;
-  /// CAD files, with volume_tolerance: the fewest elements per full circle. Default 8.
+  /// CAD files, with volume_tolerance: the fewest elements per full circle (no more than
+  /// elements_per_circle: the smaller of the two is taken). Default 8.
   double min_elements_per_circle = 8;
   /// CAD files: free-form faces (B-splines, surfaces of revolution, ...) answer closest points
   /// from a sampled bicubic Hermite surface checked against Gmsh within 1e-6 of the diagonal

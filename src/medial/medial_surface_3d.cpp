@@ -203,8 +203,8 @@ void parallel_for(int threads, long n, F&& f, int chunk = 64) {
   if (failure) std::rethrow_exception(failure);
 }
 
-/// The indices 0 ... n - 1, largest `size(i)` first: handed out in that order, a few big items
-/// (one sheet often holds most nodes) start first instead of last, and the threads finish together.
+/// The indices 0 ... n - 1, largest `size(i)` first: handed out in that order, the big items
+/// (sheets of many nodes) start first instead of last, and the threads finish together.
 template <class Size>
 std::vector<long> largest_first(long n, Size&& size) {
   std::vector<std::pair<std::size_t, long>> by_size(static_cast<std::size_t>(n));
