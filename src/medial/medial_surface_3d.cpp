@@ -296,65 +296,8 @@ struct EdgeRef {
   bool operator<(const EdgeRef& o) const { return key < o.key || (key == o.key && cell < o.cell); }
 };
 
-/// The Delaunay edges from the finite cells' six vertex pairs, sorted by key, each once (with its
-/// lowest cell). CGAL's edge iterator circulates around every edge: several times slower.
-/// Bucketed by the lower sample (a counting sort), then sorted within each small bucket: the same
-/// order as one global sort, several times faster.
-std::vector<EdgeRef> delaunay_edges(const Triangulation& T, std::size_t ns, int threads) {
-  const auto& cv = T.cv;
-  auto lower = [&](std::size_t c, int i, int j) { return std::min(cv[c][i], cv[c][j]); };
-  // The cells in `parts` ranges, one per thread: each counts and then fills its own slice of every
-  // bucket, the slices in cell order (the same buckets as one pass over all cells).
-  const int parts = std::max(1, threads);
-  const std::size_t nc = cv.size();
-  auto range = [&](int t) { return std::pair<std::size_t, std::size_t>{nc * t / parts, nc * (t + 1) / parts}; };
-  std::vector<std::vector<std::size_t>> count(parts, std::vector<std::size_t>(ns, 0));
-  parallel_for(parts, parts, [&](long t) {
-    auto [c0, c1] = range(static_cast<int>(t));
-    for (std::size_t c = c0; c < c1; ++c)
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j) ++count[t][lower(c, i, j)];
-  }, 1);
-  std::vector<std::size_t> start(ns + 1, 0);
-  for (std::size_t v = 0; v < ns; ++v) {
-    std::size_t at = start[v];
-    for (int t = 0; t < parts; ++t) {
-      const std::size_t n = count[t][v];
-      count[t][v] = at;  // now the slice's first slot
-      at += n;
-    }
-    start[v + 1] = at;
-  }
-  std::vector<EdgeRef> all(start[ns]);
-  parallel_for(parts, parts, [&](long t) {
-    auto [c0, c1] = range(static_cast<int>(t));
-    std::vector<std::size_t>& fill = count[t];
-    for (std::size_t c = c0; c < c1; ++c)
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-          all[fill[lower(c, i, j)]++] = {pair_key(cv[c][i], cv[c][j]), static_cast<int>(c), static_cast<std::int8_t>(i),
-                                         static_cast<std::int8_t>(j)};
-  }, 1);
-  // Each bucket sorted and counted (in parallel), then its distinct edges written at its offset.
-  std::vector<std::size_t> first(ns + 1, 0);
-  parallel_for(threads, static_cast<long>(ns), [&](long v) {
-    auto b = all.begin() + static_cast<long>(start[v]), e = all.begin() + static_cast<long>(start[v + 1]);
-    std::sort(b, e);
-    std::size_t n = 0;
-    for (auto it = b; it != e; ++it) n += it == b || (it - 1)->key != it->key;
-    first[v + 1] = n;
-  }, 4096);
-  for (std::size_t v = 0; v < ns; ++v) first[v + 1] += first[v];
-  std::vector<EdgeRef> out(first[ns]);
-  parallel_for(threads, static_cast<long>(ns), [&](long v) {
-    std::size_t o = first[v];
-    for (std::size_t k = start[v]; k < start[v + 1]; ++k)
-      if (k == start[v] || all[k - 1].key != all[k].key) out[o++] = all[k];
-  }, 4096);
-  return out;
-}
-
-/// The samples' Delaunay neighbours in one array: those of sample v are list[start[v] .. start[v + 1]).
+/// The samples' Delaunay neighbours in one array: those of sample v are list[start[v] .. start[v + 1]),
+/// in increasing order.
 struct Adjacency {
   std::vector<int> start, list;
   struct Range {
@@ -364,21 +307,105 @@ struct Adjacency {
     int operator[](std::size_t k) const { return b[k]; }
     std::size_t size() const { return static_cast<std::size_t>(e - b); }
   };
-  Adjacency(const std::vector<EdgeRef>& edges, std::size_t ns) : start(ns + 1, 0), list(2 * edges.size()) {
-    for (const EdgeRef& e : edges) {
-      ++start[(e.key >> 32) + 1];
-      ++start[(e.key & 0xFFFFFFFFu) + 1];
-    }
-    for (std::size_t v = 0; v < ns; ++v) start[v + 1] += start[v];
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (const EdgeRef& e : edges) {
-      int a = static_cast<int>(e.key >> 32), b = static_cast<int>(e.key & 0xFFFFFFFFu);
-      list[fill[a]++] = b;
-      list[fill[b]++] = a;
-    }
-  }
   Range operator()(int v) const { return {list.data() + start[v], list.data() + start[v + 1]}; }
 };
+
+/// The Delaunay graph of the finite cells: every sample's neighbours (`adjacency`) and, if
+/// `edges` is given, every edge once, sorted by key, with its lowest cell. From the cells around
+/// each sample, in parallel: each sample's neighbours are the other corners of its cells, the
+/// first cell each appears in is the edge's lowest. (Listing the six vertex pairs of every cell
+/// and sorting them moves four times the data; CGAL's edge iterator circulates around every edge.)
+void delaunay_graph(const Triangulation& T, std::size_t ns, int threads, Adjacency& adjacency, std::vector<EdgeRef>* edges) {
+  const auto& cv = T.cv;
+  // The cells around each sample, in increasing order: `parts` ranges of cells, one per thread,
+  // each counting and then filling its own slice of every sample's list (slices in cell order).
+  const int parts = std::max(1, threads);
+  const std::size_t nc = cv.size();
+  auto cell_range = [&](int t) { return std::pair<std::size_t, std::size_t>{nc * t / parts, nc * (t + 1) / parts}; };
+  std::vector<std::vector<int>> count(parts, std::vector<int>(ns, 0));
+  parallel_for(parts, parts, [&](long t) {
+    auto [c0, c1] = cell_range(static_cast<int>(t));
+    for (std::size_t c = c0; c < c1; ++c)
+      for (int k = 0; k < 4; ++k) ++count[t][cv[c][k]];
+  }, 1);
+  std::vector<std::size_t> first(ns + 1, 0);
+  for (std::size_t v = 0; v < ns; ++v) {
+    std::size_t at = first[v];
+    for (int t = 0; t < parts; ++t) {
+      const int n = count[t][v];
+      count[t][v] = static_cast<int>(at - first[v]);  // now the slice's offset in v's list
+      at += static_cast<std::size_t>(n);
+    }
+    first[v + 1] = at;
+  }
+  std::vector<int> around(first[ns]);
+  parallel_for(parts, parts, [&](long t) {
+    auto [c0, c1] = cell_range(static_cast<int>(t));
+    std::vector<int>& fill = count[t];
+    for (std::size_t c = c0; c < c1; ++c)
+      for (int k = 0; k < 4; ++k) {
+        const int v = cv[c][k];
+        around[first[v] + static_cast<std::size_t>(fill[v]++)] = static_cast<int>(c);
+      }
+  }, 1);
+  count.clear();
+  // Each range of samples' neighbours and upper edges into its own buffers, joined in order.
+  struct Near {
+    int w, cell;
+    std::int8_t i, j;
+    bool operator<(const Near& o) const { return w < o.w; }
+  };
+  std::vector<std::vector<int>> part_list(parts), part_degree(parts);
+  std::vector<std::vector<EdgeRef>> part_edges(parts);
+  auto sample_range = [&](int t) { return std::pair<std::size_t, std::size_t>{ns * t / parts, ns * (t + 1) / parts}; };
+  parallel_for(parts, parts, [&](long t) {
+    auto [v0, v1] = sample_range(static_cast<int>(t));
+    std::vector<int>& list = part_list[t];
+    std::vector<int>& degree = part_degree[t];
+    degree.reserve(v1 - v0);
+    list.reserve(16 * (v1 - v0));
+    if (edges) part_edges[t].reserve(8 * (v1 - v0));
+    std::vector<int> seen(ns, -1);
+    std::vector<Near> near;
+    for (std::size_t v = v0; v < v1; ++v) {
+      near.clear();
+      const int vi = static_cast<int>(v);
+      for (std::size_t q = first[v]; q < first[v + 1]; ++q) {
+        const int c = around[q];
+        int pv = 0;
+        while (cv[c][pv] != vi) ++pv;
+        for (int k = 0; k < 4; ++k) {
+          const int w = cv[c][k];
+          if (k == pv || seen[w] == vi) continue;
+          seen[w] = vi;
+          near.push_back({w, c, static_cast<std::int8_t>(std::min(pv, k)), static_cast<std::int8_t>(std::max(pv, k))});
+        }
+      }
+      std::sort(near.begin(), near.end());
+      degree.push_back(static_cast<int>(near.size()));
+      for (const Near& n : near) {
+        list.push_back(n.w);
+        if (edges && n.w > vi) part_edges[t].push_back({pair_key(vi, n.w), n.cell, n.i, n.j});
+      }
+    }
+  }, 1);
+  adjacency.start.assign(ns + 1, 0);
+  std::size_t total = 0, total_edges = 0;
+  for (int t = 0; t < parts; ++t) total += part_list[t].size(), total_edges += part_edges[t].size();
+  adjacency.list.clear();
+  adjacency.list.reserve(total);
+  for (int t = 0; t < parts; ++t) {
+    const std::size_t v0 = sample_range(t).first;
+    for (std::size_t k = 0; k < part_degree[t].size(); ++k)
+      adjacency.start[v0 + k + 1] = adjacency.start[v0 + k] + part_degree[t][k];
+    adjacency.list.insert(adjacency.list.end(), part_list[t].begin(), part_list[t].end());
+  }
+  if (edges) {
+    edges->clear();
+    edges->reserve(total_edges);
+    for (int t = 0; t < parts; ++t) edges->insert(edges->end(), part_edges[t].begin(), part_edges[t].end());
+  }
+}
 
 /// The sample nearest x by a greedy walk on the Delaunay graph from `from` (greedy routing on a
 /// Delaunay graph always reaches the nearest site).
@@ -837,7 +864,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     // Each corner is shared by about six triangles: the nearest sample of each mesh node and the
     // poles around each sample are looked up once.
     lap("coarse: triangulation, cells, poles");
-    const Adjacency coarse_adj(delaunay_edges(coarse, samples.size(), threads), samples.size());
+    Adjacency coarse_adj;
+    delaunay_graph(coarse, samples.size(), threads, coarse_adj, nullptr);
     lap("coarse: adjacency");
     // In parallel, each thread's walks starting where its last one ended (the triangles come in
     // mesh order; greedy routing ends at the nearest sample from any start).
@@ -944,8 +972,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   Refiner ref{solid, tol, 4 * step};
   // Sample adjacency, for the empty-ball checks below (CGAL's own traversals mark cells: not
   // thread-safe).
-  const std::vector<EdgeRef> dedges = delaunay_edges(T, samples.size(), threads);
-  const Adjacency adjacent_of(dedges, samples.size());
+  std::vector<EdgeRef> dedges;
+  Adjacency adjacent_of;
+  delaunay_graph(T, samples.size(), threads, adjacent_of, &dedges);
   lap("delaunay edges, adjacency");
   auto nearest_sample = [&](const Vec3& x, int start) { return medmesh::nearest_sample(samples, adjacent_of, x, start); };
   // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
