@@ -1114,7 +1114,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // 5a. Sheets: Voronoi facets dual to Delaunay edges between two faces, every vertex ok.
   struct Facet {
     int a, b;                // face ids, a < b
-    std::uint64_t edge;      // its Delaunay edge (sample pair)
+    int dedge;               // its Delaunay edge (index in dedges)
     std::size_t first = 0;   // its polygon: facet_cells[first .. first + count)
     int count = 0;
   };
@@ -1137,7 +1137,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         const int sa = T.cv[er.cell][er.i], sb = T.cv[er.cell][er.j];
         int fa = samples[sa].face, fb = samples[sb].face;
         if (fa == fb) continue;
-        Facet F{std::min(fa, fb), std::max(fa, fb), pair_key(sa, sb), cells.size(), 0};
+        Facet F{std::min(fa, fb), std::max(fa, fb), static_cast<int>(e), cells.size(), 0};
         bool good = true;
         // Around the edge as CGAL's cell circulator goes (same start, same direction), on the arrays.
         int id = er.cell;
@@ -1425,9 +1425,25 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       const int c = point_tag[f][v].cell;
       if (c >= 0) mo.faces[f].points[v] = {T.cell[c].x, T.cell[c].r};
     }
-  std::unordered_map<std::uint64_t, int> facet_of_edge;  // sample pair -> candidate facet
-  facet_of_edge.reserve(2 * facets.size());
-  for (int f : facets) facet_of_edge[candidates[f].edge] = f;
+  // The candidate facet of each Delaunay edge (-1: none). An edge is found from its samples
+  // through the neighbour lists: the edges are in key order, those of lower sample v after the
+  // edges_before[v] edges of lower samples, in the order of v's neighbours above v.
+  std::vector<int> facet_of_dedge(dedges.size(), -1);
+  for (int f : facets) facet_of_dedge[candidates[f].dedge] = f;
+  std::vector<std::size_t> edges_before(samples.size() + 1, 0);
+  auto upper_neighbours = [&](int v) {
+    const auto r = adjacent_of(v);
+    return std::pair<const int*, const int*>{std::upper_bound(r.begin(), r.end(), v), r.end()};
+  };
+  for (std::size_t v = 0; v < samples.size(); ++v) {
+    const auto [b, e] = upper_neighbours(static_cast<int>(v));
+    edges_before[v + 1] = edges_before[v] + static_cast<std::size_t>(e - b);
+  }
+  auto facet_of_samples = [&](int a, int b) {  // \pre a and b are Delaunay neighbours
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    const auto [first, last] = upper_neighbours(lo);
+    return facet_of_dedge[edges_before[lo] + static_cast<std::size_t>(std::lower_bound(first, last, hi) - first)];
+  };
 
   // Edge lengths at most the step: split long edges at their midpoint, refined onto the sheet;
   // then collapse the short ones.
@@ -1463,26 +1479,39 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   };
   // Facets by cell index, each once (from its lower-index cell): CGAL's facet iterator orders
   // them by handle address, which differs between runs and made the chains run-dependent.
+  // In blocks of cells (in parallel), joined in cell order.
   std::vector<Link> links;
-  for (int c0 = 0; c0 < static_cast<int>(ncell); ++c0) {
-    if (!T.cell[c0].ok) continue;
-    for (int i = 0; i < 4; ++i) {
-      const int c1 = T.neighbour(c0, i);
-      if (c1 <= c0 || !T.cell[c1].ok) continue;
-      int s[3], k = 0;
-      for (int j = 0; j < 4; ++j)
-        if (j != i) s[k++] = T.cv[c0][j];
-      std::array<int, 3> l{samples[s[0]].face, samples[s[1]].face, samples[s[2]].face};
-      if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) continue;
-      std::array<int, 3> sorted = l;
-      std::sort(sorted.begin(), sorted.end());
-      Link L{c0, c1, sorted, {-1, -1, -1}};
-      for (int j = 0; j < 3; ++j) {
-        auto it = facet_of_edge.find(pair_key(s[j], s[(j + 1) % 3]));
-        if (it != facet_of_edge.end()) L.sheets[j] = sheet_of_facet[it->second];
+  {
+    const long block = 16384;
+    const long nblocks = (ncell + block - 1) / block;
+    std::vector<std::vector<Link>> part(nblocks);
+    parallel_for(threads, nblocks, [&](long q) {
+      for (long c = q * block; c < std::min(ncell, (q + 1) * block); ++c) {
+        const int c0 = static_cast<int>(c);
+        if (!T.cell[c0].ok) continue;
+        for (int i = 0; i < 4; ++i) {
+          int s[3], k = 0;
+          for (int j = 0; j < 4; ++j)
+            if (j != i) s[k++] = T.cv[c0][j];
+          std::array<int, 3> l{samples[s[0]].face, samples[s[1]].face, samples[s[2]].face};
+          if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) continue;
+          const int c1 = T.neighbour(c0, i);
+          if (c1 <= c0 || !T.cell[c1].ok) continue;
+          std::array<int, 3> sorted = l;
+          std::sort(sorted.begin(), sorted.end());
+          Link L{c0, c1, sorted, {-1, -1, -1}};
+          for (int j = 0; j < 3; ++j) {
+            const int f = facet_of_samples(s[j], s[(j + 1) % 3]);
+            if (f >= 0) L.sheets[j] = sheet_of_facet[f];
+          }
+          part[q].push_back(L);
+        }
       }
-      links.push_back(L);
-    }
+    }, 1);
+    std::size_t n = 0;
+    for (const auto& p : part) n += p.size();
+    links.reserve(n);
+    for (const auto& p : part) links.insert(links.end(), p.begin(), p.end());
   }
   // Cell -> its links, per triple.
   std::vector<std::vector<int>> links_of_cell(ncell);
