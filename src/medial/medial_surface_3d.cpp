@@ -1192,10 +1192,15 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   std::vector<std::vector<int>> node_scratch(threads, std::vector<int>(ncell, -1));  // cell -> node, per thread
   for (int round = 0;; ++round) {
     facets.clear();
-    for (std::size_t f = 0; f < candidates.size(); ++f) {
-      bool good = true;
-      for (int c : cells_of(static_cast<int>(f))) good = good && T.cell[c].ok;
-      if (good) facets.push_back(static_cast<int>(f));
+    {
+      std::vector<char> good(candidates.size(), 0);
+      parallel_for(threads, static_cast<long>(candidates.size()), [&](long f) {
+        bool g = true;
+        for (int c : cells_of(static_cast<int>(f))) g = g && T.cell[c].ok;
+        good[f] = g;
+      }, 4096);
+      for (std::size_t f = 0; f < candidates.size(); ++f)
+        if (good[f]) facets.push_back(static_cast<int>(f));
     }
     const std::size_t nf = facets.size();
     // Group by face pair and shared Voronoi vertices.
