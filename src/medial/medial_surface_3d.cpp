@@ -557,67 +557,86 @@ struct NodeTag {
   int cell = -1;
 };
 
-/// Coarsens a sheet's triangulation, whose nodes (Voronoi vertices) lie much closer than the
-/// step, by collapsing edges shorter than half the step onto one of their ends: the nodes that
-/// stay are Voronoi vertices (exact medial points once refined) and no new edge is longer than the
-/// step. Interior nodes move along any edge that passes the link condition (the sheet stays a
-/// manifold); border nodes only along the border and where it runs straight (within 20 degrees),
-/// so that the border keeps its course; nodes at non-manifold edges stay. No triangle may turn by
-/// more than 45 degrees or degenerate. (Edge-collapse simplification with a length criterion, as
-/// in Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
-void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
-  const int np = static_cast<int>(mf.points.size());
-  auto& tris = mf.triangles;
-  // Small inline lists: a node has about six triangles, and a heap block each would cost more than
-  // the collapses.
-  std::vector<boost::container::small_vector<int, 8>> tris_of(np);
-  for (std::size_t t = 0; t < tris.size(); ++t)
-    for (int v : tris[t]) tris_of[v].push_back(static_cast<int>(t));
-  std::vector<char> alive(tris.size(), 1), gone(np, 0), pinned(np, 0), border(np, 0);
-  // Neighbours by stamps (a node is a neighbour of v's ring if its stamp is v's turn).
-  std::vector<int> stamp(np, -1), stamp_b(np, -1), count_of(np, 0);
-  {
+/// A sheet's triangulation under edge collapses (b moved onto a), for coarsen_sheet and
+/// remove_sheet_nodes. Interior nodes move along any edge that passes the link condition (the
+/// sheet stays a manifold); border nodes only along the border and where it runs straight (within
+/// 20 degrees), so that the border keeps its course; nodes at non-manifold edges stay. No triangle
+/// may turn by more than 45 degrees or degenerate.
+class SheetCollapser {
+ public:
+  SheetCollapser(MedialFace& mf, double step)
+      : mf_(mf), tris_(mf.triangles), step_(step), np_(static_cast<int>(mf.points.size())),
+        tris_of_(np_), alive_(tris_.size(), 1), gone_(np_, 0), pinned_(np_, 0), border_(np_, 0),
+        stamp_(np_, -1), stamp_b_(np_, -1) {
+    for (std::size_t t = 0; t < tris_.size(); ++t)
+      for (int v : tris_[t]) tris_of_[v].push_back(static_cast<int>(t));
     // Border edges have one triangle; a node with other than two of them, or at an edge of more
     // than two triangles, stays. Each edge (v, w), v < w, is counted at v over v's triangles.
-    std::vector<int> border_edges(np, 0), seen;
-    for (int v = 0; v < np; ++v) {
+    std::vector<int> border_edges(np_, 0), seen, count_of(np_, 0);
+    for (int v = 0; v < np_; ++v) {
       seen.clear();
-      for (int t : tris_of[v])
-        for (int w : tris[t])
+      for (int t : tris_of_[v])
+        for (int w : tris_[t])
           if (w > v) {
-            if (stamp[w] != v) stamp[w] = v, count_of[w] = 0, seen.push_back(w);
+            if (stamp_[w] != v) stamp_[w] = v, count_of[w] = 0, seen.push_back(w);
             ++count_of[w];
           }
       for (int w : seen) {
         if (count_of[w] == 1) ++border_edges[v], ++border_edges[w];
-        else if (count_of[w] > 2) pinned[v] = pinned[w] = 1;
+        else if (count_of[w] > 2) pinned_[v] = pinned_[w] = 1;
       }
     }
-    for (int v = 0; v < np; ++v) {
-      if (border_edges[v] != 0 && border_edges[v] != 2) pinned[v] = 1;
-      border[v] = border_edges[v] == 2;
+    for (int v = 0; v < np_; ++v) {
+      if (border_edges[v] != 0 && border_edges[v] != 2) pinned_[v] = 1;
+      border_[v] = border_edges[v] == 2;
     }
-    std::fill(stamp.begin(), stamp.end(), -1);
+    std::fill(stamp_.begin(), stamp_.end(), -1);
   }
-  auto P = [&](int v) -> const Vec3& { return mf.points[v].p; };
-  auto normal = [&](const std::array<int, 3>& t) { return cross(P(t[1]) - P(t[0]), P(t[2]) - P(t[0])); };
-  const double cos_max_turn = std::cos(3.14159265358979323846 / 4);
-  const double cos_max_bend = std::cos(3.14159265358979323846 / 9);
-  std::vector<int> nb_b, opposite;
-  int turn = 0;
-  // Moves node b onto node a if that keeps the sheet valid.
-  auto collapse = [&](int b, int a) {
-    if (pinned[b] || gone[a] || gone[b]) return false;
-    opposite.clear();
+
+  int nodes() const { return np_; }
+  bool gone(int v) const { return gone_[v]; }
+  bool pinned(int v) const { return pinned_[v]; }
+  const Vec3& P(int v) const { return mf_.points[v].p; }
+
+  /// Calls f(w) for each live neighbour w > v of v, once each (\pre no two calls overlap).
+  template <class F>
+  void for_upper_neighbours(int v, F&& f) {
+    for (int t : tris_of_[v]) {
+      if (!alive_[t]) continue;
+      for (int w : tris_[t])
+        if (w > v && stamp_b_[w] != v) {
+          stamp_b_[w] = v;
+          f(w);
+        }
+    }
+  }
+  /// The live neighbours of v (each once).
+  std::vector<int> neighbours(int v) {
+    std::vector<int> out;
+    ++turn_;
+    for (int t : tris_of_[v])
+      if (alive_[t])
+        for (int w : tris_[t])
+          if (w != v && stamp_[w] != turn_) stamp_[w] = turn_, out.push_back(w);
+    return out;
+  }
+  /// Clears the marks of for_upper_neighbours.
+  void reset_marks() { std::fill(stamp_b_.begin(), stamp_b_.end(), -1); }
+
+  /// Moves node b onto node a if that keeps the sheet valid and no edge of a longer than max_edge
+  /// (and, if `straight`, a border node only where the border runs straight).
+  bool collapse(int b, int a, double max_edge, bool straight = true) {
+    if (pinned_[b] || gone_[a] || gone_[b]) return false;
+    opposite_.clear();
     int nt_b = 0;
-    for (int t : tris_of[b]) {
-      if (!alive[t]) continue;
+    for (int t : tris_of_[b]) {
+      if (!alive_[t]) continue;
       ++nt_b;
-      const auto& tr = tris[t];
+      const auto& tr = tris_[t];
       const bool has_a = tr[0] == a || tr[1] == a || tr[2] == a;
       if (has_a) {
         for (int w : tr)
-          if (w != a && w != b) opposite.push_back(w);
+          if (w != a && w != b) opposite_.push_back(w);
         continue;
       }
       std::array<int, 3> nt = tr;
@@ -625,117 +644,172 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
         if (w == b) w = a;
       Vec3 n0 = normal(tr), n1 = normal(nt);
       double l0 = norm(n0), l1 = norm(n1);
-      if (!(l1 > 1e-12 * step * step) || dot(n0, n1) < cos_max_turn * l0 * l1) return false;
+      if (!(l1 > 1e-12 * step_ * step_) || dot(n0, n1) < cos_max_turn_ * l0 * l1) return false;
       for (int w : nt)
-        if (w != a && dist(P(w), P(a)) > step) return false;
+        if (w != a && dist(P(w), P(a)) > max_edge) return false;
     }
     // An inner node along an edge of two triangles; a border node along the border (an edge of
     // one triangle), onto its one neighbour there, where the border runs on straight.
-    const std::size_t sides = border[b] ? 1 : 2;
-    if (opposite.size() != sides) return false;
-    ++turn;
-    for (int t : tris_of[a])
-      if (alive[t])
-        for (int w : tris[t]) stamp[w] = turn;
-    nb_b.clear();
-    for (int t : tris_of[b])
-      if (alive[t])
-        for (int w : tris[t])
-          if (w != b && stamp_b[w] != turn) stamp_b[w] = turn, nb_b.push_back(w);
-    if (border[b]) {
+    const std::size_t sides = border_[b] ? 1 : 2;
+    if (opposite_.size() != sides) return false;
+    ++turn_;
+    for (int t : tris_of_[a])
+      if (alive_[t])
+        for (int w : tris_[t]) stamp_[w] = turn_;
+    nb_b_.clear();
+    for (int t : tris_of_[b])
+      if (alive_[t])
+        for (int w : tris_[t])
+          if (w != b && stamp_b_[w] != turn_) stamp_b_[w] = turn_, nb_b_.push_back(w);
+    if (border_[b] && straight) {
       if (nt_b < 2) return false;
       int c = -1;  // b's other border neighbour: an edge with one triangle
-      for (int w : nb_b) {
+      for (int w : nb_b_) {
         if (w == a) continue;
         int n = 0;
-        for (int t : tris_of[b])
-          if (alive[t] && (tris[t][0] == w || tris[t][1] == w || tris[t][2] == w)) ++n;
+        for (int t : tris_of_[b])
+          if (alive_[t] && (tris_[t][0] == w || tris_[t][1] == w || tris_[t][2] == w)) ++n;
         if (n == 1) c = w;
       }
       if (c < 0) return false;
       Vec3 u = P(b) - P(a), w = P(c) - P(b);
-      if (dot(u, w) < cos_max_bend * norm(u) * norm(w)) return false;
+      if (dot(u, w) < cos_max_bend_ * norm(u) * norm(w)) return false;
     }
     std::size_t common = 0;
-    for (int w : nb_b)
-      if (w != a && stamp[w] == turn) ++common;
+    for (int w : nb_b_)
+      if (w != a && stamp_[w] == turn_) ++common;
     if (common != sides) return false;  // link condition
-    for (int t : tris_of[b]) {
-      if (!alive[t]) continue;
-      auto& tr = tris[t];
+    for (int t : tris_of_[b]) {
+      if (!alive_[t]) continue;
+      auto& tr = tris_[t];
       if (tr[0] == a || tr[1] == a || tr[2] == a) {
-        alive[t] = 0;
+        alive_[t] = 0;
         continue;
       }
       for (int& w : tr)
         if (w == b) w = a;
-      tris_of[a].push_back(t);
+      tris_of_[a].push_back(t);
     }
     // a's list without its dead triangles: a node that absorbs many collapses would otherwise
     // scan ever more of them.
-    auto& la = tris_of[a];
-    la.erase(std::remove_if(la.begin(), la.end(), [&](int t) { return !alive[t]; }), la.end());
-    gone[b] = 1;
+    auto& la = tris_of_[a];
+    la.erase(std::remove_if(la.begin(), la.end(), [&](int t) { return !alive_[t]; }), la.end());
+    gone_[b] = 1;
     return true;
-  };
+  }
+
+  /// Writes the live triangles and the nodes they use back into the sheet (and their tags).
+  void compact(std::vector<NodeTag>& anchor) {
+    std::vector<int> new_id(np_, -1);
+    std::vector<MedialSample> pts;
+    std::vector<NodeTag> anc;
+    for (int v = 0; v < np_; ++v)
+      if (!gone_[v]) {
+        new_id[v] = static_cast<int>(pts.size());
+        pts.push_back(mf_.points[v]);
+        anc.push_back(anchor[v]);
+      }
+    std::vector<std::array<int, 3>> kept;
+    for (std::size_t t = 0; t < tris_.size(); ++t)
+      if (alive_[t]) kept.push_back({new_id[tris_[t][0]], new_id[tris_[t][1]], new_id[tris_[t][2]]});
+    // Nodes no triangle uses any more are dropped too.
+    std::vector<int> used(pts.size(), 0);
+    for (const auto& t : kept)
+      for (int v : t) used[v] = 1;
+    std::vector<int> id2(pts.size(), -1);
+    mf_.points.clear();
+    anchor.clear();
+    for (std::size_t v = 0; v < pts.size(); ++v)
+      if (used[v]) {
+        id2[v] = static_cast<int>(mf_.points.size());
+        mf_.points.push_back(pts[v]);
+        anchor.push_back(anc[v]);
+      }
+    for (auto& t : kept)
+      for (int& v : t) v = id2[v];
+    tris_ = std::move(kept);
+  }
+
+ private:
+  Vec3 normal(const std::array<int, 3>& t) const { return cross(P(t[1]) - P(t[0]), P(t[2]) - P(t[0])); }
+
+  MedialFace& mf_;
+  std::vector<std::array<int, 3>>& tris_;
+  double step_;
+  int np_;
+  // Small inline lists: a node has about six triangles, and a heap block each would cost more than
+  // the collapses.
+  std::vector<boost::container::small_vector<int, 8>> tris_of_;
+  std::vector<char> alive_, gone_, pinned_, border_;
+  // Neighbours by stamps (a node is a neighbour of v's ring if its stamp is v's turn).
+  std::vector<int> stamp_, stamp_b_;
+  std::vector<int> nb_b_, opposite_;
+  int turn_ = 0;
+  const double cos_max_turn_ = std::cos(3.14159265358979323846 / 4);
+  const double cos_max_bend_ = std::cos(3.14159265358979323846 / 9);
+};
+
+/// Coarsens a sheet's triangulation, whose nodes (Voronoi vertices) lie much closer than the
+/// step, by collapsing edges shorter than half the step onto one of their ends (SheetCollapser's
+/// rules): the nodes that stay are Voronoi vertices (exact medial points once refined) and no new
+/// edge is longer than the step. (Edge-collapse simplification with a length criterion, as in
+/// Hoppe et al., "Mesh optimization", SIGGRAPH 1993, without the energy.)
+void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
+  SheetCollapser sc(mf, step);
+  const int np = sc.nodes();
   for (int pass = 0; pass < 4; ++pass) {
     // The short edges, shortest first (ties by key: the result does not depend on the order
-    // the triangles came in).
-    // Each edge of the live triangles once: (v, w), v < w, found over v's triangles.
-    // (stamp_b holds turns of the collapses: cleared first.)
+    // the triangles came in). Each edge of the live triangles once: (v, w), v < w.
     std::vector<std::pair<double, std::uint64_t>> edges;
-    std::fill(stamp_b.begin(), stamp_b.end(), -1);
+    sc.reset_marks();
     for (int v = 0; v < np; ++v) {
-      if (gone[v]) continue;
-      for (int t : tris_of[v]) {
-        if (!alive[t]) continue;
-        for (int w : tris[t])
-          if (w > v && stamp_b[w] != v) {
-            stamp_b[w] = v;
-            double l = dist(P(v), P(w));
-            if (l < 0.5 * step && !(pinned[v] && pinned[w])) edges.push_back({l, pair_key(v, w)});
-          }
-      }
+      if (sc.gone(v)) continue;
+      sc.for_upper_neighbours(v, [&](int w) {
+        double l = dist(sc.P(v), sc.P(w));
+        if (l < 0.5 * step && !(sc.pinned(v) && sc.pinned(w))) edges.push_back({l, pair_key(v, w)});
+      });
     }
-    std::fill(stamp_b.begin(), stamp_b.end(), -1);
+    sc.reset_marks();
     std::sort(edges.begin(), edges.end());
     int done = 0;
     for (const auto& [l, key] : edges) {
       int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xFFFFFFFFu);
-      if (gone[a] || gone[b]) continue;
-      if (collapse(b, a) || collapse(a, b)) ++done;
+      if (sc.gone(a) || sc.gone(b)) continue;
+      if (sc.collapse(b, a, step) || sc.collapse(a, b, step)) ++done;
     }
     if (done == 0) break;
   }
-  // Compact.
-  std::vector<int> new_id(np, -1);
-  std::vector<MedialSample> pts;
-  std::vector<NodeTag> anc;
-  for (int v = 0; v < np; ++v)
-    if (!gone[v]) {
-      new_id[v] = static_cast<int>(pts.size());
-      pts.push_back(mf.points[v]);
-      anc.push_back(anchor[v]);
+  sc.compact(anchor);
+}
+
+/// Removes the given nodes from a sheet's triangulation, each collapsed onto the nearest of its
+/// neighbours that SheetCollapser allows (a border node also where the border bends: the node is
+/// to go), with no edge longer than `max_edge`; those that cannot go at first are tried again
+/// once others have gone. False (the sheet unchanged) if one of them cannot go at all.
+bool remove_sheet_nodes(MedialFace& mf, std::vector<NodeTag>& anchor, const std::vector<int>& nodes, double step, double max_edge) {
+  SheetCollapser sc(mf, step);
+  std::vector<int> left = nodes, again;
+  while (!left.empty()) {
+    again.clear();
+    for (int b : left) {
+      if (sc.gone(b)) continue;
+      std::vector<int> nb = sc.neighbours(b);
+      std::sort(nb.begin(), nb.end(), [&](int x, int y) {
+        const double dx = dist(sc.P(x), sc.P(b)), dy = dist(sc.P(y), sc.P(b));
+        return dx < dy || (dx == dy && x < y);
+      });
+      bool done = false;
+      for (int a : nb)
+        if ((done = sc.collapse(b, a, max_edge, false))) break;
+      if (!done) again.push_back(b);
     }
-  std::vector<std::array<int, 3>> kept;
-  for (std::size_t t = 0; t < tris.size(); ++t)
-    if (alive[t]) kept.push_back({new_id[tris[t][0]], new_id[tris[t][1]], new_id[tris[t][2]]});
-  // Nodes no triangle uses any more are dropped too.
-  std::vector<int> used(pts.size(), 0);
-  for (const auto& t : kept)
-    for (int v : t) used[v] = 1;
-  std::vector<int> id2(pts.size(), -1);
-  mf.points.clear();
-  anchor.clear();
-  for (std::size_t v = 0; v < pts.size(); ++v)
-    if (used[v]) {
-      id2[v] = static_cast<int>(mf.points.size());
-      mf.points.push_back(pts[v]);
-      anchor.push_back(anc[v]);
+    if (again.size() == left.size()) {
+      return false;
     }
-  for (auto& t : kept)
-    for (int& v : t) v = id2[v];
-  tris = std::move(kept);
+    left.swap(again);
+  }
+  sc.compact(anchor);
+  return true;
 }
 
 /// Splits the edges of a sheet's triangulation longer than `step` at their midpoints, longest
@@ -1392,10 +1466,20 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
           refine_all[f] = rebuild[f] = 1;
           break;
         }
+    // A midpoint off the sheet is collapsed onto a neighbour (as if that edge had not been
+    // split); only if one cannot go is its sheet built again (a big sheet often has a few such
+    // midpoints, at its border, and building it again costs more than the rest of its round).
+    std::vector<std::vector<int>> off_sheet(mo.faces.size());
     for (std::size_t k = 0; k < midpoints.size(); ++k)
-      if (!midpoint_ok[k]) {
-        rebuild[midpoints[k].first] = 1;
-        split_late.insert(sheet_first[midpoints[k].first]);
+      if (!midpoint_ok[k]) off_sheet[midpoints[k].first].push_back(midpoints[k].second);
+    parallel_for(threads, static_cast<long>(mo.faces.size()), [&](long f) {
+      if (off_sheet[f].empty() || refine_all[f]) return;
+      if (!remove_sheet_nodes(mo.faces[f], point_tag[f], off_sheet[f], step, 2 * step)) rebuild[f] = 1;
+    }, 1);
+    for (std::size_t f = 0; f < mo.faces.size(); ++f)
+      if (!off_sheet[f].empty() && (refine_all[f] || rebuild[f])) {
+        rebuild[f] = 1;
+        split_late.insert(sheet_first[f]);
       }
     if (std::find(rebuild.begin(), rebuild.end(), 1) == rebuild.end()) {
       late_seconds += seconds_since(t_late);
