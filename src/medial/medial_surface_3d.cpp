@@ -70,8 +70,9 @@ Vec3 from_cgal(const Point& p) { return {p.x(), p.y(), p.z()}; }
 
 /// Boundary samples: one per mesh node, points along mesh edges and inside triangles at each
 /// triangle's spacing. Points on feature edges (between two object faces) are moved a little into
-/// each side's triangle, so that every sample belongs to exactly one face.
-std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double>& spacing) {
+/// each side's triangle, so that every sample belongs to exactly one face. If `node_sample` is
+/// given, it gets the index of each mesh node's first sample (-1: a node no triangle uses).
+std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double>& spacing, std::vector<int>* node_sample = nullptr) {
   const BoundaryMesh& m = solid.boundary;
   const std::size_t nt = m.triangles.size();
   // Mesh edges: (a, b) with a < b -> triangles.
@@ -107,8 +108,10 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
   std::vector<std::vector<int>> node_tris(m.nodes.size());
   for (std::size_t t = 0; t < nt; ++t)
     for (int a : m.triangles[t]) node_tris[a].push_back(static_cast<int>(t));
+  if (node_sample) node_sample->assign(m.nodes.size(), -1);
   for (std::size_t a = 0; a < m.nodes.size(); ++a) {
     if (node_tris[a].empty()) continue;
+    if (node_sample) (*node_sample)[a] = static_cast<int>(out.size());
     if (!feature_node[a]) {
       out.push_back({m.nodes[a], {}, node_face[a], node_tris[a][0]});
       continue;
@@ -918,7 +921,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   progress("sampling", 0);
   const std::size_t nt = mesh.triangles.size();
   std::vector<double> spacing(nt, 2 * step);
-  std::vector<Sample> samples = sample_boundary(solid, spacing);
+  std::vector<int> node_sample;
+  std::vector<Sample> samples = sample_boundary(solid, spacing, &node_sample);
   snap_samples(solid, samples, spacing, threads);
   {
     Triangulation coarse;
@@ -941,29 +945,23 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     Adjacency coarse_adj;
     delaunay_graph(coarse, samples.size(), threads, coarse_adj, nullptr);
     lap("coarse: adjacency");
-    // In parallel, each thread's walks starting where its last one ended (the triangles come in
-    // mesh order; greedy routing ends at the nearest sample from any start).
+    // In parallel, each walk from the node's own sample (a step or two away: greedy routing ends
+    // at the nearest sample from any start), a centroid's from its first corner's.
     std::vector<int> node_nearest(mesh.nodes.size(), -1);
     {
-      std::vector<char> used(mesh.nodes.size(), 0);
-      for (const auto& tr : mesh.triangles)
-        for (int a : tr) used[a] = 1;
-      const long nn = static_cast<long>(mesh.nodes.size()), block = 1024;
-      parallel_for(threads, (nn + block - 1) / block, [&](long q) {
-        int hint = 0;
-        for (long a = q * block; a < std::min(nn, (q + 1) * block); ++a)
-          if (used[a]) node_nearest[a] = hint = nearest_sample(samples, coarse_adj, mesh.nodes[a], hint);
-      }, 1);
+      const long nn = static_cast<long>(mesh.nodes.size());
+      parallel_for(threads, nn, [&](long a) {
+        if (node_sample[a] >= 0) node_nearest[a] = nearest_sample(samples, coarse_adj, mesh.nodes[a], node_sample[a]);
+      }, 1024);
     }
     const long ntri = static_cast<long>(nt), block = 1024;
     parallel_for(threads, (ntri + block - 1) / block, [&](long q) {
       std::vector<double> near;
-      int hint = 0;
       for (long t = q * block; t < std::min(ntri, (q + 1) * block); ++t) {
         near.clear();
         const auto& tr = mesh.triangles[t];
         const int found[4] = {node_nearest[tr[0]], node_nearest[tr[1]], node_nearest[tr[2]],
-                              hint = nearest_sample(samples, coarse_adj, (mesh.nodes[tr[0]] + mesh.nodes[tr[1]] + mesh.nodes[tr[2]]) / 3.0, hint)};
+                              nearest_sample(samples, coarse_adj, (mesh.nodes[tr[0]] + mesh.nodes[tr[1]] + mesh.nodes[tr[2]]) / 3.0, node_nearest[tr[0]])};
         for (int smp : found) {
           if (smp < 0) continue;
           if (pole[smp] > 0) near.push_back(pole[smp]);
