@@ -1262,6 +1262,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   std::unordered_set<int> split_late;  // sheets (first facets) whose long edges wait for refinement
   double late_seconds = 0;  // refinement of provisional cells, counted as refinement
   std::vector<std::vector<int>> node_scratch(threads, std::vector<int>(ncell, -1));  // cell -> node, per thread
+  std::vector<char> redone;  // per sheet of the last round: built again in this one
   for (int round = 0;; ++round) {
     facets.clear();
     {
@@ -1275,68 +1276,79 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         if (good[f]) facets.push_back(static_cast<int>(f));
     }
     const std::size_t nf = facets.size();
+    // The facets to group: all in the first round; later only those of the sheets the last round
+    // redid. (A provisional cell turning not ok only removes facets, and only the cells of the
+    // redone sheets change: every other sheet comes out as it was, settled, and no facet of a
+    // redone sheet can join it or a sheet the area test dropped.)
+    const std::vector<int> sheet_before = std::move(sheet_of_facet);  // last round's, per candidate
+    const std::vector<int> first_before = std::move(sheet_first);
+    std::vector<int> regroup;  // positions in `facets`
+    if (round == 0) {
+      regroup.resize(nf);
+      std::iota(regroup.begin(), regroup.end(), 0);
+    } else {
+      for (std::size_t k = 0; k < nf; ++k) {
+        const int old = sheet_before[facets[k]];
+        if (old >= 0 && redone[old]) regroup.push_back(static_cast<int>(k));
+      }
+    }
+    const std::size_t nr = regroup.size();
     // Group by face pair and shared Voronoi vertices.
-    UnionFind uf(nf);
+    UnionFind uf(nr);
     {
       // (cell, facet) pairs sorted by cell: facets of the same face pair at one cell are united.
       // A counting sort by cell (facets in increasing order within each cell, as a full sort).
       std::vector<std::size_t> start(ncell + 1, 0);
-      for (int f : facets)
-        for (int c : cells_of(f)) ++start[c + 1];
+      for (int q : regroup)
+        for (int c : cells_of(facets[q])) ++start[c + 1];
       for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
-      std::vector<int> cf(start[ncell]);  // facet (position in `facets`) per entry
+      std::vector<int> cf(start[ncell]);  // facet (position in `regroup`) per entry
       std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t k = 0; k < nf; ++k)
-        for (int c : cells_of(facets[k])) cf[fill[c]++] = static_cast<int>(k);
+      for (std::size_t q = 0; q < nr; ++q)
+        for (int c : cells_of(facets[regroup[q]])) cf[fill[c]++] = static_cast<int>(q);
       for (long c = 0; c < ncell; ++c)
         for (std::size_t a = start[c]; a < start[c + 1]; ++a)
           for (std::size_t b = start[c]; b < a; ++b) {
-            const Facet &A = candidates[facets[cf[a]]], &B = candidates[facets[cf[b]]];
+            const Facet &A = candidates[facets[regroup[cf[a]]]], &B = candidates[facets[regroup[cf[b]]]];
             if (A.a == B.a && A.b == B.b) {
               uf.unite(cf[a], cf[b]);
               break;
             }
           }
     }
-    // Sheets numbered by their first facet; each sheet's facets in order (a counting sort), so
-    // that one array of node ids per cell serves every sheet in turn.
-    mo.faces.clear();
-    point_tag.clear();
-    sheet_first.clear();
-    sheet_of_facet.assign(candidates.size(), -1);
-    std::vector<int> sheet_of(nf, -1);
+    // The new sheets ("pieces") numbered by their first facet; each piece's facets in order (a
+    // counting sort), so that one array of node ids per cell serves every piece in turn.
+    std::vector<int> piece_of(nr, -1), piece_first;
     {
-      std::vector<int> sheet_of_root(nf, -1);
-      for (std::size_t k = 0; k < nf; ++k) {
-        int& s = sheet_of_root[uf.find(static_cast<int>(k))];
-        if (s < 0) {
-          s = static_cast<int>(mo.faces.size());
-          MedialFace mf;
-          mf.defining = {{EntityKind::Face, candidates[facets[k]].a}, {EntityKind::Face, candidates[facets[k]].b}};
-          mo.faces.push_back(std::move(mf));
-          point_tag.emplace_back();
-          sheet_first.push_back(facets[k]);
+      std::vector<int> piece_of_root(nr, -1);
+      for (std::size_t q = 0; q < nr; ++q) {
+        int& p = piece_of_root[uf.find(static_cast<int>(q))];
+        if (p < 0) {
+          p = static_cast<int>(piece_first.size());
+          piece_first.push_back(facets[regroup[q]]);
         }
-        sheet_of[k] = s;
+        piece_of[q] = p;
       }
     }
-    const std::size_t ns = mo.faces.size();
-    std::vector<std::size_t> first(ns + 1, 0);
-    for (std::size_t k = 0; k < nf; ++k) ++first[sheet_of[k] + 1];
-    for (std::size_t s = 0; s < ns; ++s) first[s + 1] += first[s];
-    std::vector<int> by_sheet(nf);
+    const std::size_t np = piece_first.size();
+    std::vector<std::size_t> first(np + 1, 0);
+    for (std::size_t q = 0; q < nr; ++q) ++first[piece_of[q] + 1];
+    for (std::size_t p = 0; p < np; ++p) first[p + 1] += first[p];
+    std::vector<int> by_piece(nr);
     {
       std::vector<std::size_t> fill(first.begin(), first.end() - 1);
-      for (std::size_t k = 0; k < nf; ++k) by_sheet[fill[sheet_of[k]]++] = static_cast<int>(k);
+      for (std::size_t q = 0; q < nr; ++q) by_piece[fill[piece_of[q]]++] = regroup[q];
     }
-    // Each sheet's nodes and triangles (in parallel: a node id array per thread). A sheet that
-    // an earlier round settled is taken from there below; only its area is needed here.
-    std::vector<double> sheet_area(ns, 0);
-    const std::vector<long> big_first = largest_first(static_cast<long>(ns), [&](long s) { return first[s + 1] - first[s]; });
-    parallel_for(threads, static_cast<long>(ns), [&](long q) {
-      const long s = big_first[q];
-      MedialFace& mf = mo.faces[s];
-      const bool keep_settled = settled.count(sheet_first[s]) > 0;
+    // Each piece's nodes and triangles (in parallel: a node id array per thread).
+    std::vector<MedialFace> piece(np);
+    std::vector<std::vector<NodeTag>> piece_tag(np);
+    std::vector<double> piece_area(np, 0);
+    const std::vector<long> big_first = largest_first(static_cast<long>(np), [&](long p) { return first[p + 1] - first[p]; });
+    parallel_for(threads, static_cast<long>(np), [&](long q) {
+      const long p = big_first[q];
+      MedialFace& mf = piece[p];
+      const Facet& F0 = candidates[piece_first[p]];
+      mf.defining = {{EntityKind::Face, F0.a}, {EntityKind::Face, F0.b}};
       std::vector<int>& node_of_cell = node_scratch[omp_get_thread_num()];
       std::vector<int> used;
       auto at = [&](int c) {
@@ -1348,20 +1360,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
           node_of_cell[c] = static_cast<int>(mf.points.size());
           used.push_back(c);
           mf.points.push_back(at(c));
-          point_tag[s].push_back({T.cv[c][0], c});
+          piece_tag[p].push_back({T.cv[c][0], c});
         }
         return node_of_cell[c];
       };
-      double area = 0;
-      for (std::size_t q = first[s]; q < first[s + 1]; ++q) {
-        const auto cs = cells_of(facets[by_sheet[q]]);
-        if (keep_settled) {
-          // The same sum as over the triangles below (the cells of a polygon are distinct).
-          const Vec3 p0 = at(cs[0]).p;
-          for (std::size_t k = 1; k + 1 < cs.size(); ++k)
-            area += 0.5 * norm(cross(at(cs[k]).p - p0, at(cs[k + 1]).p - p0));
-          continue;
-        }
+      for (std::size_t q = first[p]; q < first[p + 1]; ++q) {
+        const auto cs = cells_of(facets[by_piece[q]]);
         int n0 = node(cs[0]);
         for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
           int n1 = node(cs[k]), n2 = node(cs[k + 1]);
@@ -1369,32 +1373,52 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         }
       }
       for (int c : used) node_of_cell[c] = -1;
-      if (!keep_settled)
-        for (const auto& t : mf.triangles)
-          area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
-      sheet_area[s] = area;
+      double area = 0;
+      for (const auto& t : mf.triangles)
+        area += 0.5 * norm(cross(mf.points[t[1]].p - mf.points[t[0]].p, mf.points[t[2]].p - mf.points[t[0]].p));
+      piece_area[p] = area;
     }, 1);
-
-    // Sheets of a few sample spacings are sampling noise at corners (a real sheet spans at least
-    // the step): drop them.
+    // The sheets: the settled ones (placeholders here, filled in from `settled` below) and the
+    // pieces, in order of their first facets. Pieces of a few sample spacings are sampling noise
+    // at corners (a real sheet spans at least the step): dropped.
+    mo.faces.clear();
+    point_tag.clear();
+    sheet_first.clear();
+    std::vector<int> sheet_of_old(first_before.size(), -1), sheet_of_piece(np, -1);
     {
-      std::vector<int> new_id(mo.faces.size(), -1);
-      std::vector<MedialFace> kept;
-      std::vector<std::vector<NodeTag>> kept_tag;
-      std::vector<int> kept_first;
-      for (std::size_t f = 0; f < mo.faces.size(); ++f) {
-        MedialFace& mf = mo.faces[f];
-        if (sheet_area[f] < 0.5 * step * step) continue;
-        new_id[f] = static_cast<int>(kept.size());
-        kept.push_back(std::move(mf));
-        kept_tag.push_back(std::move(point_tag[f]));
-        kept_first.push_back(sheet_first[f]);
+      std::size_t i = 0, p = 0;
+      auto next_old = [&] {
+        while (i < first_before.size() && redone[i]) ++i;
+      };
+      next_old();
+      while (i < first_before.size() || p < np) {
+        if (p < np && piece_area[p] < 0.5 * step * step) {
+          ++p;
+          continue;
+        }
+        const bool take_old = p == np || (i < first_before.size() && first_before[i] < piece_first[p]);
+        if (take_old) {
+          sheet_of_old[i] = static_cast<int>(mo.faces.size());
+          mo.faces.emplace_back();
+          point_tag.emplace_back();
+          sheet_first.push_back(first_before[i]);
+          ++i;
+          next_old();
+        } else {
+          sheet_of_piece[p] = static_cast<int>(mo.faces.size());
+          mo.faces.push_back(std::move(piece[p]));
+          point_tag.push_back(std::move(piece_tag[p]));
+          sheet_first.push_back(piece_first[p]);
+          ++p;
+        }
       }
-      mo.faces = std::move(kept);
-      point_tag = std::move(kept_tag);
-      sheet_first = std::move(kept_first);
-      for (std::size_t k = 0; k < nf; ++k) sheet_of_facet[facets[k]] = new_id[sheet_of[k]];
     }
+    sheet_of_facet.assign(candidates.size(), -1);
+    for (std::size_t k = 0; k < nf; ++k) {
+      const int old = round == 0 ? -1 : sheet_before[facets[k]];
+      if (old >= 0 && !redone[old]) sheet_of_facet[facets[k]] = sheet_of_old[old];
+    }
+    for (std::size_t q = 0; q < nr; ++q) sheet_of_facet[facets[regroup[q]]] = sheet_of_piece[piece_of[q]];
     lap("sheets");
     {
       long nodes = 0;
@@ -1486,6 +1510,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     }
     for (std::size_t f = 0; f < mo.faces.size(); ++f)
       if (!rebuild[f]) settled[sheet_first[f]] = {std::move(mo.faces[f]), std::move(point_tag[f])};
+    redone = rebuild;
     todo.clear();
     for (std::size_t k = 0; k < nf; ++k) {
       const int s = sheet_of_facet[facets[k]];
