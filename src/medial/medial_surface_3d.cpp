@@ -460,6 +460,7 @@ struct Refiner {
         r /= k;
         if (touch) {
           touch->clear();
+          touch->reserve(static_cast<std::size_t>(k));
           for (int j = 0; j < k; ++j) touch->push_back({{EntityKind::Face, faces[j]}, q[j].point, q[j].u, q[j].v});
         }
         return true;
