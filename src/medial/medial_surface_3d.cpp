@@ -2,9 +2,10 @@
 // "Shape description by medial surface construction" (IEEE TVCG 2(1), 1996):
 //   1. sample the boundary, each sample tagged with its object face, at a spacing adapted to the
 //      local size (a coarse pass estimates the local medial radius from the Voronoi poles, the
-//      final pass samples each boundary triangle at a spacing proportional to it, bounded by the
-//      step), samples snapped onto the exact surface;
-//   2. the Delaunay triangulation of the samples (CGAL, built from one range: spatially sorted);
+//      final pass adds samples to its own, each boundary triangle at a spacing proportional to
+//      that radius, bounded by the step), samples snapped onto the exact surface;
+//   2. the Delaunay triangulation of the samples (CGAL: the coarse pass's, then the final pass's
+//      samples added as one range, which CGAL sorts spatially);
 //   3. the inner Voronoi vertices (tetrahedron circumcentres inside the solid) get the set of
 //      object faces of their four samples: two faces = a point of a medial face (sheet), three = of
 //      a medial edge, four = a medial vertex; one curved face whose samples surround the centre =
@@ -68,11 +69,20 @@ Vec3 from_cgal(const Point& p) { return {p.x(), p.y(), p.z()}; }
 // ------------------------------------------------------------------------------------------------
 // Sampling
 
+/// Where sample_boundary puts samples besides its grids.
+struct SamplingRule {
+  bool nodes = true;     ///< one per mesh node
+  double push = 0;       ///< how far points on feature edges move into each face (0: a quarter of the triangle's spacing)
+  double nested_in = 0;  ///< if > 0: no point where a pass at this spacing everywhere has one (it has run)
+};
+
 /// Boundary samples: one per mesh node, points along mesh edges and inside triangles at each
 /// triangle's spacing. Points on feature edges (between two object faces) are moved a little into
 /// each side's triangle, so that every sample belongs to exactly one face. If `node_sample` is
 /// given, it gets the index of each mesh node's first sample (-1: a node no triangle uses).
-std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double>& spacing, std::vector<int>* node_sample = nullptr) {
+/// \pre with rule.nested_in, every spacing is at most rule.nested_in
+std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double>& spacing, std::vector<int>* node_sample = nullptr,
+                                    const SamplingRule& rule = {}) {
   const BoundaryMesh& m = solid.boundary;
   const std::size_t nt = m.triangles.size();
   // Mesh edges: (a, b) with a < b -> triangles.
@@ -100,7 +110,7 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
     // Into triangle t by a quarter of its spacing (at most a quarter of the way to its centroid).
     Vec3 d = centroid[t] - p;
     double len = norm(d);
-    double s = std::min(0.25 * spacing[t], 0.25 * len);
+    double s = std::min(rule.push > 0 ? rule.push : 0.25 * spacing[t], 0.25 * len);
     if (len > 0) p = p + d * (s / len);
     out.push_back({p, {}, m.triangle_face[t], static_cast<int>(t)});
   };
@@ -109,7 +119,7 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
   for (std::size_t t = 0; t < nt; ++t)
     for (int a : m.triangles[t]) node_tris[a].push_back(static_cast<int>(t));
   if (node_sample) node_sample->assign(m.nodes.size(), -1);
-  for (std::size_t a = 0; a < m.nodes.size(); ++a) {
+  for (std::size_t a = 0; a < m.nodes.size() && rule.nodes; ++a) {
     if (node_tris[a].empty()) continue;
     if (node_sample) (*node_sample)[a] = static_cast<int>(out.size());
     if (!feature_node[a]) {
@@ -132,7 +142,13 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
     int n = static_cast<int>(std::ceil(len / s - 1e-9));
     if (n <= 1) continue;
     bool feature = tris[1] >= 0 && m.triangle_face[tris[0]] != m.triangle_face[tris[1]];
+    // The nested pass's points along this edge (at i / nc): those within half a spacing are it.
+    const int nc = rule.nested_in > 0 ? static_cast<int>(std::ceil(len / rule.nested_in - 1e-9)) : 0;
     for (int i = 1; i < n; ++i) {
+      if (nc > 1) {
+        const int ic = static_cast<int>(std::lround(static_cast<double>(i) * nc / n));
+        if (ic >= 1 && ic < nc && std::fabs(static_cast<double>(i) / n - static_cast<double>(ic) / nc) < 0.5 / n) continue;
+      }
       Vec3 p = m.nodes[a] + (m.nodes[b] - m.nodes[a]) * (static_cast<double>(i) / n);
       if (!feature) {
         out.push_back({p, {}, m.triangle_face[tris[0]], tris[0]});
@@ -150,9 +166,17 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
     double len = std::max({dist(A, B), dist(B, C), dist(C, A)});
     double area = 0.5 * norm(cross(B - A, C - A));
     int n = static_cast<int>(std::ceil(std::max(std::sqrt(2 * area) / spacing[t], len / (1.5 * spacing[t])) - 1e-9));
+    const double sc = rule.nested_in;
+    const int nc = sc > 0 ? static_cast<int>(std::ceil(std::max(std::sqrt(2 * area) / sc, len / (1.5 * sc)) - 1e-9)) : 0;
     for (int i = 1; i < n; ++i)
       for (int j = 1; i + j < n; ++j) {
         double u = static_cast<double>(i) / n, v = static_cast<double>(j) / n;
+        if (nc > 2) {  // the nested pass's grid point nearest (u, v)
+          const int ic = static_cast<int>(std::lround(u * nc)), jc = static_cast<int>(std::lround(v * nc));
+          if (ic >= 1 && jc >= 1 && ic + jc < nc && std::fabs(u - static_cast<double>(ic) / nc) < 0.5 / n &&
+              std::fabs(v - static_cast<double>(jc) / nc) < 0.5 / n)
+            continue;
+        }
         out.push_back({A * (1 - u - v) + B * u + C * v, {}, m.triangle_face[t], static_cast<int>(t)});
       }
   }
@@ -168,16 +192,18 @@ double hash_unit(std::uint64_t i) {
   return static_cast<double>(z >> 11) / static_cast<double>(1ull << 52) - 1.0;
 }
 
-/// Snaps the samples onto the exact faces (parallel; closest_point is thread-safe), after a small
-/// reproducible jitter: regular grids on opposite faces give cospherical sample sets whose nearly
-/// flat tetrahedra have unstable circumcentres.
-void snap_samples(const Solid& solid, std::vector<Sample>& samples, const std::vector<double>& spacing, int threads) {
+/// Snaps samples first ... end onto the exact faces (parallel; closest_point is thread-safe), after
+/// a small reproducible jitter (by sample index; `jitter`, or 0.15 of the triangle's spacing if 0):
+/// regular grids on opposite faces give cospherical sample sets whose nearly flat tetrahedra have
+/// unstable circumcentres.
+void snap_samples(const Solid& solid, std::vector<Sample>& samples, const std::vector<double>& spacing, int threads,
+                  long first = 0, double jitter = 0) {
   std::exception_ptr failure;
   const long n = static_cast<long>(samples.size());
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-  for (long i = 0; i < n; ++i) {
+  for (long i = first; i < n; ++i) {
     try {
-      const double j = 0.15 * spacing[samples[i].tri];
+      const double j = jitter > 0 ? jitter : 0.15 * spacing[samples[i].tri];
       Vec3 p = samples[i].p + Vec3{hash_unit(3 * i), hash_unit(3 * i + 1), hash_unit(3 * i + 2)} * j;
       SurfacePoint sp = solid.geometry->closest_point(samples[i].face, p);
       samples[i].p = sp.point;
@@ -246,11 +272,13 @@ struct Triangulation {
   int neighbour(int c, int k) const { return cells[c]->neighbor(k)->info(); }
 };
 
-void build_triangulation(const std::vector<Sample>& samples, Triangulation& T) {
+/// Adds samples first ... end to T's triangulation (empty or of the samples before `first`), each
+/// with its index: one range, which CGAL sorts spatially.
+void build_triangulation(const std::vector<Sample>& samples, Triangulation& T, std::size_t first = 0) {
   std::vector<std::pair<Point, int>> pts;
-  pts.reserve(samples.size());
-  for (std::size_t i = 0; i < samples.size(); ++i) pts.emplace_back(to_cgal(samples[i].p), static_cast<int>(i));
-  T.dt = DT(pts.begin(), pts.end());  // one range: CGAL sorts it spatially
+  pts.reserve(samples.size() - first);
+  for (std::size_t i = first; i < samples.size(); ++i) pts.emplace_back(to_cgal(samples[i].p), static_cast<int>(i));
+  T.dt.insert(pts.begin(), pts.end());
 }
 
 void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const Solid& solid, int threads) {
@@ -917,16 +945,25 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
 
   // 1. Sampling: a coarse pass at twice the step estimates the local medial radius (the pole of
   // each sample: its farthest inner Voronoi vertex); the final pass samples each boundary triangle
-  // at half that radius, bounded by the step and by a quarter of it.
+  // at half that radius, bounded by the step and by a quarter of it, where the coarse pass has no
+  // sample yet.
   auto t0 = Clock::now();
   progress("sampling", 0);
   const std::size_t nt = mesh.triangles.size();
   std::vector<double> spacing(nt, 2 * step);
+  // The coarse samples stay in the final set, and the final triangulation is the coarse one with
+  // the other samples added: the coarse pass costs no triangulation of its own. They are placed
+  // (pushed off feature edges, jittered) as the final pass places its samples where its spacing is
+  // the step, as on most of the boundary.
   std::vector<int> node_sample;
-  std::vector<Sample> samples = sample_boundary(solid, spacing, &node_sample);
-  snap_samples(solid, samples, spacing, threads);
+  SamplingRule coarse_rule;
+  coarse_rule.push = 0.25 * step;
+  std::vector<Sample> samples = sample_boundary(solid, spacing, &node_sample, coarse_rule);
+  snap_samples(solid, samples, spacing, threads, 0, 0.15 * step);
+  const std::size_t ncoarse = samples.size();
+  Triangulation T;
   {
-    Triangulation coarse;
+    Triangulation& coarse = T;
     build_triangulation(samples, coarse);
     lap("coarse: sampling");
     classify_cells(samples, coarse, solid, threads);
@@ -985,8 +1022,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (double x : spacing) hist[static_cast<int>(std::round(4 * x / step))]++;
     for (auto [k, n] : hist) std::fprintf(stderr, "spacing %.2f step: %d triangles\n", k / 4.0, n);
   }
-  samples = sample_boundary(solid, spacing);
-  snap_samples(solid, samples, spacing, threads);
+  {
+    SamplingRule rest;
+    rest.nodes = false;
+    rest.nested_in = 2 * step;
+    std::vector<Sample> more = sample_boundary(solid, spacing, nullptr, rest);
+    samples.insert(samples.end(), more.begin(), more.end());
+    snap_samples(solid, samples, spacing, threads, static_cast<long>(ncoarse));
+  }
   st.boundary_samples = static_cast<long>(samples.size());
   if (options.samples_out) {
     options.samples_out->clear();
@@ -998,8 +1041,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // 2. Delaunay triangulation.
   t0 = Clock::now();
   progress("delaunay", 0);
-  Triangulation T;
-  build_triangulation(samples, T);
+  build_triangulation(samples, T, ncoarse);
   st.seconds_delaunay = seconds_since(t0);
   lap("delaunay");
 
