@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -146,6 +147,42 @@ TEST(MedialSurface3D, BoxAccuracyDoesNotDependOnSampling) {
   EXPECT_NEAR(face_area(*main), 4.5 * 3.5, 0.01 * 4.5 * 3.5);
   for (const auto& p : main->points) EXPECT_NEAR(p.r, 0.75, 1e-9 * solid->diagonal());
   expect_invariants(mo, opt.sample_step);
+}
+
+TEST(MedialSurface3D, SamplesOfTheTwoPassesDoNotCrowd) {
+  // The coarse pass's samples stay in the final set, which leaves out its own points where the
+  // coarse grid has one: few samples have another within a twentieth of the step (measured: 176
+  // of the box's 27,342; 610 of 33,030 when the final pass puts its points there too).
+  auto solid = test::make_box_solid(10, 8, 2);
+  std::vector<Vec3> pts;
+  MedialSurfaceOptions opt;
+  opt.samples_out = &pts;
+  MedialSurfaceStats st;
+  compute_medial_surface(solid, opt, &st);
+  ASSERT_EQ(static_cast<long>(pts.size()), st.boundary_samples);
+  const double step = 0.01 * solid->diagonal(), h = 0.05 * step;
+  auto cell = [&](const Vec3& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x / h)), static_cast<long long>(std::floor(p.y / h)),
+                                    static_cast<long long>(std::floor(p.z / h))};
+  };
+  std::map<std::array<long long, 3>, std::vector<int>> grid;
+  for (std::size_t i = 0; i < pts.size(); ++i) grid[cell(pts[i])].push_back(static_cast<int>(i));
+  long crowded = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto c = cell(pts[i]);
+    bool near = false;
+    for (int a = -1; a <= 1 && !near; ++a)
+      for (int b = -1; b <= 1 && !near; ++b)
+        for (int d = -1; d <= 1 && !near; ++d) {
+          auto it = grid.find({c[0] + a, c[1] + b, c[2] + d});
+          if (it == grid.end()) continue;
+          for (int j : it->second)
+            if (j != static_cast<int>(i) && dist(pts[i], pts[j]) < h) near = true;
+        }
+    crowded += near;
+  }
+  EXPECT_LT(crowded, static_cast<long>(0.01 * static_cast<double>(pts.size())));
+  RecordProperty("crowded_samples", std::to_string(crowded) + " of " + std::to_string(pts.size()));
 }
 
 TEST(MedialSurface3D, CylinderAxisAndCones) {
