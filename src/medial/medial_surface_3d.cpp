@@ -781,6 +781,31 @@ class SheetCollapser {
   const double cos_max_bend_ = std::cos(3.14159265358979323846 / 9);
 };
 
+/// Sorts (length, key) pairs with lengths in [0, max) as std::sort does (by length, then key), in
+/// one pass into buckets of equal length ranges (about two pairs each) and a small sort in each:
+/// the sheets' edge lists run to hundreds of thousands.
+void sort_by_length(std::vector<std::pair<double, std::uint64_t>>& items, double max) {
+  const std::size_t n = items.size();
+  if (n < 64 || !(max > 0)) {
+    std::sort(items.begin(), items.end());
+    return;
+  }
+  const std::size_t nb = n / 2;
+  const double scale = static_cast<double>(nb) / max;
+  auto bucket = [&](double l) { return std::min(nb - 1, static_cast<std::size_t>(std::max(0.0, l * scale))); };
+  std::vector<std::uint32_t> start(nb + 1, 0);
+  for (const auto& it : items) ++start[bucket(it.first) + 1];
+  for (std::size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
+  std::vector<std::pair<double, std::uint64_t>> out(n);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& it : items) out[fill[bucket(it.first)]++] = it;
+  }
+  for (std::size_t b = 0; b < nb; ++b)
+    if (start[b + 1] - start[b] > 1) std::sort(out.begin() + start[b], out.begin() + start[b + 1]);
+  items.swap(out);
+}
+
 /// Coarsens a sheet's triangulation, whose nodes (Voronoi vertices) lie much closer than the
 /// step, by collapsing edges shorter than half the step onto one of their ends (SheetCollapser's
 /// rules): the nodes that stay are Voronoi vertices (exact medial points once refined) and no new
@@ -802,7 +827,7 @@ void coarsen_sheet(MedialFace& mf, std::vector<NodeTag>& anchor, double step) {
       });
     }
     sc.reset_marks();
-    std::sort(edges.begin(), edges.end());
+    sort_by_length(edges, 0.5 * step);
     int done = 0;
     for (const auto& [l, key] : edges) {
       int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xFFFFFFFFu);
