@@ -72,9 +72,18 @@ Vec3 from_cgal(const Point& p) { return {p.x(), p.y(), p.z()}; }
 /// Where sample_boundary puts samples besides its grids.
 struct SamplingRule {
   bool nodes = true;     ///< one per mesh node
-  double push = 0;       ///< how far points on feature edges move into each face (0: a quarter of the triangle's spacing)
+  double place_as = 0;   ///< feature-edge points pushed as at this spacing (0: the triangle's)
   double nested_in = 0;  ///< if > 0: no point where a pass at this spacing everywhere has one (it has run)
 };
+
+/// Points strictly inside a mesh edge of length `len` at spacing s: at i / n, 0 < i < n.
+int edge_divisions(double len, double s) { return static_cast<int>(std::ceil(len / s - 1e-9)); }
+/// A triangle's interior grid at spacing s: points at (i / n, j / n), i, j >= 1, i + j < n; about
+/// one point per spacing squared (the grid has n^2 / 2 points), and not much sparser than the
+/// spacing along the longest side `len`.
+int grid_divisions(double area, double len, double s) {
+  return static_cast<int>(std::ceil(std::max(std::sqrt(2 * area) / s, len / (1.5 * s)) - 1e-9));
+}
 
 /// Boundary samples: one per mesh node, points along mesh edges and inside triangles at each
 /// triangle's spacing. Points on feature edges (between two object faces) are moved a little into
@@ -110,7 +119,7 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
     // Into triangle t by a quarter of its spacing (at most a quarter of the way to its centroid).
     Vec3 d = centroid[t] - p;
     double len = norm(d);
-    double s = std::min(rule.push > 0 ? rule.push : 0.25 * spacing[t], 0.25 * len);
+    double s = std::min(0.25 * (rule.place_as > 0 ? rule.place_as : spacing[t]), 0.25 * len);
     if (len > 0) p = p + d * (s / len);
     out.push_back({p, {}, m.triangle_face[t], static_cast<int>(t)});
   };
@@ -139,11 +148,11 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
     double s = spacing[tris[0]];
     if (tris[1] >= 0) s = std::min(s, spacing[tris[1]]);
     double len = dist(m.nodes[a], m.nodes[b]);
-    int n = static_cast<int>(std::ceil(len / s - 1e-9));
+    int n = edge_divisions(len, s);
     if (n <= 1) continue;
     bool feature = tris[1] >= 0 && m.triangle_face[tris[0]] != m.triangle_face[tris[1]];
     // The nested pass's points along this edge (at i / nc): those within half a spacing are it.
-    const int nc = rule.nested_in > 0 ? static_cast<int>(std::ceil(len / rule.nested_in - 1e-9)) : 0;
+    const int nc = rule.nested_in > 0 ? edge_divisions(len, rule.nested_in) : 0;
     for (int i = 1; i < n; ++i) {
       if (nc > 1) {
         const int ic = static_cast<int>(std::lround(static_cast<double>(i) * nc / n));
@@ -161,13 +170,10 @@ std::vector<Sample> sample_boundary(const Solid& solid, const std::vector<double
   // Triangle interiors.
   for (std::size_t t = 0; t < nt; ++t) {
     const Vec3 &A = m.nodes[m.triangles[t][0]], &B = m.nodes[m.triangles[t][1]], &C = m.nodes[m.triangles[t][2]];
-    // About one point per spacing squared (the grid has n^2 / 2 points per triangle), and not
-    // much sparser than the spacing along the longest side.
     double len = std::max({dist(A, B), dist(B, C), dist(C, A)});
     double area = 0.5 * norm(cross(B - A, C - A));
-    int n = static_cast<int>(std::ceil(std::max(std::sqrt(2 * area) / spacing[t], len / (1.5 * spacing[t])) - 1e-9));
-    const double sc = rule.nested_in;
-    const int nc = sc > 0 ? static_cast<int>(std::ceil(std::max(std::sqrt(2 * area) / sc, len / (1.5 * sc)) - 1e-9)) : 0;
+    int n = grid_divisions(area, len, spacing[t]);
+    const int nc = rule.nested_in > 0 ? grid_divisions(area, len, rule.nested_in) : 0;
     for (int i = 1; i < n; ++i)
       for (int j = 1; i + j < n; ++j) {
         double u = static_cast<double>(i) / n, v = static_cast<double>(j) / n;
@@ -193,17 +199,17 @@ double hash_unit(std::uint64_t i) {
 }
 
 /// Snaps samples first ... end onto the exact faces (parallel; closest_point is thread-safe), after
-/// a small reproducible jitter (by sample index; `jitter`, or 0.15 of the triangle's spacing if 0):
-/// regular grids on opposite faces give cospherical sample sets whose nearly flat tetrahedra have
-/// unstable circumcentres.
+/// a small reproducible jitter (by sample index; 0.15 of the triangle's spacing, or of `place_as`
+/// if it is > 0): regular grids on opposite faces give cospherical sample sets whose nearly flat
+/// tetrahedra have unstable circumcentres.
 void snap_samples(const Solid& solid, std::vector<Sample>& samples, const std::vector<double>& spacing, int threads,
-                  long first = 0, double jitter = 0) {
+                  long first = 0, double place_as = 0) {
   std::exception_ptr failure;
   const long n = static_cast<long>(samples.size());
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
   for (long i = first; i < n; ++i) {
     try {
-      const double j = jitter > 0 ? jitter : 0.15 * spacing[samples[i].tri];
+      const double j = 0.15 * (place_as > 0 ? place_as : spacing[samples[i].tri]);
       Vec3 p = samples[i].p + Vec3{hash_unit(3 * i), hash_unit(3 * i + 1), hash_unit(3 * i + 2)} * j;
       SurfacePoint sp = solid.geometry->closest_point(samples[i].face, p);
       samples[i].p = sp.point;
@@ -860,9 +866,7 @@ bool remove_sheet_nodes(MedialFace& mf, std::vector<NodeTag>& anchor, const std:
         if ((done = sc.collapse(b, a, max_edge, false))) break;
       if (!done) again.push_back(b);
     }
-    if (again.size() == left.size()) {
-      return false;
-    }
+    if (again.size() == left.size()) return false;
     left.swap(again);
   }
   sc.compact(anchor);
@@ -982,9 +986,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // the step, as on most of the boundary.
   std::vector<int> node_sample;
   SamplingRule coarse_rule;
-  coarse_rule.push = 0.25 * step;
+  coarse_rule.place_as = step;
   std::vector<Sample> samples = sample_boundary(solid, spacing, &node_sample, coarse_rule);
-  snap_samples(solid, samples, spacing, threads, 0, 0.15 * step);
+  snap_samples(solid, samples, spacing, threads, 0, coarse_rule.place_as);
   const std::size_t ncoarse = samples.size();
   Triangulation T;
   {
@@ -1567,10 +1571,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (!remove_sheet_nodes(mo.faces[f], point_tag[f], off_sheet[f], step, 2 * step)) rebuild[f] = 1;
     }, 1);
     for (std::size_t f = 0; f < mo.faces.size(); ++f)
-      if (!off_sheet[f].empty() && (refine_all[f] || rebuild[f])) {
-        rebuild[f] = 1;
-        split_late.insert(sheet_first[f]);
-      }
+      if (!off_sheet[f].empty() && rebuild[f]) split_late.insert(sheet_first[f]);
     if (std::find(rebuild.begin(), rebuild.end(), 1) == rebuild.end()) {
       late_seconds += seconds_since(t_late);
       lap("refinement after coarsening");
