@@ -39,6 +39,13 @@ class SurfaceGeometry {
   virtual SurfacePoint closest_point(int face_id, const Vec3& p) const = 0;
   /// The point at parameters (u, v) of face `face_id`, with its outward normal in `normal`.
   virtual Vec3 point_at(int face_id, double u, double v, Vec3* normal = nullptr) const = 0;
+  /// How far the closest points of face `face_id` may lie from the CAD surface (0: exact; a
+  /// free-form face queried through a sampled approximation: that approximation's bound).
+  /// Equal distances to a curved face (a ball touching it around a circle) hold only to it.
+  virtual double accuracy(int face_id) const {
+    (void)face_id;
+    return 0;
+  }
 };
 
 struct SolidVertex {

@@ -146,8 +146,8 @@ struct Analytic {
 };
 
 // Fits the analytic model of surface `tag` of the given kind from Gmsh evaluations and checks it
-// at a grid of parameter points; returns a model of type None when it does not fit.
-Analytic fit_analytic(int tag, SurfaceKind kind, double tolerance) {
+// at a grid of checks x checks parameter points; returns a model of type None when it does not fit.
+Analytic fit_analytic(int tag, SurfaceKind kind, double tolerance, int checks = 5) {
   Analytic a;
   std::vector<double> lo, hi;
   gmsh::model::getParametrizationBounds(2, tag, lo, hi);
@@ -219,7 +219,7 @@ Analytic fit_analytic(int tag, SurfaceKind kind, double tolerance) {
       return {};
   }
   // The model must reproduce Gmsh's points over the face's parameter range.
-  const int n = 5;
+  const int n = checks;
   std::vector<double> params;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
@@ -239,6 +239,28 @@ Analytic fit_analytic(int tag, SurfaceKind kind, double tolerance) {
     if (!(dist(f, g) <= tolerance)) return {};
   }
   return a;
+}
+
+/// The analytic model of a face whose type Gmsh does not name as one (a B-spline, an extrusion or
+/// revolution surface, ...) but that is a plane, cylinder, cone, sphere or torus in Gmsh's own
+/// (u, v) all the same, as STEP writers often store them (a cylinder as the linear extrusion of a
+/// circle): the first kind whose model reproduces Gmsh's points within `tolerance` on a 9 x 9
+/// grid of parameters (denser than for a named type: here nothing but the check says the kind).
+/// `kind` receives it; a model of type None (kind unchanged) if none fits.
+Analytic recognise_analytic(int tag, double tolerance, SurfaceKind& kind) {
+  for (SurfaceKind k : {SurfaceKind::Plane, SurfaceKind::Cylinder, SurfaceKind::Cone, SurfaceKind::Sphere, SurfaceKind::Torus}) {
+    Analytic a;
+    try {
+      a = fit_analytic(tag, k, tolerance, 9);
+    } catch (...) {
+      a = {};
+    }
+    if (a.type != Analytic::None) {
+      kind = k;
+      return a;
+    }
+  }
+  return {};
 }
 
 /// A free-form face (B-spline, surface of revolution, ...) as a bicubic Hermite surface over a
@@ -441,6 +463,7 @@ class CadGeometry final : public SurfaceGeometry {
     SampledSurface sampled;  // free-form faces without an analytic model
     double sign = 1;        // times the model's (or Gmsh's) normal = outward normal of the solid
     double tolerance = 0;   // distance within which a surface point counts as on the face
+    double accuracy = 0;    // bound of the sampled surface's distance from the face (0: exact)
     TriangleBVH triangles;  // the face's part of the boundary mesh
   };
 
@@ -493,6 +516,8 @@ class CadGeometry final : public SurfaceGeometry {
     out.distance = dist(p, out.point);
     return out;
   }
+
+  double accuracy(int face_id) const override { return face(face_id).accuracy; }
 
   Vec3 point_at(int face_id, double u, double v, Vec3* normal) const override {
     const Face& f = face(face_id);
@@ -870,12 +895,14 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
     } catch (...) {
       g.model = {};
     }
+    if (g.kind == SurfaceKind::BSpline || g.kind == SurfaceKind::Other) g.model = recognise_analytic(f, fit_tol, g.kind);
     if (g.model.type == Analytic::None && sample_free_form) {
       try {
         g.sampled = sample_surface(f, 10 * fit_tol);
       } catch (...) {
         g.sampled = {};
       }
+      if (!g.sampled.empty()) g.accuracy = 10 * fit_tol;
     }
     std::vector<std::array<int, 3>> tris;
     for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)

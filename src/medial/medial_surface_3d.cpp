@@ -563,7 +563,10 @@ struct Refiner {
       if (dot(x - q[i].point, q[i].normal) > 0) return false;
     }
     SurfacePoint c = cp(face, x);  // the true distance must not be shorter
-    if (!(hi - lo < 10 * tol) || c.distance < lo - 10 * tol) return false;
+    // Within the face's accuracy and a ten-thousandth of the radius too: a free-form cylinder
+    // (a B-spline through circles, a sampled surface) is round only to those.
+    const double slack = 10 * tol + 2 * solid.geometry->accuracy(face) + 1e-4 * lo;
+    if (!(hi - lo < slack) || c.distance < lo - slack) return false;
     out = x;
     r = c.distance;
     if (touch) {

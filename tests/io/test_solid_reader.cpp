@@ -282,6 +282,49 @@ TEST(SolidReader, CylinderExactClosestPoints) {
   for (const SolidFace& f : s.faces) check_closest_points(s, f.id, 40, 0.03);
 }
 
+// A face Gmsh names no analytic type ("Unknown": the linear extrusion of a circle) that is a
+// cylinder in Gmsh's own (u, v) is recognised as one: exact closest points as for a named
+// cylinder, with Gmsh's parameters.
+TEST(SolidReader, ExtrudedCircleIsRecognisedAsCylinder) {
+  const std::string path = test::extruded_cylinder_step(1, 5);
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::initialize(0, nullptr, false);
+  gmsh::model::add("type-check");
+  gmsh::vectorpair out;
+  gmsh::model::occ::importShapes(path, out, false);
+  gmsh::model::occ::synchronize();
+  gmsh::vectorpair faces;
+  gmsh::model::getEntities(faces, 2);
+  int unknown = -1;
+  for (const auto& [dim, tag] : faces) {
+    std::string type;
+    gmsh::model::getType(2, tag, type);
+    if (type == "Unknown") unknown = tag;
+  }
+  ASSERT_GE(unknown, 0) << "the fixture should have a face of a type Gmsh does not name";
+  auto solids = read_solids(path);
+  ASSERT_EQ(solids.size(), 1u);
+  const Solid& s = solids[0];
+  const SolidFace& lateral = face_of_kind(s, SurfaceKind::Cylinder);
+  EXPECT_EQ(lateral.id, unknown);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-3, 3), Z(0.01, 4.99);
+  for (int i = 0; i < 100; ++i) {
+    Vec3 p{U(rng), U(rng), Z(rng)};
+    SurfacePoint q = s.geometry->closest_point(lateral.id, p);
+    EXPECT_NEAR(q.distance, std::fabs(std::hypot(p.x, p.y) - 1), 1e-12);
+    EXPECT_NEAR(q.point.z, p.z, 1e-12);
+    EXPECT_NEAR(dot(q.normal, normalized(Vec3{p.x, p.y, 0})), 1, 1e-12);  // outward
+    // (u, v) are Gmsh's: its own point at them is the closest point.
+    std::vector<double> xyz;
+    gmsh::model::getValue(2, unknown, {q.u, q.v}, xyz);
+    ASSERT_EQ(xyz.size(), 3u);
+    EXPECT_NEAR(dist(Vec3{xyz[0], xyz[1], xyz[2]}, q.point), 0, 1e-9);
+  }
+  gmsh::model::remove();
+  for (const SolidFace& f : s.faces) check_closest_points(s, f.id, 40, 0.03);
+}
+
 // SolidReadOptions::volume_tolerance: the chords from the budget keep the boundary
 // triangulation's volume within the tolerance of the CAD volume; 12 elements per circle miss it.
 TEST(SolidReader, VolumeToleranceBoundsTheFacetedVolume) {

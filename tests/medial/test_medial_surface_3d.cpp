@@ -304,9 +304,10 @@ TEST(MedialSurface3DCad, BoxSheet) {
   expect_invariants(mo, 0.01 * solid->diagonal());
 }
 
-TEST(MedialSurface3DCad, CylinderAxis) {
-  const double R = 1, h = 5;
-  auto solid = read_one(test::cylinder_step(R, h));
+// The axis of a cylinder of radius R and height h read from `path`, and its two cones.
+void expect_cylinder_axis(const std::string& path, double R, double h) {
+  SCOPED_TRACE(path);
+  auto solid = read_one(path);
   auto lateral = faces_of_kind(*solid, SurfaceKind::Cylinder);
   ASSERT_EQ(lateral.size(), 1u);
   MedialObject mo = compute_medial_surface(solid);
@@ -322,6 +323,32 @@ TEST(MedialSurface3DCad, CylinderAxis) {
   for (const auto& f : mo.faces)
     if (f.defining[0].id == lateral[0] || f.defining[1].id == lateral[0]) ++cones;
   EXPECT_EQ(cones, 2);
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+TEST(MedialSurface3DCad, CylinderAxis) { expect_cylinder_axis(test::cylinder_step(1, 5), 1, 5); }
+
+// The same cylinder with its lateral face stored as the extrusion of a circle (a type Gmsh does
+// not name): recognised as a cylinder, it has the same axis.
+TEST(MedialSurface3DCad, ExtrudedCylinderAxis) { expect_cylinder_axis(test::extruded_cylinder_step(1, 5), 1, 5); }
+
+// A B-spline cylinder (a sampled free-form face, round only within its accuracy) has the axis too.
+TEST(MedialSurface3DCad, BSplineCylinderAxis) {
+  const double R = 1, h = 5;
+  auto solid = read_one(test::bspline_cylinder_brep(R, h));
+  std::vector<int> lateral;
+  for (const SolidFace& f : solid->faces)
+    if (f.kind == SurfaceKind::BSpline) lateral.push_back(f.id);
+  ASSERT_EQ(lateral.size(), 1u);
+  MedialObject mo = compute_medial_surface(solid);
+  int axes = 0;
+  for (const auto& e : mo.edges)
+    if (e.defining == std::vector<ObjectRef>{{EntityKind::Face, lateral[0]}}) {
+      ++axes;
+      EXPECT_NEAR(edge_length(e), h - 2 * R, 0.01 * (h - 2 * R));
+      for (const auto& s : e.geometry) EXPECT_NEAR(s.r, R, 1e-3 * solid->diagonal());
+    }
+  EXPECT_EQ(axes, 1);
   expect_invariants(mo, 0.01 * solid->diagonal());
 }
 

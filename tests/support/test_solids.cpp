@@ -137,6 +137,22 @@ std::string cylinder_step(double r, double h) {
                   [&] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, h, r); });
 }
 
+std::string extruded_cylinder_step(double r, double h) {
+  return generate("extruded_cylinder_r" + num(r) + "_h" + num(h) + ".step", [&] {
+    gmsh::vectorpair out;
+    gmsh::model::occ::extrude({{2, gmsh::model::occ::addDisk(0, 0, 0, r, r)}}, 0, 0, h, out);
+  });
+}
+
+std::string bspline_cylinder_brep(double r, double h) {
+  return generate("bspline_cylinder_r" + num(r) + "_h" + num(h) + ".brep", [&] {
+    std::vector<int> loops;
+    for (double z : {0.0, 0.5 * h, h}) loops.push_back(gmsh::model::occ::addCurveLoop({gmsh::model::occ::addCircle(0, 0, z, r)}));
+    gmsh::vectorpair out;
+    gmsh::model::occ::addThruSections(loops, out, -1, true, false);
+  });
+}
+
 std::string sphere_step(double r) {
   return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
 }

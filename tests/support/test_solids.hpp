@@ -18,6 +18,12 @@ std::string box_step(double lx = 4, double ly = 3, double lz = 1);
 std::string box_file(const std::string& extension, double lx = 4, double ly = 3, double lz = 1);
 /// Cylinder of radius r, axis z from z = 0 to z = h (h > 2 r for the exact case).
 std::string cylinder_step(double r = 1, double h = 5);
+/// The same cylinder made by extruding a disk: OpenCASCADE stores its lateral face as the linear
+/// extrusion of a circle, a surface type Gmsh names "Unknown" (as in the shared model s11o).
+std::string extruded_cylinder_step(double r = 1, double h = 5);
+/// The same cylinder as a B-spline: lofted through three equal circles at z = 0, h / 2 and h
+/// (BREP: the STEP round trip would make its lateral face a cylinder again).
+std::string bspline_cylinder_brep(double r = 1, double h = 5);
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.
