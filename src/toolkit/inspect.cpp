@@ -40,15 +40,16 @@ InspectReport inspect(const MedialObject& mo, const InspectOptions& options) {
     r.holes = mo.face->loops.empty() ? 0 : mo.face->loops.size() - 1;
   }
 
-  // Minimum thickness over the primary edges (flaps run to radius 0 at convex corners), or over
-  // all edges if there is no primary edge. Maximum thickness over all edges.
+  // Minimum thickness over the primary edges (flaps run to radius 0 at convex corners). With no
+  // primary edge (a square, a disc's centre: every edge a flap), each flap counts at its
+  // thickest, where it meets the others: a square's side. Maximum thickness over all edges.
   const bool use_primary = r.primary_edges > 0;
   double rmin = INFINITY, rmax = -INFINITY;
   for (std::size_t i = 0; i < mo.edges.size(); ++i) {
     const int id = static_cast<int>(i);
     const MedialRef ref{EntityKind::Edge, id};
     if (!use_primary || mo.edges[i].primary) {
-      toolkit::RadiusExtreme lo = toolkit::min_radius(mo, ref);
+      toolkit::RadiusExtreme lo = use_primary ? toolkit::min_radius(mo, ref) : toolkit::max_radius(mo, ref);
       if (lo.radius < rmin) {
         rmin = lo.radius;
         r.min_thickness_at = lo.point;
@@ -169,11 +170,13 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
   for (const MedialFace& f : mo.faces) (f.primary ? r.primary_faces : r.flaps) += 1;
   const double diag = mo.solid ? mo.solid->diagonal() : 1.0;
 
-  // Minimum wall thickness: over the primary faces (flaps run to radius 0 at convex edges), else
-  // all faces, else the edges (primary first) and vertices.
+  // Minimum wall thickness: over the primary faces (flaps run to radius 0 at convex edges). With
+  // none (a block, a cylinder: every sheet a flap), over the primary edges (a cylinder's axis)
+  // and each flap at its thickest, where it meets the rest of the medial surface (a cube: its
+  // side). With no faces, the edges (primary first), else the vertices.
   double rmin = INFINITY, rmax = -INFINITY;
-  auto consider_min = [&](MedialRef m) {
-    toolkit::RadiusExtreme lo = toolkit::min_radius(mo, m);
+  auto consider = [&](MedialRef m, bool thickest) {
+    toolkit::RadiusExtreme lo = thickest ? toolkit::max_radius(mo, m) : toolkit::min_radius(mo, m);
     if (lo.radius < rmin) {
       rmin = lo.radius;
       r.min_wall_at = lo.point;
@@ -181,23 +184,24 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
       r.min_wall_between = toolkit::defining_entities(mo, m);
     }
   };
+  bool any_face = false;
   for (std::size_t i = 0; i < mo.faces.size(); ++i) {
     if (mo.faces[i].points.empty()) continue;
+    any_face = true;
     const MedialRef m{EntityKind::Face, static_cast<int>(i)};
-    if (r.primary_faces == 0 || mo.faces[i].primary) consider_min(m);
+    if (r.primary_faces == 0 || mo.faces[i].primary) consider(m, r.primary_faces == 0);
     rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
   }
   std::size_t primary_edges = 0;
   for (const MedialEdge& e : mo.edges) primary_edges += e.primary && !e.geometry.empty();
-  const bool faces_gave_min = std::isfinite(rmin);
   for (std::size_t i = 0; i < mo.edges.size(); ++i) {
     if (mo.edges[i].geometry.empty()) continue;
     const MedialRef m{EntityKind::Edge, static_cast<int>(i)};
-    if (!faces_gave_min && (primary_edges == 0 || mo.edges[i].primary)) consider_min(m);
+    if (r.primary_faces == 0 && (primary_edges == 0 ? !any_face : mo.edges[i].primary)) consider(m, false);
     rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
   }
   if (!std::isfinite(rmin))
-    for (std::size_t i = 0; i < mo.vertices.size(); ++i) consider_min({EntityKind::Vertex, static_cast<int>(i)});
+    for (std::size_t i = 0; i < mo.vertices.size(); ++i) consider({EntityKind::Vertex, static_cast<int>(i)}, false);
   for (const MedialVertex& v : mo.vertices) rmax = std::max(rmax, v.radius);
   r.min_wall_thickness = std::isfinite(rmin) ? 2 * rmin : 0;
   r.max_thickness = std::isfinite(rmax) ? 2 * rmax : 0;

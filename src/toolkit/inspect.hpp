@@ -15,7 +15,8 @@ struct InspectOptions {
 struct InspectReport {
   std::size_t medial_vertices = 0, medial_edges = 0, primary_edges = 0, flaps = 0;
   std::size_t object_vertices = 0, object_edges = 0, holes = 0;
-  double min_thickness = 0;       ///< 2 x min radius over primary edges (all edges if none)
+  double min_thickness = 0;       ///< 2 x min radius over primary edges (if none: 2 x the least
+                                  ///< of the edges' max radii, each flap at its thickest)
   Vec3 min_thickness_at;          ///< where
   std::vector<ObjectRef> min_thickness_between;  ///< defining entities there
   double max_thickness = 0;       ///< 2 x max radius
@@ -45,8 +46,10 @@ struct SolidInspectReport {
   std::size_t object_vertices = 0, object_edges = 0, object_faces = 0;
   std::size_t medial_vertices = 0, medial_edges = 0, medial_faces = 0, primary_faces = 0, flaps = 0;
   double medial_area = 0;
-  /// 2 x min radius over the primary medial faces (all faces if none is primary; medial edges
-  /// and vertices if there are no faces, e.g. a cylinder's axis).
+  /// 2 x min radius over the primary medial faces. If none is primary (a block, a cylinder):
+  /// over the primary medial edges (a cylinder's axis) and each flap at its thickest (its max
+  /// radius, where it meets the rest: a cube's side). With no faces: the edges (primary first),
+  /// else the vertices (a sphere's centre).
   double min_wall_thickness = 0;
   Vec3 min_wall_at;
   MedialRef min_wall_on{EntityKind::Face, -1};

@@ -14,6 +14,7 @@
 #include "geometry/face_builder.hpp"
 #include "medial/medial_axis_2d.hpp"
 #include "support/test_faces.hpp"
+#include "toolkit/inspect.hpp"
 
 namespace medmesh {
 namespace {
@@ -797,6 +798,21 @@ TEST(Toolkit, BadIndicesThrowInvalidArgumentNamingTheIndex) {
   names([&] { touching_points(mo, ME(8), Vec3()); }, "edge 8");
   MedialObject empty;
   EXPECT_THROW(radius_at(empty, Vec3()), InvalidArgument);
+}
+
+// A square's medial axis is four flaps meeting at its centre, none primary: its thickness is its
+// side (each flap at its thickest), not the flaps' radius 0 at the corners. A rectangle keeps its
+// primary edge's radius.
+TEST(Toolkit, InspectThicknessWithoutPrimaryEdges) {
+  MedialObject sq = compute_medial_axis_2d(
+      std::make_shared<const Face>(build_face({LoopInput{{{0, 0}, {3, 0}, {3, 3}, {0, 3}}, {}}}, "square")));
+  InspectReport r = inspect(sq);
+  EXPECT_EQ(r.primary_edges, 0u);
+  EXPECT_NEAR(r.min_thickness, 3, 1e-6);
+  EXPECT_NEAR(r.min_thickness_at.x, 1.5, 1e-6);
+  EXPECT_NEAR(r.min_thickness_at.y, 1.5, 1e-6);
+  r = inspect(rectangle_medial());
+  EXPECT_NEAR(r.min_thickness, 2, 1e-9);
 }
 
 }  // namespace

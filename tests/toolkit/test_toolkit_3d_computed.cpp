@@ -7,6 +7,7 @@
 
 #include "medial/medial_surface_3d.hpp"
 #include "support/analytic_solids.hpp"
+#include "toolkit/inspect.hpp"
 #include "toolkit/toolkit.hpp"
 
 namespace medmesh {
@@ -61,6 +62,23 @@ TEST(Toolkit3DComputed, CylinderAxisRadiusTouchingPointsAndInvariants) {
   EXPECT_GT(area, 0);
   EXPECT_GT(object_face_aspect_ratio(mo, 1), 0);
   EXPECT_GT(object_face_aspect_ratio(mo, 2, FaceSize::LongestExtent), 0);
+}
+
+// Solids without a primary sheet: a cube's wall thickness is its side (its flaps at their
+// thickest, at the centre), a cylinder's its diameter (the axis), not the flaps' radius 0 at the
+// convex edges.
+TEST(Toolkit3DComputed, WallThicknessOfSolidsWithoutPrimarySheets) {
+  SolidInspectReport r = inspect_solid(compute_medial_surface(test::make_box_solid(2, 2, 2)));
+  EXPECT_EQ(r.primary_faces, 0u);
+  EXPECT_NEAR(r.min_wall_thickness, 2, 0.02);
+  EXPECT_NEAR(dist(r.min_wall_at, Vec3{1, 1, 1}), 0, 0.05);
+  r = inspect_solid(compute_medial_surface(test::make_cylinder_solid(1, 4)));
+  EXPECT_EQ(r.primary_faces, 0u);
+  EXPECT_NEAR(r.min_wall_thickness, 2, 0.02);
+  // A plate keeps its primary sheet's thickness.
+  r = inspect_solid(compute_medial_surface(test::make_box_solid(4, 3, 0.5)));
+  EXPECT_GT(r.primary_faces, 0u);
+  EXPECT_NEAR(r.min_wall_thickness, 0.5, 0.005);
 }
 
 }  // namespace
