@@ -1111,7 +1111,7 @@ void check_manifold(const std::string& path, int volume) {
 /// elements per circle (geometry/curvature_size.hpp). Gmsh 4.8's own curvature
 /// sizing crashes on some STEP faces.
 void set_curvature_point_sizes(double size_max, double fit_tolerance, double per_circle, double volume_tolerance,
-                               double min_per_circle) {
+                               double min_per_circle, double curved_scale = 1) {
   gmsh::vectorpair faces;
   gmsh::model::getEntities(faces, 2);
   std::map<int, double> face_radius, face_size;
@@ -1167,8 +1167,10 @@ void set_curvature_point_sizes(double size_max, double fit_tolerance, double per
   }
   std::vector<double> chord(curved.size(), 0);
   if (volume_tolerance > 0) chord = model_volume_chords(tags, curved, volume_tolerance);
-  for (std::size_t i = 0; i < tags.size(); ++i)
+  for (std::size_t i = 0; i < tags.size(); ++i) {
     face_size[tags[i]] = curved_face_size(curved[i].radius, size_max, per_circle, chord[i], min_per_circle);
+    if (std::isfinite(curved[i].radius)) face_size[tags[i]] = std::max(face_size[tags[i]] * curved_scale, size_max / 100);
+  }
   set_point_sizes_from_faces(face_size, size_max);
 }
 
@@ -1224,25 +1226,51 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
       bool point_sizes;  // our curvature sizes at the points
     };
     const Attempt attempts[] = {{6, 0, 1, true}, {6, options.elements_per_circle, 1, false}, {6, 0, 0.5, false}, {5, 0, 1, true}, {1, 0, 1, false}};
-    set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal, options.elements_per_circle,
-                              options.volume_tolerance, std::min(options.min_elements_per_circle, options.elements_per_circle));
+    auto set_sizes = [&](double curved_scale) {
+      set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal, options.elements_per_circle,
+                                options.volume_tolerance, std::min(options.min_elements_per_circle, options.elements_per_circle),
+                                curved_scale);
+    };
+    set_sizes(1);
+    // The faceted volume's error, worst over the solids (relative).
+    auto volume_error = [](const std::vector<Solid>& solids) {
+      double worst = 0;
+      for (const Solid& s : solids)
+        worst = std::max(worst, std::fabs(signed_volume(s.boundary.nodes, s.boundary.triangles) - s.volume) / s.volume);
+      return worst;
+    };
     std::string failure;
-    for (const Attempt& a : attempts) {
+    std::vector<Solid> first;  // a first triangulation over the volume tolerance, kept if the finer one fails
+    for (int k = 0; k < static_cast<int>(std::size(attempts)); ++k) {
+      const Attempt& a = attempts[k];
       mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal, a.point_sizes);
       MeshData mesh;
       std::string why;
       bool timed_out = false;
       if (!mesh_in_child(kMeshTimeoutSeconds, mesh, why, timed_out)) {
         if (failure.empty()) failure = path + ": cannot triangulate the boundary (" + why + ")";
+        if (!first.empty()) return first;
         if (timed_out) break;  // a mesher that loops once likely loops again: report, do not wait
         continue;
       }
       try {
         std::vector<Solid> solids;
         for (int v : volume_tags) solids.push_back(build_solid(path, model, v, mesh, diagonal, options.sample_free_form));
+        // The budget's chords assume the cap on elements per circle is enough; where the faceted
+        // volume still misses the tolerance (a sphere, a torus: curved all over, no hole to make
+        // up for it), the curved faces are meshed once more with chords shortened by the measured
+        // error (it goes as the chord squared), aiming at 0.8 of the tolerance.
+        const double err = volume_error(solids);
+        if (options.volume_tolerance > 0 && a.point_sizes && first.empty() && err > options.volume_tolerance) {
+          first = std::move(solids);
+          set_sizes(std::max(0.25, std::sqrt(0.8 * options.volume_tolerance / err)));
+          --k;  // the same attempt, finer
+          continue;
+        }
         return solids;
       } catch (const MeshFailure& e) {
         if (failure.empty()) failure = e.what();
+        if (!first.empty()) return first;
       }
     }
     throw InputError(failure);

@@ -351,6 +351,25 @@ TEST(SolidReader, VolumeToleranceBoundsTheFacetedVolume) {
   EXPECT_THROW(read_solids(paths[0], bad), InvalidArgument);
 }
 
+// With the meshing defaults (at most 26 per circle, 0.25%) the cap alone leaves a sphere's or a
+// torus's faceted volume off by about 1% at a coarse size: curved all over, with no hole to make up
+// for it. The reader measures that and meshes the curved faces again, finer.
+TEST(SolidReader, VolumeToleranceHoldsWhereThePerCircleCapMissesIt) {
+  for (const std::string& path : {sphere_step(1), torus_step(2, 0.5)}) {
+    SCOPED_TRACE(path);
+    SolidReadOptions o;
+    o.mesh_size = 0.1;
+    o.elements_per_circle = 26;
+    o.min_elements_per_circle = 8;
+    o.volume_tolerance = 2.5e-3;
+    const Solid s = read_solids(path, o).at(0);
+    const double e = std::fabs(signed_volume(s.boundary.nodes, s.boundary.triangles) - s.volume) / s.volume;
+    EXPECT_LE(e, 2.5e-3);
+    EXPECT_GT(e, 0.5e-3);  // not far finer than asked for
+    check_invariants(s, 1e-6 * s.diagonal(), 2.5e-3);
+  }
+}
+
 TEST(SolidReader, SphereAndTorusExactClosestPoints) {
   {
     auto solids = read_solids(sphere_step(1));
