@@ -545,22 +545,53 @@ IntervalProblem QuadBuilder::base_problem() const {
   IntervalProblem prob;
   prob.target.resize(sd_.curves.size());
   for (std::size_t c = 0; c < sd_.curves.size(); ++c) prob.target[c] = curve_target(sd_.curves[c]);
-  // Arcs: enough intervals that the chords lose at most arc_area_budget of the face's area in all
-  // (shared out by arc length), and no interval spans more than 30 degrees.
+  // Arcs and other curves (B-splines, ellipses: polylines): enough intervals that the chords lose
+  // at most arc_area_budget of the face's area in all (shared out by length), and no interval of
+  // an arc spans more than 30 degrees.
   {
+    auto curved = [&](const KernelCurve& c) {
+      return c.role == CurveRole::Boundary && F_.edges[c.edge_index].kind != CurveKind::Line;
+    };
     double arc_len = 0;
     for (const KernelCurve& c : sd_.curves)
-      if (c.role == CurveRole::Boundary && F_.edges[c.edge_index].kind == CurveKind::Arc) arc_len += c.length;
+      if (curved(c)) arc_len += c.length;
     const double A = std::abs(F_.area());
     prob.min_intervals.assign(sd_.curves.size(), 1);
     for (std::size_t i = 0; i < sd_.curves.size(); ++i) {
       const KernelCurve& c = sd_.curves[i];
-      if (c.role != CurveRole::Boundary || F_.edges[c.edge_index].kind != CurveKind::Arc) continue;
+      if (!curved(c)) continue;
       const ObjectEdge& e = F_.edges[c.edge_index];
-      const double theta = std::abs(e.sweep * (c.t1 - c.t0)), R = e.radius;
       const double budget = opt_.arc_area_budget * A * c.length / arc_len;
-      int n = std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0))));
-      while (n < 100000 && 0.5 * R * R * (theta - n * std::sin(theta / n)) > budget) ++n;
+      int n = 1;
+      if (e.kind == CurveKind::Arc) {
+        const double theta = std::abs(e.sweep * (c.t1 - c.t0)), R = e.radius;
+        n = std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0))));
+        while (n < 100000 && 0.5 * R * R * (theta - n * std::sin(theta / n)) > budget) ++n;
+      } else {
+        // The area between the curve (finely sampled) and the chords of n intervals uniform in
+        // length, as the nodes are placed below.
+        constexpr int m = 256;
+        std::vector<Vec2> fine(m + 1);
+        for (int j = 0; j <= m; ++j) fine[j] = c.point_at(F_, static_cast<double>(j) / m);
+        auto chord_area = [&](int n_) {
+          double total = 0;
+          for (int k = 0; k < n_; ++k) {
+            const double u0 = static_cast<double>(k) / n_, u1 = static_cast<double>(k + 1) / n_;
+            std::vector<Vec2> poly{c.point_at(F_, u0)};
+            for (int j = static_cast<int>(std::floor(u0 * m)) + 1; j < m && static_cast<double>(j) / m < u1; ++j) poly.push_back(fine[j]);
+            poly.push_back(c.point_at(F_, u1));
+            double a = 0;
+            for (std::size_t q = 0; q < poly.size(); ++q) {
+              const Vec2& p0 = poly[q];
+              const Vec2& p1 = poly[(q + 1) % poly.size()];
+              a += p0.x * p1.y - p1.x * p0.y;
+            }
+            total += 0.5 * std::abs(a);
+          }
+          return total;
+        };
+        while (n < 2000 && chord_area(n) > budget) ++n;
+      }
       prob.min_intervals[i] = n;
       prob.target[i] = std::max(prob.target[i], static_cast<double>(n));
     }

@@ -160,6 +160,15 @@ TEST(SweepMesher, CylinderVolume) {
   EXPECT_EQ(s.stats.layers, 10);
 }
 
+// A source face bounded by a B-spline (a polyline edge, no arc): its chords get intervals from the
+// same area budget as arcs, and the prism's volume holds (it was 1% short with the size alone).
+TEST(SweepMesher, SplineProfileKeepsTheVolume) {
+  Swept s = sweep_file(test::spline_prism_step(1), 0.5);
+  ASSERT_TRUE(s.rec.sweepable);
+  const Checked c = check_hex_mesh(s.solid, s.mesh, 0.5);
+  EXPECT_NEAR(c.volume, s.solid.volume, 0.005 * s.solid.volume);
+}
+
 // Rotational sweeps: a pipe bend and a revolved L section are turned about the z axis; the hex
 // mesh meets the torus and ring faces (check_hex_mesh: nodes on their faces) and holds the
 // exact volume to the chord error.

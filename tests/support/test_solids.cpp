@@ -153,6 +153,18 @@ std::string bspline_cylinder_brep(double r, double h) {
   });
 }
 
+std::string spline_prism_step(double h) {
+  return generate("spline_prism_h" + num(h) + ".step", [&] {
+    std::vector<int> pts;
+    for (int k = 0; k < 8; ++k) pts.push_back(gmsh::model::occ::addPoint(2 * std::cos(k * M_PI / 4), std::sin(k * M_PI / 4), 0));
+    pts.push_back(pts.front());
+    const int curve = gmsh::model::occ::addSpline(pts);
+    const int face = gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop({curve})});
+    gmsh::vectorpair out;
+    gmsh::model::occ::extrude({{2, face}}, 0, 0, h, out);
+  });
+}
+
 std::string sphere_step(double r) {
   return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
 }

@@ -24,6 +24,9 @@ std::string extruded_cylinder_step(double r = 1, double h = 5);
 /// The same cylinder as a B-spline: lofted through three equal circles at z = 0, h / 2 and h
 /// (BREP: the STEP round trip would make its lateral face a cylinder again).
 std::string bspline_cylinder_brep(double r = 1, double h = 5);
+/// A closed B-spline profile through 8 points on the ellipse of semi-axes 2 and 1 in the xy plane
+/// (a curve of varying curvature, read as a polyline edge), extruded by h along z.
+std::string spline_prism_step(double h = 1);
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.
