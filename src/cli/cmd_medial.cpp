@@ -16,6 +16,7 @@
 #include "io/medial_svg.hpp"
 #include "io/medial_vtu.hpp"
 #include "medial/medial_axis_2d.hpp"
+#include "toolkit/inspect.hpp"
 #include "toolkit/toolkit.hpp"
 
 namespace medmesh::cli {
@@ -62,27 +63,10 @@ nlohmann::json solid_summary(const MedialObject& mo, const MedialSurfaceStats& s
   std::size_t primary_faces = 0, primary_edges = 0;
   for (const MedialFace& f : mo.faces) primary_faces += f.primary;
   for (const MedialEdge& e : mo.edges) primary_edges += e.primary;
-  // Radius range: the minimum over the primary faces (flaps run to 0 at convex edges; all faces
-  // if none is primary; the edges if there are no faces), the maximum over everything.
-  double rmin = INFINITY, rmax = -INFINITY, area = 0;
-  for (std::size_t i = 0; i < mo.faces.size(); ++i) {
-    if (mo.faces[i].points.empty()) continue;
-    const MedialRef ref{EntityKind::Face, static_cast<int>(i)};
-    if (primary_faces == 0 || mo.faces[i].primary) rmin = std::min(rmin, toolkit::min_radius(mo, ref).radius);
-    rmax = std::max(rmax, toolkit::max_radius(mo, ref).radius);
-    area += toolkit::face_area(mo, static_cast<int>(i));
-  }
-  const bool from_faces = std::isfinite(rmin);
-  for (std::size_t i = 0; i < mo.edges.size(); ++i) {
-    const MedialRef ref{EntityKind::Edge, static_cast<int>(i)};
-    if (!from_faces && (primary_edges == 0 || mo.edges[i].primary))
-      rmin = std::min(rmin, toolkit::min_radius(mo, ref).radius);
-    rmax = std::max(rmax, toolkit::max_radius(mo, ref).radius);
-  }
-  for (const MedialVertex& v : mo.vertices) {
-    if (!std::isfinite(rmin)) rmin = std::min(rmin, v.radius);
-    rmax = std::max(rmax, v.radius);
-  }
+  // The radius range and area as `medmesh inspect` gives them (one rule: the minimum over the
+  // primary faces, flaps at their thickest where there are none; the maximum over everything).
+  const SolidInspectReport ir = inspect_solid(mo);
+  const double rmin = ir.min_wall_thickness / 2, rmax = ir.max_thickness / 2, area = ir.medial_area;
   const Solid* s = mo.solid.get();
   return {{"solid", s ? s->id : -1},
           {"object_faces", s ? s->faces.size() : 0},
@@ -222,8 +206,8 @@ void run_medial(const MedialArgs& a) {
   MedialObject mo = compute_medial_axis_2d(face, options, &stats);
   mo.validate();
 
-  // Radius range: the minimum over primary edges (flaps run to 0 at convex corners; all edges if
-  // there is no primary edge), the maximum over all edges.
+  // Radius range: the minimum over primary edges (flaps run to 0 at convex corners; with no primary
+  // edge, each flap at its thickest, as `medmesh inspect` takes it), the maximum over all edges.
   // In parallel (min and max do not depend on the order); no exception leaves the parallel loop.
   std::size_t primary = 0;
   for (const MedialEdge& e : mo.edges) primary += e.primary ? 1 : 0;
@@ -234,7 +218,8 @@ void run_medial(const MedialArgs& a) {
     const std::size_t i = static_cast<std::size_t>(il);
     try {
       const MedialRef ref{EntityKind::Edge, static_cast<int>(i)};
-      if (primary == 0 || mo.edges[i].primary) rmin = std::min(rmin, toolkit::min_radius(mo, ref).radius);
+      if (primary == 0) rmin = std::min(rmin, toolkit::max_radius(mo, ref).radius);
+      else if (mo.edges[i].primary) rmin = std::min(rmin, toolkit::min_radius(mo, ref).radius);
       rmax = std::max(rmax, toolkit::max_radius(mo, ref).radius);
     } catch (...) {
 #pragma omp critical(medial_summary_failure)

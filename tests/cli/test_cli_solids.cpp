@@ -48,6 +48,20 @@ class CliSolids : public Cli {
   }
 };
 
+// A cube has no primary sheet (its flaps run to radius 0 at the edges): the summary's wall
+// thickness is its side, as `inspect` reports it.
+TEST_F(CliSolids, CubeWallThicknessIsItsSide) {
+  const fs::path in = box(2, 2, 2);
+  Result r = run("medial " + quote(in.string()) + " -o " + quote(path("cube.json").string()) + " --summary --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary.at("primary_faces"), 0);
+  EXPECT_NEAR(summary.at("min_wall_thickness").get<double>(), 2.0, 0.02);
+  r = run("inspect " + quote(in.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("minimum wall thickness: 2"), std::string::npos) << r.out;
+}
+
 TEST_F(CliSolids, BoxStlGivesTheExactSheetInJsonAndVtu) {
   const fs::path in = box();
   const fs::path out = path("box.json"), vtu = path("box.vtu");
