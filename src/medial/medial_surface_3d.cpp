@@ -519,6 +519,39 @@ struct Refiner {
     return false;
   }
 
+  /// Whether the ball (x, r), touching `face` at `first`, touches it round a circle through that
+  /// point (a cylinder's axis) or all round (a sphere's centre), not at a few points only: a ball
+  /// in an elliptic tube touches its one face on both sides at points all at distance r too (on a
+  /// sheet between the face and itself, which is not produced), and no such ball lies on an axis.
+  /// Some direction w normal to the first touch then reaches the face at x + r w (the circle's):
+  /// the gap there, least over w (16 directions, then a golden-section search), within 1e-3 r.
+  bool touches_round(int face, const Vec3& x, const Vec3& first, double r, double slack) const {
+    const Vec3 d = normalized(first - x);
+    const Vec3 u = normalized(cross(d, std::fabs(d.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0})), v = cross(d, u);
+    const double kPi = 3.14159265358979323846;
+    auto gap = [&](double phi) { return cp(face, x + (u * std::cos(phi) + v * std::sin(phi)) * r).distance; };
+    const double ok = 1e-3 * r + slack;
+    double best = INFINITY, at = 0;
+    for (int k = 0; k < 16; ++k) {
+      const double g = gap(k * kPi / 16);
+      if (g < best) best = g, at = k * kPi / 16;
+      if (best <= ok) return true;
+    }
+    double a = at - kPi / 16, b = at + kPi / 16;
+    const double ratio = 0.5 * (std::sqrt(5.0) - 1);
+    double c1 = b - ratio * (b - a), c2 = a + ratio * (b - a), g1 = gap(c1), g2 = gap(c2);
+    for (int it = 0; it < 16 && std::min(g1, g2) > ok; ++it) {
+      if (g1 < g2) {
+        b = c2, c2 = c1, g2 = g1;
+        c1 = b - ratio * (b - a), g1 = gap(c1);
+      } else {
+        a = c1, c1 = c2, g1 = g2;
+        c2 = a + ratio * (b - a), g2 = gap(c2);
+      }
+    }
+    return std::min(g1, g2) <= ok;
+  }
+
   /// A ball touching one curved face at several points around it (a cylinder's axis, a sphere's
   /// centre): least-squares fit of centre and radius to the touch points, which are updated by
   /// closest-point queries towards each of them; a small pull towards the current centre fixes the
@@ -548,6 +581,12 @@ struct Refiner {
       Eigen::Vector4d z = A.ldlt().solve(b);
       Vec3 nx{z(0), z(1), z(2)};
       if (!std::isfinite(nx.x) || dist(nx, x0) > max_move) return false;
+      // A ball that is not near touching round after a few steps will not be (the rest of the
+      // fit would be spent in vain: an elliptic tube's cells).
+      if (it == 3) {
+        const double rq = dist(nx, q[0].point);
+        if (!touches_round(face, nx, q[0].point, rq, 0.05 * rq)) return false;
+      }
       double moved = dist(nx, x);
       x = nx;
       for (std::size_t i = 0; i < h.size(); ++i) h[i] = q[i].point;
@@ -567,6 +606,7 @@ struct Refiner {
     // (a B-spline through circles, a sampled surface) is round only to those.
     const double slack = 10 * tol + 2 * solid.geometry->accuracy(face) + 1e-4 * lo;
     if (!(hi - lo < slack) || c.distance < lo - slack) return false;
+    if (!touches_round(face, x, q[0].point, lo, slack)) return false;
     out = x;
     r = c.distance;
     if (touch) {

@@ -332,6 +332,26 @@ TEST(MedialSurface3DCad, CylinderAxis) { expect_cylinder_axis(test::cylinder_ste
 // not name): recognised as a cylinder, it has the same axis.
 TEST(MedialSurface3DCad, ExtrudedCylinderAxis) { expect_cylinder_axis(test::extruded_cylinder_step(1, 5), 1, 5); }
 
+// An elliptic cylinder's balls touch its lateral face on both sides at equal distances (a sheet
+// between the face and itself, not produced), never round a circle: no axis edge. (Taken as
+// degenerate touches they were chained into one edge of 90k samples, over 1000 times the part.)
+TEST(MedialSurface3DCad, EllipticCylinderHasNoAxis) {
+  auto solid = read_one(test::elliptic_cylinder_step(6));
+  MedialObject mo = compute_medial_surface(solid);
+  for (const auto& e : mo.edges) {
+    EXPECT_NE(e.defining.size(), 1u) << "an axis edge of length " << edge_length(e);
+    EXPECT_LT(edge_length(e), solid->diagonal());
+  }
+  // The invariants but the cover: without the sheet between the face and itself (README, known
+  // limitations) the balls leave the tube's core uncovered.
+  auto rep = test::check_invariants(mo, 0.01 * solid->diagonal());
+  EXPECT_GT(rep.checked, 0);
+  EXPECT_EQ(rep.outside, 0);
+  EXPECT_LT(rep.worst_radius, 1e-3);
+  EXPECT_LT(rep.worst_sheet, 1e-3);
+  EXPECT_EQ(rep.bad_sheets, 0);
+}
+
 // A B-spline cylinder (a sampled free-form face, round only within its accuracy) has the axis too.
 TEST(MedialSurface3DCad, BSplineCylinderAxis) {
   const double R = 1, h = 5;

@@ -165,6 +165,15 @@ std::string spline_prism_step(double h) {
   });
 }
 
+std::string elliptic_cylinder_step(double h) {
+  return generate("elliptic_cylinder_h" + num(h) + ".step", [&] {
+    const int e = gmsh::model::occ::addEllipse(0, 0, 0, 2, 1);
+    const int face = gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop({e})});
+    gmsh::vectorpair out;
+    gmsh::model::occ::extrude({{2, face}}, 0, 0, h, out);
+  });
+}
+
 std::string sphere_step(double r) {
   return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
 }

@@ -27,6 +27,9 @@ std::string bspline_cylinder_brep(double r = 1, double h = 5);
 /// A closed B-spline profile through 8 points on the ellipse of semi-axes 2 and 1 in the xy plane
 /// (a curve of varying curvature, read as a polyline edge), extruded by h along z.
 std::string spline_prism_step(double h = 1);
+/// An elliptic cylinder: the ellipse of semi-axes 2 and 1 in the xy plane extruded by h along z
+/// (its lateral face a linear extrusion, "Unknown" to Gmsh, no analytic model: sampled).
+std::string elliptic_cylinder_step(double h = 6);
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.
