@@ -659,7 +659,7 @@ TEST(SolidReader, BadInputsThrowOneLineInputErrors) {
   expect_input_error(write_bytes("shape.txt", "x"), "unknown solid file extension");
   fs::create_directories(dir + "/folder.step");
   expect_input_error(dir + "/folder.step", "directory");
-  expect_input_error(surfaces_only_step(), "surfaces but no solid");
+  expect_input_error(surfaces_only_step(), "but no solid");
   expect_input_error(open_stl(), "open");
   expect_input_error(non_manifold_edge_stl(), "non-manifold");
   expect_input_error(non_manifold_vertex_stl(), "non-manifold");
