@@ -606,6 +606,12 @@ struct Refiner {
     // (a B-spline through circles, a sampled surface) is round only to those.
     const double slack = 10 * tol + 2 * solid.geometry->accuracy(face) + 1e-4 * lo;
     if (!(hi - lo < slack) || c.distance < lo - slack) return false;
+    // Touches that all coincide are one touch (a ball that could grow: the fit has run into
+    // the face, near a rim), as for two faces in the wedge of a concave edge.
+    double spread = 0;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      for (std::size_t j = i + 1; j < q.size(); ++j) spread = std::max(spread, dist(q[i].point, q[j].point));
+    if (spread < 0.2 * lo) return false;
     if (!touches_round(face, x, q[0].point, lo, slack)) return false;
     out = x;
     r = c.distance;
@@ -2037,6 +2043,20 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         (void)az;
       }
       std::sort(order.begin(), order.end());
+      // An arc, not a full circle (the core of a torus segment): its two ends lie far apart
+      // (neighbours along it are within the components' link): it is opened there.
+      if (closed && order.size() > 2) {
+        std::size_t gap_at = 0;
+        double gap = -1;
+        for (std::size_t i = 0; i < order.size(); ++i) {
+          const double d = dist(T.cell[order[i].second].x, T.cell[order[(i + 1) % order.size()].second].x);
+          if (d > gap) gap = d, gap_at = i;
+        }
+        if (gap > 3 * step) {
+          std::rotate(order.begin(), order.begin() + static_cast<long>((gap_at + 1) % order.size()), order.end());
+          closed = false;
+        }
+      }
       // Resample at about the step along the ordering: average the points in each bin.
       MedialEdge me;
       me.kind = BisectorKind::Sampled;

@@ -170,10 +170,11 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
   for (const MedialFace& f : mo.faces) (f.primary ? r.primary_faces : r.flaps) += 1;
   const double diag = mo.solid ? mo.solid->diagonal() : 1.0;
 
-  // Minimum wall thickness: over the primary faces (flaps run to radius 0 at convex edges). With
-  // none (a block, a cylinder: every sheet a flap), over the primary edges (a cylinder's axis)
-  // and each flap at its thickest, where it meets the rest of the medial surface (a cube: its
-  // side). With no faces, the edges (primary first), else the vertices.
+  // Minimum wall thickness: over the primary faces (flaps run to radius 0 at convex edges) and
+  // the free primary edges, those bounding no medial face (a cylinder's or a boss's axis, a torus
+  // segment's core: a section's diameter). With neither (a block: every sheet a flap), each flap
+  // at its thickest, where it meets the rest of the medial surface (a cube: its side). With no
+  // faces, the edges (primary first), else the vertices.
   double rmin = INFINITY, rmax = -INFINITY;
   auto consider = [&](MedialRef m, bool thickest) {
     toolkit::RadiusExtreme lo = thickest ? toolkit::max_radius(mo, m) : toolkit::min_radius(mo, m);
@@ -184,12 +185,15 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
       r.min_wall_between = toolkit::defining_entities(mo, m);
     }
   };
-  bool any_face = false;
+  auto free_primary = [&](const MedialEdge& e) { return e.primary && e.faces.empty() && !e.geometry.empty(); };
+  bool any_face = false, any_free = false;
+  for (const MedialEdge& e : mo.edges) any_free = any_free || free_primary(e);
   for (std::size_t i = 0; i < mo.faces.size(); ++i) {
     if (mo.faces[i].points.empty()) continue;
     any_face = true;
     const MedialRef m{EntityKind::Face, static_cast<int>(i)};
-    if (r.primary_faces == 0 || mo.faces[i].primary) consider(m, r.primary_faces == 0);
+    const bool flaps_only = r.primary_faces == 0 && !any_free;
+    if (flaps_only || mo.faces[i].primary) consider(m, flaps_only);
     rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
   }
   std::size_t primary_edges = 0;
@@ -197,7 +201,7 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
   for (std::size_t i = 0; i < mo.edges.size(); ++i) {
     if (mo.edges[i].geometry.empty()) continue;
     const MedialRef m{EntityKind::Edge, static_cast<int>(i)};
-    if (r.primary_faces == 0 && (primary_edges == 0 ? !any_face : mo.edges[i].primary)) consider(m, false);
+    if (any_face ? free_primary(mo.edges[i]) : (primary_edges == 0 || mo.edges[i].primary)) consider(m, false);
     rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
   }
   if (!std::isfinite(rmin))

@@ -352,6 +352,28 @@ TEST(MedialSurface3DCad, EllipticCylinderHasNoAxis) {
   EXPECT_EQ(rep.bad_sheets, 0);
 }
 
+// A torus segment's core is an open arc (not the closed circle of a whole torus: it was closed
+// by a chord across the hole, through samples outside the part of radius near 0), ending where
+// the balls reach the end caps, a radius r short of them: length R theta - 2 r.
+TEST(MedialSurface3DCad, TorusSegmentCoreIsAnOpenArc) {
+  const double R = 10, r = 1, theta = M_PI / 2;
+  auto solid = read_one(test::torus_segment_step(R, r, 90));
+  MedialObject mo = compute_medial_surface(solid);
+  int cores = 0;
+  for (const auto& e : mo.edges) {
+    if (e.defining.size() != 1) continue;
+    ++cores;
+    EXPECT_NE(e.v0, e.v1);
+    EXPECT_NEAR(edge_length(e), R * theta - 2 * r, 0.02 * (R * theta - 2 * r));
+    for (const auto& q : e.geometry) {
+      EXPECT_NEAR(std::hypot(q.p.x, q.p.y), R, 0.05 * r);
+      EXPECT_NEAR(q.r, r, 0.05 * r);
+    }
+  }
+  EXPECT_EQ(cores, 1);
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
 // A B-spline cylinder (a sampled free-form face, round only within its accuracy) has the axis too.
 TEST(MedialSurface3DCad, BSplineCylinderAxis) {
   const double R = 1, h = 5;

@@ -174,6 +174,21 @@ std::string elliptic_cylinder_step(double h) {
   });
 }
 
+std::string torus_segment_step(double R, double r, double degrees) {
+  return generate("torus_segment_R" + num(R) + "_r" + num(r) + "_a" + num(degrees) + ".step",
+                  [&] { gmsh::model::occ::addTorus(0, 0, 0, R, r, -1, degrees * M_PI / 180); });
+}
+
+std::string plate_with_pin_step() {
+  return generate("plate_with_pin.step", [] {
+    const int plate = gmsh::model::occ::addBox(0, 0, 0, 10, 10, 4);
+    const int pin = gmsh::model::occ::addCylinder(5, 5, 4, 0, 0, 3, 1);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fuse({{3, plate}}, {{3, pin}}, out, map);
+  });
+}
+
 std::string sphere_step(double r) {
   return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
 }

@@ -30,6 +30,11 @@ std::string spline_prism_step(double h = 1);
 /// An elliptic cylinder: the ellipse of semi-axes 2 and 1 in the xy plane extruded by h along z
 /// (its lateral face a linear extrusion, "Unknown" to Gmsh, no analytic model: sampled).
 std::string elliptic_cylinder_step(double h = 6);
+/// A solid torus segment: the disc of radius r centred at (R, 0, 0) in the xz plane turned about
+/// the z axis by `degrees`.
+std::string torus_segment_step(double R = 10, double r = 1, double degrees = 90);
+/// A plate [0, 10] x [0, 10] x [0, 4] with a pin of radius 1 and height 3 standing on its middle.
+std::string plate_with_pin_step();
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.

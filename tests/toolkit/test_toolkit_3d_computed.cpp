@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "medial/medial_surface_3d.hpp"
+#include "io/solid_reader.hpp"
 #include "support/analytic_solids.hpp"
+#include "support/test_solids.hpp"
 #include "toolkit/inspect.hpp"
 #include "toolkit/toolkit.hpp"
 
@@ -79,6 +81,20 @@ TEST(Toolkit3DComputed, WallThicknessOfSolidsWithoutPrimarySheets) {
   r = inspect_solid(compute_medial_surface(test::make_box_solid(4, 3, 0.5)));
   EXPECT_GT(r.primary_faces, 0u);
   EXPECT_NEAR(r.min_wall_thickness, 0.5, 0.005);
+}
+
+// A pin thinner than the plate it stands on: its axis (a medial edge bounding no sheet) counts
+// with the primary sheets, so the minimum is the pin's diameter, not the plate's thickness.
+TEST(Toolkit3DComputed, WallThicknessCountsAThinPinsAxis) {
+  auto solid = read_solids(test::plate_with_pin_step()).at(0);
+  SolidInspectReport r = inspect_solid(compute_medial_surface(std::make_shared<const Solid>(solid)));
+  EXPECT_GT(r.primary_faces, 0u);
+  EXPECT_NEAR(r.min_wall_thickness, 2, 0.02);
+  EXPECT_EQ(r.min_wall_on.kind, EntityKind::Edge);
+  // A torus segment's core (tube radius 1): 2.
+  solid = read_solids(test::torus_segment_step(10, 1, 90)).at(0);
+  r = inspect_solid(compute_medial_surface(std::make_shared<const Solid>(solid)));
+  EXPECT_NEAR(r.min_wall_thickness, 2, 0.06);
 }
 
 }  // namespace
