@@ -868,8 +868,10 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         fill_kernels(solid, km);
         if (km.kernels.empty()) why = "the cut solid has no volume";
         // A lost or doubled piece shows far above this; OpenCASCADE's volume integration on
-        // curved faces alone differs by about 1e-6 (a plate with a cylindrical boss: 1.24e-6).
-        else if (volume_error(km) > 1e-5) {
+        // curved faces alone differs by 1e-6 to 1e-4: a plate with a cylindrical boss 1.24e-6, an
+        // L-bracket 60 x 40 x 50 with a hole of radius 4 through its 5 thick base 7.1e-5 above
+        // the exact 21000 - 80 pi, its kernels 2.3e-5 below it (9.4e-5 apart).
+        else if (volume_error(km) > 5e-4) {
           std::ostringstream m;
           m << "the kernels' volumes differ from the solid's by " << volume_error(km) << " (relative)";
           why = m.str();

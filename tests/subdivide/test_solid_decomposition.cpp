@@ -366,6 +366,24 @@ TEST(SolidDecomposition, RibbedPlateWithHoleHasItsPlateIsolatedAroundBossesAndRi
   EXPECT_GT(largest->volume_value, 0.5 * plate);
 }
 
+// OpenCASCADE's volume integration is off by up to 1e-4 on B-spline faces: this bracket's kernels
+// sum 9.4e-5 below its own figure for the solid, and the cuts were refused at 1e-5 (all tets).
+// Against the exact volume the kernels are 2.3e-5 off; the cuts now hold, and both plates sweep
+// (their B-spline faces recognised as planes).
+TEST(SolidDecomposition, HoleInAnLBracketDoesNotStopItsCuts) {
+  const Solid s = read_one(test::l_bracket_with_hole_step());
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  EXPECT_GT(rep.cuts_applied, 0);
+  double sum = 0;
+  for (const auto& k : km.kernels) sum += k.volume_value;
+  const double exact = 21000 - 80 * M_PI;
+  EXPECT_NEAR(sum, exact, 1e-4 * exact);
+  EXPECT_NEAR(hex_share(km), 1.0, 1e-9);
+}
+
 TEST(SolidDecomposition, StlIsRefusedAsInputError) {
   Solid s = read_one(test::box_step(4, 3, 0.5));
   s.source = "part.stl";

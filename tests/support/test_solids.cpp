@@ -189,6 +189,21 @@ std::string plate_with_pin_step() {
   });
 }
 
+std::string l_bracket_with_hole_step() {
+  return generate("l_bracket_with_hole.step", [] {
+    const int base = gmsh::model::occ::addBox(0, 0, 0, 60, 40, 5);
+    const int up = gmsh::model::occ::addBox(0, 0, 0, 5, 40, 50);
+    gmsh::vectorpair fused, out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::fuse({{3, base}}, {{3, up}}, fused, map);
+    const int hole = gmsh::model::occ::addCylinder(35, 20, -1, 0, 0, 7, 4);
+    gmsh::model::occ::cut(fused, {{3, hole}}, out, map);
+    // A general transformation (here by 1) turns every face into a B-spline surface, as some
+    // exporters write them.
+    gmsh::model::occ::dilate(out, 0, 0, 0, 1, 1, 1);
+  });
+}
+
 std::string sphere_step(double r) {
   return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
 }

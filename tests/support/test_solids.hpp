@@ -35,6 +35,11 @@ std::string elliptic_cylinder_step(double h = 6);
 std::string torus_segment_step(double R = 10, double r = 1, double degrees = 90);
 /// A plate [0, 10] x [0, 10] x [0, 4] with a pin of radius 1 and height 3 standing on its middle.
 std::string plate_with_pin_step();
+/// An L-bracket of two plates 5 thick, base [0, 60] x [0, 40] x [0, 5] and upright
+/// [0, 5] x [0, 40] x [0, 50], with a hole of radius 4 through the base at (35, 20), every face
+/// a B-spline surface (dilated by 1): exact volume 21000 - 80 pi (OpenCASCADE's integration puts
+/// it 7.1e-5 above that).
+std::string l_bracket_with_hole_step();
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.
