@@ -132,7 +132,10 @@ class Recogniser {
       out.sweepable = true;
       out.sweep = std::move(*best);
     } else if (out.candidates == 0) {
-      out.reason = "no two planar faces are parallel and opposite, or meet in an axis of rotation";
+      bool facets = !s_.faces.empty();
+      for (const SolidFace& f : s_.faces) facets = facets && f.kind == SurfaceKind::Mesh;
+      out.reason = facets ? "an STL's faces are facet patches without CAD planes; read the part from STEP, BREP or IGES to sweep it"
+                          : "no two planar faces are parallel and opposite, or meet in an axis of rotation";
     } else {
       out.reason = first_reason;
     }
