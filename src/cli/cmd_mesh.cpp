@@ -504,7 +504,11 @@ class MeshRun {
                              {"junction_caps", rep.junction_caps}, {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
                              {"notes", rep.notes}};
     if (km.kernels.size() < 2) {
-      if (!a_.quiet)
+      // Thin regions found but not cut out: a warning with the reason (the part loses its hexes).
+      if (!a_.quiet && thin > 0 && !rep.fallback_reason.empty())
+        print_warning(solid_name(i) + ": " + std::to_string(thin) + " thin extruded region" + (thin == 1 ? "" : "s") +
+                      " found but not cut out (" + rep.fallback_reason + ")");
+      else if (!a_.quiet)
         print_progress(solid_name(i) + ": no thin extruded region to cut out" +
                        (rep.fallback_reason.empty() ? std::string() : " (" + rep.fallback_reason + ")"));
       info["seconds"] = seconds;
