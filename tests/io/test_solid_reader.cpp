@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -157,6 +158,22 @@ void check_closest_points(const Solid& s, int face_id, int count, double tol, un
   }
 }
 
+// Closest points on the lateral face of a unit cylinder about the z axis (0 < z < 5) from random
+// points: exact distance, height and outward normal; `more` checks each further.
+void check_unit_cylinder_points(const Solid& s, int face_id, int count, unsigned seed,
+                                const std::function<void(const SurfacePoint&)>& more) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-3, 3), Z(0.01, 4.99);
+  for (int i = 0; i < count; ++i) {
+    Vec3 p{U(rng), U(rng), Z(rng)};
+    SurfacePoint q = s.geometry->closest_point(face_id, p);
+    EXPECT_NEAR(q.distance, std::fabs(std::hypot(p.x, p.y) - 1), 1e-12);
+    EXPECT_NEAR(q.point.z, p.z, 1e-12);
+    EXPECT_NEAR(dot(q.normal, normalized(Vec3{p.x, p.y, 0})), 1, 1e-12);  // outward
+    more(q);
+  }
+}
+
 const SolidFace& face_of_kind(const Solid& s, SurfaceKind kind) {
   for (const SolidFace& f : s.faces)
     if (f.kind == kind) return f;
@@ -254,18 +271,10 @@ TEST(SolidReader, CylinderExactClosestPoints) {
   EXPECT_EQ(ids_of(s.edges), g.curves);
   check_invariants(s, 1e-9, 0.02);
   const SolidFace& lateral = face_of_kind(s, SurfaceKind::Cylinder);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> U(-3, 3), Z(0.01, 4.99);
-  for (int i = 0; i < 200; ++i) {
-    Vec3 p{U(rng), U(rng), Z(rng)};
-    SurfacePoint q = s.geometry->closest_point(lateral.id, p);
-    EXPECT_NEAR(q.distance, std::fabs(std::hypot(p.x, p.y) - 1), 1e-12);
-    EXPECT_NEAR(q.point.z, p.z, 1e-12);
-    Vec3 radial = normalized(Vec3{p.x, p.y, 0});
-    EXPECT_NEAR(dot(q.normal, radial), 1, 1e-12);  // outward
+  check_unit_cylinder_points(s, lateral.id, 200, 7, [&](const SurfacePoint& q) {
     Vec3 back = s.geometry->point_at(lateral.id, q.u, q.v);
     EXPECT_NEAR(dist(back, q.point), 0, 1e-12);
-  }
+  });
   // Trimmed at the top rim: beyond z = 5 the closest point is on the circle.
   SurfacePoint q = s.geometry->closest_point(lateral.id, {2, 0, 7});
   EXPECT_NEAR(dist(q.point, Vec3{1, 0, 5}), 0, 1e-6);
@@ -307,20 +316,13 @@ TEST(SolidReader, ExtrudedCircleIsRecognisedAsCylinder) {
   const Solid& s = solids[0];
   const SolidFace& lateral = face_of_kind(s, SurfaceKind::Cylinder);
   EXPECT_EQ(lateral.id, unknown);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> U(-3, 3), Z(0.01, 4.99);
-  for (int i = 0; i < 100; ++i) {
-    Vec3 p{U(rng), U(rng), Z(rng)};
-    SurfacePoint q = s.geometry->closest_point(lateral.id, p);
-    EXPECT_NEAR(q.distance, std::fabs(std::hypot(p.x, p.y) - 1), 1e-12);
-    EXPECT_NEAR(q.point.z, p.z, 1e-12);
-    EXPECT_NEAR(dot(q.normal, normalized(Vec3{p.x, p.y, 0})), 1, 1e-12);  // outward
+  check_unit_cylinder_points(s, lateral.id, 100, 11, [&](const SurfacePoint& q) {
     // (u, v) are Gmsh's: its own point at them is the closest point.
     std::vector<double> xyz;
     gmsh::model::getValue(2, unknown, {q.u, q.v}, xyz);
     ASSERT_EQ(xyz.size(), 3u);
     EXPECT_NEAR(dist(Vec3{xyz[0], xyz[1], xyz[2]}, q.point), 0, 1e-9);
-  }
+  });
   gmsh::model::remove();
   for (const SolidFace& f : s.faces) check_closest_points(s, f.id, 40, 0.03);
 }

@@ -304,11 +304,12 @@ TEST(MedialSurface3DCad, BoxSheet) {
   expect_invariants(mo, 0.01 * solid->diagonal());
 }
 
-// The axis of a cylinder of radius R and height h read from `path`, and its two cones.
-void expect_cylinder_axis(const std::string& path, double R, double h) {
+// The axis of a cylinder of radius R and height h read from `path` (its lateral face of the given
+// kind), and its two cones.
+void expect_cylinder_axis(const std::string& path, double R, double h, SurfaceKind lateral_kind = SurfaceKind::Cylinder) {
   SCOPED_TRACE(path);
   auto solid = read_one(path);
-  auto lateral = faces_of_kind(*solid, SurfaceKind::Cylinder);
+  auto lateral = faces_of_kind(*solid, lateral_kind);
   ASSERT_EQ(lateral.size(), 1u);
   MedialObject mo = compute_medial_surface(solid);
   int axes = 0;
@@ -376,22 +377,7 @@ TEST(MedialSurface3DCad, TorusSegmentCoreIsAnOpenArc) {
 
 // A B-spline cylinder (a sampled free-form face, round only within its accuracy) has the axis too.
 TEST(MedialSurface3DCad, BSplineCylinderAxis) {
-  const double R = 1, h = 5;
-  auto solid = read_one(test::bspline_cylinder_brep(R, h));
-  std::vector<int> lateral;
-  for (const SolidFace& f : solid->faces)
-    if (f.kind == SurfaceKind::BSpline) lateral.push_back(f.id);
-  ASSERT_EQ(lateral.size(), 1u);
-  MedialObject mo = compute_medial_surface(solid);
-  int axes = 0;
-  for (const auto& e : mo.edges)
-    if (e.defining == std::vector<ObjectRef>{{EntityKind::Face, lateral[0]}}) {
-      ++axes;
-      EXPECT_NEAR(edge_length(e), h - 2 * R, 0.01 * (h - 2 * R));
-      for (const auto& s : e.geometry) EXPECT_NEAR(s.r, R, 1e-3 * solid->diagonal());
-    }
-  EXPECT_EQ(axes, 1);
-  expect_invariants(mo, 0.01 * solid->diagonal());
+  expect_cylinder_axis(test::bspline_cylinder_brep(1, 5), 1, 5, SurfaceKind::BSpline);
 }
 
 TEST(MedialSurface3DCad, SphereCentre) {
