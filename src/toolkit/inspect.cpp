@@ -171,8 +171,9 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
   const double diag = mo.solid ? mo.solid->diagonal() : 1.0;
 
   // Minimum wall thickness: over the primary faces (flaps run to radius 0 at convex edges) and
-  // the free primary edges, those bounding no medial face (a cylinder's or a boss's axis, a torus
-  // segment's core: a section's diameter). With neither (a block: every sheet a flap), each flap
+  // the axes, medial edges of one face touching round (a cylinder's or a boss's axis, a torus
+  // segment's core: a section's diameter; not the stubs of three faces at a convex corner, which
+  // bound no sheet either but run to radius 0). With neither (a block: every sheet a flap), each flap
   // at its thickest, where it meets the rest of the medial surface (a cube: its side). With no
   // faces, the edges (primary first), else the vertices.
   double rmin = INFINITY, rmax = -INFINITY;
@@ -185,7 +186,9 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
       r.min_wall_between = toolkit::defining_entities(mo, m);
     }
   };
-  auto free_primary = [&](const MedialEdge& e) { return e.primary && e.faces.empty() && !e.geometry.empty(); };
+  auto free_primary = [&](const MedialEdge& e) {
+    return e.primary && e.faces.empty() && e.defining.size() == 1 && !e.geometry.empty();
+  };
   bool any_face = false, any_free = false;
   for (const MedialEdge& e : mo.edges) any_free = any_free || free_primary(e);
   for (std::size_t i = 0; i < mo.faces.size(); ++i) {

@@ -342,9 +342,8 @@ TEST(Toolkit3D, InspectSolidFindsNecksOnSheetsAndEdges) {
   EXPECT_EQ(r.constrictions[1].on, MF(0));
   EXPECT_NEAR(r.constrictions[1].radius, 0.5, kEps);
   EXPECT_NEAR(norm(r.constrictions[1].point), 0, kEps);
-  // Over the primary sheet (0.5) and the edge, which bounds no sheet: its neck (0.4) is thinner.
-  EXPECT_NEAR(r.min_wall_thickness, 0.8, 1e-9);
-  EXPECT_EQ(r.min_wall_on, ME(0));
+  // Over the primary sheet: the edge, of three faces, is no axis (its neck is a constriction).
+  EXPECT_NEAR(r.min_wall_thickness, 1.0, kEps);
 }
 
 }  // namespace

@@ -95,6 +95,11 @@ TEST(Toolkit3DComputed, WallThicknessCountsAThinPinsAxis) {
   solid = read_solids(test::torus_segment_step(10, 1, 90)).at(0);
   r = inspect_solid(compute_medial_surface(std::make_shared<const Solid>(solid)));
   EXPECT_NEAR(r.min_wall_thickness, 2, 0.06);
+  // A thin plate read from CAD (1/200 of its length): its sheet, not the short medial edges of
+  // three faces at its corners, which bound no sheet either but run to radius 0.
+  solid = read_solids(test::box_step(100, 50, 0.5)).at(0);
+  r = inspect_solid(compute_medial_surface(std::make_shared<const Solid>(solid)));
+  EXPECT_NEAR(r.min_wall_thickness, 0.5, 0.005);
 }
 
 }  // namespace
