@@ -1170,6 +1170,10 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   delaunay_graph(T, samples.size(), threads, adjacent_of, &dedges);
   lap("delaunay edges, adjacency");
   auto nearest_sample = [&](const Vec3& x, int start) { return medmesh::nearest_sample(samples, adjacent_of, x, start); };
+  // The samples' faces side by side: the scans below mostly meet samples of the cell's own faces,
+  // and skip them without loading the whole sample.
+  std::vector<int> face_of(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) face_of[k] = samples[k].face;
   // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
   // around the one nearest x (a face nearer than r passes within a spacing of one of them).
   // The `nknown` faces at `known` are those x was refined to be at distance r from: not asked.
@@ -1182,9 +1186,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (n < 24) checked[n++] = face;
       return solid.geometry->closest_point(face, x).distance >= r - 1e-6 * diag;
     };
-    if (!check(samples[s].face)) return false;
+    if (!check(face_of[s])) return false;
     for (int nb : adjacent_of(s))
-      if (!check(samples[nb].face)) return false;
+      if (!check(face_of[nb])) return false;
     return true;
   };
   // The refined ball must be empty of samples: a sample of another face inside it (among the
@@ -1197,22 +1201,22 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     const int* lb = C.labels.data();
     int checked[16], nchecked = 0;
     auto intrudes = [&](int nb) {
-      const Sample& s = samples[nb];
-      if (dist(s.p, C.x) >= C.r + 0.5 * step) return false;
-      if (std::find(lb, lb + C.nlabels, s.face) != lb + C.nlabels) return false;
-      if (std::find(checked, checked + nchecked, s.face) != checked + nchecked) return false;
-      if (nchecked < 16) checked[nchecked++] = s.face;
-      return solid.geometry->closest_point(s.face, C.x).distance < C.r * (1 - 1e-4) - tol;
+      const int face = face_of[nb];
+      if (std::find(lb, lb + C.nlabels, face) != lb + C.nlabels) return false;
+      if (dist(samples[nb].p, C.x) >= C.r + 0.5 * step) return false;
+      if (std::find(checked, checked + nchecked, face) != checked + nchecked) return false;
+      if (nchecked < 16) checked[nchecked++] = face;
+      return solid.geometry->closest_point(face, C.x).distance < C.r * (1 - 1e-4) - tol;
     };
     for (int k = 0; k < 4; ++k)
       for (int nb : adjacent_of(T.cv[i][k]))
-        if (intrudes(nb)) return samples[nb].face;
+        if (intrudes(nb)) return face_of[nb];
     // The refined point may have moved away from the cell's samples: the samples around the one
     // nearest it too.
     const int near = nearest_sample(C.x, T.cv[i][0]);
-    if (intrudes(near)) return samples[near].face;
+    if (intrudes(near)) return face_of[near];
     for (int nb : adjacent_of(near))
-      if (intrudes(nb)) return samples[nb].face;
+      if (intrudes(nb)) return face_of[nb];
     return -1;
   };
   // One cell onto the locus of its faces (with the faces whose samples intrude into its ball).
@@ -1258,12 +1262,12 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     int near_faces[3], nnear = 0;
     for (int k = 0; k < 4; ++k)
       for (int nb : adjacent_of(T.cv[i][k])) {
-        const Sample& s = samples[nb];
-        if (s.face == C.labels[0] || s.face == C.labels[1]) continue;
-        const double d = dist(s.p, C.c);
-        if (!(d < reach) || std::find(near_faces, near_faces + nnear, s.face) != near_faces + nnear) continue;
+        const int face = face_of[nb];
+        if (face == C.labels[0] || face == C.labels[1]) continue;
+        const double d = dist(samples[nb].p, C.c);
+        if (!(d < reach) || std::find(near_faces, near_faces + nnear, face) != near_faces + nnear) continue;
         if (d < C.R + 0.25 * step || nnear == 3) return;  // that face is near enough already; a crowded corner
-        near_faces[nnear++] = s.face;
+        near_faces[nnear++] = face;
       }
     for (int k = 0; k < nnear; ++k)
       if (solid.geometry->closest_point(near_faces[k], C.c).distance < C.R + 0.25 * step) return;
@@ -1328,7 +1332,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       for (std::size_t e = static_cast<std::size_t>(q * block); e < end; ++e) {
         const EdgeRef& er = dedges[e];
         const int sa = T.cv[er.cell][er.i], sb = T.cv[er.cell][er.j];
-        int fa = samples[sa].face, fb = samples[sb].face;
+        int fa = face_of[sa], fb = face_of[sb];
         if (fa == fb) continue;
         Facet F{std::min(fa, fb), std::max(fa, fb), static_cast<int>(e), cells.size(), 0};
         bool good = true;
