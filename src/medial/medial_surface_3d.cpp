@@ -446,17 +446,22 @@ void delaunay_graph(const Triangulation& T, std::size_t ns, int threads, Adjacen
 
 /// The sample nearest x by a greedy walk on the Delaunay graph from `from` (greedy routing on a
 /// Delaunay graph always reaches the nearest site).
-int nearest_sample(const std::vector<Sample>& samples, const Adjacency& adj, const Vec3& x, int from) {
+/// `at(i)` gives sample i's point.
+template <class At>
+int nearest_sample_by(At&& at, const Adjacency& adj, const Vec3& x, int from) {
   int cur = from;
-  double dc = dist(samples[cur].p, x);
+  double dc = dist(at(cur), x);
   for (bool moved = true; moved;) {
     moved = false;
     for (int nb : adj(cur)) {
-      double d = dist(samples[nb].p, x);
+      double d = dist(at(nb), x);
       if (d < dc) dc = d, cur = nb, moved = true;
     }
   }
   return cur;
+}
+int nearest_sample(const std::vector<Sample>& samples, const Adjacency& adj, const Vec3& x, int from) {
+  return nearest_sample_by([&](int i) -> const Vec3& { return samples[i].p; }, adj, x, from);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -1169,11 +1174,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   Adjacency adjacent_of;
   delaunay_graph(T, samples.size(), threads, adjacent_of, &dedges);
   lap("delaunay edges, adjacency");
-  auto nearest_sample = [&](const Vec3& x, int start) { return medmesh::nearest_sample(samples, adjacent_of, x, start); };
-  // The samples' faces side by side: the scans below mostly meet samples of the cell's own faces,
-  // and skip them without loading the whole sample.
+  // The samples' faces and points side by side: the scans below mostly meet samples of the cell's
+  // own faces, and skip them without loading the whole sample; the walks read only points.
   std::vector<int> face_of(samples.size());
-  for (std::size_t k = 0; k < samples.size(); ++k) face_of[k] = samples[k].face;
+  std::vector<Vec3> point_of(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) face_of[k] = samples[k].face, point_of[k] = samples[k].p;
+  auto nearest_sample = [&](const Vec3& x, int start) {
+    return nearest_sample_by([&](int i) -> const Vec3& { return point_of[i]; }, adjacent_of, x, start);
+  };
   // Whether the ball (x, r) is empty of the boundary: exact distances to the faces of the samples
   // around the one nearest x (a face nearer than r passes within a spacing of one of them).
   // The `nknown` faces at `known` are those x was refined to be at distance r from: not asked.
@@ -1203,7 +1211,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     auto intrudes = [&](int nb) {
       const int face = face_of[nb];
       if (std::find(lb, lb + C.nlabels, face) != lb + C.nlabels) return false;
-      if (dist(samples[nb].p, C.x) >= C.r + 0.5 * step) return false;
+      if (dist(point_of[nb], C.x) >= C.r + 0.5 * step) return false;
       if (std::find(checked, checked + nchecked, face) != checked + nchecked) return false;
       if (nchecked < 16) checked[nchecked++] = face;
       return solid.geometry->closest_point(face, C.x).distance < C.r * (1 - 1e-4) - tol;
@@ -1264,7 +1272,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       for (int nb : adjacent_of(T.cv[i][k])) {
         const int face = face_of[nb];
         if (face == C.labels[0] || face == C.labels[1]) continue;
-        const double d = dist(samples[nb].p, C.c);
+        const double d = dist(point_of[nb], C.c);
         if (!(d < reach) || std::find(near_faces, near_faces + nnear, face) != near_faces + nnear) continue;
         if (d < C.R + 0.25 * step || nnear == 3) return;  // that face is near enough already; a crowded corner
         near_faces[nnear++] = face;
