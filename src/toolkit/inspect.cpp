@@ -189,16 +189,56 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
   auto free_primary = [&](const MedialEdge& e) {
     return e.primary && e.faces.empty() && e.defining.size() == 1 && !e.geometry.empty();
   };
-  bool any_face = false, any_free = false;
+  // A primary sheet counts where it is a wall: where its two touches lie at least 120 degrees
+  // apart seen from the ball's centre (opposite faces: 180). Between two faces joined by a fillet
+  // or a chamfer the sheet runs from the blend like a flap (its touches 90 degrees apart on a
+  // box's rounded edge) and starts at the fillet's radius, which is no wall. The sheet's least
+  // radius over such nodes (they are exact medial points); without the solid's geometry, its
+  // least radius.
+  auto wall_min = [&](int fi, toolkit::RadiusExtreme& out) {
+    const MedialFace& f = mo.faces[fi];
+    if (!mo.solid || !mo.solid->geometry) {
+      out = toolkit::min_radius(mo, {EntityKind::Face, fi});
+      return true;
+    }
+    std::vector<int> order(f.points.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return f.points[a].r < f.points[b].r || (f.points[a].r == f.points[b].r && a < b); });
+    for (int k : order) {
+      const MedialSample& q = f.points[k];
+      if (!(q.r > 0)) continue;
+      const std::vector<TouchingPoint> t = toolkit::touching_points(mo, {EntityKind::Face, fi}, q.p);
+      if (t.size() < 2) continue;
+      const Vec3 a = t[0].point - q.p, b = t[1].point - q.p;
+      if (dot(a, b) <= -0.5 * norm(a) * norm(b)) {
+        out = {q.r, q.p};
+        return true;
+      }
+    }
+    return false;
+  };
+  bool any_face = false, any_free = false, any_wall = false;
   for (const MedialEdge& e : mo.edges) any_free = any_free || free_primary(e);
   for (std::size_t i = 0; i < mo.faces.size(); ++i) {
     if (mo.faces[i].points.empty()) continue;
     any_face = true;
     const MedialRef m{EntityKind::Face, static_cast<int>(i)};
-    const bool flaps_only = r.primary_faces == 0 && !any_free;
-    if (flaps_only || mo.faces[i].primary) consider(m, flaps_only);
+    toolkit::RadiusExtreme lo;
+    if (mo.faces[i].primary && wall_min(static_cast<int>(i), lo)) {
+      any_wall = true;
+      if (lo.radius < rmin) {
+        rmin = lo.radius;
+        r.min_wall_at = lo.point;
+        r.min_wall_on = m;
+        r.min_wall_between = toolkit::defining_entities(mo, m);
+      }
+    }
     rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
   }
+  // No wall and no axis: every sheet at its thickest.
+  if (!any_wall && !any_free)
+    for (std::size_t i = 0; i < mo.faces.size(); ++i)
+      if (!mo.faces[i].points.empty()) consider({EntityKind::Face, static_cast<int>(i)}, true);
   std::size_t primary_edges = 0;
   for (const MedialEdge& e : mo.edges) primary_edges += e.primary && !e.geometry.empty();
   for (std::size_t i = 0; i < mo.edges.size(); ++i) {

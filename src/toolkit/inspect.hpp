@@ -46,8 +46,11 @@ struct SolidInspectReport {
   std::size_t object_vertices = 0, object_edges = 0, object_faces = 0;
   std::size_t medial_vertices = 0, medial_edges = 0, medial_faces = 0, primary_faces = 0, flaps = 0;
   double medial_area = 0;
-  /// 2 x min radius over the primary medial faces and the axes (primary medial edges of one face,
-  /// bounding no medial face: a cylinder's or a boss's axis, a torus segment's core). With neither (a block):
+  /// 2 x min radius over the primary medial faces where they are walls (their two touches at
+  /// least 120 degrees apart: not a sheet running from a fillet's or chamfer's axis between two
+  /// faces it joins) and the axes (primary medial edges of one face, bounding no medial face: a
+  /// cylinder's or a boss's axis, a torus segment's core). With neither (a block, a box with
+  /// rounded edges):
   /// each flap at its thickest (its max radius, where it meets the rest: a cube's side). With no
   /// faces: the edges (primary first), else the vertices (a sphere's centre).
   double min_wall_thickness = 0;

@@ -204,6 +204,23 @@ std::string l_bracket_with_hole_step() {
   });
 }
 
+std::string filleted_box_step() {
+  return generate("filleted_box.step", [] {
+    const int box = gmsh::model::occ::addBox(0, 0, 0, 4, 3, 2);
+    gmsh::model::occ::synchronize();
+    gmsh::vectorpair faces, edges;
+    gmsh::model::getBoundary({{3, box}}, faces, false, false, false);
+    gmsh::model::getBoundary(faces, edges, false, false, false);
+    std::vector<int> curves;
+    for (const auto& [dim, tag] : edges)
+      if (dim == 1) curves.push_back(std::abs(tag));
+    std::sort(curves.begin(), curves.end());
+    curves.erase(std::unique(curves.begin(), curves.end()), curves.end());
+    gmsh::vectorpair out;
+    gmsh::model::occ::fillet({box}, curves, {0.3}, out);
+  });
+}
+
 std::string sphere_step(double r) {
   return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
 }

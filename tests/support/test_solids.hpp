@@ -40,6 +40,8 @@ std::string plate_with_pin_step();
 /// a B-spline surface (dilated by 1): exact volume 21000 - 80 pi (OpenCASCADE's integration puts
 /// it 7.1e-5 above that).
 std::string l_bracket_with_hole_step();
+/// Box [0, 4] x [0, 3] x [0, 2] with every edge rounded by a fillet of radius 0.3.
+std::string filleted_box_step();
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.

@@ -102,5 +102,14 @@ TEST(Toolkit3DComputed, WallThicknessCountsAThinPinsAxis) {
   EXPECT_NEAR(r.min_wall_thickness, 0.5, 0.005);
 }
 
+// A box with rounded edges: the sheets between faces joined by a fillet start at the fillet's
+// axis (radius 0.3) with their touches 90 degrees apart, like flaps; the wall is the box's
+// thickness 2 (between its two largest faces), not twice the fillet radius.
+TEST(Toolkit3DComputed, WallThicknessOfAFilletedBoxIsNotTheFillet) {
+  auto solid = read_solids(test::filleted_box_step()).at(0);
+  SolidInspectReport r = inspect_solid(compute_medial_surface(std::make_shared<const Solid>(solid)));
+  EXPECT_NEAR(r.min_wall_thickness, 2, 0.03);
+}
+
 }  // namespace
 }  // namespace medmesh
