@@ -890,12 +890,15 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
     std::string type;
     gmsh::model::getType(2, f, type);
     g.kind = kind_of(type);
-    try {
-      g.model = fit_analytic(f, g.kind, fit_tol);
-    } catch (...) {
-      g.model = {};
+    if (g.kind == SurfaceKind::BSpline || g.kind == SurfaceKind::Other) {
+      g.model = recognise_analytic(f, fit_tol, g.kind);
+    } else {
+      try {
+        g.model = fit_analytic(f, g.kind, fit_tol);
+      } catch (...) {
+        g.model = {};
+      }
     }
-    if (g.kind == SurfaceKind::BSpline || g.kind == SurfaceKind::Other) g.model = recognise_analytic(f, fit_tol, g.kind);
     if (g.model.type == Analytic::None && sample_free_form) {
       try {
         g.sampled = sample_surface(f, 10 * fit_tol);
@@ -1261,8 +1264,9 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
         // volume still misses the tolerance (a sphere, a torus: curved all over, no hole to make
         // up for it), the curved faces are meshed once more with chords shortened by the measured
         // error (it goes as the chord squared), aiming at 0.8 of the tolerance.
-        const double err = volume_error(solids);
-        if (options.volume_tolerance > 0 && a.point_sizes && first.empty() && err > options.volume_tolerance) {
+        const bool may_refine = options.volume_tolerance > 0 && a.point_sizes && first.empty();
+        const double err = may_refine ? volume_error(solids) : 0;
+        if (may_refine && err > options.volume_tolerance) {
           first = std::move(solids);
           set_sizes(std::max(0.25, std::sqrt(0.8 * options.volume_tolerance / err)));
           --k;  // the same attempt, finer

@@ -177,8 +177,7 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
   // at its thickest, where it meets the rest of the medial surface (a cube: its side). With no
   // faces, the edges (primary first), else the vertices.
   double rmin = INFINITY, rmax = -INFINITY;
-  auto consider = [&](MedialRef m, bool thickest) {
-    toolkit::RadiusExtreme lo = thickest ? toolkit::max_radius(mo, m) : toolkit::min_radius(mo, m);
+  auto take = [&](MedialRef m, const toolkit::RadiusExtreme& lo) {
     if (lo.radius < rmin) {
       rmin = lo.radius;
       r.min_wall_at = lo.point;
@@ -186,6 +185,7 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
       r.min_wall_between = toolkit::defining_entities(mo, m);
     }
   };
+  auto consider = [&](MedialRef m, bool thickest) { take(m, thickest ? toolkit::max_radius(mo, m) : toolkit::min_radius(mo, m)); };
   auto free_primary = [&](const MedialEdge& e) {
     return e.primary && e.faces.empty() && e.defining.size() == 1 && !e.geometry.empty();
   };
@@ -226,12 +226,7 @@ SolidInspectReport inspect_solid(const MedialObject& mo, const SolidInspectOptio
     toolkit::RadiusExtreme lo;
     if (mo.faces[i].primary && wall_min(static_cast<int>(i), lo)) {
       any_wall = true;
-      if (lo.radius < rmin) {
-        rmin = lo.radius;
-        r.min_wall_at = lo.point;
-        r.min_wall_on = m;
-        r.min_wall_between = toolkit::defining_entities(mo, m);
-      }
+      take(m, lo);
     }
     rmax = std::max(rmax, toolkit::max_radius(mo, m).radius);
   }
