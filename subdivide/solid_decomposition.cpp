@@ -837,6 +837,14 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
   km.brep_path = new_brep_path(options);
 
   auto whole = [&](KernelScheme scheme, const std::string& why) {
+    if (!why.empty()) rep.fallback_reason = why;
+    if (scheme == KernelScheme::Tet && !options.whole_when_uncut) {
+      std::error_code ec;
+      std::filesystem::remove(km.brep_path, ec);
+      km.kernels.clear();
+      km.original_face.clear();
+      return;
+    }
     fragment_solid(solid.source, solid.id, {}, km.brep_path);
     fill_kernels(solid, km);
     for (auto& k : km.kernels) {
@@ -845,7 +853,6 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         k.source_face = k.target_face = -1;
       }
     }
-    if (!why.empty()) rep.fallback_reason = why;
   };
 
   const SweepRecognition sweep = recognise_sweep(solid);
@@ -899,7 +906,11 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       why = std::string("planning the cuts failed: ") + e.what();
     }
     rep.cuts_planned = static_cast<int>(cuts.size());
-    if (why.empty()) why = attempt(cuts);
+    // Nothing to cut: the whole solid, which is no sweep (above), so no plate kernel either and
+    // no junction cap (plan_junction_caps caps next to plate sweeps only).
+    const bool uncut = why.empty() && cuts.empty() && !options.whole_when_uncut;
+    if (uncut) whole(KernelScheme::Tet, "");
+    else if (why.empty()) why = attempt(cuts);
     // A merged cut left out as a whole (a piece of it inside a kernel): its members on their own
     // instead, as they were before merging, where some of them may still split the solid.
     if (why.empty() && unmerged.size() == cuts.size()) {
@@ -954,7 +965,7 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       rep.cuts_applied = 0;
       rep.cuts_dropped = rep.cuts_planned;
       whole(KernelScheme::Tet, why);
-    } else if (options.junction_caps) {
+    } else if (options.junction_caps && !uncut) {
       // Junctions left to tets: cap them where a rib or a boss meets its plate, each set kept when
       // the hex share grows (the kernels are cut again from the input with the caps added). First
       // the caps on closed loops, all at once; then, while tet kernels are left, the sections all at

@@ -57,6 +57,12 @@ struct DecompositionOptions {
   /// that joins kernels at no loss of hex share (the ribs above a capped crossing: one sweep).
   /// Default true.
   bool merge_coplanar_cuts = true;
+  /// When the solid stays whole (no cut planned, or the cuts failed and the result falls back to
+  /// one tet kernel): true = the model is that one kernel, its BREP written (what `subdivide`
+  /// writes out); false = a model with no kernels and no file, for callers that mesh an uncut
+  /// solid by other means (`mesh` gives it tets from the solid it has: the one-kernel BREP would
+  /// cost a cut, a write and a surface meshing to read back). Default true.
+  bool whole_when_uncut = true;
   /// The convenience overload: medial surface sample step (0 = 1% of the diagonal, its default).
   double sample_step = 0;
   /// Folder of the kernels' BREP file. Empty = the system's temporary folder.
@@ -97,7 +103,8 @@ struct DecompositionReport {
 
 /// Cuts `solid` into kernels from its medial object. The kernels' BREP is written to a new file in
 /// options.work_dir (the caller owns it). Never throws for a valid CAD solid: if the cutting fails,
-/// the result is one Tet kernel (the whole solid) and report->fallback_reason says why.
+/// the result is one Tet kernel (the whole solid) and report->fallback_reason says why (no kernel
+/// and no file with options.whole_when_uncut false, also when no cut is planned).
 /// \pre medial is the medial surface of `solid` (compute_medial_surface); `solid` was read by
 ///      read_solids from a STEP/BREP/IGES file (solid.source, volume solid.id).
 /// \throw InputError if the solid is not from a CAD file (an STL has no BREP to cut) or its file

@@ -469,6 +469,7 @@ class MeshRun {
     subdivide::DecompositionOptions o;
     o.thin_ratio = a_.thin_ratio;
     o.sample_step = a_.sample_step;
+    o.whole_when_uncut = false;  // an uncut solid gets tets from solids_ (mesh_tets), not from a BREP of itself
     if (!subdivide::may_have_thin_regions(s, o)) {
       // No pair of planar parallel faces close enough for a thin region: the medial surface would
       // find nothing to cut out.

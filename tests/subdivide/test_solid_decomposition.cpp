@@ -129,6 +129,33 @@ TEST(SolidDecomposition, PlateIsOneSweepKernelWithoutCuts) {
   EXPECT_TRUE(rep.fallback_reason.empty());
 }
 
+TEST(SolidDecomposition, UncutSolidNeedsNoBrepWhenTheCallerMeshesItItself) {
+  // A box 40 x 30 x 20 with rounded edges: no sweep, no thin region, nothing to cut. By default
+  // the model is the whole solid as one tet kernel with its BREP (for `subdivide`); with
+  // whole_when_uncut false there is no kernel and no file (`mesh` gives the solid tets itself).
+  const Solid s = read_one(test::filleted_box_step());
+  DecompositionReport rep;
+  const KernelModel whole = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{whole.brep_path};
+  EXPECT_EQ(rep.cuts_planned, 0);
+  EXPECT_FALSE(rep.whole_sweep);
+  ASSERT_EQ(whole.kernels.size(), 1u);
+  EXPECT_EQ(whole.kernels[0].scheme, KernelScheme::Tet);
+  EXPECT_TRUE(fs::exists(whole.brep_path));
+  check_model(s, whole);
+
+  DecompositionOptions o;
+  o.whole_when_uncut = false;
+  DecompositionReport rep2;
+  const KernelModel none = decompose_solid(s, o, &rep2);
+  Cleanup c2{none.brep_path};
+  EXPECT_EQ(rep2.cuts_planned, 0);
+  EXPECT_TRUE(none.kernels.empty());
+  EXPECT_FALSE(fs::exists(none.brep_path));
+  EXPECT_TRUE(rep2.fallback_reason.empty());
+  EXPECT_EQ(rep2.regions.size(), rep.regions.size());
+}
+
 TEST(SolidDecomposition, PlateWithBossHasItsThinRegionIsolated) {
   const Solid s = read_one(test::thin_plate_with_boss_step());
   DecompositionReport rep;
