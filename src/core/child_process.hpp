@@ -5,6 +5,7 @@
 #pragma once
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace medmesh {
 
@@ -19,5 +20,11 @@ struct ChildResult {
 /// to the pipe and leaves with _exit (no destructors, no atexit handlers); an exception from `work`
 /// makes it fail. The parent collects the bytes for at most `timeout_seconds`, then kills the child.
 ChildResult run_in_child(const std::function<std::string()>& work, double timeout_seconds);
+
+/// The same with `count` children at once (at least one), child k running work(k): for work split
+/// across processes (each its own copy of the parent's memory; they share only what the parent
+/// mapped as shared before). Their results in child order; at the timeout every child still
+/// running is killed and marked timed out.
+std::vector<ChildResult> run_in_children(int count, const std::function<std::string(int)>& work, double timeout_seconds);
 
 }  // namespace medmesh

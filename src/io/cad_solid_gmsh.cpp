@@ -12,6 +12,8 @@
 // (B-splines, surfaces of revolution, faces whose fit failed) ask Gmsh under the module's mutex,
 // re-importing the file into its own named model if another caller has replaced it.
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -19,6 +21,9 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <cstdlib>
+#include <new>
+#include <thread>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -814,10 +819,11 @@ bool decode(const std::string& b, MeshData& m) {
   return at == b.size();
 }
 
-/// Meshes the current model's surfaces in a forked child process, which sends the mesh back
-/// through a pipe: Gmsh 4.8's mesher can crash (segmentation faults in curvature-based sizing
-/// on some STEP faces, aborts from exceptions inside its OpenMP regions) or loop, and a bad
-/// file must not take the program down. Returns false if the child failed or timed out.
+/// Meshes the current model's surfaces all at once (Gmsh's generate(2)) in a forked child process,
+/// which sends the mesh back through a pipe: Gmsh 4.8's mesher can crash (segmentation faults in
+/// curvature-based sizing on some STEP faces, aborts from exceptions inside its OpenMP regions) or
+/// loop, and a bad file must not take the program down. Returns false if the child failed or
+/// timed out.
 bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why, bool& timed_out) {
   const ChildResult r = run_in_child([] {
     gmsh::model::mesh::generate(2);
@@ -833,6 +839,128 @@ bool mesh_in_child(double timeout_seconds, MeshData& out, std::string& why, bool
     return false;
   }
   return true;
+}
+
+/// The order faces are handed out in: most work first (about the square of the boundary
+/// segments; curved faces cost Gmsh more per triangle: its inside test of periodic faces scans
+/// the whole boundary), so that the children finish together. Only the speed depends on it.
+std::vector<int> faces_by_work() {
+  gmsh::vectorpair faces;
+  gmsh::model::getEntities(faces, 2);
+  std::vector<std::pair<double, int>> work;
+  for (const auto& [dim, tag] : faces) {
+    double segments = 0;
+    for (int c : boundary_tags(2, tag)) {
+      std::vector<std::size_t> elements, nodes;
+      gmsh::model::mesh::getElementsByType(1, elements, nodes, c);
+      segments += static_cast<double>(elements.size());
+    }
+    std::string type;
+    gmsh::model::getType(2, tag, type);
+    work.push_back({-(segments * segments) * (type == "Plane" ? 1 : 3), tag});
+  }
+  std::sort(work.begin(), work.end());
+  std::vector<int> order;
+  for (const auto& w : work) order.push_back(w.second);
+  return order;
+}
+
+/// The same in `children` forked processes at once (one per core: Gmsh's own threads cannot be
+/// used after the fork, the OpenMP runtime is not fork-safe); 1: mesh_in_child.
+///
+/// Each child meshes the curves (the same in every child), then takes faces from a counter they
+/// share, most work first, and meshes each one alone (Mesh.MeshOnlyVisible): a face's mesh then
+/// depends only on its curves' meshes, not on the faces meshed before it or the process that
+/// meshed it (the test TriangulationDoesNotDependOnTheMesherProcesses; Gmsh's generate(2) of all
+/// faces at once gives other, equally valid, triangles). The C random generator is seeded by the
+/// face's tag too (Gmsh 4.8 draws from it under Mesh.OldInitialDelaunay2D, off here). The parent
+/// joins the meshes (the children's face nodes renumbered apart); if the children's curve meshes
+/// differ (a mesher that changed a curve while meshing a face), mesh_in_child meshes them all.
+/// Returns false if a child failed or timed out.
+bool mesh_in_children(double timeout_seconds, int children, MeshData& out, std::string& why, bool& timed_out) {
+  if (children <= 1) return mesh_in_child(timeout_seconds, out, why, timed_out);
+  // The shared counter: an anonymous shared mapping survives the fork in every child.
+  void* shared = ::mmap(nullptr, sizeof(std::atomic<int>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) children = 1, shared = nullptr;
+  std::atomic<int> local_next{0};
+  std::atomic<int>* next = shared ? new (shared) std::atomic<int>(0) : &local_next;
+  const std::vector<ChildResult> r = run_in_children(children, [&](int k) {
+    gmsh::option::setNumber("Mesh.MeshOnlyVisible", 1);
+    gmsh::model::mesh::generate(1);
+    const std::vector<int> order = faces_by_work();
+    gmsh::vectorpair all;
+    for (int f : order) all.push_back({2, f});
+    gmsh::model::setVisibility(all, 0);
+    std::vector<int> mine;
+    for (int i; (i = next->fetch_add(1)) < static_cast<int>(order.size());) {
+      const int f = order[static_cast<std::size_t>(i)];
+      gmsh::model::setVisibility({{2, f}}, 1);
+      std::srand(static_cast<unsigned>(f));
+      gmsh::model::mesh::generate(2);
+      gmsh::model::setVisibility({{2, f}}, 0);
+      mine.push_back(f);
+    }
+    MeshData m = collect_mesh();
+    for (auto it = m.face_triangles.begin(); it != m.face_triangles.end();)
+      it = std::find(mine.begin(), mine.end(), it->first) == mine.end() ? m.face_triangles.erase(it) : std::next(it);
+    // The nodes inside this child's faces get tags apart from the other children's (Gmsh's
+    // tags stay far below 2^40); the curves' nodes keep theirs, the same in every child.
+    const std::size_t offset = static_cast<std::size_t>(k) << 40;
+    if (offset) {
+      std::unordered_map<std::size_t, std::size_t> moved;
+      for (int f : mine) {
+        std::vector<std::size_t> tags;
+        std::vector<double> xyz, param;
+        gmsh::model::mesh::getNodes(tags, xyz, param, 2, f, false, false);
+        for (std::size_t t : tags) moved.emplace(t, t + offset);
+      }
+      for (const auto& [from, to] : moved) {
+        auto it = m.xyz.find(from);
+        if (it == m.xyz.end()) continue;
+        const Vec3 p = it->second;
+        m.xyz.erase(it);
+        m.xyz.emplace(to, p);
+      }
+      for (auto& [f, nodes] : m.face_triangles)
+        for (std::size_t& n : nodes)
+          if (auto it = moved.find(n); it != moved.end()) n = it->second;
+    }
+    return encode(m);
+  }, timeout_seconds);
+  if (shared) ::munmap(shared, sizeof(std::atomic<int>));
+  timed_out = false;
+  for (const ChildResult& c : r) {
+    if (c.ok) continue;
+    timed_out = c.timed_out;
+    why = "the mesher " + c.why;
+    return false;
+  }
+  std::vector<MeshData> part(r.size());
+  for (std::size_t k = 0; k < r.size(); ++k)
+    if (!decode(r[k].bytes, part[k])) {
+      why = "the mesher's output was incomplete";
+      return false;
+    }
+  out = std::move(part[0]);
+  for (std::size_t k = 1; k < part.size(); ++k) {
+    // The same curve meshes, and one point per tag, in every child.
+    bool same = part[k].curve_segments == out.curve_segments && part[k].point_node == out.point_node;
+    for (auto it = part[k].xyz.begin(); same && it != part[k].xyz.end(); ++it) {
+      auto [at, fresh] = out.xyz.emplace(it->first, it->second);
+      same = fresh || (at->second.x == it->second.x && at->second.y == it->second.y && at->second.z == it->second.z);
+    }
+    if (!same) return mesh_in_child(timeout_seconds, out, why, timed_out);
+    for (auto& [f, nodes] : part[k].face_triangles) out.face_triangles[f] = std::move(nodes);
+  }
+  return true;
+}
+
+/// Processes for the surface mesher (SolidReadOptions::mesher_processes; 0: one per core, 2 to 4,
+/// so that every machine meshes the faces one at a time and gets the same triangles).
+int mesher_processes(int asked) {
+  if (asked > 0) return asked;
+  const unsigned n = std::thread::hardware_concurrency();
+  return static_cast<int>(std::clamp(n, 2u, 4u));
 }
 
 Solid build_solid(const std::string& path, const std::string& model, int volume, const MeshData& mesh,
@@ -1188,6 +1316,7 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     throw InvalidArgument("read_solids: volume_tolerance must not be negative");
   if (!(options.min_elements_per_circle >= 3) || !std::isfinite(options.min_elements_per_circle))
     throw InvalidArgument("read_solids: min_elements_per_circle must be at least 3");
+  if (options.mesher_processes < 0) throw InvalidArgument("read_solids: mesher_processes must not be negative");
   std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   check_file(path);
   const std::string model = "medmesh-solids-" + std::to_string(++g_model_counter);
@@ -1251,7 +1380,7 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
       MeshData mesh;
       std::string why;
       bool timed_out = false;
-      if (!mesh_in_child(kMeshTimeoutSeconds, mesh, why, timed_out)) {
+      if (!mesh_in_children(kMeshTimeoutSeconds, mesher_processes(options.mesher_processes), mesh, why, timed_out)) {
         if (failure.empty()) failure = path + ": cannot triangulate the boundary (" + why + ")";
         if (!first.empty()) return first;
         if (timed_out) break;  // a mesher that loops once likely loops again: report, do not wait

@@ -705,6 +705,41 @@ TEST(SolidReader, RereadOfUnchangedFileGivesSameSolids) {
   EXPECT_NEAR(read_solids(path.string())[0].volume, 12.0, 1e-9);
 }
 
+TEST(SolidReader, TriangulationDoesNotDependOnTheMesherProcesses) {
+  // Faces meshed by 2, 3 or 4 forked processes (each face alone): the same nodes in the same
+  // order and the same triangles. Each read from its own copy of the file (the reader's cache
+  // holds unchanged files by path).
+  std::vector<std::string> parts = {ribbed_plate_step(), plate_with_hole_step()};
+  const fs::path shared = fs::path(MEDMESH_SHARED_DIR) / "models" / "i15o_s8.step";
+  if (fs::exists(shared)) parts.push_back(shared.string());
+  for (const std::string& part : parts) {
+    std::vector<std::vector<Solid>> reads;
+    for (int processes : {2, 3, 4}) {
+      const fs::path copy = fs::path(solid_fixture_dir()) / ("processes_" + std::to_string(processes) + fs::path(part).extension().string());
+      fs::copy_file(part, copy, fs::copy_options::overwrite_existing);
+      SolidReadOptions o;
+      o.mesher_processes = processes;
+      reads.push_back(read_solids(copy.string(), o));
+      fs::remove(copy);
+    }
+    for (std::size_t k = 1; k < reads.size(); ++k) {
+      ASSERT_EQ(reads[k].size(), reads[0].size()) << part;
+      for (std::size_t i = 0; i < reads[0].size(); ++i) {
+        const BoundaryMesh &a = reads[0][i].boundary, &b = reads[k][i].boundary;
+        EXPECT_EQ(a.triangles, b.triangles) << part << " with " << k + 2 << " processes";
+        EXPECT_EQ(a.triangle_face, b.triangle_face) << part;
+        ASSERT_EQ(a.nodes.size(), b.nodes.size()) << part;
+        std::size_t moved = 0;
+        for (std::size_t n = 0; n < a.nodes.size(); ++n) moved += dist(a.nodes[n], b.nodes[n]) != 0.0;
+        EXPECT_EQ(moved, 0u) << part;
+      }
+    }
+  }
+  SolidReadOptions bad;
+  bad.mesher_processes = -1;
+  EXPECT_THROW(read_solids(box_step(1, 2, 3), bad), InvalidArgument);
+}
+
 TEST(SolidReader, SharedModels) {
   fs::path dir = fs::path(MEDMESH_SHARED_DIR) / "models";
   if (!fs::is_directory(dir)) GTEST_SKIP() << dir << " is missing";
