@@ -1204,27 +1204,35 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // again with it), or that the point is not medial (drop it).
   // Faces with a sample within half a step outside the ball are checked exactly too: between its
   // samples a face can come closer than they do.
+  // -1: none. -2: the refined point is outside the solid: a face as near as the ball's radius
+  // has it on its outer side, along its normal (a nearest boundary point sees the inside along
+  // its inward normal). The rims of trimmed faces can be equidistant from a point outside: the
+  // centre of a sphere cut from a cube's corner is as far from the three planes' rims as from the
+  // sphere, and its ball is empty (all outside).
   auto intruder = [&](long i) {
     const Cell& C = T.cell[i];
     const int* lb = C.labels.data();
     int checked[16], nchecked = 0;
+    bool outside = false;
     auto intrudes = [&](int nb) {
       const int face = face_of[nb];
       if (std::find(lb, lb + C.nlabels, face) != lb + C.nlabels) return false;
       if (dist(point_of[nb], C.x) >= C.r + 0.5 * step) return false;
       if (std::find(checked, checked + nchecked, face) != checked + nchecked) return false;
       if (nchecked < 16) checked[nchecked++] = face;
-      return solid.geometry->closest_point(face, C.x).distance < C.r * (1 - 1e-4) - tol;
+      const SurfacePoint q = solid.geometry->closest_point(face, C.x);
+      if (q.distance <= C.r * (1 + 1e-3) + tol && dot(C.x - q.point, q.normal) > 0.99 * q.distance) outside = true;
+      return outside || q.distance < C.r * (1 - 1e-4) - tol;
     };
     for (int k = 0; k < 4; ++k)
       for (int nb : adjacent_of(T.cv[i][k]))
-        if (intrudes(nb)) return face_of[nb];
+        if (intrudes(nb)) return outside ? -2 : face_of[nb];
     // The refined point may have moved away from the cell's samples: the samples around the one
     // nearest it too.
     const int near = nearest_sample(C.x, T.cv[i][0]);
-    if (intrudes(near)) return face_of[near];
+    if (intrudes(near)) return outside ? -2 : face_of[near];
     for (int nb : adjacent_of(near))
-      if (intrudes(nb)) return face_of[nb];
+      if (intrudes(nb)) return outside ? -2 : face_of[nb];
     return -1;
   };
   // One cell onto the locus of its faces (with the faces whose samples intrude into its ball).
@@ -1238,6 +1246,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       C.ok = local.equidistant(C.labels.data(), C.nlabels, C.c, C.x, C.r, &C.touch);
       for (int round = 0; round < 2 && C.ok; ++round) {
         int f = intruder(i);
+        if (f == -2) C.ok = false;
         if (f < 0) break;
         if (C.nlabels >= 4) {
           C.ok = false;

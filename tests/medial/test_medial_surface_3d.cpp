@@ -425,6 +425,36 @@ TEST(MedialSurface3DCad, PlateWithHole) {
   expect_invariants(mo, 0.01 * solid->diagonal());
 }
 
+// A cube with a ball cut from its corner: the ball's centre is as far from the rims of the three
+// planes the cut trims as from the spherical face, and its ball is empty (all outside the part).
+// No medial point may lie there, whatever the triangulation the samples come from (Gmsh's
+// all-at-once meshing or one face at a time) and the step.
+TEST(MedialSurface3DCad, CornerCutByABallHasNoMedialPointOutside) {
+  const std::string path = test::box_minus_corner_sphere_step(10, 4);
+  for (int processes : {1, 2}) {
+    SolidReadOptions ro;
+    ro.mesher_processes = processes;
+    const std::string copy = path + ".p" + std::to_string(processes) + ".step";
+    std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing);
+    std::vector<Solid> solids = read_solids(copy, ro);
+    std::filesystem::remove(copy);
+    ASSERT_EQ(solids.size(), 1u);
+    auto solid = std::make_shared<Solid>(std::move(solids.front()));
+    for (double step : {0.01, 0.04}) {
+      SCOPED_TRACE("processes " + std::to_string(processes) + ", step " + std::to_string(step));
+      MedialSurfaceOptions opt;
+      opt.sample_step = step * solid->diagonal();
+      const MedialObject mo = compute_medial_surface(solid, opt);
+      const auto rep = test::check_invariants(mo, opt.sample_step, 300, 100);
+      EXPECT_GT(rep.checked, 0);
+      EXPECT_EQ(rep.outside, 0);
+      EXPECT_LT(rep.worst_radius, 1e-3);
+      EXPECT_LT(rep.worst_sheet, 1e-3);
+      EXPECT_EQ(rep.bad_sheets, 0);
+    }
+  }
+}
+
 TEST(MedialSurface3DCad, SharedModelsInvariants) {
   // Every model of ../shared/models at a coarse step (4% of the diagonal, to keep the test fast;
   // the default sampling runs in the benchmark): the invariants of issue 4 item 8.

@@ -204,6 +204,18 @@ std::string l_bracket_with_hole_step() {
   });
 }
 
+std::string box_minus_corner_sphere_step(double side, double radius) {
+  std::ostringstream name;
+  name << "box_minus_corner_sphere_" << side << "_" << radius << ".step";
+  return generate(name.str(), [side, radius] {
+    const int box = gmsh::model::occ::addBox(0, 0, 0, side, side, side);
+    const int ball = gmsh::model::occ::addSphere(0, 0, side, radius);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    gmsh::model::occ::cut({{3, box}}, {{3, ball}}, out, map);
+  });
+}
+
 std::string filleted_box_step() {
   return generate("filleted_box.step", [] {
     const int box = gmsh::model::occ::addBox(0, 0, 0, 4, 3, 2);

@@ -42,6 +42,8 @@ std::string plate_with_pin_step();
 std::string l_bracket_with_hole_step();
 /// Box [0, 4] x [0, 3] x [0, 2] with every edge rounded by a fillet of radius 0.3.
 std::string filleted_box_step();
+/// A cube of side `side` with a ball of `radius` centred at its corner (0, 0, side) cut away.
+std::string box_minus_corner_sphere_step(double side = 10, double radius = 4);
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.
