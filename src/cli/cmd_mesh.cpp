@@ -595,7 +595,6 @@ class MeshRun {
       ro.elements_per_circle = k.elements_per_circle;
       ro.min_elements_per_circle = k.min_elements_per_circle;
       ro.volume_tolerance = k.volume_tolerance;
-      ro.mesher_processes = 0;  // one per core (the tets take these triangles as they are)
       fine_ = read_solids(a_.input, ro);
       if (fine_.size() != solids_.size()) throw InternalError("mesh: " + a_.input + " gave a different number of solids");
     }

@@ -38,10 +38,9 @@ struct SolidReadOptions {
   /// CAD files: forked processes that triangulate the faces. 1 = one, all faces at once (Gmsh's
   /// generate(2)); n > 1 = n at once, taking the faces one at a time, each meshed on its own: the
   /// same triangles for every n > 1 (other ones than with 1: Gmsh's all-at-once meshing of a face
-  /// depends on the faces meshed before it), about n times faster on n cores. 0 = one per core
-  /// (2 to 4: the same triangles on every machine). Default 1 (the triangulation the medial
-  /// surface's figures and tests were taken on); `mesh` reads its tets' boundary with 0.
-  int mesher_processes = 1;
+  /// depends on the faces meshed before it), up to n times faster on n cores. 0 = one per core
+  /// (2 to 4: the same triangles on every machine). Default 0.
+  int mesher_processes = 0;
 };
 
 /// True for the extensions read_solids reads (.step .stp .brep .brp .igs .iges .stl, any case).

@@ -2052,7 +2052,8 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         off_line = std::max(off_line, norm(d - ax * dot(d, ax)));
       }
       std::vector<std::pair<double, int>> order;
-      bool closed = false;
+      bool closed = false;  // ordered by angle around the mean: a circle, or an arc once opened
+      bool arc = false;
       if (off_line < std::max(1e-4 * diag, 0.05 * extent)) {
         for (int c : cs) order.push_back({dot(T.cell[c].x - mean, ax), c});
       } else {
@@ -2076,6 +2077,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         if (gap > 3 * step) {
           std::rotate(order.begin(), order.begin() + static_cast<long>((gap_at + 1) % order.size()), order.end());
           closed = false;
+          arc = true;
         }
       }
       // Resample at about the step along the ordering: average the points in each bin.
@@ -2114,6 +2116,14 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         for (int end = 0; end < 2; ++end) {
           Vec3 p = end == 0 ? geo.front().p : geo.back().p;
           Vec3 dir = end == 0 ? ax * -1.0 : ax;
+          if (arc && geo.size() >= 2) {
+            // An arc runs on along its end's tangent, not along the principal axis of the whole
+            // arc (the chord of a quarter circle: the end went off the core by up to an eighth of
+            // the tube's radius). The chord over the last samples (a step or two).
+            const std::size_t k = std::min<std::size_t>(2, geo.size() - 1);
+            const Vec3 t = end == 0 ? geo.front().p - geo[k].p : geo.back().p - geo[geo.size() - 1 - k].p;
+            if (norm(t) > 0) dir = normalized(t);
+          }
           if (others.empty()) continue;
           double a = -2 * step, b = 4 * step;
           double ga = gap(p + dir * a, nullptr), gb = gap(p + dir * b, nullptr);

@@ -366,10 +366,16 @@ TEST(MedialSurface3DCad, TorusSegmentCoreIsAnOpenArc) {
     ++cores;
     EXPECT_NE(e.v0, e.v1);
     EXPECT_NEAR(edge_length(e), R * theta - 2 * r, 0.02 * (R * theta - 2 * r));
+    double lo = INFINITY, hi = -INFINITY;  // the core's angular range
     for (const auto& q : e.geometry) {
       EXPECT_NEAR(std::hypot(q.p.x, q.p.y), R, 0.05 * r);
       EXPECT_NEAR(q.r, r, 0.05 * r);
+      lo = std::min(lo, std::atan2(q.p.y, q.p.x));
+      hi = std::max(hi, std::atan2(q.p.y, q.p.x));
     }
+    // It ends where the ball of radius r touches an end cap: R sin(phi) = r from each cap.
+    EXPECT_NEAR(lo, std::asin(r / R), 1e-3);
+    EXPECT_NEAR(hi, theta - std::asin(r / R), 1e-3);
   }
   EXPECT_EQ(cores, 1);
   expect_invariants(mo, 0.01 * solid->diagonal());
