@@ -61,18 +61,35 @@ struct Region {
   std::set<int> faces;
 };
 
-// Taper across a medial face from its node radii, robustly: the 5th over the 95th percentile
-// (toolkit::face_taper's min / max is thrown off by the few nodes at a sheet's rim that the
-// medial surface places off the sheet).
-double robust_taper(const MedialFace& f) {
-  std::vector<double> r;
-  for (const auto& p : f.points) r.push_back(p.r);
-  if (r.empty()) return 0;
-  std::sort(r.begin(), r.end());
-  const double lo = r[static_cast<std::size_t>(0.05 * (r.size() - 1))];
-  const double hi = r[static_cast<std::size_t>(0.95 * (r.size() - 1))];
+}  // namespace
+
+double sheet_taper(const MedialFace& f) {
+  // Each node stands for a third of its triangles' area: a sheet's rims, where the radius leaves
+  // the wall's, keep more nodes per area than its middle (coarsening collapses fewer edges there),
+  // so counting nodes alone over-weights them, and by how much depends on the triangulation.
+  const std::size_t n = f.points.size();
+  if (n == 0) return 0;
+  std::vector<double> w(n, 0);
+  for (const auto& t : f.triangles) {
+    const double a = norm(cross(f.points[t[1]].p - f.points[t[0]].p, f.points[t[2]].p - f.points[t[0]].p)) / 6;
+    for (int v : t) w[static_cast<std::size_t>(v)] += a;
+  }
+  std::vector<std::pair<double, double>> rw;  // (radius, weight)
+  double total = 0;
+  for (std::size_t v = 0; v < n; ++v) rw.push_back({f.points[v].r, w[v]}), total += w[v];
+  std::sort(rw.begin(), rw.end());
+  if (!(total > 0)) return 0;
+  auto at = [&](double q) {  // the radius below which the share q of the area lies
+    double sum = 0;
+    for (const auto& [r, wt] : rw)
+      if ((sum += wt) >= q * total) return r;
+    return rw.back().first;
+  };
+  const double lo = at(0.05), hi = at(0.95);
   return hi > 0 ? lo / hi : 0;
 }
+
+namespace {
 
 bool is_face_pair(const std::vector<ObjectRef>& d) {
   return d.size() == 2 && d[0].kind == EntityKind::Face && d[1].kind == EntityKind::Face && d[0].id != d[1].id;
@@ -195,7 +212,7 @@ class Decomposer {
         if (area > best_area) {
           best_area = area;
           reg.info.aspect_ratio = toolkit::face_aspect_ratio(mo_, f);
-          reg.info.taper = robust_taper(mo_.faces[f]);
+          reg.info.taper = sheet_taper(mo_.faces[f]);
         }
       }
       reg.info.thin = reg.info.taper >= o_.min_taper && (o_.thin_ratio <= 0 || reg.info.aspect_ratio < o_.thin_ratio);

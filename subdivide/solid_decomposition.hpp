@@ -38,7 +38,9 @@ struct DecompositionOptions {
   /// sqrt(area)) is below this. 0 = every extruded region, whatever its aspect. Default 0.25.
   double thin_ratio = 0.25;
   /// Taper across the medial face at least this counts as "near 1". The taper is the 5th over the
-  /// 95th percentile of its node radii (robust against the few rim nodes off the sheet). Default 0.8.
+  /// 95th percentile of its radius by area (each node weighted by a third of its triangles' area:
+  /// robust against the rims, where the radius leaves the wall's and the nodes are denser).
+  /// Default 0.8.
   double min_taper = 0.8;
   /// Two planar defining faces are parallel when their outward normals are opposite within this
   /// angle (radians). Default 1e-3.
@@ -100,6 +102,12 @@ struct DecompositionReport {
   double volume_error = 0;        ///< |sum of kernel volumes - solid volume| / solid volume
   double seconds = 0;
 };
+
+/// The taper across a sheet that DecompositionOptions::min_taper is compared with: the 5th over the
+/// 95th percentile of its radius by area (toolkit::face_taper's min / max is thrown off by the few
+/// nodes at a sheet's rim that the medial surface places off the sheet; counting nodes instead of
+/// area over-weights the rims, where the nodes are denser). 0 for a sheet without area.
+double sheet_taper(const MedialFace& f);
 
 /// Cuts `solid` into kernels from its medial object. The kernels' BREP is written to a new file in
 /// options.work_dir (the caller owns it). Never throws for a valid CAD solid: if the cutting fails,

@@ -441,6 +441,44 @@ TEST(SolidDecomposition, SharedModelsDecomposeWithVolumesSumming) {
 namespace medmesh::subdivide {
 namespace {
 
+TEST(SolidDecomposition, SheetTaperWeighsTheRadiusByArea) {
+  // A wall's sheet: a 10 x 10 grid of radius 1, and along one side a strip 0.1 wide of 4 rows of
+  // nodes as dense again per row, where the radius rises to 2 (a rim, where one touch leaves its
+  // face). More than half of the nodes, 1% of the area: the node percentiles give 0.5, the area ones 1.
+  MedialFace f;
+  auto node = [&](double x, double y, double r) {
+    f.points.push_back({{x, y, 0}, r});
+    return static_cast<int>(f.points.size() - 1);
+  };
+  std::vector<std::vector<int>> rows;
+  for (int j = 0; j <= 10; ++j) {
+    rows.emplace_back();
+    for (int i = 0; i <= 10; ++i) rows.back().push_back(node(i, j, 1));
+  }
+  for (int j = 1; j <= 4; ++j) {  // the strip 10 < y <= 10.1
+    rows.emplace_back();
+    for (int i = 0; i <= 40; ++i) rows.back().push_back(node(i * 0.25, 10 + 0.025 * j, 2));
+  }
+  auto quad = [&](int a, int b, int c, int d) { f.triangles.push_back({a, b, c}), f.triangles.push_back({a, c, d}); };
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i) quad(rows[j][i], rows[j][i + 1], rows[j + 1][i + 1], rows[j + 1][i]);
+  for (int i = 0; i < 40; ++i)  // the last grid row to the first strip row: a fan per grid edge
+    f.triangles.push_back({rows[10][i / 4], rows[11][i + 1], rows[11][i]});
+  for (int i = 0; i < 10; ++i) f.triangles.push_back({rows[10][i], rows[10][i + 1], rows[11][4 * i + 4]});
+  for (int j = 11; j < 14; ++j)
+    for (int i = 0; i < 40; ++i) quad(rows[j][i], rows[j][i + 1], rows[j + 1][i + 1], rows[j + 1][i]);
+  std::vector<double> r;
+  for (const auto& p : f.points) r.push_back(p.r);
+  std::sort(r.begin(), r.end());
+  const double by_nodes = r[static_cast<std::size_t>(0.05 * (r.size() - 1))] / r[static_cast<std::size_t>(0.95 * (r.size() - 1))];
+  EXPECT_DOUBLE_EQ(by_nodes, 0.5);
+  EXPECT_DOUBLE_EQ(sheet_taper(f), 1.0);
+  // A wedge's sheet, its radius growing across it: the same both ways, far below 1.
+  for (auto& p : f.points) p.r = 1 + p.p.y;
+  EXPECT_LT(sheet_taper(f), 0.2);
+  EXPECT_EQ(sheet_taper(MedialFace{}), 0.0);
+}
+
 TEST(SolidDecomposition, ThinRegionPrefilterIsALowerBoundOfTheAspect) {
   // A thin plate with a boss can have a thin region; a cube and a box 4 x 3 x 2 cannot at the
   // default thin ratio (0.25): (t / 2) / sqrt(A) is 0.5 and >= 1 / sqrt(12) for their face pairs.
