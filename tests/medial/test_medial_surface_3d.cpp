@@ -461,6 +461,37 @@ TEST(MedialSurface3DCad, CornerCutByABallHasNoMedialPointOutside) {
   }
 }
 
+TEST(MedialSurface3DCad, GeneratedPartsInvariants) {
+  // The generated parts of the other tests (junctions, blends, lofts, bends, revolutions, pins,
+  // holes) at the default step and at 4% of the diagonal: the invariants of issue 4 item 8.
+  const std::vector<std::string> parts = {
+      test::box_with_boss_step(),         test::thin_plate_with_boss_step(), test::t_junction_step(),
+      test::short_web_t_junction_step(),  test::two_thickness_l_step(),      test::crossing_ribs_step(),
+      test::ribbed_plate_step(),          test::l_bracket_step(),            test::l_bracket_with_hole_step(),
+      test::plate_with_hole_step(),       test::plate_with_pin_step(),       test::filleted_box_step(),
+      test::rounded_box_step(),           test::loft_step(),                 test::bent_pipe_step(),
+      test::revolved_l_step(),            test::pipe_run_step(),             test::spline_prism_step(),
+      test::box_minus_corner_sphere_step(), test::cylinder_step(),          test::torus_segment_step()};
+  for (const std::string& path : parts) {
+    std::vector<Solid> solids = read_solids(path);
+    ASSERT_EQ(solids.size(), 1u) << path;
+    auto solid = std::make_shared<Solid>(std::move(solids.front()));
+    for (double step : {0.01, 0.04}) {
+      SCOPED_TRACE(std::filesystem::path(path).filename().string() + ", step " + std::to_string(step));
+      MedialSurfaceOptions opt;
+      opt.sample_step = step * solid->diagonal();
+      MedialObject mo;
+      ASSERT_NO_THROW(mo = compute_medial_surface(solid, opt));
+      const auto rep = test::check_invariants(mo, opt.sample_step, 150, 60);
+      EXPECT_EQ(rep.outside, 0);
+      EXPECT_LT(rep.worst_radius, 1e-3);
+      EXPECT_LT(rep.worst_sheet, 1e-3);
+      EXPECT_LE(rep.worst_cover, 1.0);
+      EXPECT_EQ(rep.bad_sheets, 0);
+    }
+  }
+}
+
 TEST(MedialSurface3DCad, SharedModelsInvariants) {
   // Every model of ../shared/models at a coarse step (4% of the diagonal, to keep the test fast;
   // the default sampling runs in the benchmark): the invariants of issue 4 item 8.
