@@ -47,15 +47,22 @@ const MedialFace* sheet_between(const MedialObject& mo, int a, int b, int* count
   return found;
 }
 
-void expect_invariants(const MedialObject& mo, double step) {
-  auto rep = test::check_invariants(mo, step);
+// Every medial sample checked inside the solid, at distance r from its boundary and from each
+// defining face (1e-3 of the diagonal), every sheet with two defining faces: issue 4 item 8 but
+// the cover.
+void expect_samples_sound(const test::InvariantReport& rep) {
   EXPECT_GT(rep.checked, 0);
   EXPECT_EQ(rep.outside, 0);
   EXPECT_LT(rep.worst_radius, 1e-3);
   EXPECT_LT(rep.worst_sheet, 1e-3);
+  EXPECT_EQ(rep.bad_sheets, 0);
+}
+
+void expect_invariants(const MedialObject& mo, double step) {
+  auto rep = test::check_invariants(mo, step);
+  expect_samples_sound(rep);
   EXPECT_GT(rep.interior_points, 0);
   EXPECT_LE(rep.worst_cover, 1.0);
-  EXPECT_EQ(rep.bad_sheets, 0);
 }
 
 }  // namespace
@@ -345,12 +352,7 @@ TEST(MedialSurface3DCad, EllipticCylinderHasNoAxis) {
   }
   // The invariants but the cover: without the sheet between the face and itself (README, known
   // limitations) the balls leave the tube's core uncovered.
-  auto rep = test::check_invariants(mo, 0.01 * solid->diagonal());
-  EXPECT_GT(rep.checked, 0);
-  EXPECT_EQ(rep.outside, 0);
-  EXPECT_LT(rep.worst_radius, 1e-3);
-  EXPECT_LT(rep.worst_sheet, 1e-3);
-  EXPECT_EQ(rep.bad_sheets, 0);
+  expect_samples_sound(test::check_invariants(mo, 0.01 * solid->diagonal()));
 }
 
 // A torus segment's core is an open arc (not the closed circle of a whole torus: it was closed
@@ -451,12 +453,7 @@ TEST(MedialSurface3DCad, CornerCutByABallHasNoMedialPointOutside) {
       MedialSurfaceOptions opt;
       opt.sample_step = step * solid->diagonal();
       const MedialObject mo = compute_medial_surface(solid, opt);
-      const auto rep = test::check_invariants(mo, opt.sample_step, 300, 100);
-      EXPECT_GT(rep.checked, 0);
-      EXPECT_EQ(rep.outside, 0);
-      EXPECT_LT(rep.worst_radius, 1e-3);
-      EXPECT_LT(rep.worst_sheet, 1e-3);
-      EXPECT_EQ(rep.bad_sheets, 0);
+      expect_samples_sound(test::check_invariants(mo, opt.sample_step, 300, 100));
     }
   }
 }
@@ -483,11 +480,8 @@ TEST(MedialSurface3DCad, GeneratedPartsInvariants) {
       MedialObject mo;
       ASSERT_NO_THROW(mo = compute_medial_surface(solid, opt));
       const auto rep = test::check_invariants(mo, opt.sample_step, 150, 60);
-      EXPECT_EQ(rep.outside, 0);
-      EXPECT_LT(rep.worst_radius, 1e-3);
-      EXPECT_LT(rep.worst_sheet, 1e-3);
+      expect_samples_sound(rep);
       EXPECT_LE(rep.worst_cover, 1.0);
-      EXPECT_EQ(rep.bad_sheets, 0);
     }
   }
 }
