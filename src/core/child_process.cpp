@@ -14,7 +14,8 @@
 
 namespace medmesh {
 
-std::vector<ChildResult> run_in_children(int count, const std::function<std::string(int)>& work, double timeout_seconds) {
+std::vector<ChildResult> run_in_children(int count, const std::function<std::string(int)>& work, double timeout_seconds,
+                                         const std::function<bool(int, const std::string&)>& finished) {
   const std::size_t n = static_cast<std::size_t>(std::max(1, count));
   std::vector<ChildResult> out(n);
   std::vector<int> fd(n, -1);
@@ -67,8 +68,8 @@ std::vector<ChildResult> run_in_children(int count, const std::function<std::str
   std::vector<char> open(n, 0);
   for (std::size_t k = 0; k < n; ++k) open[k] = fd[k] >= 0;
   char buf[1 << 16];
-  bool timed_out = false;
-  while (std::count(open.begin(), open.end(), 1) > 0) {
+  bool timed_out = false, stop = false;
+  while (!stop && std::count(open.begin(), open.end(), 1) > 0) {
     const auto left =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) {
@@ -89,6 +90,7 @@ std::vector<ChildResult> run_in_children(int count, const std::function<std::str
       if (got < 0 && errno == EINTR) continue;
       if (got <= 0) {
         open[k] = 0;  // EOF: the child is done
+        if (finished && finished(static_cast<int>(k), out[k].bytes)) stop = true;
         continue;
       }
       out[k].bytes.append(buf, static_cast<std::size_t>(got));
@@ -99,6 +101,7 @@ std::vector<ChildResult> run_in_children(int count, const std::function<std::str
     ::close(fd[k]);
     if (open[k]) {
       out[k].timed_out = timed_out;
+      out[k].stopped = stop && !timed_out;
       ::kill(pid[k], SIGKILL);
     }
     int status = 0;
@@ -106,6 +109,8 @@ std::vector<ChildResult> run_in_children(int count, const std::function<std::str
     }
     if (out[k].timed_out)
       out[k].why = "did not finish in " + std::to_string(static_cast<int>(timeout_seconds)) + " s";
+    else if (out[k].stopped)
+      out[k].why = "was stopped";
     else if (open[k])
       out[k].why = "failed";  // its pipe could not be read
     else if (WIFSIGNALED(status))

@@ -12,6 +12,7 @@ namespace medmesh {
 struct ChildResult {
   bool ok = false;          ///< the child exited normally with its whole result sent
   bool timed_out = false;   ///< killed at the timeout
+  bool stopped = false;     ///< killed because another child's result made this one's unneeded
   std::string bytes;        ///< what the child sent (valid when ok)
   std::string why;          ///< when not ok, without a subject: "crashed (signal 11)", "did not finish in 120 s", "failed"
 };
@@ -24,7 +25,10 @@ ChildResult run_in_child(const std::function<std::string()>& work, double timeou
 /// The same with `count` children at once (at least one), child k running work(k): for work split
 /// across processes (each its own copy of the parent's memory; they share only what the parent
 /// mapped as shared before). Their results in child order; at the timeout every child still
-/// running is killed and marked timed out.
-std::vector<ChildResult> run_in_children(int count, const std::function<std::string(int)>& work, double timeout_seconds);
+/// running is killed and marked timed out. `finished(k, bytes)`, if given, is called as soon as
+/// child k has sent all its bytes; if it returns true, the children still running are killed and
+/// marked stopped.
+std::vector<ChildResult> run_in_children(int count, const std::function<std::string(int)>& work, double timeout_seconds,
+                                         const std::function<bool(int, const std::string&)>& finished = {});
 
 }  // namespace medmesh

@@ -874,8 +874,10 @@ std::vector<int> faces_by_work() {
 /// meshed it (the test TriangulationDoesNotDependOnTheMesherProcesses; Gmsh's generate(2) of all
 /// faces at once gives other, equally valid, triangles). The C random generator is seeded by the
 /// face's tag too (Gmsh 4.8 draws from it under Mesh.OldInitialDelaunay2D, off here). The parent
-/// joins the meshes (the children's face nodes renumbered apart); if the children's curve meshes
-/// differ (a mesher that changed a curve while meshing a face), mesh_in_child meshes them all.
+/// joins the meshes (the children's face nodes renumbered apart). Gmsh refines a curve's mesh where
+/// it cannot mesh a face on it (the base of a cone, next to its apex): a child whose faces changed a
+/// curve says so as soon as it is done, the parent stops the others, and mesh_in_child meshes all
+/// faces at once (also if the children's curve meshes differ in the end).
 /// Returns false if a child failed or timed out.
 bool mesh_in_children(double timeout_seconds, int children, MeshData& out, std::string& why, bool& timed_out) {
   if (children <= 1) return mesh_in_child(timeout_seconds, out, why, timed_out);
@@ -887,6 +889,7 @@ bool mesh_in_children(double timeout_seconds, int children, MeshData& out, std::
   const std::vector<ChildResult> r = run_in_children(children, [&](int k) {
     gmsh::option::setNumber("Mesh.MeshOnlyVisible", 1);
     gmsh::model::mesh::generate(1);
+    const std::map<int, std::vector<std::size_t>> curves_before = collect_mesh().curve_segments;
     const std::vector<int> order = faces_by_work();
     gmsh::vectorpair all;
     for (int f : order) all.push_back({2, f});
@@ -901,6 +904,9 @@ bool mesh_in_children(double timeout_seconds, int children, MeshData& out, std::
       mine.push_back(f);
     }
     MeshData m = collect_mesh();
+    // First byte: 1 if meshing these faces changed a curve's mesh (the other children's faces
+    // then do not fit: the parent stops them and meshes all faces at once).
+    if (m.curve_segments != curves_before) return std::string(1, '\1');
     for (auto it = m.face_triangles.begin(); it != m.face_triangles.end();)
       it = std::find(mine.begin(), mine.end(), it->first) == mine.end() ? m.face_triangles.erase(it) : std::next(it);
     // The nodes inside this child's faces get tags apart from the other children's (Gmsh's
@@ -925,9 +931,11 @@ bool mesh_in_children(double timeout_seconds, int children, MeshData& out, std::
         for (std::size_t& n : nodes)
           if (auto it = moved.find(n); it != moved.end()) n = it->second;
     }
-    return encode(m);
-  }, timeout_seconds);
+    return std::string(1, '\0') + encode(m);
+  }, timeout_seconds, [](int, const std::string& bytes) { return bytes.size() == 1 && bytes[0] == '\1'; });
   if (shared) ::munmap(shared, sizeof(std::atomic<int>));
+  for (const ChildResult& c : r)
+    if (c.ok && c.bytes.size() == 1 && c.bytes[0] == '\1') return mesh_in_child(timeout_seconds, out, why, timed_out);
   timed_out = false;
   for (const ChildResult& c : r) {
     if (c.ok) continue;
@@ -937,7 +945,7 @@ bool mesh_in_children(double timeout_seconds, int children, MeshData& out, std::
   }
   std::vector<MeshData> part(r.size());
   for (std::size_t k = 0; k < r.size(); ++k)
-    if (!decode(r[k].bytes, part[k])) {
+    if (r[k].bytes.empty() || r[k].bytes[0] != '\0' || !decode(r[k].bytes.substr(1), part[k])) {
       why = "the mesher's output was incomplete";
       return false;
     }

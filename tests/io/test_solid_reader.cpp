@@ -740,6 +740,34 @@ TEST(SolidReader, TriangulationDoesNotDependOnTheMesherProcesses) {
   EXPECT_THROW(read_solids(box_step(1, 2, 3), bad), InvalidArgument);
 }
 
+TEST(SolidReader, FacesThatChangeACurveAreMeshedAllAtOnce) {
+  // A pointed cone at sizes for tets: Gmsh refines the cone face's curves (their node count
+  // doubles) to mesh it next to the apex, so the base, meshed by another process on the curves as
+  // they were, would not fit. The faces are then meshed all at once: the same triangles as with
+  // one process (meshed one at a time they differ: 2535 nodes against 2538 at mesh_size 0.1,
+  // where no curve changes), and a closed conformal boundary. (12 s: the cone face is slow.)
+  SolidReadOptions o;
+  o.mesh_size = 0.06;
+  o.elements_per_circle = 26;
+  o.volume_tolerance = 0.0025;
+  std::vector<std::vector<Solid>> reads;
+  for (int processes : {1, 2}) {
+    const fs::path copy = fs::path(solid_fixture_dir()) / ("cone_processes_" + std::to_string(processes) + ".step");
+    fs::copy_file(cone_step(10, 30), copy, fs::copy_options::overwrite_existing);
+    o.mesher_processes = processes;
+    reads.push_back(read_solids(copy.string(), o));
+    fs::remove(copy);
+    ASSERT_EQ(reads.back().size(), 1u);
+  }
+  for (std::size_t k = 1; k < reads.size(); ++k) {
+    EXPECT_EQ(reads[k][0].boundary.triangles, reads[0][0].boundary.triangles) << k + 1 << " processes";
+    ASSERT_EQ(reads[k][0].boundary.nodes.size(), reads[0][0].boundary.nodes.size());
+    for (std::size_t n = 0; n < reads[0][0].boundary.nodes.size(); ++n)
+      EXPECT_EQ(dist(reads[k][0].boundary.nodes[n], reads[0][0].boundary.nodes[n]), 0.0);
+  }
+  check_invariants(reads[1][0], 1e-6 * reads[1][0].diagonal(), 0.02, 3);
+}
+
 TEST(SolidReader, SharedModels) {
   fs::path dir = fs::path(MEDMESH_SHARED_DIR) / "models";
   if (!fs::is_directory(dir)) GTEST_SKIP() << dir << " is missing";

@@ -137,6 +137,11 @@ std::string cylinder_step(double r, double h) {
                   [&] { gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, h, r); });
 }
 
+std::string cone_step(double r, double h) {
+  return generate("cone_r" + num(r) + "_h" + num(h) + ".step",
+                  [&] { gmsh::model::occ::addCone(0, 0, 0, 0, 0, h, r, 0); });
+}
+
 std::string extruded_cylinder_step(double r, double h) {
   return generate("extruded_cylinder_r" + num(r) + "_h" + num(h) + ".step", [&] {
     gmsh::vectorpair out;

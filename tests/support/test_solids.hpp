@@ -18,6 +18,8 @@ std::string box_step(double lx = 4, double ly = 3, double lz = 1);
 std::string box_file(const std::string& extension, double lx = 4, double ly = 3, double lz = 1);
 /// Cylinder of radius r, axis z from z = 0 to z = h (h > 2 r for the exact case).
 std::string cylinder_step(double r = 1, double h = 5);
+/// A pointed cone: base radius `r` at z = 0, apex at z = h.
+std::string cone_step(double r = 10, double h = 20);
 /// The same cylinder made by extruding a disk: OpenCASCADE stores its lateral face as the linear
 /// extrusion of a circle, a surface type Gmsh names "Unknown" (as in the shared model s11o).
 std::string extruded_cylinder_step(double r = 1, double h = 5);
