@@ -63,7 +63,8 @@ class SolidCache {
   static bool same(const SolidReadOptions& a, const SolidReadOptions& b) {
     return a.feature_angle == b.feature_angle && a.mesh_size == b.mesh_size &&
            a.elements_per_circle == b.elements_per_circle && a.volume_tolerance == b.volume_tolerance &&
-           a.min_elements_per_circle == b.min_elements_per_circle && a.sample_free_form == b.sample_free_form;
+           a.min_elements_per_circle == b.min_elements_per_circle && a.sample_free_form == b.sample_free_form &&
+           (a.mesher_processes == 1) == (b.mesher_processes == 1);  // all faces at once, or one at a time
   }
   std::mutex mutex_;
   std::list<Entry> entries_;

@@ -703,6 +703,16 @@ TEST(SolidReader, RereadOfUnchangedFileGivesSameSolids) {
   EXPECT_GT(read_solids(path.string(), fine)[0].boundary.triangles.size(), b[0].boundary.triangles.size());
   fs::copy_file(box_step(2, 2, 3), path, fs::copy_options::overwrite_existing);
   EXPECT_NEAR(read_solids(path.string())[0].volume, 12.0, 1e-9);
+  // All faces at once gives other triangles than one at a time: not a copy of the other's read;
+  // 2 processes and one per core give the same ones: a copy.
+  // (A torus segment: at once, one end cap gets 86 triangles and the other 84; one at a time, 84 both.)
+  fs::copy_file(torus_segment_step(), path, fs::copy_options::overwrite_existing);
+  SolidReadOptions one, two;
+  one.mesher_processes = 1;
+  two.mesher_processes = 2;
+  const std::vector<Solid> by_face = read_solids(path.string());
+  EXPECT_NE(read_solids(path.string(), one)[0].boundary.triangles.size(), by_face[0].boundary.triangles.size());
+  EXPECT_EQ(read_solids(path.string(), two)[0].boundary.triangles, by_face[0].boundary.triangles);
 }
 
 TEST(SolidReader, TriangulationDoesNotDependOnTheMesherProcesses) {
