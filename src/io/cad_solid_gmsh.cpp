@@ -21,7 +21,6 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
-#include <cstdlib>
 #include <new>
 #include <thread>
 #include <cmath>
@@ -872,9 +871,7 @@ std::vector<int> faces_by_work() {
 /// share, most work first, and meshes each one alone (Mesh.MeshOnlyVisible): a face's mesh then
 /// depends only on its curves' meshes, not on the faces meshed before it or the process that
 /// meshed it (the test TriangulationDoesNotDependOnTheMesherProcesses; Gmsh's generate(2) of all
-/// faces at once gives other, equally valid, triangles). The C random generator is seeded by the
-/// face's tag too (Gmsh 4.8 draws from it under Mesh.OldInitialDelaunay2D, off here). The parent
-/// joins the meshes (the children's face nodes renumbered apart). Gmsh refines a curve's mesh where
+/// faces at once gives other, equally valid, triangles). The parent joins the meshes (the children's face nodes renumbered apart). Gmsh refines a curve's mesh where
 /// it cannot mesh a face on it (the base of a cone, next to its apex): a child whose faces changed a
 /// curve says so as soon as it is done, the parent stops the others, and mesh_in_child meshes all
 /// faces at once (also if the children's curve meshes differ in the end).
@@ -898,7 +895,6 @@ bool mesh_in_children(double timeout_seconds, int children, MeshData& out, std::
     for (int i; (i = next->fetch_add(1)) < static_cast<int>(order.size());) {
       const int f = order[static_cast<std::size_t>(i)];
       gmsh::model::setVisibility({{2, f}}, 1);
-      std::srand(static_cast<unsigned>(f));
       gmsh::model::mesh::generate(2);
       gmsh::model::setVisibility({{2, f}}, 0);
       mine.push_back(f);

@@ -35,17 +35,23 @@ std::vector<int> sorted(std::vector<int> v) {
   return v;
 }
 
+// The file imported with importShapes + synchronize into a new Gmsh model `name` (the caller
+// removes it).
+void import_into_model(const std::string& path, const std::string& name) {
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::initialize(0, nullptr, false);
+  gmsh::model::add(name);
+  gmsh::vectorpair out;
+  gmsh::model::occ::importShapes(path, out, false);
+  gmsh::model::occ::synchronize();
+}
+
 // Gmsh's tags after importShapes + synchronize of the file, in a model of its own.
 struct GmshTags {
   std::vector<int> volumes, surfaces, curves, points;
 };
 GmshTags gmsh_tags(const std::string& path) {
-  gmsh::option::setNumber("General.Terminal", 0);
-  gmsh::initialize(0, nullptr, false);
-  gmsh::model::add("tag-check");
-  gmsh::vectorpair out;
-  gmsh::model::occ::importShapes(path, out, false);
-  gmsh::model::occ::synchronize();
+  import_into_model(path, "tag-check");
   GmshTags t;
   for (int d = 0; d <= 3; ++d) {
     gmsh::vectorpair e;
@@ -296,12 +302,7 @@ TEST(SolidReader, CylinderExactClosestPoints) {
 // cylinder, with Gmsh's parameters.
 TEST(SolidReader, ExtrudedCircleIsRecognisedAsCylinder) {
   const std::string path = test::extruded_cylinder_step(1, 5);
-  gmsh::option::setNumber("General.Terminal", 0);
-  gmsh::initialize(0, nullptr, false);
-  gmsh::model::add("type-check");
-  gmsh::vectorpair out;
-  gmsh::model::occ::importShapes(path, out, false);
-  gmsh::model::occ::synchronize();
+  import_into_model(path, "type-check");
   gmsh::vectorpair faces;
   gmsh::model::getEntities(faces, 2);
   int unknown = -1;

@@ -465,7 +465,7 @@ TEST(MedialSurface3DCad, GeneratedPartsInvariants) {
       test::box_with_boss_step(),         test::thin_plate_with_boss_step(), test::t_junction_step(),
       test::short_web_t_junction_step(),  test::two_thickness_l_step(),      test::crossing_ribs_step(),
       test::ribbed_plate_step(),          test::l_bracket_step(),            test::l_bracket_with_hole_step(),
-      test::plate_with_hole_step(),       test::plate_with_pin_step(),       test::filleted_box_step(),
+      test::plate_with_hole_step(),       test::plate_with_pin_step(),       test::rounded_box_step(4, 3, 2, 0.3),
       test::rounded_box_step(),           test::loft_step(),                 test::bent_pipe_step(),
       test::revolved_l_step(),            test::pipe_run_step(),             test::spline_prism_step(),
       test::box_minus_corner_sphere_step(), test::cylinder_step(),          test::torus_segment_step()};

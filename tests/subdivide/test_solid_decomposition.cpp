@@ -133,7 +133,7 @@ TEST(SolidDecomposition, UncutSolidNeedsNoBrepWhenTheCallerMeshesItItself) {
   // A box 40 x 30 x 20 with rounded edges: no sweep, no thin region, nothing to cut. By default
   // the model is the whole solid as one tet kernel with its BREP (for `subdivide`); with
   // whole_when_uncut false there is no kernel and no file (`mesh` gives the solid tets itself).
-  const Solid s = read_one(test::filleted_box_step());
+  const Solid s = read_one(test::rounded_box_step(4, 3, 2, 0.3));
   DecompositionReport rep;
   const KernelModel whole = decompose_solid(s, DecompositionOptions{}, &rep);
   Cleanup c{whole.brep_path};

@@ -120,6 +120,20 @@ std::vector<std::array<Vec3, 3>> tetrahedron(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   return {{a, c, b}, {a, b, d}, {b, c, d}, {c, a, d}};
 }
 
+// OpenCASCADE's boolean operations on dim tags, giving the result's.
+gmsh::vectorpair fuse(const gmsh::vectorpair& objects, const gmsh::vectorpair& tools) {
+  gmsh::vectorpair out;
+  std::vector<gmsh::vectorpair> map;
+  gmsh::model::occ::fuse(objects, tools, out, map);
+  return out;
+}
+gmsh::vectorpair cut(const gmsh::vectorpair& objects, const gmsh::vectorpair& tools) {
+  gmsh::vectorpair out;
+  std::vector<gmsh::vectorpair> map;
+  gmsh::model::occ::cut(objects, tools, out, map);
+  return out;
+}
+
 }  // namespace
 
 std::string box_step(double lx, double ly, double lz) {
@@ -188,9 +202,7 @@ std::string plate_with_pin_step() {
   return generate("plate_with_pin.step", [] {
     const int plate = gmsh::model::occ::addBox(0, 0, 0, 10, 10, 4);
     const int pin = gmsh::model::occ::addCylinder(5, 5, 4, 0, 0, 3, 1);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::fuse({{3, plate}}, {{3, pin}}, out, map);
+    fuse({{3, plate}}, {{3, pin}});
   });
 }
 
@@ -198,11 +210,9 @@ std::string l_bracket_with_hole_step() {
   return generate("l_bracket_with_hole.step", [] {
     const int base = gmsh::model::occ::addBox(0, 0, 0, 60, 40, 5);
     const int up = gmsh::model::occ::addBox(0, 0, 0, 5, 40, 50);
-    gmsh::vectorpair fused, out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::fuse({{3, base}}, {{3, up}}, fused, map);
+    const gmsh::vectorpair fused = fuse({{3, base}}, {{3, up}});
     const int hole = gmsh::model::occ::addCylinder(35, 20, -1, 0, 0, 7, 4);
-    gmsh::model::occ::cut(fused, {{3, hole}}, out, map);
+    const gmsh::vectorpair out = cut(fused, {{3, hole}});
     // A general transformation (here by 1) turns every face into a B-spline surface, as some
     // exporters write them.
     gmsh::model::occ::dilate(out, 0, 0, 0, 1, 1, 1);
@@ -215,26 +225,7 @@ std::string box_minus_corner_sphere_step(double side, double radius) {
   return generate(name.str(), [side, radius] {
     const int box = gmsh::model::occ::addBox(0, 0, 0, side, side, side);
     const int ball = gmsh::model::occ::addSphere(0, 0, side, radius);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::cut({{3, box}}, {{3, ball}}, out, map);
-  });
-}
-
-std::string filleted_box_step() {
-  return generate("filleted_box.step", [] {
-    const int box = gmsh::model::occ::addBox(0, 0, 0, 4, 3, 2);
-    gmsh::model::occ::synchronize();
-    gmsh::vectorpair faces, edges;
-    gmsh::model::getBoundary({{3, box}}, faces, false, false, false);
-    gmsh::model::getBoundary(faces, edges, false, false, false);
-    std::vector<int> curves;
-    for (const auto& [dim, tag] : edges)
-      if (dim == 1) curves.push_back(std::abs(tag));
-    std::sort(curves.begin(), curves.end());
-    curves.erase(std::unique(curves.begin(), curves.end()), curves.end());
-    gmsh::vectorpair out;
-    gmsh::model::occ::fillet({box}, curves, {0.3}, out);
+    cut({{3, box}}, {{3, ball}});
   });
 }
 
@@ -251,9 +242,7 @@ std::string bent_pipe_step(double R, double r_out, double r_in, double degrees) 
     const double a = degrees * M_PI / 180;
     const int outer = gmsh::model::occ::addTorus(0, 0, 0, R, r_out, -1, a);
     const int inner = gmsh::model::occ::addTorus(0, 0, 0, R, r_in, -1, a);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::cut({{3, outer}}, {{3, inner}}, out, map);
+    cut({{3, outer}}, {{3, inner}});
   });
 }
 
@@ -262,35 +251,26 @@ std::string flattened_bent_pipe_step() {
     const int outer = gmsh::model::occ::addTorus(0, 0, 0, 5, 1, -1, M_PI / 2);
     const int inner = gmsh::model::occ::addTorus(0, 0, 0, 5, 0.8, -1, M_PI / 2);
     const int cutter = gmsh::model::occ::addBox(5.9, -10, -10, 10, 20, 20);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::cut({{3, outer}}, {{3, inner}, {3, cutter}}, out, map);
+    cut({{3, outer}}, {{3, inner}, {3, cutter}});
   });
 }
 
 std::string pipe_run_step(double turned) {
   return generate("pipe_run_" + num(turned) + ".step", [&] {
-    auto hollow = [](int outer, int inner) {
-      gmsh::vectorpair out;
-      std::vector<gmsh::vectorpair> map;
-      gmsh::model::occ::cut({{3, outer}}, {{3, inner}}, out, map);
-      return out;
-    };
+    auto hollow = [](int outer, int inner) { return cut({{3, outer}}, {{3, inner}}); };
     gmsh::vectorpair bend = hollow(gmsh::model::occ::addTorus(0, 0, 0, 5, 1, -1, M_PI / 2),
                                    gmsh::model::occ::addTorus(0, 0, 0, 5, 0.8, -1, M_PI / 2));
     gmsh::vectorpair a = hollow(gmsh::model::occ::addCylinder(5, 0, 0, 0, -3, 0, 1), gmsh::model::occ::addCylinder(5, 0, 0, 0, -3, 0, 0.8));
     gmsh::vectorpair b = hollow(gmsh::model::occ::addCylinder(0, 5, 0, -2, 0, 0, 1), gmsh::model::occ::addCylinder(0, 5, 0, -2, 0, 0, 0.8));
     if (turned != 0) gmsh::model::occ::rotate(b, 0, 5, 0, 1, 0, 0, turned);
     a.insert(a.end(), b.begin(), b.end());
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::fuse(bend, a, out, map);
+    fuse(bend, a);
   });
 }
 
-std::string rounded_box_step() {
-  return generate("rounded_box.step", [] {
-    const int b = gmsh::model::occ::addBox(0, 0, 0, 3, 2, 1);
+std::string rounded_box_step(double lx, double ly, double lz, double radius) {
+  return generate("rounded_box_" + num(lx) + "x" + num(ly) + "x" + num(lz) + "_r" + num(radius) + ".step", [&] {
+    const int b = gmsh::model::occ::addBox(0, 0, 0, lx, ly, lz);
     gmsh::model::occ::synchronize();
     gmsh::vectorpair faces, edges;
     gmsh::model::getBoundary({{3, b}}, faces, false, false, false);
@@ -300,7 +280,7 @@ std::string rounded_box_step() {
     std::sort(curves.begin(), curves.end());
     curves.erase(std::unique(curves.begin(), curves.end()), curves.end());
     gmsh::vectorpair out;
-    gmsh::model::occ::fillet({b}, curves, {0.2}, out);
+    gmsh::model::occ::fillet({b}, curves, {radius}, out);
   });
 }
 
@@ -338,9 +318,7 @@ std::string plate_with_hole_step(double lx, double ly, double t, double hole_r) 
   return generate("plate_hole_" + num(lx) + "x" + num(ly) + "x" + num(t) + "_r" + num(hole_r) + ".step", [&] {
     int plate = gmsh::model::occ::addBox(0, 0, 0, lx, ly, t);
     int hole = gmsh::model::occ::addCylinder(lx / 2, ly / 2, -t, 0, 0, 3 * t, hole_r);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::cut({{3, plate}}, {{3, hole}}, out, map);
+    cut({{3, plate}}, {{3, hole}});
   });
 }
 
@@ -360,9 +338,7 @@ std::string box_with_boss_step() {
   return generate("box_with_boss.step", [] {
     int box = gmsh::model::occ::addBox(0, 0, 0, 4, 3, 1);
     int boss = gmsh::model::occ::addCylinder(2, 1.5, 1, 0, 0, 1, 0.6);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::fuse({{3, box}}, {{3, boss}}, out, map);
+    fuse({{3, box}}, {{3, boss}});
   });
 }
 
@@ -375,9 +351,7 @@ void fuse_boxes(const std::vector<std::array<double, 6>>& boxes) {
     if (first < 0) first = t;
     else tools.push_back({3, t});
   }
-  gmsh::vectorpair out;
-  std::vector<gmsh::vectorpair> map;
-  gmsh::model::occ::fuse({{3, first}}, tools, out, map);
+  fuse({{3, first}}, tools);
 }
 }  // namespace
 
@@ -385,9 +359,7 @@ std::string thin_plate_with_boss_step() {
   return generate("thin_plate_with_boss.step", [] {
     int plate = gmsh::model::occ::addBox(0, 0, 0, 8, 6, 0.5);
     int boss = gmsh::model::occ::addCylinder(4, 3, 0.5, 0, 0, 1.5, 1);
-    gmsh::vectorpair out;
-    std::vector<gmsh::vectorpair> map;
-    gmsh::model::occ::fuse({{3, plate}}, {{3, boss}}, out, map);
+    fuse({{3, plate}}, {{3, boss}});
   });
 }
 
@@ -397,11 +369,9 @@ std::string ribbed_plate_step() {
     int plate = occ::addBox(0, 0, 0, 12, 8, 0.6);
     int b1 = occ::addCylinder(3, 4, 0.6, 0, 0, 1.2, 0.8), b2 = occ::addCylinder(9, 4, 0.6, 0, 0, 1.2, 0.8);
     int rib = occ::addBox(3, 3.85, 0.6, 6, 0.3, 0.8);
-    gmsh::vectorpair out, cut;
-    std::vector<gmsh::vectorpair> map;
-    occ::fuse({{3, plate}}, {{3, b1}, {3, b2}, {3, rib}}, out, map);
+    const gmsh::vectorpair body = fuse({{3, plate}}, {{3, b1}, {3, b2}, {3, rib}});
     int hole = occ::addCylinder(6, 1.5, -1, 0, 0, 3, 0.5);
-    occ::cut(out, {{3, hole}}, cut, map);
+    cut(body, {{3, hole}});
   });
 }
 

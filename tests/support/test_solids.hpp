@@ -42,8 +42,6 @@ std::string plate_with_pin_step();
 /// a B-spline surface (dilated by 1): exact volume 21000 - 80 pi (OpenCASCADE's integration puts
 /// it 7.1e-5 above that).
 std::string l_bracket_with_hole_step();
-/// Box [0, 4] x [0, 3] x [0, 2] with every edge rounded by a fillet of radius 0.3.
-std::string filleted_box_step();
 /// A cube of side `side` with a ball of `radius` centred at its corner (0, 0, side) cut away.
 std::string box_minus_corner_sphere_step(double side = 10, double radius = 4);
 /// Sphere of radius r centred at the origin.
@@ -95,9 +93,9 @@ std::string flattened_bent_pipe_step();
 /// tube is turned about its axis by `turned` radians (then its seam vertices are not where the
 /// bend's other end has them).
 std::string pipe_run_step(double turned = 0);
-/// Box [0, 3] x [0, 2] x [0, 1] with every edge rounded (radius 0.2): its fillets' arcs are smooth
-/// planar curves ending on straight ones.
-std::string rounded_box_step();
+/// Box [0, lx] x [0, ly] x [0, lz] with every edge rounded by a fillet of `radius`: its fillets'
+/// arcs are smooth planar curves ending on straight ones.
+std::string rounded_box_step(double lx = 3, double ly = 2, double lz = 1, double radius = 0.2);
 /// An L-shaped section in the xz plane (x in [2, 4], z in [0, 0.5], plus x in [2, 2.5],
 /// z in [0.5, 2]) revolved about the z axis by `degrees`: planar, cylindrical and ring faces.
 std::string revolved_l_step(double degrees = 120);

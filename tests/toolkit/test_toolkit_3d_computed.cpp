@@ -106,7 +106,7 @@ TEST(Toolkit3DComputed, WallThicknessCountsAThinPinsAxis) {
 // axis (radius 0.3) with their touches 90 degrees apart, like flaps; the wall is the box's
 // thickness 2 (between its two largest faces), not twice the fillet radius.
 TEST(Toolkit3DComputed, WallThicknessOfAFilletedBoxIsNotTheFillet) {
-  auto solid = read_solids(test::filleted_box_step()).at(0);
+  auto solid = read_solids(test::rounded_box_step(4, 3, 2, 0.3)).at(0);
   SolidInspectReport r = inspect_solid(compute_medial_surface(std::make_shared<const Solid>(solid)));
   EXPECT_NEAR(r.min_wall_thickness, 2, 0.03);
 }
