@@ -8,7 +8,8 @@
 // Prints one line per solid: name samples sampling delaunay grouping refinement assembly total
 // raw_delaunay ratio peak_MB vertices edges faces. With MEDMESH_BENCH_HASH set, also a digest of
 // each medial object on stderr (to check that a change keeps the output: same digest). The process
-// heap is set up as the medmesh command's (configure_process_heap), for both runs.
+// heap is set up as the medmesh command's (configure_process_heap), for both runs; with --repeat N
+// the two alternate, and each figure is the best of its N runs.
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <sys/resource.h>
@@ -35,19 +36,13 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using DT = CGAL::Delaunay_triangulation_3<K>;
 
-double raw_delaunay_seconds(const std::vector<Vec3>& pts, int repeat) {
-  std::vector<K::Point_3> p;
-  p.reserve(pts.size());
-  for (const Vec3& v : pts) p.emplace_back(v.x, v.y, v.z);
-  double best = 1e300;
-  for (int r = 0; r < repeat; ++r) {
-    auto t0 = std::chrono::steady_clock::now();
-    DT dt(p.begin(), p.end());
-    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (dt.number_of_vertices() == 0) std::fprintf(stderr, "empty triangulation\n");
-    best = std::min(best, s);
-  }
-  return best;
+/// One raw triangulation of the points, in seconds.
+double raw_delaunay_seconds(const std::vector<K::Point_3>& p) {
+  auto t0 = std::chrono::steady_clock::now();
+  DT dt(p.begin(), p.end());
+  double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (dt.number_of_vertices() == 0) std::fprintf(stderr, "empty triangulation\n");
+  return s;
 }
 
 double peak_mb() {
@@ -91,10 +86,21 @@ int main(int argc, char** argv) {
       opt.samples_out = &samples;
       MedialSurfaceStats best;
       MedialObject mo;
+      // The two runs alternate (medial, raw, medial, raw, ...), best of `repeat` each, so that a
+      // slower spell of a shared machine weighs on both alike. The peak memory is the medial
+      // run's: taken before the first raw triangulation.
+      std::vector<K::Point_3> points;
+      double raw = 1e300, peak = 0;
       for (int r = 0; r < repeat; ++r) {
         MedialSurfaceStats st;
         mo = compute_medial_surface(solid, opt, &st);
         if (r == 0 || st.seconds_total < best.seconds_total) best = st;
+        if (r == 0) {
+          peak = peak_mb();
+          points.reserve(samples.size());
+          for (const Vec3& v : samples) points.emplace_back(v.x, v.y, v.z);
+        }
+        raw = std::min(raw, raw_delaunay_seconds(points));
       }
       if (std::getenv("MEDMESH_BENCH_HASH")) {
         // A digest of the result, to compare two builds (same input -> same output).
@@ -125,8 +131,6 @@ int main(int argc, char** argv) {
         for (const auto& [what, s] : sum)
           std::fprintf(stderr, "%s  %-36s %7.3f s %5.1f%%\n", name.c_str(), what.c_str(), s, 100 * s / best.seconds_total);
       }
-      double peak = peak_mb();
-      double raw = raw_delaunay_seconds(samples, repeat);
       std::printf("%s %ld %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.2f %.0f %zu %zu %zu\n", name.c_str(),
                   best.boundary_samples, best.seconds_sampling, best.seconds_delaunay, best.seconds_grouping,
                   best.seconds_refinement, best.seconds_assembly, best.seconds_total, raw, best.seconds_total / raw,

@@ -249,6 +249,9 @@ TEST(SolidReader, KeepsTheProcessOpenMPThreadCount) {
   const std::vector<Solid> solids = read_solids(fixture.bytes);
   const int after = omp_get_max_threads();
   omp_set_num_threads(saved);
+  // The child's fixture directory (named after the child, which left with _exit).
+  std::error_code ec;
+  std::filesystem::remove_all(std::filesystem::path(fixture.bytes).parent_path(), ec);
   EXPECT_EQ(after, 3);
   ASSERT_EQ(solids.size(), 1u);
   EXPECT_NEAR(solids[0].volume, 4.25 * 3, 1e-6);

@@ -25,12 +25,20 @@ namespace medmesh::test {
 namespace fs = std::filesystem;
 
 std::string solid_fixture_dir() {
-  static const std::string dir = [] {
-    fs::path d = fs::temp_directory_path() / ("medmesh_test_solids_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d.string();
-  }();
-  return dir;
+  // Removed when the test process exits (ctest runs every test in a process of its own: a
+  // directory each, which would pile up in /tmp); not by forked children, which leave with _exit
+  // or, should one return, see another pid.
+  struct Dir {
+    fs::path path = fs::temp_directory_path() / ("medmesh_test_solids_" + std::to_string(::getpid()));
+    pid_t owner = ::getpid();
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      if (::getpid() == owner) fs::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path.string();
 }
 
 namespace {
