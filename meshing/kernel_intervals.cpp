@@ -110,11 +110,19 @@ std::shared_ptr<subdivide::Subdivision2D> source_subdivision(const Solid& s, int
 
 }  // namespace
 
+int min_sweep_layers(const subdivide::SweepSpec& sweep, double bend_volume_budget) {
+  if (!sweep.rotational || !(bend_volume_budget > 0)) return 1;
+  const double max_turn = std::sqrt(6 * bend_volume_budget);
+  return std::max(1, static_cast<int>(std::ceil(sweep.angle / max_turn - 1e-9)));
+}
+
 KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& kernels,
                                         const KernelIntervalOptions& options) {
   if (!(options.size > 0) || !std::isfinite(options.size))
     throw InvalidArgument("assign_kernel_intervals: the size must be positive");
   if (options.layers < 0) throw InvalidArgument("assign_kernel_intervals: layers must be >= 0");
+  if (!(options.bend_volume_budget > 0) || !std::isfinite(options.bend_volume_budget))
+    throw InvalidArgument("assign_kernel_intervals: bend_volume_budget must be positive");
   for (const HexKernelIntervals& k : kernels)
     if (!k.solid) throw InvalidArgument("assign_kernel_intervals: kernel " + std::to_string(k.kernel) + " has no solid");
   const auto t0 = std::chrono::steady_clock::now();
@@ -184,7 +192,8 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         continue;
       }
       const subdivide::SweepSpec& sw = k.sweep_spec;
-      const int L = b.add(sw.height / options.size, 1, options.layers > 0 ? options.layers : -1);
+      const int L = b.add(sw.height / options.size, min_sweep_layers(sw, options.bend_volume_budget),
+                          options.layers > 0 ? options.layers : -1);
       layer_var[k.kernel] = L;
       std::vector<const SolidEdge*> target_edges;
       for (const SolidEdge& e : s.edges)

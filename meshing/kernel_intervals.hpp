@@ -56,6 +56,9 @@ struct KernelIntervalOptions {
   double size = 1.0;
   /// Layers of every sweep, fixed; 0 (default): free, with target height / size.
   int layers = 0;
+  /// Bends (rotational sweeps): the volume their straight-edged layers may lose, as a fraction of
+  /// the bend's (min_sweep_layers). Default 0.001.
+  double bend_volume_budget = 0.001;
   /// Options of the source faces' quad mesher (targets of their curves); its size is replaced.
   QuadMeshOptions quad;
   /// Branching budget of the solver per connected component (IntervalOptions). Default 1000.
@@ -83,6 +86,14 @@ struct KernelIntervals {
   double seconds = 0;
   std::vector<std::string> notes;  ///< e.g. a source face that could not be read (its rows left out)
 };
+
+/// The fewest layers of a sweep: 1; for a rotational sweep (a bend) enough that no layer turns by
+/// more than sqrt(6 budget) radians. A layer of straight-edged hexes between two sections turned by
+/// theta holds sin(theta) / theta ~ 1 - theta^2 / 6 of the bend's volume there (its section, seen
+/// along the chord, times the chord through the section's centroid), whatever the section: a
+/// 90-degree bend of a pipe in 9 layers loses 0.5% of its volume, in 21 under 0.1%.
+/// \pre budget > 0.
+int min_sweep_layers(const subdivide::SweepSpec& sweep, double bend_volume_budget);
 
 /// Assigns intervals to every curve of `kernels` together, as described above.
 /// \throw InvalidArgument for size <= 0, layers < 0 or a null solid.

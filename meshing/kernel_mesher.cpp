@@ -438,6 +438,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     KernelIntervalOptions io;
     io.size = options.size;
     io.layers = options.layers;
+    io.bend_volume_budget = options.bend_volume_budget;
     io.quad = options.quad;
     try {
       iv = assign_kernel_intervals(in, io);
@@ -482,6 +483,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     SweepMeshOptions so;
     so.size = options.size;
     so.layers = options.layers;
+    so.bend_volume_budget = options.bend_volume_budget;
     so.quad = options.quad;
     so.kernel = ki;
     use_kernel_intervals(iv, ki, so);

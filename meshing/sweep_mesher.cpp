@@ -22,6 +22,12 @@ double seconds_since(clock_type::time_point t) { return std::chrono::duration<do
 
 }  // namespace
 
+QuadMeshOptions sweep_source_quad_defaults() {
+  QuadMeshOptions q;
+  q.arc_area_budget = 0.003;
+  return q;
+}
+
 QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area) {
   face_area = std::abs(face_area);
   if (face_area > 0 && side_area > face_area) quad.arc_area_budget *= side_area / face_area;
@@ -216,13 +222,16 @@ Mesh given_quads(const Solid& solid, int face, const std::array<Vec3, 3>& frame,
 }
 
 int layer_count(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
-  return options.layers > 0 ? options.layers : std::max(1, static_cast<int>(std::lround(sweep.height / options.size)));
+  if (options.layers > 0) return options.layers;
+  return std::max(min_sweep_layers(sweep, options.bend_volume_budget), static_cast<int>(std::lround(sweep.height / options.size)));
 }
 
 void check_options(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
   if (!(options.size > 0) || !std::isfinite(options.size))
     throw InvalidArgument("sweep_mesh: the size must be positive");
   if (options.layers < 0) throw InvalidArgument("sweep_mesh: layers must be >= 0");
+  if (!(options.bend_volume_budget > 0) || !std::isfinite(options.bend_volume_budget))
+    throw InvalidArgument("sweep_mesh: bend_volume_budget must be positive");
   if (!(sweep.height > 0)) throw InvalidArgument("sweep_mesh: the sweep height must be positive");
   const std::vector<double>& f = options.layer_fractions;
   if (!f.empty()) {

@@ -570,6 +570,36 @@ TEST(KernelMesher, PipeRunStackedSweepsShareTheirSeams) {
   }
 }
 
+// The same run meshed coarse (size 0.6 on a bend of radius 5): the interval assignment gives the
+// bend at least min_sweep_layers (21 for 90 degrees), not the 13 of its arc over the size (0.5%
+// of its volume lost to the chords of its layers), and the kernels' volumes hold within 0.4%.
+TEST(KernelMesher, CoarsePipeRunBendKeepsItsVolume) {
+  Part p;
+  p.original = test::pipe_run_step();
+  p.min_radius = 0.8;
+  p.model = subdivide::decompose_at_seams(read_solids(p.original).at(0));
+  ASSERT_EQ(p.model.kernels.size(), 3u);
+  KernelMeshOptions o;
+  o.size = 0.6;
+  KernelMeshReport r;
+  std::vector<std::string> lines;
+  o.progress = [&](const std::string& line) { lines.push_back(line); };
+  const Mesh m = mesh_kernels(p.model, o, &r);
+  std::error_code ec;
+  fs::remove(p.model.brep_path, ec);
+  EXPECT_TRUE(check_assembly(m, 1e-9).valid());
+  EXPECT_EQ(quality_report(m).non_positive, 0u);
+  EXPECT_NEAR(r.hex_share, 1.0, 1e-12);
+  bool bend_seen = false;
+  for (const std::string& l : lines)
+    if (l.find("in 21 layers") != std::string::npos) bend_seen = true;
+  EXPECT_TRUE(bend_seen);
+  for (const auto& k : r.kernels) {
+    EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+    EXPECT_NEAR(k.mesh_volume, k.cad_volume, 0.004 * k.cad_volume) << k.name;
+  }
+}
+
 TEST(KernelMesher, SurfaceMesherFailureFallsBackToTetsOnTheReadersTriangles) {
   // A surface mesher that cannot finish (no time at all): the sweep kernel falls back with a
   // warning, and every kernel is meshed with tets on the triangulation read with the kernels.

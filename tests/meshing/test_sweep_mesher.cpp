@@ -14,6 +14,7 @@
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
 #include "meshing/cell_topology.hpp"
+#include "meshing/kernel_intervals.hpp"
 #include "meshing/quality.hpp"
 #include "meshing/sweep_mesher.hpp"
 #include "subdivide/sweep_recognition.hpp"
@@ -203,6 +204,40 @@ TEST(SweepMesher, PipeBendIsARotationalSweep) {
   const Checked cb = check_hex_mesh(s.solid, back, 1.0);
   EXPECT_NEAR(cb.volume, c.volume, 1e-9 * c.volume);
   EXPECT_EQ(back.num_cells(), s.mesh.num_cells());
+}
+
+// A bend meshed coarse (size 1 on a bend of radius 5): from the size alone it would get 8 layers
+// of 11.25 degrees, whose straight-edged hexes hold sin(theta) / theta of its volume (0.64% short
+// with the section's chords on top). The layers come from the bend's volume budget instead:
+// min_sweep_layers, 21 for 90 degrees at 0.001; a looser budget gives fewer, fixed layers stay.
+TEST(SweepMesher, CoarseBendGetsTheLayersItsVolumeNeeds) {
+  Swept s = sweep_file(test::bent_pipe_step(5, 1, 0.8, 90), 1.0);
+  ASSERT_TRUE(s.rec.sweepable);
+  const subdivide::SweepSpec& sw = s.rec.sweep;
+  ASSERT_TRUE(sw.rotational);
+  EXPECT_EQ(std::lround(sw.height / 1.0), 8);
+  EXPECT_EQ(min_sweep_layers(sw, 0.001), 21);
+  EXPECT_EQ(s.stats.layers, 21);
+  const double exact = M_PI / 2 * 5 * M_PI * (1 - 0.64);
+  const Checked c = check_hex_mesh(s.solid, s.mesh, 1.0);
+  EXPECT_NEAR(c.volume, exact, 0.004 * exact);
+  EXPECT_NEAR(c.volume, s.solid.volume, 0.004 * s.solid.volume);
+  SweepMeshOptions o;
+  o.size = 1.0;
+  o.bend_volume_budget = 0.01;  // 6.6 layers: then the size's 8
+  SweepMeshStats st;
+  sweep_mesh(s.solid, sw, o, &st);
+  EXPECT_EQ(st.layers, 8);
+  o.layers = 5;  // fixed: taken as asked
+  sweep_mesh(s.solid, sw, o, &st);
+  EXPECT_EQ(st.layers, 5);
+  o.layers = 0;
+  o.bend_volume_budget = 0;
+  EXPECT_THROW(sweep_mesh(s.solid, sw, o), InvalidArgument);
+  // Translational sweeps need no more than one layer.
+  subdivide::SweepSpec straight = sw;
+  straight.rotational = false;
+  EXPECT_EQ(min_sweep_layers(straight, 0.001), 1);
 }
 
 TEST(SweepMesher, RevolvedSectionWithPlanarRings) {
