@@ -50,6 +50,11 @@ double ObjectEdge::parameter_at(double t) const {
       acc += l;
     }
   }
+  if (kind != CurveKind::Polyline && param_at_t.size() >= 2) {
+    const double x = std::clamp(t, 0.0, 1.0) * static_cast<double>(param_at_t.size() - 1);
+    const std::size_t i = std::min(param_at_t.size() - 2, static_cast<std::size_t>(x));
+    return param_at_t[i] + (x - static_cast<double>(i)) * (param_at_t[i + 1] - param_at_t[i]);
+  }
   return param0 + t * (param1 - param0);
 }
 
@@ -251,6 +256,7 @@ void Face::normalise() {
         }
         std::reverse(e.polyline.begin(), e.polyline.end());
         std::reverse(e.polyline_params.begin(), e.polyline_params.end());
+        std::reverse(e.param_at_t.begin(), e.param_at_t.end());
       }
     }
   }

@@ -241,6 +241,84 @@ void sample_curve(int tag, double t0, double t1, double step, const PlaneFrame& 
 
 std::string face_place(const std::string& path, int tag) { return path + " face " + std::to_string(tag); }
 
+/// A polyline edge whose samples lie on a straight segment or a circular arc within `tol` (a
+/// B-spline or other curve type that is one: exporters write lines as degree-1 B-splines, and a
+/// scaled shape has only B-splines) becomes that Line or Arc, with its parameters kept in a table
+/// (ObjectEdge::param_at_t). Exact geometry for the medial axis, and a query costs one segment or
+/// circle instead of a scan of a thousand.
+void exact_line_or_arc(ObjectEdge& e, bool closed, double tol) {
+  const std::vector<Vec2>& p = e.polyline;
+  const std::size_t n = p.size();
+  if (n < 3 || e.polyline_params.size() != n) return;
+  // The parameter at k / (m - 1) of the length, from the polyline (lines and arcs: t is that
+  // fraction), as finely as it was sampled (a rational B-spline circle's parameter is far from
+  // linear in the angle: 33 entries put Gmsh's point 1e-4 of the length off).
+  auto table = [&] {
+    const std::size_t m = std::max<std::size_t>(33, n);
+    std::vector<double> acc(n, 0);
+    for (std::size_t i = 1; i < n; ++i) acc[i] = acc[i - 1] + dist(p[i - 1], p[i]);
+    std::vector<double> out;
+    out.reserve(m);
+    std::size_t i = 1;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double want = acc[n - 1] * static_cast<double>(k) / static_cast<double>(m - 1);
+      while (i + 1 < n && acc[i] < want) ++i;
+      const double l = acc[i] - acc[i - 1];
+      const double f = l > 0 ? std::clamp((want - acc[i - 1]) / l, 0.0, 1.0) : 0.0;
+      out.push_back(e.polyline_params[i - 1] + f * (e.polyline_params[i] - e.polyline_params[i - 1]));
+    }
+    return out;
+  };
+  const Vec2 a = p.front(), b = p.back();
+  const double len = dist(a, b);
+  if (!closed && len > 0) {
+    const Vec2 d = (b - a) * (1 / len);
+    bool straight = true;
+    double along = -tol;
+    for (std::size_t i = 0; i < n && straight; ++i) {
+      const Vec2 q = p[i] - a;
+      const double s = dot(q, d);
+      straight = std::fabs(cross(d, q)) <= tol && s >= along - tol && s <= len + tol;
+      along = std::max(along, s);
+    }
+    if (straight) {
+      e.param_at_t = table();
+      e.kind = CurveKind::Line;
+      e.polyline.clear();
+      e.polyline_params.clear();
+      return;
+    }
+  }
+  auto circ = circle_through(p[0], p[n / 3], p[(2 * n) / 3]);
+  double path = 0;  // the polyline's length (a closed curve has no chord)
+  for (std::size_t i = 1; i < n; ++i) path += dist(p[i - 1], p[i]);
+  if (!circ || !(circ->second > 0) || circ->second > 1e6 * path) return;
+  const Vec2 c = circ->first;
+  const double r = circ->second;
+  double sweep = 0;
+  int sign = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (std::fabs(dist(p[i], c) - r) > tol) return;
+    if (i == 0) continue;
+    const double turn = std::atan2(cross(p[i - 1] - c, p[i] - c), dot(p[i - 1] - c, p[i] - c));
+    if (turn == 0) continue;
+    const int s = turn > 0 ? 1 : -1;
+    if (sign != 0 && s != sign) return;  // back and forth: no arc
+    sign = s;
+    sweep += turn;
+  }
+  if (sign == 0 || std::fabs(sweep) > 2 * kPi + 1e-6) return;
+  if (closed) sweep = sign * 2 * kPi;
+  e.param_at_t = table();
+  e.kind = CurveKind::Arc;
+  e.center = c;
+  e.radius = r;
+  e.angle0 = std::atan2(a.y - c.y, a.x - c.x);
+  e.sweep = sweep;
+  e.polyline.clear();
+  e.polyline_params.clear();
+}
+
 Face build_cad_face(const std::string& path, int face_tag, const CadFaceOptions& options, std::vector<double>* frame_out) {
   std::vector<int> tags = surface_tags();
   if (!std::binary_search(tags.begin(), tags.end(), face_tag)) {
@@ -386,6 +464,7 @@ Face build_cad_face(const std::string& path, int face_tag, const CadFaceOptions&
         pts.back() = p1;
         e.polyline = std::move(pts);
         e.polyline_params = std::move(ts);
+        exact_line_or_arc(e, closed, 1e-9 * diag);
       }
       loop.edges.push_back(static_cast<int>(face.edges.size()));
       face.edges.push_back(std::move(e));

@@ -22,6 +22,7 @@
 
 #include "core/errors.hpp"
 #include "io/cad_face.hpp"
+#include "medial/medial_axis_2d.hpp"
 #include "support/error_checks.hpp"
 
 namespace medmesh {
@@ -239,6 +240,68 @@ TEST(CadFace, BSplineEdgeBecomesAPolyline) {
     }
   }
   EXPECT_EQ(polylines, 1);
+}
+
+// A scaled shape has B-spline curves only (OpenCASCADE's general transformation), and exporters
+// write lines as degree-1 B-splines: such curves that are straight segments or circles are read
+// as exact lines and arcs (not polylines of a thousand points, whose every closest-point query is
+// a scan: the 2D medial axis of such a face took 0.9 s instead of 0.14), their Gmsh parameters
+// kept in a table. The face and its medial axis are those of the unscaled shape, scaled.
+TEST(CadFace, BSplinesThatAreLinesAndCirclesAreReadExactly) {
+  auto plate = [](double scale) {
+    return [scale] {
+      const int r = gmsh::model::occ::addRectangle(0, 0, 0, 4, 2);
+      const int c = gmsh::model::occ::addDisk(1, 1, 0, 0.5, 0.5);
+      std::vector<std::pair<int, int>> out;
+      std::vector<std::vector<std::pair<int, int>>> map;
+      gmsh::model::occ::cut({{2, r}}, {{2, c}}, out, map);
+      if (scale != 1) gmsh::model::occ::dilate(out, 0, 0, 0, scale, scale, scale);
+    };
+  };
+  const Face native = read_cad_face(write_model("native_plate.step", plate(1)), 1);
+  const Face scaled = read_cad_face(write_model("scaled_plate.step", plate(2)), 1);  // Gmsh's current model
+  ASSERT_EQ(scaled.edges.size(), 5u);
+  int lines = 0, arcs = 0;
+  for (const ObjectEdge& e : scaled.edges) {
+    EXPECT_EQ(e.curve_name, "bspline");
+    EXPECT_TRUE(e.polyline.empty());
+    lines += e.kind == CurveKind::Line;
+    if (e.kind != CurveKind::Arc) continue;
+    ++arcs;
+    EXPECT_NEAR(e.radius, 1, 1e-9);
+    EXPECT_NEAR(e.sweep, -2 * kPi, 1e-9);  // the hole, clockwise
+    EXPECT_NEAR(dist(e.center, scaled.vertices[e.v0].p), 1, 1e-9);
+  }
+  EXPECT_EQ(lines, 4);
+  EXPECT_EQ(arcs, 1);
+  EXPECT_NEAR(scaled.area(), 4 * native.area(), 1e-9);
+  EXPECT_NEAR(scaled.area(), 32 - kPi, 1e-9);
+  // The parameter table: Gmsh's curve at parameter_at(t) is the edge's point at t.
+  for (const ObjectEdge& e : scaled.edges) {
+    ASSERT_GE(e.param_at_t.size(), 33u);
+    EXPECT_DOUBLE_EQ(e.parameter_at(0), e.param0);
+    EXPECT_NEAR(e.parameter_at(1), e.param1, 1e-9 * std::fabs(e.param1 - e.param0));
+    // (The face's 2D frame may differ from x, y: distances from the edge's start are compared.)
+    std::vector<double> start;
+    gmsh::model::getValue(1, e.id, {e.parameter_at(0)}, start);
+    ASSERT_EQ(start.size(), 3u);
+    for (double t : {0.13, 0.5, 0.77}) {
+      std::vector<double> xyz;
+      gmsh::model::getValue(1, e.id, {e.parameter_at(t)}, xyz);
+      ASSERT_EQ(xyz.size(), 3u);
+      EXPECT_NEAR(xyz[2], 0, 1e-12);
+      EXPECT_NEAR(std::hypot(xyz[0] - start[0], xyz[1] - start[1]), dist(e.point_at(scaled, t), e.point_at(scaled, 0)),
+                  1e-6 * e.length(scaled));
+    }
+  }
+  const MedialObject ms = compute_medial_axis_2d(std::make_shared<Face>(scaled));
+  const MedialObject mn = compute_medial_axis_2d(std::make_shared<Face>(native));
+  EXPECT_EQ(ms.edges.size(), mn.edges.size());
+  EXPECT_EQ(ms.vertices.size(), mn.vertices.size());
+  double rs = 0, rn = 0;
+  for (const auto& v : ms.vertices) rs = std::max(rs, v.radius);
+  for (const auto& v : mn.vertices) rn = std::max(rn, v.radius);
+  EXPECT_NEAR(rs, 2 * rn, 1e-9);
 }
 
 TEST(CadFace, PlanarFaceTagsOfACylinder) {
