@@ -373,12 +373,15 @@ struct SampledSurface {
 };
 
 /// Samples surface `tag` on a grid fine enough that the Hermite surface matches Gmsh within
-/// `tolerance` at the cell centres and edge midpoints; empty if no grid up to 256 x 256 does.
+/// `tolerance` at the cell centres and edge midpoints; empty if no grid up to 512 x 512 does.
+/// (Most faces pass by 128. A sphere scaled into a B-spline converges only as h^2 by its poles,
+/// and passes at 512; without the grid every closest point is an OpenCASCADE projection, about
+/// 1 ms each and serialised: 15 s of sampling and 98 s of refinement on an ellipsoid.)
 SampledSurface sample_surface(int tag, double tolerance) {
   std::vector<double> lo, hi;
   gmsh::model::getParametrizationBounds(2, tag, lo, hi);
   if (lo.size() < 2 || hi.size() < 2 || !(hi[0] > lo[0]) || !(hi[1] > lo[1])) return {};
-  for (int n : {32, 64, 128, 256}) {
+  for (int n : {32, 64, 128, 256, 512}) {
     SampledSurface S;
     S.nu = S.nv = n;
     S.u0 = lo[0], S.u1 = hi[0], S.v0 = lo[1], S.v1 = hi[1];

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -391,6 +392,27 @@ TEST(MedialSurface3DCad, BSplineCylinderAxis) {
 TEST(MedialSurface3DCad, SphereCentre) {
   auto solid = read_one(test::sphere_step(1));
   MedialObject mo = compute_medial_surface(solid);
+  ASSERT_EQ(mo.vertices.size(), 1u);
+  EXPECT_LT(norm(mo.vertices[0].point), 1e-3 * solid->diagonal());
+  EXPECT_NEAR(mo.vertices[0].radius, 1, 1e-3);
+  EXPECT_TRUE(mo.faces.empty());
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
+// A sphere scaled into a B-spline face: its sampled surface converges only as h^2 by the poles
+// and needs a 512 x 512 grid; without it every closest point was an OpenCASCADE projection
+// (about 1 ms, serialised): 22 s for this centre at radius 10, an ellipsoid 4:2:1 over 300 s.
+// The face is now sampled (accuracy > 0) and the centre comes out as for the analytic sphere.
+TEST(MedialSurface3DCad, BSplineSphereCentre) {
+  auto solid = read_one(test::scaled_sphere_step(1, 1, 1, 1));
+  ASSERT_EQ(solid->faces.size(), 1u);
+  EXPECT_EQ(solid->faces[0].kind, SurfaceKind::BSpline);
+  const double acc = solid->geometry->accuracy(solid->faces[0].id);
+  EXPECT_GT(acc, 0);
+  EXPECT_LE(acc, 1e-6 * solid->diagonal());
+  const auto t0 = std::chrono::steady_clock::now();
+  MedialObject mo = compute_medial_surface(solid);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   ASSERT_EQ(mo.vertices.size(), 1u);
   EXPECT_LT(norm(mo.vertices[0].point), 1e-3 * solid->diagonal());
   EXPECT_NEAR(mo.vertices[0].radius, 1, 1e-3);

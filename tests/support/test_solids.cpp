@@ -241,6 +241,13 @@ std::string sphere_step(double r) {
   return generate("sphere_r" + num(r) + ".step", [&] { gmsh::model::occ::addSphere(0, 0, 0, r); });
 }
 
+std::string scaled_sphere_step(double r, double a, double b, double c) {
+  return generate("scaled_sphere_r" + num(r) + "_" + num(a) + "_" + num(b) + "_" + num(c) + ".step", [&] {
+    const int s = gmsh::model::occ::addSphere(0, 0, 0, r);
+    gmsh::model::occ::dilate({{3, s}}, 0, 0, 0, a, b, c);
+  });
+}
+
 std::string torus_step(double R, double r) {
   return generate("torus_R" + num(R) + "_r" + num(r) + ".step", [&] { gmsh::model::occ::addTorus(0, 0, 0, R, r); });
 }

@@ -46,6 +46,9 @@ std::string l_bracket_with_hole_step();
 std::string box_minus_corner_sphere_step(double side = 10, double radius = 4);
 /// Sphere of radius r centred at the origin.
 std::string sphere_step(double r = 1);
+/// The sphere of radius r scaled by (a, b, c) about the origin with OpenCASCADE's general
+/// transformation: one B-spline face (an ellipsoid unless a = b = c).
+std::string scaled_sphere_step(double r = 1, double a = 1, double b = 1, double c = 1);
 /// Torus around the z axis, centre-circle radius R, tube radius r.
 std::string torus_step(double R = 2, double r = 0.5);
 /// Plate [0, lx] x [0, ly] x [0, t] with a through hole of radius hole_r at its centre.
