@@ -57,8 +57,8 @@ struct KernelIntervalOptions {
   /// Layers of every sweep, fixed; 0 (default): free, with target height / size.
   int layers = 0;
   /// Bends (rotational sweeps): the volume their straight-edged layers may lose, as a fraction of
-  /// the bend's (min_sweep_layers). Default 0.001.
-  double bend_volume_budget = 0.001;
+  /// the bend's (min_sweep_layers). Default 0.0005.
+  double bend_volume_budget = 0.0005;
   /// Options of the source faces' quad mesher (targets of their curves); its size is replaced.
   QuadMeshOptions quad;
   /// Branching budget of the solver per connected component (IntervalOptions). Default 1000.
@@ -91,7 +91,7 @@ struct KernelIntervals {
 /// more than sqrt(6 budget) radians. A layer of straight-edged hexes between two sections turned by
 /// theta holds sin(theta) / theta ~ 1 - theta^2 / 6 of the bend's volume there (its section, seen
 /// along the chord, times the chord through the section's centroid), whatever the section: a
-/// 90-degree bend of a pipe in 9 layers loses 0.5% of its volume, in 21 under 0.1%.
+/// 90-degree bend of a pipe in 9 layers loses 0.5% of its volume, in 29 (budget 0.0005) 0.05%.
 /// \pre budget > 0.
 int min_sweep_layers(const subdivide::SweepSpec& sweep, double bend_volume_budget);
 

@@ -57,12 +57,11 @@ struct KernelMeshOptions {
   /// and meshes its source on its own (and a pair that disagrees loses the smaller one to tets).
   /// Default true.
   bool assign_intervals = true;
-  /// Options of the source-face quad mesher (its size is replaced by `size`). Default
-  /// sweep_source_quad_defaults() (sweep_mesher.hpp).
-  QuadMeshOptions quad = sweep_source_quad_defaults();
+  /// Options of the source-face quad mesher (its size is replaced by `size`).
+  QuadMeshOptions quad;
   /// Bends: the volume their layers may lose, as a fraction of the bend's (min_sweep_layers).
-  /// Default 0.001.
-  double bend_volume_budget = 0.001;
+  /// Default 0.0005 (SweepMeshOptions::bend_volume_budget).
+  double bend_volume_budget = 0.0005;
   /// Options of the tet mesher (size and kernel are replaced by `size` and the kernel index).
   TetMeshOptions tet;
   /// Curved faces of the tet kernels: at most `elements_per_circle` and at least

@@ -22,12 +22,6 @@ double seconds_since(clock_type::time_point t) { return std::chrono::duration<do
 
 }  // namespace
 
-QuadMeshOptions sweep_source_quad_defaults() {
-  QuadMeshOptions q;
-  q.arc_area_budget = 0.003;
-  return q;
-}
-
 QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area) {
   face_area = std::abs(face_area);
   if (face_area > 0 && side_area > face_area) quad.arc_area_budget *= side_area / face_area;

@@ -21,11 +21,6 @@
 
 namespace medmesh::meshing {
 
-/// The quad mesher's options for a sweep's source side by default: the 2D mesher's, with the arcs'
-/// chord budget at 0.003 of the section (2D: 0.004), so that with a bend's 0.001
-/// (SweepMeshOptions::bend_volume_budget) a swept kernel keeps its volume within 0.4%.
-QuadMeshOptions sweep_source_quad_defaults();
-
 struct SweepMeshOptions {
   /// Target element size. \pre > 0. It also sets quad.size.
   double size = 1.0;
@@ -33,15 +28,16 @@ struct SweepMeshOptions {
   /// min_sweep_layers (kernel_intervals.hpp) with bend_volume_budget (bends: fine enough to keep
   /// their volume).
   int layers = 0;
-  /// Bends: the volume their layers may lose, as a fraction of the bend's. Default 0.001.
-  double bend_volume_budget = 0.001;
+  /// Bends: the volume their layers may lose, as a fraction of the bend's. Default 0.0005: with
+  /// the source arcs' chords (QuadMeshOptions::arc_area_budget, 0.004 of the section) a swept
+  /// kernel keeps its volume within 0.45%.
+  double bend_volume_budget = 0.0005;
   /// Heights of the layer planes 0..layers as fractions of the sweep height: layers + 1 values
   /// from 0 to 1, increasing (KernelIntervals::layer_fractions puts a plane through every vertex
   /// part way along a linking side). Empty (default): uniform, k / layers. Used only with layers > 0.
   std::vector<double> layer_fractions;
-  /// Options of the source-face quad mesher (its `size` is replaced by `size`). Default
-  /// sweep_source_quad_defaults().
-  QuadMeshOptions quad = sweep_source_quad_defaults();
+  /// Options of the source-face quad mesher (its `size` is replaced by `size`).
+  QuadMeshOptions quad;
   /// Kernel id given to every hex. Default 0.
   int kernel = 0;
   /// Source face id -> its medial subdivision, made already (KernelIntervals::source_subdivisions);

@@ -571,8 +571,8 @@ TEST(KernelMesher, PipeRunStackedSweepsShareTheirSeams) {
 }
 
 // The same run meshed coarse (size 0.6 on a bend of radius 5): the interval assignment gives the
-// bend at least min_sweep_layers (21 for 90 degrees), not the 13 of its arc over the size (0.5%
-// of its volume lost to the chords of its layers), and the kernels' volumes hold within 0.4%.
+// bend at least min_sweep_layers (29 for 90 degrees), not the 13 of its arc over the size (0.5%
+// of its volume lost to the chords of its layers), and the kernels' volumes hold within 0.45%.
 TEST(KernelMesher, CoarsePipeRunBendKeepsItsVolume) {
   Part p;
   p.original = test::pipe_run_step();
@@ -592,11 +592,11 @@ TEST(KernelMesher, CoarsePipeRunBendKeepsItsVolume) {
   EXPECT_NEAR(r.hex_share, 1.0, 1e-12);
   bool bend_seen = false;
   for (const std::string& l : lines)
-    if (l.find("in 21 layers") != std::string::npos) bend_seen = true;
+    if (l.find("in 29 layers") != std::string::npos) bend_seen = true;
   EXPECT_TRUE(bend_seen);
   for (const auto& k : r.kernels) {
     EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
-    EXPECT_NEAR(k.mesh_volume, k.cad_volume, 0.004 * k.cad_volume) << k.name;
+    EXPECT_NEAR(k.mesh_volume, k.cad_volume, 0.0045 * k.cad_volume) << k.name;
   }
 }
 
