@@ -55,7 +55,8 @@ struct ObjectEdge {
   double param0 = 0, param1 = 1;
   /// Lines and arcs read from a curve whose parameter is not linear in t (a B-spline that is a
   /// straight segment or a circular arc): the parameter at t = k / (n - 1), k = 0 .. n - 1 (n as
-  /// the curve was sampled, at least 33), interpolated by parameter_at. Empty (default): linear from param0 to param1.
+  /// the curve was sampled, at least 33), interpolated by parameter_at. Empty (default): linear
+  /// from param0 to param1.
   std::vector<double> param_at_t;
 
   // Geometry queries; `face` is needed for vertex positions. \pre 0 <= t <= 1.
