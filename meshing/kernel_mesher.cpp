@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <unordered_map>
 
 #include "core/errors.hpp"
@@ -562,6 +563,10 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
   std::map<int, int> surface_face;  // face tag -> index in surface->faces
   std::map<int, int> surface_curve;
   Mesh out;
+  // Elements per circle on the tet kernels' curved faces: raised (twice at most) when the model's
+  // volume comes out more than 0.45% off and the tets carry a part of that (see below).
+  double per_circle = options.elements_per_circle;
+  int volume_retries = 0;
   while (true) {
     ++rep.attempts;
     // 2. Hex kernels agree on every face and curve they share; the smaller of a pair that does not goes to tets.
@@ -615,7 +620,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
       };
       in.volume_tolerance = options.volume_tolerance;
       in.min_points_per_circle = options.min_elements_per_circle;
-      for (const Attempt& a : {Attempt{6, 0, options.elements_per_circle}, Attempt{6, 20, 0}, Attempt{6, 0, 0}, Attempt{5, 0, 0},
+      for (const Attempt& a : {Attempt{6, 0, per_circle}, Attempt{6, 20, 0}, Attempt{6, 0, 0}, Attempt{5, 0, 0},
                                Attempt{1, 0, 0}}) {
         in.algorithm = a.algorithm;
         in.curvature = a.curvature;
@@ -761,6 +766,35 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
         }
       }
       rep.seconds_tet += seconds_since(t);
+    }
+    // The volume: the chords of curved faces at elements_per_circle keep solid parts within 0.45%
+    // (and the budget thins them out where they cost little), but a thin curved wall loses about
+    // the same share of its volume as a solid of its outer radius would (a revolved cup of wall 1
+    // at 26 per circle: its tet kernel 0.82% short, the part 0.72%). Measured on the tets made:
+    // if the part is more than 0.45% off and the tets account for a fifth of that, their faces are
+    // meshed again with twice the elements per circle (at most twice).
+    if (!failure && !tet_mesh.empty() && volume_retries < 2 && model.solid_volume > 0) {
+      double hex_err = 0, tet_err = 0;
+      for (const auto& [k, m] : hex) {
+        double v = 0;
+        for (std::size_t c = 0; c < m.num_cells(); ++c) v += signed_cell_volume(m, c);
+        hex_err += v - solid[static_cast<std::size_t>(k)]->volume;
+      }
+      for (const auto& [k, m] : tet_mesh) {
+        double v = 0;
+        for (std::size_t c = 0; c < m.num_cells(); ++c) v += signed_cell_volume(m, c);
+        tet_err += v - solid[static_cast<std::size_t>(k)]->volume;
+      }
+      const double total = (hex_err + tet_err) / model.solid_volume, tets_share = tet_err / model.solid_volume;
+      if (std::fabs(total) > 0.0045 && std::fabs(tets_share) > 0.2 * std::fabs(total) && (total > 0) == (tets_share > 0)) {
+        ++volume_retries;
+        per_circle *= 2;
+        std::ostringstream m;
+        m << "the volume is " << 100 * total << "% off (" << 100 * tets_share << "% in the tets): meshing the tet kernels' faces again with "
+          << per_circle << " elements per circle";
+        say(m.str());
+        continue;
+      }
     }
     if (failure) {
       if (failure->hex_to_drop.empty()) throw InternalError("mesh_kernels: " + failure->why);

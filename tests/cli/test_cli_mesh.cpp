@@ -249,6 +249,40 @@ TEST_F(CliMesh, CurvedFaceSizingOptionsChangeTheTets) {
   EXPECT_GT(n05, n2);
 }
 
+// A revolved cup of outer radius 30, height 50, wall and bottom 1 (found by a robustness sweep):
+// cut into a swept bottom and a tet wall. A thin curved wall loses about the share of its volume
+// that a solid of its radius would at 26 elements per circle: at size 8.2 the part came out 0.72%
+// short (the tets 0.65% of it). The kernel mesher measures the volume of the tets it made and
+// meshes their faces again with more elements per circle: within 0.5%.
+const char* kMakeCup = R"PY(
+import sys, math, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+occ = gmsh.model.occ
+pts = [(0, 0), (30, 0), (30, 50), (29, 50), (29, 1), (0, 1)]
+p = [occ.addPoint(x, 0, z) for x, z in pts]
+s = occ.addPlaneSurface([occ.addCurveLoop([occ.addLine(p[i], p[(i + 1) % 6]) for i in range(6)])])
+occ.revolve([(2, s)], 0, 0, 0, 0, 0, 1, 2 * math.pi)
+occ.synchronize()
+gmsh.write(sys.argv[1] + "/thin_cup.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, ThinCurvedWallKeepsTheVolume) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make_cup.py";
+  spit(make, kMakeCup);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
+  const fs::path out = path("cup.msh"), rep = path("cup.json");
+  Result r = medmesh("mesh " + quote((dir_ / "thin_cup.step").string()) + " --size 8.2 -o " + quote(out.string()) +
+                     " --report " + quote(rep.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("meshing the tet kernels' faces again with 52 elements per circle"), std::string::npos) << r.err;
+  const json report = json::parse(slurp(rep));
+  EXPECT_LE(std::fabs(report.at("solids")[0].at("volume_relative_error").get<double>()), 0.005);
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.0);
+}
+
 // A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;
 // Gmsh's STEP export writes each volume with its own faces).
 const char* kMakeFragmented = R"PY(
