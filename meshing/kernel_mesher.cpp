@@ -774,18 +774,17 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     // if the part is more than 0.45% off and the tets account for a fifth of that, their faces are
     // meshed again with twice the elements per circle (at most twice).
     if (!failure && !tet_mesh.empty() && volume_retries < 2 && model.solid_volume > 0) {
-      double hex_err = 0, tet_err = 0;
-      for (const auto& [k, m] : hex) {
-        double v = 0;
-        for (std::size_t c = 0; c < m.num_cells(); ++c) v += signed_cell_volume(m, c);
-        hex_err += v - solid[static_cast<std::size_t>(k)]->volume;
-      }
-      for (const auto& [k, m] : tet_mesh) {
-        double v = 0;
-        for (std::size_t c = 0; c < m.num_cells(); ++c) v += signed_cell_volume(m, c);
-        tet_err += v - solid[static_cast<std::size_t>(k)]->volume;
-      }
-      const double total = (hex_err + tet_err) / model.solid_volume, tets_share = tet_err / model.solid_volume;
+      // Mesh volume minus CAD volume, summed over the kernels of `meshes`.
+      auto error_of = [&](const std::map<int, Mesh>& meshes) {
+        double e = 0;
+        for (const auto& [k, m] : meshes) {
+          for (std::size_t c = 0; c < m.num_cells(); ++c) e += signed_cell_volume(m, c);
+          e -= solid[static_cast<std::size_t>(k)]->volume;
+        }
+        return e;
+      };
+      const double tet_err = error_of(tet_mesh);
+      const double total = (error_of(hex) + tet_err) / model.solid_volume, tets_share = tet_err / model.solid_volume;
       if (std::fabs(total) > 0.0045 && std::fabs(tets_share) > 0.2 * std::fabs(total) && (total > 0) == (tets_share > 0)) {
         ++volume_retries;
         per_circle *= 2;

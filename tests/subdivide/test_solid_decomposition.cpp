@@ -130,7 +130,7 @@ TEST(SolidDecomposition, PlateIsOneSweepKernelWithoutCuts) {
 }
 
 TEST(SolidDecomposition, UncutSolidNeedsNoBrepWhenTheCallerMeshesItItself) {
-  // A box 40 x 30 x 20 with rounded edges: no sweep, no thin region, nothing to cut. By default
+  // A box 4 x 3 x 2 with edges rounded by 0.3: no sweep, no thin region, nothing to cut. By default
   // the model is the whole solid as one tet kernel with its BREP (for `subdivide`); with
   // whole_when_uncut false there is no kernel and no file (`mesh` gives the solid tets itself).
   const Solid s = read_one(test::rounded_box_step(4, 3, 2, 0.3));
