@@ -66,6 +66,33 @@ TriangleBVH::TriangleBVH(std::vector<Vec3> nodes, std::vector<std::array<int, 3>
   build(0, static_cast<int>(tris_.size()), centroids);
 }
 
+TriangleBVH TriangleBVH::of_segments(std::vector<Vec3> nodes, const std::vector<std::array<int, 2>>& segments) {
+  std::vector<std::array<int, 3>> tris;
+  tris.reserve(segments.size());
+  for (const auto& s : segments) tris.push_back({s[0], s[1], s[1]});
+  return TriangleBVH(std::move(nodes), std::move(tris));
+}
+
+std::vector<std::array<int, 2>> TriangleBVH::border_edges(const std::vector<std::array<int, 3>>& triangles) {
+  // (min, max, a, b) of every triangle edge, sorted: an edge of one triangle stands alone.
+  std::vector<std::array<int, 4>> e;
+  e.reserve(3 * triangles.size());
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      e.push_back({std::min(a, b), std::max(a, b), a, b});
+    }
+  std::sort(e.begin(), e.end());
+  std::vector<std::array<int, 2>> out;
+  for (std::size_t i = 0; i < e.size();) {
+    std::size_t j = i + 1;
+    while (j < e.size() && e[j][0] == e[i][0] && e[j][1] == e[i][1]) ++j;
+    if (j == i + 1) out.push_back({e[i][2], e[i][3]});
+    i = j;
+  }
+  return out;
+}
+
 int TriangleBVH::build(int first, int count, std::vector<Vec3>& centroids) {
   int id = static_cast<int>(tree_.size());
   tree_.push_back({});

@@ -472,6 +472,7 @@ class CadGeometry final : public SurfaceGeometry {
     double tolerance = 0;   // distance within which a surface point counts as on the face
     double accuracy = 0;    // bound of the sampled surface's distance from the face (0: exact)
     TriangleBVH triangles;  // the face's part of the boundary mesh
+    TriangleBVH border;     // the edges of `triangles` along the face's boundary (empty: none)
   };
 
   CadGeometry(std::string path, std::string model, std::vector<Face> faces)
@@ -509,8 +510,10 @@ class CadGeometry final : public SurfaceGeometry {
       Vec3 foot = f.model.project(p, out.u, out.v, &n);
       if (!on_face(f, foot)) {
         // The foot is off the face: the closest point is on its boundary; the nearest point of
-        // the face's triangles, snapped onto the surface.
-        TriangleBVH::Hit h = f.triangles.closest(p);
+        // the border of the face's triangles, snapped onto the surface. (Only the border: the
+        // ball to the boundary of a face far from p holds much of its triangles, few of its
+        // border's segments.)
+        TriangleBVH::Hit h = (f.border.empty() ? f.triangles : f.border).closest(p);
         foot = f.model.project(h.point, out.u, out.v, &n);
       }
       out.point = foot;
@@ -1046,6 +1049,7 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
     for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
       if (s.boundary.triangle_face[t] == f) tris.push_back(s.boundary.triangles[t]);
     g.triangles = TriangleBVH(s.boundary.nodes, tris);
+    g.border = TriangleBVH::of_segments(s.boundary.nodes, TriangleBVH::border_edges(tris));
 
     // Points of the triangles off the surface (centroids, edge midpoints): the mesh tolerance,
     // and the orientation of the surface's normal against the outward triangles.

@@ -1042,13 +1042,16 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   SamplingRule coarse_rule;
   coarse_rule.place_as = step;
   std::vector<Sample> samples = sample_boundary(solid, spacing, &node_sample, coarse_rule);
+  lap("coarse: sample points");
   snap_samples(solid, samples, spacing, threads, 0, coarse_rule.place_as);
+  lap("coarse: snap");
   const std::size_t ncoarse = samples.size();
+  st.counts.emplace_back("coarse samples", static_cast<long>(ncoarse));
   Triangulation T;
   {
     Triangulation& coarse = T;
     build_triangulation(samples, coarse);
-    lap("coarse: sampling");
+    lap("coarse: triangulation");
     classify_cells(samples, coarse, solid, threads);
     std::vector<double> pole(samples.size(), 0);
     for (std::size_t i = 0; i < coarse.cells.size(); ++i) {
@@ -1179,6 +1182,26 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   std::vector<int> face_of(samples.size());
   std::vector<Vec3> point_of(samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) face_of[k] = samples[k].face, point_of[k] = samples[k].p;
+  // Each sample's neighbours on other faces than its own, in the order of adjacent_of: the scans
+  // of a cell's corners below skip the cell's own faces, and most samples, inside a face, have
+  // none (same answers, a fraction of the reads).
+  Adjacency foreign_of;
+  {
+    const long ns = static_cast<long>(samples.size());
+    foreign_of.start.assign(static_cast<std::size_t>(ns) + 1, 0);
+    parallel_for(threads, ns, [&](long v) {
+      int n = 0;
+      for (int nb : adjacent_of(static_cast<int>(v))) n += face_of[nb] != face_of[v];
+      foreign_of.start[v + 1] = n;
+    }, 1024);
+    for (long v = 0; v < ns; ++v) foreign_of.start[v + 1] += foreign_of.start[v];
+    foreign_of.list.resize(static_cast<std::size_t>(foreign_of.start[ns]));
+    parallel_for(threads, ns, [&](long v) {
+      int* out = foreign_of.list.data() + foreign_of.start[v];
+      for (int nb : adjacent_of(static_cast<int>(v)))
+        if (face_of[nb] != face_of[v]) *out++ = nb;
+    }, 1024);
+  }
   auto nearest_sample = [&](const Vec3& x, int start) {
     return nearest_sample_by([&](int i) -> const Vec3& { return point_of[i]; }, adjacent_of, x, start);
   };
@@ -1225,11 +1248,13 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       return outside || q.distance < C.r * (1 - 1e-4) - tol;
     };
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent_of(T.cv[i][k]))
+      for (int nb : foreign_of(T.cv[i][k]))  // the corner's own face is one of the cell's
         if (intrudes(nb)) return outside ? -2 : face_of[nb];
     // The refined point may have moved away from the cell's samples: the samples around the one
     // nearest it too.
     const int near = nearest_sample(C.x, T.cv[i][0]);
+    // A corner of the cell: it and its neighbours were all asked above.
+    if (std::find(T.cv[i].begin(), T.cv[i].end(), near) != T.cv[i].end()) return -1;
     if (intrudes(near)) return outside ? -2 : face_of[near];
     for (int nb : adjacent_of(near))
       if (intrudes(nb)) return outside ? -2 : face_of[nb];
@@ -1278,7 +1303,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     const double reach = C.R + 0.75 * step;
     int near_faces[3], nnear = 0;
     for (int k = 0; k < 4; ++k)
-      for (int nb : adjacent_of(T.cv[i][k])) {
+      for (int nb : foreign_of(T.cv[i][k])) {  // the corner's own face is one of the two
         const int face = face_of[nb];
         if (face == C.labels[0] || face == C.labels[1]) continue;
         const double d = dist(point_of[nb], C.c);

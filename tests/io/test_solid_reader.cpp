@@ -300,6 +300,34 @@ TEST(SolidReader, CylinderExactClosestPoints) {
   for (const SolidFace& f : s.faces) check_closest_points(s, f.id, 40, 0.03);
 }
 
+// A point on the far side of a fillet's axis has its foot on the cylinder off the fillet (on the
+// missing three quarters): its closest point is on the fillet's border, at the end nearer in angle.
+// Near the axis the chords of the faceted fillet come closer than its border, and their nearest
+// point, projected, is farther than that (by up to 0.3 of the point's offset from the axis).
+TEST(SolidReader, ClosestPointBeyondAFilletsAxisIsOnItsBorder) {
+  const double R = 0.2;
+  const Solid s = read_solids(rounded_box_step(3, 2, 1, R)).at(0);
+  // The fillet of the edge y = z = 0: axis (x, R, R), face between the directions -y and -z.
+  int fillet = -1;
+  for (const SolidFace& f : s.faces)
+    if (f.kind == SurfaceKind::Cylinder &&
+        std::fabs(s.geometry->closest_point(f.id, {1.5, 0.05, 0.05}).distance - (std::hypot(0.15, 0.15) - R)) < 1e-9)
+      fillet = f.id;
+  ASSERT_GE(fillet, 0);
+  int checked = 0;
+  for (double off : {0.0005, 0.001, 0.002, 0.004, 0.02})
+    for (double theta : {0.1, 0.4, 0.7, 1.0, 1.3}) {  // the offset's direction from +y, towards +z
+      const Vec3 p{1.5, R + off * std::cos(theta), R + off * std::sin(theta)};
+      // The ends: the directions pi (-y) and 3 pi / 2 (-z); the nearer in angle is nearer.
+      const double du = std::min(std::numbers::pi - theta, theta + std::numbers::pi / 2);
+      const double exact = std::sqrt(off * off + R * R - 2 * off * R * std::cos(du));
+      const SurfacePoint q = s.geometry->closest_point(fillet, p);
+      EXPECT_NEAR(q.distance, exact, 1e-9) << "offset " << off << ", direction " << theta;
+      ++checked;
+    }
+  EXPECT_EQ(checked, 25);
+}
+
 // A face Gmsh names no analytic type ("Unknown": the linear extrusion of a circle) that is a
 // cylinder in Gmsh's own (u, v) is recognised as one: exact closest points as for a named
 // cylinder, with Gmsh's parameters.
