@@ -181,9 +181,17 @@ TriangleBVH::Hit TriangleBVH::closest(const Vec3& p) const {
 
 bool TriangleBVH::within(const Vec3& p, double tol, int* hint) const {
   if (tree_.empty() || !(tol >= 0)) return false;
+  // A triangle whose box, widened by a little more than tol, misses p is farther than tol: most
+  // triangles of a leaf are passed over without their closest point.
+  const double slack = tol * (1 + 1e-9) + 1e-300;
   auto near = [&](int t) {
     const auto& tr = tris_[t];
-    Vec3 d = closest_point_on_triangle(p, nodes_[tr[0]], nodes_[tr[1]], nodes_[tr[2]]) - p;
+    const Vec3 &a = nodes_[tr[0]], &b = nodes_[tr[1]], &c = nodes_[tr[2]];
+    if (p.x < std::min({a.x, b.x, c.x}) - slack || p.x > std::max({a.x, b.x, c.x}) + slack ||
+        p.y < std::min({a.y, b.y, c.y}) - slack || p.y > std::max({a.y, b.y, c.y}) + slack ||
+        p.z < std::min({a.z, b.z, c.z}) - slack || p.z > std::max({a.z, b.z, c.z}) + slack)
+      return false;
+    Vec3 d = closest_point_on_triangle(p, a, b, c) - p;
     return std::sqrt(dot(d, d)) <= tol;
   };
   if (hint && *hint >= 0 && *hint < static_cast<int>(tris_.size()) && near(*hint)) return true;
