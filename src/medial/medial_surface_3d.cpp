@@ -1790,10 +1790,18 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     for (const auto& p : part) links.insert(links.end(), p.begin(), p.end());
   }
   // Cell -> its links, per triple.
-  std::vector<std::vector<int>> links_of_cell(ncell);
-  for (std::size_t k = 0; k < links.size(); ++k) {
-    links_of_cell[links[k].c0].push_back(static_cast<int>(k));
-    links_of_cell[links[k].c1].push_back(static_cast<int>(k));
+  // (One array: a list per cell would be hundreds of thousands of empty vectors.)
+  Adjacency links_of_cell;
+  {
+    links_of_cell.start.assign(static_cast<std::size_t>(ncell) + 1, 0);
+    for (const Link& L : links) ++links_of_cell.start[L.c0 + 1], ++links_of_cell.start[L.c1 + 1];
+    for (long c = 0; c < ncell; ++c) links_of_cell.start[c + 1] += links_of_cell.start[c];
+    links_of_cell.list.resize(2 * links.size());
+    std::vector<int> fill(links_of_cell.start.begin(), links_of_cell.start.end() - 1);
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      links_of_cell.list[fill[links[k].c0]++] = static_cast<int>(k);
+      links_of_cell.list[fill[links[k].c1]++] = static_cast<int>(k);
+    }
   }
   std::vector<char> link_used(links.size(), 0);
   std::unordered_map<int, int> vertex_of_cell;
@@ -1812,7 +1820,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // A chain node: a cell with exactly two links of this triple (three-face cell in the middle).
   auto links_of = [&](int c, const std::array<int, 3>& triple) {
     std::vector<int> out;
-    for (int k : links_of_cell[c])
+    for (int k : links_of_cell(c))
       if (links[k].triple == triple) out.push_back(k);
     return out;
   };
