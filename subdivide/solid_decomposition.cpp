@@ -59,6 +59,9 @@ struct Region {
   ExtrudedRegion info;
   Plane a{}, b{};
   std::set<int> faces;
+  // Coaxial regions: the axis (point, direction), the two radii and the axial range both span.
+  Vec3 axis_c, axis_d;
+  double r_in = 0, r_out = 0, t0 = 0, t1 = 0;
 };
 
 }  // namespace
@@ -135,6 +138,89 @@ bool fit_circle(const std::vector<Vec3>& pts, Vec3 n, double rel_tol, Vec3& cent
   return true;
 }
 
+/// A cylindrical face that is a full ring: axis point `c` and unit direction `d`, its radius, and
+/// the range [t0, t1] of dot(x - c, d) it spans, bounded by circles across the axis at t0 and t1
+/// (its other edges only seams).
+struct RingFit {
+  bool ok = false;
+  Vec3 c, d;
+  double radius = 0, t0 = 0, t1 = 0;
+};
+
+/// Fits the ring of object face `face_id` from its boundary-mesh nodes and their exact normals
+/// (normal to the axis on a cylinder); ok false for a face that is not such a ring.
+RingFit fit_ring(const Solid& s, int face_id) {
+  RingFit out;
+  const int fi = s.face_index(face_id);
+  if (fi < 0 || s.faces[fi].kind != SurfaceKind::Cylinder) return out;
+  std::vector<char> used(s.boundary.nodes.size(), 0);
+  std::vector<Vec3> pts;
+  for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
+    if (s.boundary.triangle_face[t] == face_id)
+      for (int v : s.boundary.triangles[t])
+        if (!used[v]) used[v] = 1, pts.push_back(s.boundary.nodes[v]);
+  if (pts.size() < 8) return out;
+  const double diag = s.diagonal(), tol = 1e-6 * diag;
+  // The axis: across two normals as far apart as can be; every normal across it.
+  std::vector<Vec3> nrm;
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 64);
+  for (std::size_t k = 0; k < pts.size(); k += stride) nrm.push_back(normalized(s.geometry->closest_point(face_id, pts[k]).normal));
+  Vec3 d;
+  double best = 0;
+  for (const Vec3& n : nrm)
+    if (norm(cross(nrm.front(), n)) > best) best = norm(cross(nrm.front(), n)), d = cross(nrm.front(), n);
+  if (best < 0.1) return out;
+  d = normalized(d);
+  for (const Vec3& n : nrm)
+    if (std::fabs(dot(n, d)) > 1e-6) return out;
+  // One direction for either sense (the same axis from both faces of a region).
+  const double big = std::fabs(d.x) >= std::fabs(d.y) && std::fabs(d.x) >= std::fabs(d.z) ? d.x : (std::fabs(d.y) >= std::fabs(d.z) ? d.y : d.z);
+  if (big < 0) d = d * -1.0;
+  std::vector<Vec3> flat;
+  for (const Vec3& p : pts) flat.push_back(p - d * dot(p, d));
+  Vec3 c;
+  if (!fit_circle(flat, d, 1e-6, c)) return out;
+  double r = 0, t0 = INFINITY, t1 = -INFINITY;
+  std::vector<double> angle;
+  const Vec3 u = normalized(flat.front() - c), v = cross(d, u);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    r += dist(flat[k], c);
+    const double t = dot(pts[k] - c, d);
+    t0 = std::min(t0, t), t1 = std::max(t1, t);
+    angle.push_back(std::atan2(dot(flat[k] - c, v), dot(flat[k] - c, u)));
+  }
+  r /= static_cast<double>(pts.size());
+  // All round: no gap of a sixth of a turn between the nodes' angles.
+  std::sort(angle.begin(), angle.end());
+  double gap = angle.front() + 2 * kPi - angle.back();
+  for (std::size_t k = 1; k < angle.size(); ++k) gap = std::max(gap, angle[k] - angle[k - 1]);
+  if (gap > kPi / 3) return out;
+  // Its edges: circles at t0 or t1, or seams.
+  for (int eid : s.faces[fi].edges) {
+    const int ei = s.edge_index(eid);
+    if (ei < 0) return out;
+    const SolidEdge& e = s.edges[ei];
+    if (e.faces.size() == 2 && e.faces[0] == e.faces[1]) continue;  // a seam
+    bool at0 = true, at1 = true;
+    for (const Vec3& p : e.polyline) {
+      const double t = dot(p - c, d);
+      at0 = at0 && std::fabs(t - t0) <= 1e3 * tol;
+      at1 = at1 && std::fabs(t - t1) <= 1e3 * tol;
+    }
+    if (!at0 && !at1) return out;
+  }
+  out.ok = true;
+  out.c = c, out.d = d, out.radius = r, out.t0 = t0, out.t1 = t1;
+  return out;
+}
+
+/// Whether rings a and b share their axis (within 1e-6 of the diagonal).
+bool coaxial(const RingFit& a, const RingFit& b, double diag) {
+  if (!a.ok || !b.ok || norm(cross(a.d, b.d)) > 1e-6) return false;
+  const Vec3 w = b.c - a.c;
+  return norm(w - a.d * dot(w, a.d)) <= 1e-6 * diag;
+}
+
 class Decomposer {
  public:
   Decomposer(const Solid& s, const MedialObject& mo, const DecompositionOptions& o, DecompositionReport& r)
@@ -150,6 +236,7 @@ class Decomposer {
     std::vector<double> radius;  // of each cut's region
     for (Region& reg : regions_) {
       if (reg.info.thin && reg.info.planar_parallel) plan_region(reg, cuts);
+      if (reg.info.thin && reg.info.coaxial) plan_coaxial(reg, cuts);
       radius.resize(cuts.size(), 0.5 * reg.info.thickness);
       r_.regions.push_back(reg.info);
     }
@@ -222,6 +309,10 @@ class Decomposer {
       }
       const int fa = s_.face_index(reg.info.face_a), fb = s_.face_index(reg.info.face_b);
       const Vec3 near = mo_.faces[reg.info.medial_faces.front()].points.front().p;
+      if (fa >= 0 && fb >= 0 && s_.faces[fa].kind == SurfaceKind::Cylinder && s_.faces[fb].kind == SurfaceKind::Cylinder) {
+        classify_coaxial(reg);
+        continue;
+      }
       if (fa < 0 || fb < 0 || s_.faces[fa].kind != SurfaceKind::Plane || s_.faces[fb].kind != SurfaceKind::Plane) {
         reg.info.note = "defining faces not planar: not cut";
         continue;
@@ -234,6 +325,82 @@ class Decomposer {
       }
       reg.info.planar_parallel = true;
       reg.info.thickness = std::abs(reg.a.offset + reg.b.offset);  // n_b = -n_a
+    }
+  }
+
+  // A region between two cylinders: coaxial full rings over a common axial range longer than
+  // twice the wall (else a ring too short to sweep), or a note why it is not cut.
+  void classify_coaxial(Region& reg) const {
+    const RingFit a = fit_ring(s_, reg.info.face_a), b = fit_ring(s_, reg.info.face_b);
+    if (!a.ok || !b.ok) {
+      reg.info.note = "cylinders not full rings bounded by circles across the axis: not cut";
+      return;
+    }
+    if (!coaxial(a, b, diag_)) {
+      reg.info.note = "cylinders not coaxial: not cut";
+      return;
+    }
+    const double shift = dot(b.c - a.c, a.d);  // b's axial range in a's coordinate
+    const double t0 = std::max(a.t0, b.t0 + shift), t1 = std::min(a.t1, b.t1 + shift);
+    const double wall = std::fabs(a.radius - b.radius);
+    if (!(t1 - t0 > 2 * wall) || !(wall > 1e-6 * diag_)) {
+      reg.info.note = "coaxial cylinders overlap along less than twice the wall: not cut";
+      return;
+    }
+    reg.info.coaxial = true;
+    reg.info.thickness = wall;
+    reg.axis_c = a.c, reg.axis_d = a.d;
+    reg.r_in = std::min(a.radius, b.radius), reg.r_out = std::max(a.radius, b.radius);
+    reg.t0 = t0, reg.t1 = t1;
+  }
+
+  // The cuts of a coaxial region: at each end of its axial range where the solid goes on (a
+  // junction: material just beyond the end, all round), the section across the axis one radius
+  // inside the end, if that plane meets only the ring there (nothing inside the inner cylinder,
+  // nothing just outside the outer one). Ends at the solid's boundary get no cut.
+  void plan_coaxial(Region& reg, std::vector<CutSheet>& cuts) {
+    const double wall = reg.info.thickness, r = 0.5 * wall, mid_r = 0.5 * (reg.r_in + reg.r_out);
+    const Vec3 c = reg.axis_c, d = reg.axis_d;
+    const auto [u, v] = frame(d);
+    auto at = [&](double rho, double phi, double t) { return c + d * t + (u * std::cos(phi) + v * std::sin(phi)) * rho; };
+    constexpr int kRound = 8;
+    for (int end = 0; end < 2; ++end) {
+      const double t_end = end == 0 ? reg.t0 : reg.t1, inward = end == 0 ? 1 : -1;
+      int beyond = 0;
+      for (int k = 0; k < kRound; ++k) beyond += inside_solid(s_, at(mid_r, 2 * kPi * k / kRound, t_end - inward * 0.25 * r)) ? 1 : 0;
+      if (beyond == 0) {
+        ++reg.info.end_edges;
+        continue;
+      }
+      if (beyond < kRound) {
+        r_.notes.push_back("coaxial region of faces " + std::to_string(reg.info.face_a) + " and " + std::to_string(reg.info.face_b) +
+                           ": a junction at only part of an end, not cut there");
+        continue;
+      }
+      ++reg.info.junction_edges;
+      const double t_cut = t_end + inward * r;
+      // The plane must cross the ring alone: no material inside the inner cylinder nor within
+      // half a wall outside the outer one (the section would cut into it).
+      const double outer = reg.r_out + r;
+      bool alone = true;
+      for (int k = 0; k < 12 && alone; ++k) {
+        const double phi = 2 * kPi * (k + 0.5) / 12;
+        alone = !inside_solid(s_, at(reg.r_out + 0.5 * r, phi, t_cut));
+        for (double f : {0.0, 0.35, 0.7, 0.95})
+          if (alone && (f > 0 || k == 0)) alone = !inside_solid(s_, at(f * (reg.r_in - 0.25 * r), phi, t_cut));
+      }
+      if (!alone) {
+        r_.notes.push_back("coaxial region of faces " + std::to_string(reg.info.face_a) + " and " + std::to_string(reg.info.face_b) +
+                           ": its cut plane meets other material, not cut");
+        continue;
+      }
+      CutSheet cut;
+      cut.section = true;
+      constexpr int kSides = 64;  // a polygon round the outer cylinder, within `outer`
+      const double R = outer / std::cos(kPi / kSides);
+      for (int k = 0; k < kSides; ++k) cut.directrix.push_back(at(R, 2 * kPi * k / kSides, t_cut));
+      cuts.push_back(cut);
+      ++reg.info.cuts;
     }
   }
 
@@ -1202,6 +1369,19 @@ bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& optio
       const double t = -dot(c.centroid - a.centroid, a.normal);  // > 0: facing each other across material
       if (!(t > 0)) continue;
       if (0.5 * t / std::sqrt(std::min(a.area, c.area)) < options.thin_ratio) return true;
+    }
+  // Coaxial cylinders: the same bound with t the difference of their radii.
+  std::vector<std::pair<RingFit, double>> rings;
+  for (const SolidFace& f : solid.faces)
+    if (f.kind == SurfaceKind::Cylinder) {
+      RingFit r = fit_ring(solid, f.id);
+      if (r.ok) rings.push_back({r, f.area});
+    }
+  for (std::size_t i = 0; i < rings.size(); ++i)
+    for (std::size_t j = i + 1; j < rings.size(); ++j) {
+      if (!coaxial(rings[i].first, rings[j].first, solid.diagonal())) continue;
+      const double t = std::fabs(rings[i].first.radius - rings[j].first.radius);
+      if (t > 0 && 0.5 * t / std::sqrt(std::min(rings[i].second, rings[j].second)) < options.thin_ratio) return true;
     }
   return false;
 }

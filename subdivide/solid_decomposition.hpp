@@ -80,6 +80,9 @@ struct ExtrudedRegion {
   double thickness = 0;           ///< distance between the planes (planar parallel faces), else 2 r
   bool thin = false;              ///< passed the taper and aspect tests
   bool planar_parallel = false;
+  /// Between two coaxial cylinders, each a full ring bounded by circles across the axis (a tube's
+  /// wall, a cup's side): cut across the axis one radius inside each end at a junction.
+  bool coaxial = false;
   int junction_edges = 0;         ///< runs of its rim at a junction (they get cuts)
   int end_edges = 0;              ///< rim loops with a part at an end region (no cut there)
   int cuts = 0;                   ///< cut sheets planned around it
@@ -124,7 +127,8 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
 /// (to skip that cost): between two planar parallel faces facing each other across a thickness t the
 /// sheet's radius is t / 2 and its area at most the smaller face's area A, so its aspect ratio is at
 /// least (t / 2) / sqrt(A); when that reaches options.thin_ratio for every such pair, no region is thin.
-/// Always true for thin_ratio 0. Only planar parallel regions are cut (see above), so false means
+/// The same bound holds between two coaxial cylinders (t the difference of their radii). Always true
+/// for thin_ratio 0. Only planar parallel and coaxial regions are cut (see above), so false means
 /// decompose_solid would leave the solid whole.
 /// \pre solid.boundary tagged by face (as read_solids gives).
 bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& options = {});

@@ -504,6 +504,9 @@ class MeshRun {
                              {"cuts_applied", rep.cuts_applied},   {"cuts_planned", rep.cuts_planned},
                              {"junction_caps", rep.junction_caps}, {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
                              {"notes", rep.notes}};
+    nlohmann::json regions = nlohmann::json::array();
+    for (const auto& r : rep.regions) regions.push_back(region_json(r));
+    info["decomposition"]["regions"] = regions;
     if (km.kernels.size() < 2) {
       // Thin regions found but not cut out: a warning with the reason (the part loses its hexes).
       if (!a_.quiet && thin > 0 && !rep.fallback_reason.empty())

@@ -41,12 +41,6 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-nlohmann::json region_json(const subdivide::ExtrudedRegion& r) {
-  return {{"medial_faces", r.medial_faces}, {"faces", {r.face_a, r.face_b}}, {"aspect_ratio", r.aspect_ratio},
-          {"taper", r.taper},           {"thickness", r.thickness},         {"thin", r.thin},
-          {"planar_parallel", r.planar_parallel}, {"junction_edges", r.junction_edges},
-          {"end_edges", r.end_edges},   {"cuts", r.cuts},                   {"note", r.note}};
-}
 
 // The kernels of one solid as a STEP file of named solids, and the report.
 void run_subdivide_solid(const SubdivideArgs& a) {
@@ -199,6 +193,13 @@ void register_subdivide(CLI::App& app) {
       ->check(CLI::IsMember({"normal", "bisector"}));
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
   sub->callback([args] { run_subdivide(*args); });
+}
+
+nlohmann::json region_json(const subdivide::ExtrudedRegion& r) {
+  return {{"medial_faces", r.medial_faces}, {"faces", {r.face_a, r.face_b}}, {"aspect_ratio", r.aspect_ratio},
+          {"taper", r.taper},           {"thickness", r.thickness},         {"thin", r.thin},
+          {"planar_parallel", r.planar_parallel}, {"coaxial", r.coaxial}, {"junction_edges", r.junction_edges},
+          {"end_edges", r.end_edges},   {"cuts", r.cuts},                   {"note", r.note}};
 }
 
 }  // namespace medmesh::cli

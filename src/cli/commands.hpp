@@ -18,6 +18,7 @@ class App;
 }
 namespace medmesh::subdivide {
 struct KernelModel;
+struct ExtrudedRegion;
 }
 namespace medmesh::meshing {
 struct Mesh;
@@ -37,6 +38,10 @@ void register_subdivide(CLI::App& app);
 void register_quad(CLI::App& app);
 /// Adds `medmesh mesh SOLID ...` to `app` (cmd_mesh.cpp).
 void register_mesh(CLI::App& app);
+
+/// One extruded region of a decomposition report, as the reports of `subdivide` and `mesh` give it
+/// (cmd_subdivide.cpp).
+nlohmann::json region_json(const subdivide::ExtrudedRegion& r);
 
 /// The kernels of one solid meshed conformally and assembled (meshing/kernel_mesher.hpp) with
 /// `options` (its progress is replaced), with progress lines and one warning per fallback on stderr

@@ -18,6 +18,9 @@ class CliMesh : public Cli {
  protected:
   Result medmesh(const std::string& args) { return Cli::run(args); }
   Result python(const std::string& args) { return run_program(kPython, args); }
+  /// Writes the revolved cup of wall taper `taper` (kMakeCup) and meshes it at size 8.2 with a
+  /// report, cup.json.
+  Result mesh_cup(const std::string& taper);
 };
 
 // Reads a 3D mesh with meshio; prints "ok <hexes> <other cells> <volume>" (volume of the hexes by
@@ -249,17 +252,21 @@ TEST_F(CliMesh, CurvedFaceSizingOptionsChangeTheTets) {
   EXPECT_GT(n05, n2);
 }
 
-// A revolved cup of outer radius 30, height 50, wall and bottom 1 (found by a robustness sweep):
-// cut into a swept bottom and a tet wall. A thin curved wall loses about the share of its volume
-// that a solid of its radius would at 26 elements per circle: at size 8.2 the part came out 0.72%
-// short (the tets 0.65% of it). The kernel mesher measures the volume of the tets it made and
-// meshes their faces again with more elements per circle: within 0.5%.
+// Revolved cups of outer radius 30, height 50, wall and bottom 1 (found by a robustness sweep):
+// argv[2] is the wall's taper (outward over the height). A cylindrical wall (taper 0) is a region
+// between coaxial cylinders: cut off the bottom one radius above it and swept. A tapered wall
+// (cones) is not cut and gets tets, and a thin curved wall in tets loses about the share of its
+// volume that a solid of its radius would at 26 elements per circle: the part came out 0.6-0.7%
+// short (the cylindrical cup at size 8.2 was 0.72% short while its wall was tets). The kernel
+// mesher measures the volume of the tets it made and meshes their faces again with more elements
+// per circle: within 0.5%.
 const char* kMakeCup = R"PY(
 import sys, math, gmsh
 gmsh.initialize()
 gmsh.option.setNumber("General.Terminal", 0)
 occ = gmsh.model.occ
-pts = [(0, 0), (30, 0), (30, 50), (29, 50), (29, 1), (0, 1)]
+k = float(sys.argv[2])
+pts = [(0, 0), (30, 0), (30 + 50 * k, 50), (29 + 50 * k, 50), (29 + k, 1), (0, 1)]
 p = [occ.addPoint(x, 0, z) for x, z in pts]
 s = occ.addPlaneSurface([occ.addCurveLoop([occ.addLine(p[i], p[(i + 1) % 6]) for i in range(6)])])
 occ.revolve([(2, s)], 0, 0, 0, 0, 0, 1, 2 * math.pi)
@@ -268,19 +275,53 @@ gmsh.write(sys.argv[1] + "/thin_cup.step")
 gmsh.finalize()
 )PY";
 
-TEST_F(CliMesh, ThinCurvedWallKeepsTheVolume) {
-  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+Result CliMesh::mesh_cup(const std::string& taper) {
   const fs::path make = dir_ / "make_cup.py";
   spit(make, kMakeCup);
-  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
-  const fs::path out = path("cup.msh"), rep = path("cup.json");
-  Result r = medmesh("mesh " + quote((dir_ / "thin_cup.step").string()) + " --size 8.2 -o " + quote(out.string()) +
-                     " --report " + quote(rep.string()));
+  EXPECT_EQ(python(quote(make.string()) + " " + quote(dir_.string()) + " " + taper).code, 0);
+  return medmesh("mesh " + quote((dir_ / "thin_cup.step").string()) + " --size 8.2 -o " + quote(path("cup.msh").string()) +
+                 " --report " + quote(path("cup.json").string()));
+}
+
+TEST_F(CliMesh, ThinCurvedWallKeepsTheVolume) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const Result r = mesh_cup("0.02");
+  const fs::path rep = path("cup.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("meshing the tet kernels' faces again with 52 elements per circle"), std::string::npos) << r.err;
   const json report = json::parse(slurp(rep));
   EXPECT_LE(std::fabs(report.at("solids")[0].at("volume_relative_error").get<double>()), 0.005);
   EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.0);
+}
+
+// The cylindrical cup: its wall is a region between coaxial cylinders, cut across the axis one
+// radius above the bottom's inner face (the junction) and left whole at its rim (an end); the
+// wall and the bottom are swept, the ring where they meet gets tets. It was 25% hex (the bottom
+// only).
+TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const Result r = mesh_cup("0");
+  const fs::path rep = path("cup.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(slurp(rep));
+  const json& solid = report.at("solids")[0];
+  EXPECT_LE(std::fabs(solid.at("volume_relative_error").get<double>()), 0.005);
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.9);
+  int coaxial = 0;
+  for (const json& reg : solid.at("decomposition").at("regions"))
+    if (reg.value("coaxial", false)) {
+      ++coaxial;
+      EXPECT_EQ(reg.at("cuts").get<int>(), 1);          // at the bottom
+      EXPECT_EQ(reg.at("end_edges").get<int>(), 1);     // not at the rim
+      EXPECT_NEAR(reg.at("thickness").get<double>(), 1.0, 1e-6);
+    }
+  EXPECT_EQ(coaxial, 1);
+  int sweeps = 0;
+  for (const json& k : solid.at("kernels")) sweeps += k.at("scheme").get<std::string>() == "sweep";
+  EXPECT_EQ(sweeps, 2);
+  const auto q = solid.at("quality").at("hexahedron");
+  EXPECT_GE(q.at("min_scaled_jacobian").get<double>(), 0.2);
+  EXPECT_EQ(q.at("non_positive").get<int>(), 0);
 }
 
 // A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;

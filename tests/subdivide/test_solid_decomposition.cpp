@@ -483,9 +483,15 @@ TEST(SolidDecomposition, ThinRegionPrefilterIsALowerBoundOfTheAspect) {
   // A thin plate with a boss can have a thin region; a cube and a box 4 x 3 x 2 cannot at the
   // default thin ratio (0.25): (t / 2) / sqrt(A) is 0.5 and >= 1 / sqrt(12) for their face pairs.
   // Whatever the prefilter says "no" to, decompose_solid leaves whole.
+  // A tube of wall 0.2 has no close planar pair but coaxial cylinders ((t / 2) / sqrt(A) = 0.1 /
+  // sqrt(2 pi 0.8 10) = 0.014), also with a slanted axis; a thick-walled short one does not (wall
+  // 0.9: 0.45 / sqrt(2 pi 0.1 1) = 0.57).
   for (const auto& [path, expected] : {std::pair{test::thin_plate_with_boss_step(), true},
                                        std::pair{test::box_step(1, 1, 1), false},
-                                       std::pair{test::box_step(4, 3, 2), false}}) {
+                                       std::pair{test::box_step(4, 3, 2), false},
+                                       std::pair{test::tube_step(1, 0.8, 10), true},
+                                       std::pair{test::tube_step(1, 0.8, 10, 0.5, -2, 1, 2, 3), true},
+                                       std::pair{test::tube_step(1, 0.1, 1), false}}) {
     auto solids = read_solids(path);
     ASSERT_EQ(solids.size(), 1u);
     EXPECT_EQ(may_have_thin_regions(solids[0]), expected) << path;

@@ -261,6 +261,17 @@ std::string bent_pipe_step(double R, double r_out, double r_in, double degrees) 
   });
 }
 
+std::string tube_step(double r_out, double r_in, double h, double ox, double oy, double dx, double dy, double dz) {
+  const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+  return generate("tube_" + num(r_out) + "_" + num(r_in) + "_" + num(h) + "_" + num(ox) + "_" + num(oy) + "_" + num(dx) + "_" +
+                      num(dy) + "_" + num(dz) + ".step",
+                  [&] {
+                    const int outer = gmsh::model::occ::addCylinder(ox, oy, 0, dx * h / l, dy * h / l, dz * h / l, r_out);
+                    const int inner = gmsh::model::occ::addCylinder(ox, oy, 0, dx * h / l, dy * h / l, dz * h / l, r_in);
+                    cut({{3, outer}}, {{3, inner}});
+                  });
+}
+
 std::string flattened_bent_pipe_step() {
   return generate("bent_pipe_flattened_x.step", [] {
     const int outer = gmsh::model::occ::addTorus(0, 0, 0, 5, 1, -1, M_PI / 2);

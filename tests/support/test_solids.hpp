@@ -87,6 +87,10 @@ std::string flat_stl();
 /// A pipe bend: the annulus of radii r_in < r_out centred at (R, 0, 0) in the xz plane, turned
 /// about the z axis by `degrees` (a part of a hollow torus).
 std::string bent_pipe_step(double R = 5, double r_out = 1, double r_in = 0.8, double degrees = 90);
+/// A straight tube along z: the annulus of radii r_in < r_out from z = 0 to h; its axis is
+/// (ox, oy) + t (dx, dy, dz) when a direction is given (normalised by the caller's choice of it).
+std::string tube_step(double r_out = 1, double r_in = 0.8, double h = 10, double ox = 0, double oy = 0,
+                      double dx = 0, double dy = 0, double dz = 1);
 /// bent_pipe_step(5, 1, 0.8, 90) with its outer wall cut flat at x = 5.9 near the start (a plane
 /// that is no surface of revolution about the bend's axis, unlike a plane z = const): no sweep.
 std::string flattened_bent_pipe_step();
