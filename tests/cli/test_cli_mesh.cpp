@@ -296,8 +296,8 @@ TEST_F(CliMesh, ThinCurvedWallKeepsTheVolume) {
 
 // The cylindrical cup: its wall is a region between coaxial cylinders, cut across the axis one
 // radius above the bottom's inner face (the junction) and left whole at its rim (an end); the
-// wall and the bottom are swept, the ring where they meet gets tets. It was 25% hex (the bottom
-// only).
+// wall and the bottom are swept, the ring where they meet gets tets: 96.9% hex. It was 21.4% hex
+// (the bottom only; the wall in tets after the volume retry).
 TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
   const Result r = mesh_cup("0");
