@@ -289,7 +289,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         IntervalProblem fp;
         bool own = faces && sd && !relaxed.count({k.kernel, f});
         if (own) {
-          fp = quad_interval_problem(*sd, source_face_quad_options(qopt, sd->face->area(), sw.source_area));
+          fp = quad_interval_problem(*sd, source_face_quad_options(qopt, sd->face->area(), sw.source_area, sw.rotational));
           auto [it, fresh] = face_feasible.emplace(std::make_pair(k.kernel, f), true);
           if (fresh) {
             try {

@@ -51,6 +51,7 @@ class QuadBuilder {
   Mesh run(QuadMeshStats& st);
   /// The assignment problem over sd_'s curves and kernels_ (targets, minima, tips), no totals.
   IntervalProblem base_problem() const;
+  void relax_opposite_arcs(IntervalProblem& prob, double arc_len, double A) const;
 
  private:
   Subdivision2D sd_;  // a copy: respace_given_edges moves the ends of cuts along edges
@@ -541,6 +542,48 @@ void QuadBuilder::smooth(QuadMeshStats& st) {
   (void)st;
 }
 
+// Arcs turning left (sweep > 0: the face on the centre's side) lose the slivers between them and
+// their chords; arcs turning right (holes, concave arcs) gain them. The face's area error is the
+// losses less the gains, so it is at most the larger of the two sums, whatever counts the
+// interval assignment then picks (more intervals only shrink either). Where a face has arcs
+// turning both ways (an annulus, a rounded plate with round holes), each of the two groups may
+// thus have the whole budget, shared by length within it, instead of sharing it with the other:
+// the rule above, which adds them up, asked a tube's section of radii 5 and 6 for about 100
+// intervals per circle; each group alone needs about 73 and 61. Faces whose arcs all turn one
+// way keep that rule's counts; other curves (polylines) keep their share, taken from both groups.
+void QuadBuilder::relax_opposite_arcs(IntervalProblem& prob, double arc_len, double A) const {
+  if (!opt_.net_opposite_arcs) return;
+  struct ArcCurve {
+    std::size_t curve;
+    bool loses;
+    double theta, R, length;
+    double err(int k) const { return 0.5 * R * R * (theta - k * std::sin(theta / k)); }
+  };
+  std::vector<ArcCurve> arcs;
+  double others = 0, len_lose = 0, len_gain = 0;
+  for (std::size_t i = 0; i < sd_.curves.size(); ++i) {
+    const KernelCurve& c = sd_.curves[i];
+    if (c.role != CurveRole::Boundary) continue;
+    const ObjectEdge& e = F_.edges[c.edge_index];
+    if (e.kind == CurveKind::Line) continue;
+    if (e.kind != CurveKind::Arc) {
+      others += opt_.arc_area_budget * A * c.length / arc_len;
+      continue;
+    }
+    arcs.push_back({i, e.sweep > 0, std::abs(e.sweep * (c.t1 - c.t0)), e.radius, c.length});
+    (e.sweep > 0 ? len_lose : len_gain) += c.length;
+  }
+  if (!(len_lose > 0) || !(len_gain > 0)) return;
+  const double budget = opt_.arc_area_budget * A - others;
+  for (const ArcCurve& a : arcs) {
+    const double share = budget * a.length / (a.loses ? len_lose : len_gain);
+    int n = std::max(1, static_cast<int>(std::ceil(a.theta / (30.0 * M_PI / 180.0))));
+    while (n < prob.min_intervals[a.curve] && a.err(n) > share) ++n;
+    prob.min_intervals[a.curve] = n;
+    prob.target[a.curve] = std::max(curve_target(sd_.curves[a.curve]), static_cast<double>(n));
+  }
+}
+
 IntervalProblem QuadBuilder::base_problem() const {
   IntervalProblem prob;
   prob.target.resize(sd_.curves.size());
@@ -595,6 +638,7 @@ IntervalProblem QuadBuilder::base_problem() const {
       prob.min_intervals[i] = n;
       prob.target[i] = std::max(prob.target[i], static_cast<double>(n));
     }
+    relax_opposite_arcs(prob, arc_len, A);
   }
   // Tips (see QuadMeshOptions::tip_angle): the side opposite a sharp corner fixed to 2.
   std::vector<int> tip_fixed(sd_.curves.size(), -1);

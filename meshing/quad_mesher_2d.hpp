@@ -36,6 +36,12 @@ struct QuadMeshOptions {
   /// Largest fraction of the face's area that the chords of its arcs may cut off or add, in all
   /// (arcs get at least the intervals this needs). Default 0.004.
   double arc_area_budget = 0.004;
+  /// Where a face has arcs turning both ways (an annulus: its outer chords cut area off, its inner
+  /// ones add it back), the area error is the losses less the gains, at most the larger of the two
+  /// sums: each group may then have the whole budget (shared by length within it) instead of
+  /// sharing it with the other. False: the errors added up, as for a rotational sweep's section,
+  /// whose outer and inner arcs sweep volumes at different distances from the axis. Default true.
+  bool net_opposite_arcs = true;
   /// Tips: a 3-sided kernel with a corner sharper than this (degrees; cusps are 0) gets 2
   /// intervals on the side opposite the corner (when that side is one or two curves; kernels
   /// linked to it take extra corners if needed), so that midpoint subdivision puts a single quad

@@ -22,7 +22,8 @@ double seconds_since(clock_type::time_point t) { return std::chrono::duration<do
 
 }  // namespace
 
-QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area) {
+QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area, bool rotational) {
+  if (rotational) quad.net_opposite_arcs = false;
   face_area = std::abs(face_area);
   if (face_area > 0 && side_area > face_area) quad.arc_area_budget *= side_area / face_area;
   return quad;
@@ -244,6 +245,7 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
   auto t = clock_type::now();
   QuadMeshOptions qopt = options.quad;
   qopt.size = options.size;
+  if (sweep.rotational) qopt.net_opposite_arcs = false;  // see source_face_quad_options
   const Mesh quads = mesh_face_quads(source, qopt, &st.source_kernels);
   st.source_quads = quads.num_cells();
   st.seconds_source = seconds_since(t);
@@ -300,7 +302,7 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
     st.seconds_read += seconds_since(t);
     t = clock_type::now();
     std::size_t kernels = 0;
-    const QuadMeshOptions fopt = source_face_quad_options(qopt, face->area(), sweep.source_area);
+    const QuadMeshOptions fopt = source_face_quad_options(qopt, face->area(), sweep.source_area, sweep.rotational);
     Mesh quads;
     bool done = false;
     if (auto it = options.source_quads.find(f); it != options.source_quads.end() && !it->second.empty()) {

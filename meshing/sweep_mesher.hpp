@@ -83,7 +83,9 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
 /// over source_faces): the arcs' chord budget (QuadMeshOptions::arc_area_budget, a fraction of the
 /// face's area) scaled by side_area / face_area, so that it stays a fraction of the whole section
 /// and a small face (a boss's footprint) does not force many intervals onto the arc it shares.
-QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area);
+/// A rotational sweep's section keeps every arc within its share (QuadMeshOptions::
+/// net_opposite_arcs false: its arcs' errors weigh by their distance from the axis).
+QuadMeshOptions source_face_quad_options(QuadMeshOptions quad, double face_area, double side_area, bool rotational = false);
 
 /// The quad mesh of a planar face by the medial quad mesher (medial axis, subdivide_face,
 /// mesh_quads), subdividing again with one bisecting cut per reflex corner if the kernels admit no

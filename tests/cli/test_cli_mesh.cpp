@@ -324,6 +324,45 @@ TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   EXPECT_EQ(q.at("non_positive").get<int>(), 0);
 }
 
+// A hollow boss (a tube of radii 5 and 6, 15 tall) on a 40 x 40 x 2 plate, at diag / 25. The tube's
+// thin annular section took about 100 intervals per circle when its chord budget added the two
+// circles' errors; the plate's hole round the boss then had 92 against 88 on its outer sides and
+// its quad mesh an inverted quad: the plate went to tets (18.8% hex). Outer chords cut area off,
+// inner ones add it back: the error is at most the larger of the two, and each of the two groups of
+// arcs may have the whole budget. The parts are then all swept.
+const char* kMakeHollowBoss = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+o = gmsh.model.occ
+p = o.addBox(-20, -20, 0, 40, 40, 2)
+t = o.addCylinder(0, 0, 2, 0, 0, 15, 6)
+u = o.fuse([(3, p)], [(3, t)])[0]
+h = o.addCylinder(0, 0, -1, 0, 0, 30, 5)
+o.cut(u, [(3, h)])
+o.synchronize()
+gmsh.write(sys.argv[1] + "/hollow_boss.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, HollowBossOnAPlateIsSwept) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "make_boss.py";
+  spit(make, kMakeHollowBoss);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
+  const Result r = medmesh("mesh " + quote((dir_ / "hollow_boss.step").string()) + " --size 2.3627 -o " +
+                           quote(path("boss.msh").string()) + " --report " + quote(path("boss.json").string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("the sweep failed"), std::string::npos) << r.err;
+  const json report = json::parse(slurp(path("boss.json")));
+  const json& solid = report.at("solids")[0];
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.95);
+  EXPECT_LE(std::fabs(solid.at("volume_relative_error").get<double>()), 0.005);
+  const auto q = solid.at("quality").at("hexahedron");
+  EXPECT_GE(q.at("min_scaled_jacobian").get<double>(), 0.2);
+  EXPECT_EQ(q.at("non_positive").get<int>(), 0);
+}
+
 // A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;
 // Gmsh's STEP export writes each volume with its own faces).
 const char* kMakeFragmented = R"PY(

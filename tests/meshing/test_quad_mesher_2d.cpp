@@ -235,6 +235,65 @@ TEST(MeshQuads, GradingPutsLayersAcrossThinParts) {
   EXPECT_LT(graded.num_cells(), 40.0 * 4.0 / (0.05 * 0.05) / 10);
 }
 
+// The arcs' chord budget (QuadMeshOptions::arc_area_budget, 0.4% of the face's area) where arcs turn
+// both ways: an annulus' outer chords cut area off, its inner ones add it back, so its area error
+// is at most the larger of the two, and each circle may have the whole budget. A thin annulus
+// (radii 5 and 6, a tube's section) had about 100 intervals per circle when the two shared it; now
+// about three quarters, with the area within the budget. A disc (arcs all one way) keeps the rule.
+TEST(MeshQuads, OppositeArcsShareTheChordBudgetByTheirNetError) {
+  const double budget = QuadMeshOptions{}.arc_area_budget;
+  // The summed rule for one full circle of radius R whose share of the budget is `share`.
+  auto summed_rule = [](double R, double share) {
+    int n = 12;
+    while (0.5 * R * R * (2 * kPi - n * std::sin(2 * kPi / n)) > share) ++n;
+    return n;
+  };
+  auto per_circle = [](const Mesh& m, const Face& f, double R) {  // boundary facets on radius R
+    int n = 0;
+    for (std::size_t k = 0; k < m.num_facets(); ++k) {
+      const auto fv = m.facet(k);
+      const Vec3 mid = (m.nodes[fv[0]] + m.nodes[fv[1]]) * 0.5;
+      n += std::abs(std::hypot(mid.x, mid.y) - R) < 0.05 * R;
+    }
+    (void)f;
+    return n;
+  };
+  auto area = [](const Mesh& m) {
+    double a = 0;
+    for (std::size_t c = 0; c < m.num_cells(); ++c) {
+      const auto q = m.cell(c);
+      for (int i = 0; i < 4; ++i) {
+        const Vec3 &p = m.nodes[q[i]], &r = m.nodes[q[(i + 1) % 4]];
+        a += 0.5 * (p.x * r.y - r.x * p.y);
+      }
+    }
+    return std::abs(a);
+  };
+  {
+    auto f = std::make_shared<const Face>(tf::annulus(5, 6, 4));
+    const Mesh m = mesh_face(f, 2.0);
+    check_mesh(m, *f, "annulus");
+    const double A = kPi * (36 - 25), len = 2 * kPi * 11;
+    const int old_out = summed_rule(6, budget * A * (2 * kPi * 6) / len), old_in = summed_rule(5, budget * A * (2 * kPi * 5) / len);
+    const int n_out = per_circle(m, *f, 6), n_in = per_circle(m, *f, 5);
+    EXPECT_GT(old_out, 90);  // the summed rule's counts
+    EXPECT_GT(old_in, 90);
+    EXPECT_LT(n_out, 0.8 * old_out);
+    EXPECT_LT(n_in, old_in);  // tied to the outer circle by the mapped kernels
+    EXPECT_GE(n_out, summed_rule(6, budget * A));  // each circle within the whole budget
+    EXPECT_GE(n_in, summed_rule(5, budget * A));
+    EXPECT_LE(std::abs(area(m) - A) / A, budget * (1 + 1e-9));
+  }
+  {
+    auto f = std::make_shared<const Face>(tf::disc(6, 4));
+    const Mesh m = mesh_face(f, 2.0);
+    check_mesh(m, *f, "disc");
+    // All its chords lose area: each arc keeps the summed rule's share (its pieces round up).
+    EXPECT_GE(per_circle(m, *f, 6), summed_rule(6, budget * kPi * 36));
+    EXPECT_LE(std::abs(area(m) - kPi * 36) / (kPi * 36), budget * (1 + 1e-9));
+  }
+}
+
 // Totals given per object edge (QuadMeshOptions::edge_intervals, as the interval assignment over
 // several kernels gives them): each edge gets exactly its total, and its nodes are spaced uniformly
 // over the whole edge even where the face's own cuts split it (their ends move), so that another
