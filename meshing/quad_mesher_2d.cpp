@@ -25,6 +25,9 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 double seconds_since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
 
+/// The fewest intervals of an arc turning by theta (radians): none spans more than 30 degrees.
+int arc_min_intervals(double theta) { return std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0)))); }
+
 double quad_sj(const Mesh& m, const std::array<int, 4>& q) {
   std::array<Vec3, 4> p{m.nodes[q[0]], m.nodes[q[1]], m.nodes[q[2]], m.nodes[q[3]]};
   return quad_scaled_jacobian(std::span<const Vec3, 4>(p));
@@ -51,9 +54,11 @@ class QuadBuilder {
   Mesh run(QuadMeshStats& st);
   /// The assignment problem over sd_'s curves and kernels_ (targets, minima, tips), no totals.
   IntervalProblem base_problem() const;
-  void relax_opposite_arcs(IntervalProblem& prob, double arc_len, double A) const;
 
  private:
+  /// base_problem's arc minima where the face's arcs turn both ways (see its definition);
+  /// arc_len: the length of the face's curved boundary curves, A: the face's area.
+  void relax_opposite_arcs(IntervalProblem& prob, double arc_len, double A) const;
   Subdivision2D sd_;  // a copy: respace_given_edges moves the ends of cuts along edges
   const Face& F_;
   QuadMeshOptions opt_;
@@ -577,7 +582,7 @@ void QuadBuilder::relax_opposite_arcs(IntervalProblem& prob, double arc_len, dou
   const double budget = opt_.arc_area_budget * A - others;
   for (const ArcCurve& a : arcs) {
     const double share = budget * a.length / (a.loses ? len_lose : len_gain);
-    int n = std::max(1, static_cast<int>(std::ceil(a.theta / (30.0 * M_PI / 180.0))));
+    int n = arc_min_intervals(a.theta);
     while (n < prob.min_intervals[a.curve] && a.err(n) > share) ++n;
     prob.min_intervals[a.curve] = n;
     prob.target[a.curve] = std::max(curve_target(sd_.curves[a.curve]), static_cast<double>(n));
@@ -608,7 +613,7 @@ IntervalProblem QuadBuilder::base_problem() const {
       int n = 1;
       if (e.kind == CurveKind::Arc) {
         const double theta = std::abs(e.sweep * (c.t1 - c.t0)), R = e.radius;
-        n = std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0))));
+        n = arc_min_intervals(theta);
         while (n < 100000 && 0.5 * R * R * (theta - n * std::sin(theta / n)) > budget) ++n;
       } else {
         // The area between the curve (finely sampled) and the chords of n intervals uniform in
@@ -687,7 +692,7 @@ Mesh QuadBuilder::run(QuadMeshStats& st) {
           const KernelCurve& cu = sd_.curves[c];
           if (F_.edges[cu.edge_index].kind != CurveKind::Arc) continue;
           const double theta = std::abs(F_.edges[cu.edge_index].sweep * (cu.t1 - cu.t0));
-          prob.min_intervals[c] = std::max(1, static_cast<int>(std::ceil(theta / (30.0 * M_PI / 180.0))));
+          prob.min_intervals[c] = arc_min_intervals(theta);
           prob.target[c] = std::max(curve_target(cu), static_cast<double>(prob.min_intervals[c]));
         }
       const int dummy = static_cast<int>(prob.target.size());

@@ -245,7 +245,8 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
   auto t = clock_type::now();
   QuadMeshOptions qopt = options.quad;
   qopt.size = options.size;
-  if (sweep.rotational) qopt.net_opposite_arcs = false;  // see source_face_quad_options
+  const double area = source->area();
+  qopt = source_face_quad_options(qopt, area, area, sweep.rotational);  // the whole section: no rescaling
   const Mesh quads = mesh_face_quads(source, qopt, &st.source_kernels);
   st.source_quads = quads.num_cells();
   st.seconds_source = seconds_since(t);

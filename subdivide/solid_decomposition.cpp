@@ -147,18 +147,31 @@ struct RingFit {
   double radius = 0, t0 = 0, t1 = 0;
 };
 
-/// Fits the ring of object face `face_id` from its boundary-mesh nodes and their exact normals
-/// (normal to the axis on a cylinder); ok false for a face that is not such a ring.
-RingFit fit_ring(const Solid& s, int face_id) {
+/// The boundary-mesh nodes of each of `faces` (object face ids), each node once per face, from one
+/// pass over the triangles.
+std::map<int, std::vector<Vec3>> face_nodes(const Solid& s, const std::set<int>& faces) {
+  std::map<int, std::vector<int>> ids;
+  for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
+    if (faces.count(s.boundary.triangle_face[t])) {
+      auto& l = ids[s.boundary.triangle_face[t]];
+      l.insert(l.end(), s.boundary.triangles[t].begin(), s.boundary.triangles[t].end());
+    }
+  std::map<int, std::vector<Vec3>> out;
+  for (auto& [f, l] : ids) {
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+    auto& pts = out[f];
+    for (int v : l) pts.push_back(s.boundary.nodes[static_cast<std::size_t>(v)]);
+  }
+  return out;
+}
+
+/// Fits the ring of object face `face_id` from its boundary-mesh nodes `pts` (face_nodes) and their
+/// exact normals (normal to the axis on a cylinder); ok false for a face that is not such a ring.
+RingFit fit_ring(const Solid& s, int face_id, const std::vector<Vec3>& pts) {
   RingFit out;
   const int fi = s.face_index(face_id);
   if (fi < 0 || s.faces[fi].kind != SurfaceKind::Cylinder) return out;
-  std::vector<char> used(s.boundary.nodes.size(), 0);
-  std::vector<Vec3> pts;
-  for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
-    if (s.boundary.triangle_face[t] == face_id)
-      for (int v : s.boundary.triangles[t])
-        if (!used[v]) used[v] = 1, pts.push_back(s.boundary.nodes[v]);
   if (pts.size() < 8) return out;
   const double diag = s.diagonal(), tol = 1e-6 * diag;
   // The axis: across two normals as far apart as can be; every normal across it.
@@ -331,7 +344,8 @@ class Decomposer {
   // A region between two cylinders: coaxial full rings over a common axial range longer than
   // twice the wall (else a ring too short to sweep), or a note why it is not cut.
   void classify_coaxial(Region& reg) const {
-    const RingFit a = fit_ring(s_, reg.info.face_a), b = fit_ring(s_, reg.info.face_b);
+    auto nodes = face_nodes(s_, {reg.info.face_a, reg.info.face_b});  // a face without triangles: none, no fit
+    const RingFit a = fit_ring(s_, reg.info.face_a, nodes[reg.info.face_a]), b = fit_ring(s_, reg.info.face_b, nodes[reg.info.face_b]);
     if (!a.ok || !b.ok) {
       reg.info.note = "cylinders not full rings bounded by circles across the axis: not cut";
       return;
@@ -1371,10 +1385,14 @@ bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& optio
       if (0.5 * t / std::sqrt(std::min(a.area, c.area)) < options.thin_ratio) return true;
     }
   // Coaxial cylinders: the same bound with t the difference of their radii.
+  std::set<int> cylinders;
+  for (const SolidFace& f : solid.faces)
+    if (f.kind == SurfaceKind::Cylinder) cylinders.insert(f.id);
+  const auto nodes = face_nodes(solid, cylinders);
   std::vector<std::pair<RingFit, double>> rings;
   for (const SolidFace& f : solid.faces)
-    if (f.kind == SurfaceKind::Cylinder) {
-      RingFit r = fit_ring(solid, f.id);
+    if (const auto it = nodes.find(f.id); it != nodes.end()) {
+      RingFit r = fit_ring(solid, f.id, it->second);
       if (r.ok) rings.push_back({r, f.area});
     }
   for (std::size_t i = 0; i < rings.size(); ++i)

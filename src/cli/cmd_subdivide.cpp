@@ -41,7 +41,6 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-
 // The kernels of one solid as a STEP file of named solids, and the report.
 void run_subdivide_solid(const SubdivideArgs& a) {
   if (a.svg_opt->count() > 0) throw UsageError("subdivide: --svg draws the kernels of a planar face, not of a solid");

@@ -66,11 +66,21 @@ TriangleBVH::TriangleBVH(std::vector<Vec3> nodes, std::vector<std::array<int, 3>
   build(0, static_cast<int>(tris_.size()), centroids);
 }
 
-TriangleBVH TriangleBVH::of_segments(std::vector<Vec3> nodes, const std::vector<std::array<int, 2>>& segments) {
+TriangleBVH TriangleBVH::of_segments(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 2>>& segments) {
+  // Only the segments' own nodes are kept (a face's border uses few of its solid's nodes).
+  std::vector<int> local(nodes.size(), -1);
+  std::vector<Vec3> used;
   std::vector<std::array<int, 3>> tris;
   tris.reserve(segments.size());
-  for (const auto& s : segments) tris.push_back({s[0], s[1], s[1]});
-  return TriangleBVH(std::move(nodes), std::move(tris));
+  auto id = [&](int v) {
+    if (local[v] < 0) local[v] = static_cast<int>(used.size()), used.push_back(nodes[v]);
+    return local[v];
+  };
+  for (const auto& s : segments) {
+    const int a = id(s[0]), b = id(s[1]);
+    tris.push_back({a, b, b});
+  }
+  return TriangleBVH(std::move(used), std::move(tris));
 }
 
 std::vector<std::array<int, 2>> TriangleBVH::border_edges(const std::vector<std::array<int, 3>>& triangles) {

@@ -27,9 +27,10 @@ class TriangleBVH {
   /// \pre every index of `triangles` is a valid index of `nodes`.
   TriangleBVH(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> triangles);
   /// A hierarchy of segments (a, b): each is kept as the degenerate triangle (a, b, b), whose
-  /// closest point closest_point_on_triangle finds on the segment.
+  /// closest point closest_point_on_triangle finds on the segment. Only the nodes the segments
+  /// use are kept (nodes() and triangles() are then renumbered).
   /// \pre every index of `segments` is a valid index of `nodes`.
-  static TriangleBVH of_segments(std::vector<Vec3> nodes, const std::vector<std::array<int, 2>>& segments);
+  static TriangleBVH of_segments(const std::vector<Vec3>& nodes, const std::vector<std::array<int, 2>>& segments);
   /// The edges of `triangles` that only one of them has (the border of the surface they make),
   /// each once, (a, b) as in its triangle.
   static std::vector<std::array<int, 2>> border_edges(const std::vector<std::array<int, 3>>& triangles);

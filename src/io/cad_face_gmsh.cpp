@@ -253,10 +253,10 @@ void exact_line_or_arc(ObjectEdge& e, bool closed, double tol) {
   // The parameter at k / (m - 1) of the length, from the polyline (lines and arcs: t is that
   // fraction), as finely as it was sampled (a rational B-spline circle's parameter is far from
   // linear in the angle: 33 entries put Gmsh's point 1e-4 of the length off).
+  std::vector<double> acc(n, 0);  // length along the polyline
+  for (std::size_t i = 1; i < n; ++i) acc[i] = acc[i - 1] + dist(p[i - 1], p[i]);
   auto table = [&] {
     const std::size_t m = std::max<std::size_t>(33, n);
-    std::vector<double> acc(n, 0);
-    for (std::size_t i = 1; i < n; ++i) acc[i] = acc[i - 1] + dist(p[i - 1], p[i]);
     std::vector<double> out;
     out.reserve(m);
     std::size_t i = 1;
@@ -290,9 +290,8 @@ void exact_line_or_arc(ObjectEdge& e, bool closed, double tol) {
     }
   }
   auto circ = circle_through(p[0], p[n / 3], p[(2 * n) / 3]);
-  double path = 0;  // the polyline's length (a closed curve has no chord)
-  for (std::size_t i = 1; i < n; ++i) path += dist(p[i - 1], p[i]);
-  if (!circ || !(circ->second > 0) || circ->second > 1e6 * path) return;
+  // Against the polyline's length (a closed curve has no chord).
+  if (!circ || !(circ->second > 0) || circ->second > 1e6 * acc[n - 1]) return;
   const Vec2 c = circ->first;
   const double r = circ->second;
   double sweep = 0;

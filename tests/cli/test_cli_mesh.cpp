@@ -18,10 +18,26 @@ class CliMesh : public Cli {
  protected:
   Result medmesh(const std::string& args) { return Cli::run(args); }
   Result python(const std::string& args) { return run_program(kPython, args); }
-  /// Writes the revolved cup of wall taper `taper` (kMakeCup) and meshes it at size 8.2 with a
-  /// report, cup.json.
-  Result mesh_cup(const std::string& taper);
+  /// Runs the Gmsh script `script` (it writes `step` into the test directory; `args` after the
+  /// directory), then `medmesh mesh` on it at `size` with `stem`.msh and the report `stem`.json.
+  Result mesh_generated(const char* script, const std::string& args, const std::string& step, const std::string& size,
+                        const std::string& stem) {
+    const fs::path make = dir_ / (stem + ".py");
+    spit(make, script);
+    EXPECT_EQ(python(quote(make.string()) + " " + quote(dir_.string()) + " " + args).code, 0);
+    return medmesh("mesh " + quote((dir_ / step).string()) + " --size " + size + " -o " + quote(path(stem + ".msh").string()) +
+                   " --report " + quote(path(stem + ".json").string()));
+  }
 };
+
+// The hexes of a solid's report: none inverted, min scaled Jacobian >= 0.2, and the solid's volume
+// within 0.5%.
+void expect_valid_hexes(const json& solid) {
+  EXPECT_LE(std::fabs(solid.at("volume_relative_error").get<double>()), 0.005);
+  const auto q = solid.at("quality").at("hexahedron");
+  EXPECT_GE(q.at("min_scaled_jacobian").get<double>(), 0.2);
+  EXPECT_EQ(q.at("non_positive").get<int>(), 0);
+}
 
 // Reads a 3D mesh with meshio; prints "ok <hexes> <other cells> <volume>" (volume of the hexes by
 // the divergence theorem on their faces split at face centres); checks positive hexes; for .msh
@@ -275,17 +291,9 @@ gmsh.write(sys.argv[1] + "/thin_cup.step")
 gmsh.finalize()
 )PY";
 
-Result CliMesh::mesh_cup(const std::string& taper) {
-  const fs::path make = dir_ / "make_cup.py";
-  spit(make, kMakeCup);
-  EXPECT_EQ(python(quote(make.string()) + " " + quote(dir_.string()) + " " + taper).code, 0);
-  return medmesh("mesh " + quote((dir_ / "thin_cup.step").string()) + " --size 8.2 -o " + quote(path("cup.msh").string()) +
-                 " --report " + quote(path("cup.json").string()));
-}
-
 TEST_F(CliMesh, ThinCurvedWallKeepsTheVolume) {
   if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
-  const Result r = mesh_cup("0.02");
+  const Result r = mesh_generated(kMakeCup, "0.02", "thin_cup.step", "8.2", "cup");
   const fs::path rep = path("cup.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("meshing the tet kernels' faces again with 52 elements per circle"), std::string::npos) << r.err;
@@ -300,12 +308,12 @@ TEST_F(CliMesh, ThinCurvedWallKeepsTheVolume) {
 // (the bottom only; the wall in tets after the volume retry).
 TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
-  const Result r = mesh_cup("0");
+  const Result r = mesh_generated(kMakeCup, "0", "thin_cup.step", "8.2", "cup");
   const fs::path rep = path("cup.json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json report = json::parse(slurp(rep));
   const json& solid = report.at("solids")[0];
-  EXPECT_LE(std::fabs(solid.at("volume_relative_error").get<double>()), 0.005);
+  expect_valid_hexes(solid);
   EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.9);
   int coaxial = 0;
   for (const json& reg : solid.at("decomposition").at("regions"))
@@ -319,9 +327,6 @@ TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   int sweeps = 0;
   for (const json& k : solid.at("kernels")) sweeps += k.at("scheme").get<std::string>() == "sweep";
   EXPECT_EQ(sweeps, 2);
-  const auto q = solid.at("quality").at("hexahedron");
-  EXPECT_GE(q.at("min_scaled_jacobian").get<double>(), 0.2);
-  EXPECT_EQ(q.at("non_positive").get<int>(), 0);
 }
 
 // A hollow boss (a tube of radii 5 and 6, 15 tall) on a 40 x 40 x 2 plate, at diag / 25. The tube's
@@ -347,20 +352,12 @@ gmsh.finalize()
 
 TEST_F(CliMesh, HollowBossOnAPlateIsSwept) {
   if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
-  const fs::path make = dir_ / "make_boss.py";
-  spit(make, kMakeHollowBoss);
-  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
-  const Result r = medmesh("mesh " + quote((dir_ / "hollow_boss.step").string()) + " --size 2.3627 -o " +
-                           quote(path("boss.msh").string()) + " --report " + quote(path("boss.json").string()));
+  const Result r = mesh_generated(kMakeHollowBoss, "", "hollow_boss.step", "2.3627", "boss");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("the sweep failed"), std::string::npos) << r.err;
   const json report = json::parse(slurp(path("boss.json")));
-  const json& solid = report.at("solids")[0];
   EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.95);
-  EXPECT_LE(std::fabs(solid.at("volume_relative_error").get<double>()), 0.005);
-  const auto q = solid.at("quality").at("hexahedron");
-  EXPECT_GE(q.at("min_scaled_jacobian").get<double>(), 0.2);
-  EXPECT_EQ(q.at("non_positive").get<int>(), 0);
+  expect_valid_hexes(report.at("solids")[0]);
 }
 
 // A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;
