@@ -1260,6 +1260,9 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       if (intrudes(nb)) return outside ? -2 : face_of[nb];
     return -1;
   };
+  // Each cell's `ok`, mirrored in a byte per cell: the facet and chain scans read it in the
+  // triangulation's order, and a byte array stays in cache where the 100-byte cells do not.
+  std::vector<char> cell_ok(ncell, 0);
   // One cell onto the locus of its faces (with the faces whose samples intrude into its ball).
   // A two-face point whose two touches coincide lies in the wedge of a concave edge (one touch,
   // not medial): dropped.
@@ -1287,6 +1290,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       for (int k = 0; k < 4; ++k) hints.push_back(samples[T.cv[i][k]].p);
       C.ok = local.degenerate(C.labels[0], hints, C.c, C.x, C.r, &C.touch);
     }
+    cell_ok[i] = C.ok;
   };
   // Most inner Voronoi vertices are inside sheets, several times closer than the step, and
   // coarsening (5a) drops most of them: those are refined only if they survive it. A two-face
@@ -1321,6 +1325,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     if (!C.inner) return;
     if (provisional[i]) {
       C.ok = true;
+      cell_ok[i] = 1;
       C.x = C.c;
       C.r = C.R;
       return;
@@ -1381,7 +1386,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         // Around the edge as CGAL's cell circulator goes (same start, same direction), on the arrays.
         int id = er.cell;
         do {
-          if (id < 0 || !T.cell[id].ok) {
+          if (id < 0 || !cell_ok[id]) {
             good = false;
             break;
           }
@@ -1436,7 +1441,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       std::vector<char> good(candidates.size(), 0);
       parallel_for(threads, static_cast<long>(candidates.size()), [&](long f) {
         bool g = true;
-        for (int c : cells_of(static_cast<int>(f))) g = g && T.cell[c].ok;
+        for (int c : cells_of(static_cast<int>(f))) g = g && cell_ok[c];
         good[f] = g;
       }, 4096);
       for (std::size_t f = 0; f < candidates.size(); ++f)
@@ -1764,7 +1769,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     parallel_for(threads, nblocks, [&](long q) {
       for (long c = q * block; c < std::min(ncell, (q + 1) * block); ++c) {
         const int c0 = static_cast<int>(c);
-        if (!T.cell[c0].ok) continue;
+        if (!cell_ok[c0]) continue;
         for (int i = 0; i < 4; ++i) {
           int s[3], k = 0;
           for (int j = 0; j < 4; ++j)
@@ -1772,7 +1777,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
           std::array<int, 3> l{samples[s[0]].face, samples[s[1]].face, samples[s[2]].face};
           if (l[0] == l[1] || l[1] == l[2] || l[0] == l[2]) continue;
           const int c1 = T.neighbour(c0, i);
-          if (c1 <= c0 || !T.cell[c1].ok) continue;
+          if (c1 <= c0 || !cell_ok[c1]) continue;
           std::array<int, 3> sorted = l;
           std::sort(sorted.begin(), sorted.end());
           Link L{c0, c1, sorted, {-1, -1, -1}};
@@ -2006,7 +2011,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   {
     std::vector<int> dcells;
     for (long i = 0; i < ncell; ++i)
-      if (degenerate[i] && T.cell[i].ok) dcells.push_back(static_cast<int>(i));
+      if (degenerate[i] && cell_ok[i]) dcells.push_back(static_cast<int>(i));
     std::unordered_map<int, std::vector<int>> followers;  // leader -> the cells it stands for
     for (long i = 0; i < ncell; ++i)
       if (leader[i] >= 0) followers[leader[i]].push_back(static_cast<int>(i));
