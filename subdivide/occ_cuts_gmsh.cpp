@@ -221,12 +221,28 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
       if (!tools.empty()) {
         gmsh::vectorpair out;
         std::vector<gmsh::vectorpair> map;
-        gmsh::model::occ::fragment({{3, volume}}, tools, out, map);
+        // The solid's own faces go in as objects too: their images tell a piece of a cap that lies
+        // on the solid's boundary (the disc of a tube's outer circle over the plate's face inside
+        // the tube), which has one volume on one side as a slit has, from a slit. Only caps: a
+        // section coplanar with a face beyond the material still drops (on an open box tray the
+        // four sections at the floor then gave all sweeps, but interval conditions without an
+        // integer solution: 31% hex instead of 87%).
+        gmsh::vectorpair own_faces;
+        gmsh::model::getBoundary({{3, volume}}, own_faces, false, false, false);
+        const std::size_t nbound = own_faces.size();
+        gmsh::vectorpair objects{{3, volume}};
+        objects.insert(objects.end(), own_faces.begin(), own_faces.end());
+        gmsh::model::occ::fragment(objects, tools, out, map);
         gmsh::model::occ::synchronize();
+        std::set<int> on_boundary;  // images of the solid's faces
+        for (std::size_t j = 1; j <= nbound && j < map.size(); ++j)
+          for (const auto& e : map[j])
+            if (e.first == 2) on_boundary.insert(e.second);
         std::map<int, std::vector<int>> pieces;  // cut index -> face tags made from it
-        for (std::size_t j = 0; j < tools.size() && j + 1 < map.size(); ++j)
-          for (const auto& e : map[j + 1])
-            if (e.first == 2) pieces[tool_cut[j]].push_back(e.second);
+        for (std::size_t j = 0; j < tools.size() && j + 1 + nbound < map.size(); ++j)
+          for (const auto& e : map[j + 1 + nbound])
+            if (e.first == 2 && !(on_boundary.count(e.second) && !cuts[tool_cut[j]].cap_curves.empty()))
+              pieces[tool_cut[j]].push_back(e.second);
         remove_free_entities();
         gmsh::vectorpair faces;
         gmsh::model::getEntities(faces, 2);

@@ -1060,14 +1060,17 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
   } else {
     // One try with a set of cuts: fragment, read the kernels back, check the volumes; "" when it holds.
     std::vector<int> last_dropped;  // cuts the last attempt left out (occ_cuts.hpp)
+    std::vector<int> last_applied;  // cuts that split the solid in the last attempt
     auto attempt = [&](const std::vector<CutSheet>& cuts) -> std::string {
       std::string why;
       last_dropped.clear();
+      last_applied.clear();
       try {
         km.kernels.clear();
         km.original_face.clear();
         FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
         last_dropped = fr.dropped_cuts;
+        last_applied = fr.applied_cuts;
         rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
         rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
         fill_kernels(solid, km);
@@ -1182,7 +1185,12 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         const std::string w = attempt(all);
         if (w.empty() && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
           std::filesystem::remove(aside, ec);
-          kept_caps.insert(kept_caps.end(), extra.begin(), extra.end());
+          // Only the caps that split the solid: a cap on the loop where a tube's inner wall meets
+          // the plate lies on the plate's face inside the tube, and splits nothing.
+          const std::size_t first = cuts.size() + kept_caps.size();
+          for (std::size_t k = 0; k < extra.size(); ++k)
+            if (std::count(last_applied.begin(), last_applied.end(), static_cast<int>(first + k)) > 0)
+              kept_caps.push_back(extra[k]);
           return true;
         }
         km = before;

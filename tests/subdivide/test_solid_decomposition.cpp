@@ -13,6 +13,7 @@
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
 #include "medial/medial_surface_3d.hpp"
+#include "subdivide/occ_cuts.hpp"
 #include "subdivide/solid_decomposition.hpp"
 #include "support/test_solids.hpp"
 
@@ -214,6 +215,48 @@ TEST(SolidDecomposition, PlateWithBossHasItsThinRegionIsolated) {
       }
   EXPECT_GE(cylinders, 1);
   for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+}
+
+// A cap over the loop where a tube meets a plate (the disc of the tube's outer circle) lies partly on
+// the plate's own face inside the tube. That piece is the solid's boundary, with one volume on one
+// side as a slit has: the cap must still count as splitting the solid, not be dropped.
+TEST(OccCuts, CapPartlyOnTheBoundaryIsAppliedNotDropped) {
+  const std::string step = test::tube_between_plates_step();
+  const Solid s = read_one(step);
+  CutSheet cap;
+  cap.cap_curves = {{6, 0, 2}};  // the circle of radius 6 at z = 2
+  const std::string out = (fs::temp_directory_path() / "medmesh_cap_on_boundary.brep").string();
+  Cleanup c{out};
+  const FragmentResult fr = fragment_solid(step, s.id, {cap}, out);
+  EXPECT_TRUE(fr.dropped_cuts.empty());
+  ASSERT_EQ(fr.applied_cuts, std::vector<int>{0});
+  EXPECT_EQ(fr.volumes, 2);  // the lower plate, and the tube with the upper plate
+  const std::vector<Solid> pieces = read_solids(out);
+  ASSERT_EQ(pieces.size(), 2u);
+  const double lower = 40 * 40 * 2;
+  EXPECT_NEAR(std::min(pieces[0].volume, pieces[1].volume), lower, 1e-6 * lower);
+  EXPECT_NEAR(pieces[0].volume + pieces[1].volume, s.volume, 1e-6 * s.volume);
+  // The disc of the inner circle lies on the plate's face alone: it splits nothing.
+  CutSheet inner;
+  inner.cap_curves = {{5, 0, 2}};
+  const FragmentResult none = fragment_solid(step, s.id, {inner}, out);
+  EXPECT_TRUE(none.applied_cuts.empty());
+  EXPECT_TRUE(none.dropped_cuts.empty());
+  EXPECT_EQ(none.volumes, 1);
+}
+
+// The tube's feet on both plates are capped on the plates' faces: every kernel is a sweep (the
+// junctions were tet kernels while each cap counted as a slit).
+TEST(SolidDecomposition, TubeBetweenPlatesHasItsFeetCapped) {
+  const Solid s = read_one(test::tube_between_plates_step());
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  check_model(s, km);
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  EXPECT_EQ(rep.junction_caps, 2);  // one per plate: the tube's outer circle
+  for (const auto& k : km.kernels) EXPECT_NE(k.scheme, KernelScheme::Tet) << k.name;
+  EXPECT_DOUBLE_EQ(hex_share(km), 1.0);
 }
 
 TEST(SolidDecomposition, TJunctionWithShortUprightIsCutIntoSweeps) {

@@ -389,6 +389,16 @@ std::string thin_plate_with_boss_step() {
   });
 }
 
+std::string tube_between_plates_step() {
+  return generate("tube_between_plates.step", [] {
+    namespace occ = gmsh::model::occ;
+    const gmsh::vectorpair tube = cut({{3, occ::addCylinder(0, 0, 2, 0, 0, 10, 6)}}, {{3, occ::addCylinder(0, 0, 2, 0, 0, 10, 5)}});
+    gmsh::vectorpair rest{{3, occ::addBox(-20, -20, 12, 40, 40, 2)}};
+    rest.insert(rest.end(), tube.begin(), tube.end());
+    fuse({{3, occ::addBox(-20, -20, 0, 40, 40, 2)}}, rest);
+  });
+}
+
 std::string ribbed_plate_step() {
   return generate("ribbed_plate.step", [] {
     namespace occ = gmsh::model::occ;

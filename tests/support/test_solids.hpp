@@ -67,6 +67,9 @@ std::string box_with_boss_step();
 /// Thin plate [0, 8] x [0, 6] x [0, 0.5] fused with a cylindrical boss of radius 1, height 1.5 on
 /// its top at (4, 3).
 std::string thin_plate_with_boss_step();
+/// Two plates [-20, 20]^2 x [0, 2] and x [12, 14] joined by a tube of radii 5 and 6 about the z axis
+/// from z = 2 to 12, closed by the plates (a can with flanges: the plates are not holed).
+std::string tube_between_plates_step();
 /// T-junction whose upright is shorter than the base: base [0, 6] x [0, 4] x [0, 0.6], upright
 /// x in [2.8, 3.2], y in [1, 3], z in [0.6, 3] (not one extrusion).
 std::string short_web_t_junction_step();
