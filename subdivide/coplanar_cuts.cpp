@@ -163,8 +163,9 @@ CoplanarCutResult merge_coplanar_cuts(const std::vector<PlannedCut>& cuts, const
       bg::union_(u, project(rects[a], n), next);
       u = std::move(next);
     }
-    // Several pieces, a hole or a pinch: no one section polygon; left as they are.
-    if (u.size() != 1 || !u.front().inners().empty() || !bg::is_valid(u.front())) continue;
+    // Several pieces or a pinch: no one section polygon; left as they are. Holes (the feet cuts of
+    // a box's four walls: a ring) are cut out of the section.
+    if (u.size() != 1 || !bg::is_valid(u.front())) continue;
     // Boost.Geometry may round the union's corners (its robustness rescaling, ~1e-8 relative): each
     // corner is put back on the exact point it stands for, a rectangle's corner or the crossing of
     // two rectangles' sides.
@@ -189,32 +190,47 @@ CoplanarCutResult merge_coplanar_cuts(const std::vector<PlannedCut>& cuts, const
             if (t >= -1e-9 && t <= 1 + 1e-9) exact.push_back(P2(p.x() + t * rx, p.y() + t * ry));
           }
     Poly& shape = u.front();
-    for (P2& c : shape.outer()) {
-      const P2* best = nullptr;
-      double bd = 1e-6 * std::max(extent, 1.0);
-      for (const P2& e : exact)
-        if (const double d = std::hypot(e.x() - c.x(), e.y() - c.y()); d <= bd) bd = d, best = &e;
-      if (best) c = *best;
-    }
+    auto snap = [&](auto& points) {
+      for (P2& c : points) {
+        const P2* best = nullptr;
+        double bd = 1e-6 * std::max(extent, 1.0);
+        for (const P2& e : exact)
+          if (const double d = std::hypot(e.x() - c.x(), e.y() - c.y()); d <= bd) bd = d, best = &e;
+        if (best) c = *best;
+      }
+    };
+    snap(shape.outer());
+    for (auto& inner : shape.inners()) snap(inner);
     const auto [eu, ev] = frame(n);
-    std::vector<Vec3> ring;
-    const auto& outer = shape.outer();
-    const std::size_t m = outer.size() - 1;  // closed ring: last point repeats the first
-    for (std::size_t i = 0; i < m; ++i) {
-      // Drop points in line with their neighbours (the rectangles' edges meeting end to end).
-      const P2 &a = outer[(i + m - 1) % m], &b = outer[i], &c = outer[(i + 1) % m];
-      const double cr = (b.x() - a.x()) * (c.y() - b.y()) - (b.y() - a.y()) * (c.x() - b.x());
-      const double scale = std::hypot(b.x() - a.x(), b.y() - a.y()) * std::hypot(c.x() - b.x(), c.y() - b.y());
-      if (std::fabs(cr) <= 1e-9 * scale) continue;
-      ring.push_back(eu * b.x() + ev * b.y() + n * offset);
-    }
+    auto to_3d = [&, eu = eu, ev = ev](const auto& closed) {
+      std::vector<Vec3> ring;
+      const std::size_t m = closed.size() - 1;  // closed ring: last point repeats the first
+      for (std::size_t i = 0; i < m; ++i) {
+        // Drop points in line with their neighbours (the rectangles' edges meeting end to end).
+        const P2 &a = closed[(i + m - 1) % m], &b = closed[i], &c = closed[(i + 1) % m];
+        const double cr = (b.x() - a.x()) * (c.y() - b.y()) - (b.y() - a.y()) * (c.x() - b.x());
+        const double scale = std::hypot(b.x() - a.x(), b.y() - a.y()) * std::hypot(c.x() - b.x(), c.y() - b.y());
+        if (std::fabs(cr) <= 1e-9 * scale) continue;
+        ring.push_back(eu * b.x() + ev * b.y() + n * offset);
+      }
+      return ring;
+    };
+    std::vector<Vec3> ring = to_3d(shape.outer());
     if (ring.size() < 3) continue;
+    std::vector<std::vector<Vec3>> holes;
+    bool holes_ok = true;
+    for (const auto& inner : shape.inners()) {
+      holes.push_back(to_3d(inner));
+      holes_ok = holes_ok && holes.back().size() >= 3;
+    }
+    if (!holes_ok) continue;
     std::vector<std::size_t> members;
     for (std::size_t a : g) members.push_back(rects[a].cut);
     std::sort(members.begin(), members.end());
     CutSheet sec;
     sec.section = true;
     sec.directrix = std::move(ring);
+    sec.holes = std::move(holes);
     replacement[members.front()] = std::move(sec);
     state[members.front()] = 2;
     for (std::size_t k = 1; k < members.size(); ++k) state[members[k]] = 3;

@@ -59,9 +59,12 @@ std::string step_string(const std::string& s) {
 
 FragmentResult fragment_solid(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
                               const std::string& brep_out) {
-  for (const CutSheet& c : cuts)
+  for (const CutSheet& c : cuts) {
     if (c.cap_curves.empty() && !(c.section && c.directrix.size() >= 3) && (c.directrix.size() < 2 || !(norm(c.extrusion) > 0)))
       throw InvalidArgument("fragment_solid: a cut needs two directrix points and a non-zero extrusion, cap curves or a section polygon");
+    for (const auto& hole : c.holes)
+      if (!c.section || hole.size() < 3) throw InvalidArgument("fragment_solid: a hole needs a section and at least 3 points");
+  }
   return backend().fragment_solid(cad_path, volume, cuts, brep_out);
 }
 

@@ -32,6 +32,10 @@ struct CutSheet {
   /// `directrix` (closed, >= 3 points): the solid's section there, bounded exactly by its surface,
   /// e.g. across a plate's wall that runs on into the rib standing on it. extrusion is unused.
   bool section = false;
+  /// Section only: polygons (closed, >= 3 points each, in the directrix's plane, inside it) cut out
+  /// of the directrix polygon, e.g. the hole of the ring where the feet cuts of a box's four walls
+  /// meet (their union, merge_coplanar_cuts).
+  std::vector<std::vector<Vec3>> holes;
 };
 
 struct FragmentResult {

@@ -73,10 +73,26 @@ int add_point(const Vec3& p) { return gmsh::model::occ::addPoint(p.x, p.y, p.z);
 gmsh::vectorpair build_cut(const CutSheet& c, int volume) {
   if (c.cap_curves.empty() && c.section) {
     // The polygon, intersected with a copy of the solid: the section's pieces inside it.
-    std::vector<int> pts, lines;
-    for (const Vec3& p : c.directrix) pts.push_back(add_point(p));
-    for (std::size_t i = 0; i < pts.size(); ++i) lines.push_back(gmsh::model::occ::addLine(pts[i], pts[(i + 1) % pts.size()]));
-    const int face = gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop(lines)});
+    auto loop_of = [](const std::vector<Vec3>& polygon) {
+      std::vector<int> pts, lines;
+      for (const Vec3& p : polygon) pts.push_back(add_point(p));
+      for (std::size_t i = 0; i < pts.size(); ++i) lines.push_back(gmsh::model::occ::addLine(pts[i], pts[(i + 1) % pts.size()]));
+      return gmsh::model::occ::addCurveLoop(lines);
+    };
+    // Each hole's loop runs the same way round as the outer one (OpenCASCADE then takes it out of
+    // the face; run the other way it adds its area instead): their Newell normals agree.
+    auto newell = [](const std::vector<Vec3>& polygon) {
+      Vec3 n{};
+      for (std::size_t i = 0; i < polygon.size(); ++i) n = n + cross(polygon[i], polygon[(i + 1) % polygon.size()]);
+      return n;
+    };
+    const Vec3 outer_normal = newell(c.directrix);
+    std::vector<int> loops{loop_of(c.directrix)};
+    for (std::vector<Vec3> hole : c.holes) {
+      if (dot(newell(hole), outer_normal) < 0) std::reverse(hole.begin(), hole.end());
+      loops.push_back(loop_of(hole));
+    }
+    const int face = gmsh::model::occ::addPlaneSurface(loops);
     gmsh::vectorpair copy, out;
     gmsh::model::occ::copy({{3, volume}}, copy);
     std::vector<gmsh::vectorpair> map;

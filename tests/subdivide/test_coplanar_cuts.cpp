@@ -95,13 +95,28 @@ TEST(CoplanarCuts, CloseParallelCutMovesOntoTheThickerRegionsPlane) {
   EXPECT_EQ(merge_coplanar_cuts(cuts, everywhere, no_snap).snapped, 0);
 }
 
-TEST(CoplanarCuts, RingOfStripsWithAHoleIsLeftAlone) {
-  // Four strips round a square: their union has a hole, which one section polygon cannot hold.
+TEST(CoplanarCuts, RingOfStripsBecomesOneSectionWithAHole) {
+  // Four strips round a square (the feet cuts of a box's four walls): one section, the square
+  // [0, 4]^2 with the hole [1, 3]^2. Left as four cuts, each would imprint its ends on the others'
+  // kernels as strips as narrow as the overlap.
   std::vector<PlannedCut> cuts = {horizontal(0, 0, 4, 0, {0, 1, 0}, 0, 0.25), horizontal(0, 3, 4, 3, {0, 1, 0}, 0, 0.25),
                                   horizontal(0, 0, 0, 4, {1, 0, 0}, 0, 0.25), horizontal(3, 0, 3, 4, {1, 0, 0}, 0, 0.25)};
   const CoplanarCutResult r = merge_coplanar_cuts(cuts, everywhere, CoplanarCutOptions{});
-  EXPECT_EQ(r.sections, 0);
-  EXPECT_EQ(r.cuts.size(), 4u);
+  EXPECT_EQ(r.sections, 1);
+  EXPECT_EQ(r.merged, 4);
+  ASSERT_EQ(r.cuts.size(), 1u);
+  const CutSheet& s = r.cuts.front();
+  EXPECT_TRUE(s.section);
+  ASSERT_EQ(s.directrix.size(), 4u);
+  EXPECT_NEAR(area_xy(s.directrix), 16, 1e-9);
+  ASSERT_EQ(s.holes.size(), 1u);
+  ASSERT_EQ(s.holes.front().size(), 4u);
+  EXPECT_NEAR(area_xy(s.holes.front()), 4, 1e-9);
+  for (const Vec3& p : s.holes.front()) {  // the exact corners (1 or 3 in x and y)
+    EXPECT_NEAR(std::min(std::fabs(p.x - 1), std::fabs(p.x - 3)), 0, 1e-12);
+    EXPECT_NEAR(std::min(std::fabs(p.y - 1), std::fabs(p.y - 3)), 0, 1e-12);
+    EXPECT_NEAR(p.z, 0, 1e-12);
+  }
 }
 
 TEST(CoplanarCuts, SideContactMergesCornerContactDoesNot) {

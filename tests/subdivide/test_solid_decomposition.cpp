@@ -4,6 +4,7 @@
 // cut face is shared by exactly two kernels) and the regions isolated on each part.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -257,6 +258,37 @@ TEST(SolidDecomposition, TubeBetweenPlatesHasItsFeetCapped) {
   EXPECT_EQ(rep.junction_caps, 2);  // one per plate: the tube's outer circle
   for (const auto& k : km.kernels) EXPECT_NE(k.scheme, KernelScheme::Tet) << k.name;
   EXPECT_DOUBLE_EQ(hex_share(km), 1.0);
+}
+
+// The feet cuts of an open tray's four walls (one radius above the floor) lie in one plane and
+// overlap at the corners; their union is a ring. Merged into one section with a hole, the walls'
+// kernel has one bottom face; cut one by one they left strips 0.1 wide on the feet (16 faces).
+TEST(SolidDecomposition, TrayWallsFeetCutIsOneRing) {
+  const Solid s = read_one(test::open_box_tray_step());
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
+  Cleanup c{km.brep_path};
+  const std::vector<Solid> ks = check_model(s, km);
+  EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
+  EXPECT_NE(std::find(rep.notes.begin(), rep.notes.end(), "4 coplanar cuts merged into 1 section"), rep.notes.end());
+  // The walls' kernel: the one reaching the rim (z = 20); a sweep, with one face in the cut's plane.
+  const Solid* walls = nullptr;
+  for (const Solid& k : ks)
+    for (const Vec3& p : k.boundary.nodes)
+      if (p.z > 20 - 1e-9) walls = &k;
+  ASSERT_TRUE(walls);
+  int at_cut = 0;
+  for (const SolidFace& f : walls->faces) {
+    bool on = true;
+    for (std::size_t t = 0; t < walls->boundary.triangles.size(); ++t)
+      if (walls->boundary.triangle_face[t] == f.id)
+        for (int v : walls->boundary.triangles[t]) on = on && std::abs(walls->boundary.nodes[v].z - 3) < 1e-9;
+    at_cut += on;
+  }
+  EXPECT_EQ(at_cut, 1);
+  for (const auto& k : km.kernels)
+    if (k.volume == walls->id) EXPECT_EQ(k.scheme, KernelScheme::Sweep);
+  EXPECT_GT(hex_share(km), 0.85);
 }
 
 TEST(SolidDecomposition, TJunctionWithShortUprightIsCutIntoSweeps) {

@@ -399,6 +399,13 @@ std::string tube_between_plates_step() {
   });
 }
 
+std::string open_box_tray_step() {
+  return generate("open_box_tray.step", [] {
+    namespace occ = gmsh::model::occ;
+    cut({{3, occ::addBox(0, 0, 0, 60, 40, 20)}}, {{3, occ::addBox(2, 2, 2, 56, 36, 20)}});
+  });
+}
+
 std::string ribbed_plate_step() {
   return generate("ribbed_plate.step", [] {
     namespace occ = gmsh::model::occ;

@@ -70,6 +70,9 @@ std::string thin_plate_with_boss_step();
 /// Two plates [-20, 20]^2 x [0, 2] and x [12, 14] joined by a tube of radii 5 and 6 about the z axis
 /// from z = 2 to 12, closed by the plates (a can with flanges: the plates are not holed).
 std::string tube_between_plates_step();
+/// An open box tray: [0, 60] x [0, 40] x [0, 20] less the pocket [2, 58] x [2, 38] x [2, 20] (floor and
+/// walls 2 thick).
+std::string open_box_tray_step();
 /// T-junction whose upright is shorter than the base: base [0, 6] x [0, 4] x [0, 0.6], upright
 /// x in [2.8, 3.2], y in [1, 3], z in [0.6, 3] (not one extrusion).
 std::string short_web_t_junction_step();
