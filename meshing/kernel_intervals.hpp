@@ -72,8 +72,12 @@ struct KernelIntervals {
   /// a sweep whose linking sides have vertices part way (SweepMeshOptions::layer_fractions); a
   /// kernel not in it has uniform layers.
   std::map<int, std::vector<double>> layer_fractions;
-  /// Linking curves spanning several such bands -> where their nodes lie (for the quad mesher of a
-  /// face that has them: QuadMeshOptions::edge_gradings).
+  /// Where the nodes of some curves lie (for the quad mesher of a face that has them:
+  /// QuadMeshOptions::edge_gradings): linking curves spanning several such bands; target curves of
+  /// several source curves; and an edge between two source faces of a split source side that one
+  /// face's subdivision cuts into pieces and the other has whole, at that face's pieces (each piece
+  /// even), where every hex kernel with it meshes it from a source face and no other kernel has
+  /// its swept image.
   std::map<int, QuadMeshOptions::EdgeGrading> edge_gradings;
   std::map<int, std::array<int, 3>> mapped;    ///< cube kernel -> intervals along logical i, j, k
   /// Source face id -> the medial subdivision its rows came from, for the sweep mesher to mesh

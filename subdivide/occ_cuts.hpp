@@ -48,9 +48,9 @@ struct FragmentResult {
 /// Fragments volume `volume` of the CAD file `cad_path` with `cuts` and writes the resulting volumes
 /// (only them: pieces of the cut faces outside the solid are removed) to the BREP file `brep_out`.
 /// A cut that leaves a piece of face inside a kernel (it does not split the solid there) is dropped
-/// and the fragment redone without it. A cap's pieces on the solid's own faces (a disc over a face
-/// beyond the material) are neither: they split nothing and stay boundary. With no cuts the solid
-/// alone is written.
+/// and the fragment redone without it. Pieces of caps and sections on the solid's own faces (a
+/// disc over a face beyond the material) are neither: they split nothing and stay boundary. With
+/// no cuts the solid alone is written.
 /// \pre cad_path is a STEP/BREP/IGES file read_solids reads; `volume` is one of its volume tags.
 /// \throw InputError if the file cannot be read or has no such volume; InternalError if OCC fails
 ///        or the module cannot be loaded.

@@ -237,12 +237,10 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
       if (!tools.empty()) {
         gmsh::vectorpair out;
         std::vector<gmsh::vectorpair> map;
-        // The solid's own faces go in as objects too: their images tell a piece of a cap that lies
-        // on the solid's boundary (the disc of a tube's outer circle over the plate's face inside
-        // the tube), which has one volume on one side as a slit has, from a slit. Only caps: a
-        // section coplanar with a face beyond the material still drops (on an open box tray the
-        // four sections at the floor then gave all sweeps, but interval conditions without an
-        // integer solution: 31% hex instead of 87%).
+        // The solid's own faces go in as objects too: their images tell a piece of a cap or a
+        // section that lies on the solid's boundary (the disc of a tube's outer circle over the
+        // plate's face inside the tube; an open box's section at its floor, over the floor), which
+        // has one volume on one side as a slit has, from a slit.
         gmsh::vectorpair own_faces;
         gmsh::model::getBoundary({{3, volume}}, own_faces, false, false, false);
         const std::size_t nbound = own_faces.size();
@@ -257,7 +255,7 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
         std::map<int, std::vector<int>> pieces;  // cut index -> face tags made from it
         for (std::size_t j = 0; j < tools.size() && j + 1 + nbound < map.size(); ++j)
           for (const auto& e : map[j + 1 + nbound])
-            if (e.first == 2 && !(on_boundary.count(e.second) && !cuts[tool_cut[j]].cap_curves.empty()))
+            if (e.first == 2 && !on_boundary.count(e.second))
               pieces[tool_cut[j]].push_back(e.second);
         remove_free_entities();
         gmsh::vectorpair faces;

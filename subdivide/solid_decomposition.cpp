@@ -884,7 +884,9 @@ void fill_kernels(const Solid& solid, KernelModel& km) {
 // input solid (a plate's face under a rib or a boss) meets faces rising from it (the rib's or the
 // boss's walls). A cap on each loop splits the kernel into the piece in the plate (a sweep whose
 // source side is the face and the cap) and the piece standing on it. One cap per loop found.
-// sections = false: caps on closed loops only; true: sections only (largest face first).
+// sections = false: caps on closed loops only; true: sections only (largest face first), across
+// every face with a rim, open or closed (an open box's floor: the cap on its loop lies on the
+// floor, and the walls stand outside it).
 // Only planes of `plate_faces` (input faces of thin regions: the plates).
 // Tet kernels that share a face with a plate's sweep kernel only, of at most 24 faces or of no more
 // volume than those plates.
@@ -939,7 +941,6 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
       }
       // Chained into closed loops by their end vertices.
       std::vector<char> used(rim.size(), 0);
-      bool open_rim = false;
       for (std::size_t i = 0; i < rim.size(); ++i) {
         if (used[i]) continue;
         used[i] = 1;
@@ -959,17 +960,16 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
           if (!grown) break;
           closed = end == start;
         }
-        if (!closed) {
-          open_rim = true;
-          continue;
-        }
+        if (!closed) continue;
         CutSheet cap;
         for (const SolidEdge* e : loop) cap.cap_curves.push_back(e->polyline[e->polyline.size() / 2]);
         if (!sections) caps.push_back(std::move(cap));
       }
       // A rim that does not close (walls of the plate that run on into the rib, as at the corner of
-      // an L): the solid's section by the plane, within the box of the kernel's part above it.
-      if (open_rim && sections) {
+      // an L), or a closed one whose cap lies on the face (the floor of an open box, whose walls
+      // stand round the loop, outside it): the solid's section by the plane, within the box of the
+      // kernel's part above it.
+      if (sections && !rim.empty()) {
         const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
         double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
         for (const Vec3& q : K->boundary.nodes)

@@ -304,8 +304,10 @@ TEST_F(CliMesh, ThinCurvedWallKeepsTheVolume) {
 
 // The cylindrical cup: its wall is a region between coaxial cylinders, cut across the axis one
 // radius above the bottom's inner face (the junction) and left whole at its rim (an end); the
-// wall and the bottom are swept, the ring where they meet gets tets: 96.9% hex. It was 21.4% hex
-// (the bottom only; the wall in tets after the volume retry).
+// wall and the bottom are swept. The ring where they meet is cut by a section at the bottom's inner
+// face (its cap there lies on that face: the section's piece over it is boundary), and both its
+// pieces are swept: all hex. It was 21.4% hex (the bottom only; the wall in tets after the volume
+// retry), then 96.9% (the ring in tets).
 TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
   const Result r = mesh_generated(kMakeCup, "0", "thin_cup.step", "8.2", "cup");
@@ -314,7 +316,6 @@ TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   const json report = json::parse(slurp(rep));
   const json& solid = report.at("solids")[0];
   expect_valid_hexes(solid);
-  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.9);
   int coaxial = 0;
   for (const json& reg : solid.at("decomposition").at("regions"))
     if (reg.value("coaxial", false)) {
@@ -324,9 +325,9 @@ TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
       EXPECT_NEAR(reg.at("thickness").get<double>(), 1.0, 1e-6);
     }
   EXPECT_EQ(coaxial, 1);
-  int sweeps = 0;
-  for (const json& k : solid.at("kernels")) sweeps += k.at("scheme").get<std::string>() == "sweep";
-  EXPECT_EQ(sweeps, 2);
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.999);
+  for (const json& k : solid.at("kernels")) EXPECT_EQ(k.at("scheme").get<std::string>(), "sweep") << k.dump();
+  EXPECT_GE(solid.at("kernels").size(), 3u);
 }
 
 // A hollow boss (a tube of radii 5 and 6, 15 tall) on a 40 x 40 x 2 plate, at diag / 25. The tube's
@@ -358,6 +359,34 @@ TEST_F(CliMesh, HollowBossOnAPlateIsSwept) {
   const json report = json::parse(slurp(path("boss.json")));
   EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.95);
   expect_valid_hexes(report.at("solids")[0]);
+}
+
+// An open box tray 60 x 40 x 20 with floor and walls 2 thick, at diag / 25 (2.99). The walls' feet
+// cuts are one ring (merged coplanar cuts with a hole); the floor's rim is closed and its cap would
+// lie on the floor, so a section across the walls at the floor's plane splits the walls from the
+// floor's frame; the ring under the walls (the walls' feet and the frame 1 wide inside them) is a
+// sweep from its split top, the frame's corner squares kept by the grading of their edge. 87.1% hex
+// before (the ring under the walls in tets).
+const char* kMakeTray = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+o = gmsh.model.occ
+o.cut([(3, o.addBox(0, 0, 0, 60, 40, 20))], [(3, o.addBox(2, 2, 2, 56, 36, 20))])
+o.synchronize()
+gmsh.write(sys.argv[1] + "/tray.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, OpenBoxTrayIsAllHex) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const Result r = mesh_generated(kMakeTray, "", "tray.step", "2.9933", "tray");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const json report = json::parse(slurp(path("tray.json")));
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.999);
+  expect_valid_hexes(report.at("solids")[0]);
+  EXPECT_FALSE(report.at("quality").contains("tetra"));
 }
 
 // A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;

@@ -452,6 +452,40 @@ TEST(KernelMesher, SweepWithASplitSourceSideJoinsItsFaces) {
   EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
 }
 
+// The foot of an open box's walls with its floor's frame: a ring 3 wide (12 x 8 outside, the hole
+// [0.6, 11.4] x [0.6, 7.4]) under the walls' ring 2 wide. The lower ring is a sweep from its split
+// top: the walls' ring and the frame 1 wide inside it. Each of the frame's corner squares takes one
+// interval along the walls' ring's inner edge, where the walls' ring has one piece: spread evenly
+// over that edge, the square's cut end moved 2.8 times its width along and its quad folded (the
+// sweep fell back to tets); the edge's nodes now follow the frame's pieces.
+const Part& ring_under_walls_part() {
+  static const Part p = make_part("ring_under_walls", 1e300, [] {
+    namespace occ = gmsh::model::occ;
+    gmsh::vectorpair lower, upper;
+    std::vector<gmsh::vectorpair> map;
+    occ::cut({{3, occ::addBox(0, 0, 0, 12, 8, 0.4)}}, {{3, occ::addBox(0.6, 0.6, 0, 10.8, 6.8, 0.4)}}, lower, map);
+    occ::cut({{3, occ::addBox(0, 0, 0.4, 12, 8, 0.6)}}, {{3, occ::addBox(0.4, 0.4, 0.4, 11.2, 7.2, 0.6)}}, upper, map);
+    return std::vector<int>{lower.front().second, upper.front().second};
+  });
+  return p;
+}
+
+TEST(KernelMesher, SplitSourceSideWithAThinRingKeepsItsCornerSquares) {
+  const Part& p = ring_under_walls_part();
+  ASSERT_EQ(p.model.kernels.size(), 2u);
+  int split = 0;
+  for (const Solid& s : read_solids(p.model.brep_path)) {
+    const auto rec = subdivide::recognise_sweep(s);
+    ASSERT_TRUE(rec.sweepable) << rec.reason;
+    split += rec.sweep.source_faces.size() == 2;
+  }
+  EXPECT_EQ(split, 1);  // the lower ring, from its split top
+  const Checked c = check_part(p, 0.6);
+  EXPECT_TRUE(c.report.warnings.empty()) << c.report.warnings.front();
+  for (const auto& k : c.report.kernels) EXPECT_EQ(k.scheme, MeshScheme::Sweep) << k.name << ": " << k.fallback;
+  EXPECT_NEAR(c.report.hex_share, 1.0, 1e-12);
+}
+
 // A block with a boss standing flush with its side x = 0, and a plate beside it: the boss's
 // footprint splits the block's top into two faces and puts two vertices on the top edge of the
 // block's side x = 0, which the bottom (its target) does not have. The block is still a sweep from

@@ -261,9 +261,11 @@ TEST(SolidDecomposition, TubeBetweenPlatesHasItsFeetCapped) {
 }
 
 // The feet cuts of an open tray's four walls (one radius above the floor) lie in one plane and
-// overlap at the corners; their union is a ring. Merged into one section with a hole, the walls'
-// kernel has one bottom face; cut one by one they left strips 0.1 wide on the feet (16 faces).
-TEST(SolidDecomposition, TrayWallsFeetCutIsOneRing) {
+// overlap at the corners; their union is a ring, merged into one section with a hole (cut one by
+// one they left strips 0.1 wide on the walls' feet). The floor's rim is a closed loop whose cap lies
+// on the floor itself: the section across the walls at the floor's plane (its piece over the floor
+// on the boundary) cuts them from the floor's frame instead. Every kernel is then a sweep.
+TEST(SolidDecomposition, OpenTrayIsCutIntoSweeps) {
   const Solid s = read_one(test::open_box_tray_step());
   DecompositionReport rep;
   KernelModel km = decompose_solid(s, DecompositionOptions{}, &rep);
@@ -271,24 +273,26 @@ TEST(SolidDecomposition, TrayWallsFeetCutIsOneRing) {
   const std::vector<Solid> ks = check_model(s, km);
   EXPECT_TRUE(rep.fallback_reason.empty()) << rep.fallback_reason;
   EXPECT_NE(std::find(rep.notes.begin(), rep.notes.end(), "4 coplanar cuts merged into 1 section"), rep.notes.end());
-  // The walls' kernel: the one reaching the rim (z = 20); a sweep, with one face in the cut's plane.
+  EXPECT_GE(rep.junction_caps, 1);
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  EXPECT_DOUBLE_EQ(hex_share(km), 1.0);
+  // The walls' kernel (the one reaching the rim, z = 20) has one face in the plane of its bottom.
   const Solid* walls = nullptr;
   for (const Solid& k : ks)
     for (const Vec3& p : k.boundary.nodes)
       if (p.z > 20 - 1e-9) walls = &k;
   ASSERT_TRUE(walls);
-  int at_cut = 0;
+  double bottom = INFINITY;
+  for (const Vec3& p : walls->boundary.nodes) bottom = std::min(bottom, p.z);
+  int at_bottom = 0;
   for (const SolidFace& f : walls->faces) {
     bool on = true;
     for (std::size_t t = 0; t < walls->boundary.triangles.size(); ++t)
       if (walls->boundary.triangle_face[t] == f.id)
-        for (int v : walls->boundary.triangles[t]) on = on && std::abs(walls->boundary.nodes[v].z - 3) < 1e-9;
-    at_cut += on;
+        for (int v : walls->boundary.triangles[t]) on = on && std::abs(walls->boundary.nodes[v].z - bottom) < 1e-9;
+    at_bottom += on;
   }
-  EXPECT_EQ(at_cut, 1);
-  for (const auto& k : km.kernels)
-    if (k.volume == walls->id) EXPECT_EQ(k.scheme, KernelScheme::Sweep);
-  EXPECT_GT(hex_share(km), 0.85);
+  EXPECT_EQ(at_bottom, 1);
 }
 
 TEST(SolidDecomposition, TJunctionWithShortUprightIsCutIntoSweeps) {
