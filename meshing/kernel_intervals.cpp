@@ -2,7 +2,6 @@
 #include "meshing/kernel_intervals.hpp"
 
 #include <chrono>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -106,6 +105,101 @@ std::shared_ptr<subdivide::Subdivision2D> source_subdivision(const Solid& s, int
   } catch (const Error& e) {
     why = e.what();
     return nullptr;
+  }
+}
+
+// An edge inside a split source side (`inner_edges`) that one face's subdivision cuts into pieces
+// and the other has whole (a thin ring's corner squares against the wider ring round it): both
+// faces put its nodes where that face's pieces put them (each piece uniform, with the counts the
+// assignment gave them: `intervals`, the subdivisions' curves from `face_offset`), into
+// out.edge_gradings. Spread evenly over the edge instead, the pieces' ends move (a corner square 1
+// wide got its cut end 2.8 along) and the thin face's corner quads fold.
+void grade_split_source_edges(const std::vector<HexKernelIntervals>& kernels,
+                              const std::map<std::pair<int, int>, std::shared_ptr<const subdivide::Subdivision2D>>& source_sd,
+                              const std::map<std::pair<int, int>, int>& face_offset, const std::set<int>& inner_edges,
+                              const std::vector<int>& intervals, KernelIntervals& out) {
+  auto source_faces = [](const subdivide::SweepSpec& sw) {
+    return sw.source_faces.empty() ? std::vector<int>{sw.source_face} : sw.source_faces;
+  };
+  struct Use {
+    const subdivide::Subdivision2D* sd;
+    std::vector<int> curves;
+    int offset;
+  };
+  std::map<int, std::vector<Use>> uses;  // edge -> its uses by distinct subdivisions
+  for (const auto& [kf, offset] : face_offset) {
+    const auto it = source_sd.find(kf);
+    if (it == source_sd.end() || !it->second) continue;
+    const subdivide::Subdivision2D* sd = it->second.get();
+    std::map<int, std::vector<int>> by_edge;
+    for (std::size_t c = 0; c < sd->curves.size(); ++c)
+      if (sd->curves[c].role == subdivide::CurveRole::Boundary && inner_edges.count(sd->curves[c].object_edge))
+        by_edge[sd->curves[c].object_edge].push_back(static_cast<int>(c));
+    for (auto& [e, cs] : by_edge) {
+      auto& list = uses[e];
+      if (std::none_of(list.begin(), list.end(), [&](const Use& u) { return u.sd == sd; })) list.push_back({sd, cs, offset});
+    }
+  }
+  // Every hex kernel with the edge must mesh it from one of its source faces (where the quad
+  // mesher takes the grading): on a sweep's target face alone it would be the image of another
+  // curve's nodes, and a mapped kernel spaces it evenly. Where a sweep carries the edge onto
+  // its target (a linking edge), that target curve takes the grading's image: no other hex
+  // kernel may have it (it would mesh it evenly or from its own source).
+  auto on_sources_only = [&](int e) {
+    for (const HexKernelIntervals& k : kernels) {
+      const int ei = k.solid->edge_index(e);
+      if (ei < 0) continue;
+      if (!k.sweep) return false;
+      const subdivide::SweepSpec& sw = k.sweep_spec;
+      const std::vector<int> src = source_faces(sw);
+      const SolidEdge& se = k.solid->edges[static_cast<std::size_t>(ei)];
+      if (std::none_of(se.faces.begin(), se.faces.end(), [&](int f) { return std::find(src.begin(), src.end(), f) != src.end(); }))
+        return false;
+      const bool inside = src.size() > 1 && !sw.linking_face_of_edge.count(e);
+      if (inside || se.polyline.empty()) continue;
+      const Vec3 mid = sw.moved(se.polyline[se.polyline.size() / 2], 1);
+      const SolidEdge* image = nullptr;
+      double bd = 1e300;
+      for (const SolidEdge& t : k.solid->edges)
+        if (std::find(t.faces.begin(), t.faces.end(), sw.target_face) != t.faces.end() && !t.polyline.empty())
+          if (const double d = distance_to_polyline(mid, t.polyline); d < bd) bd = d, image = &t;
+      if (!image) return false;
+      for (const HexKernelIntervals& other : kernels)
+        if (&other != &k && other.solid->edge_index(image->id) >= 0) return false;
+    }
+    return true;
+  };
+  for (auto& [e, list] : uses) {
+    if (list.size() < 2 || out.edge_gradings.count(e) || !out.edge_intervals.count(e) || !on_sources_only(e)) continue;
+    const Use* split = nullptr;
+    bool one_split = true;
+    for (const Use& u : list)
+      if (u.curves.size() > 1) {
+        one_split = split == nullptr;
+        split = &u;
+      }
+    if (!split || !one_split) continue;
+    const subdivide::Subdivision2D& sd = *split->sd;
+    std::vector<int> cs = split->curves;
+    std::sort(cs.begin(), cs.end(), [&](int x, int y) { return sd.curves[x].t0 < sd.curves[y].t0; });
+    const ObjectEdge& oe = sd.face->edges[static_cast<std::size_t>(sd.curves[cs.front()].edge_index)];
+    if (oe.kind != CurveKind::Line && oe.kind != CurveKind::Arc) continue;  // t proportional to length
+    bool chain = std::abs(sd.curves[cs.front()].t0) < 1e-9 && std::abs(sd.curves[cs.back()].t1 - 1) < 1e-9;
+    int total = 0;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      chain = chain && sd.curves[cs[i]].t1 > sd.curves[cs[i]].t0 && (i == 0 || std::abs(sd.curves[cs[i - 1]].t1 - sd.curves[cs[i]].t0) < 1e-9);
+      total += intervals[static_cast<std::size_t>(split->offset + cs[i])];
+    }
+    if (!chain || total != out.edge_intervals.at(e)) continue;
+    QuadMeshOptions::EdgeGrading gr;
+    gr.start_vertex = sd.face->vertices[static_cast<std::size_t>(oe.v0)].id;
+    for (int c : cs) {
+      const int n = intervals[static_cast<std::size_t>(split->offset + c)];
+      for (int i = 0; i < n; ++i) gr.fractions.push_back(sd.curves[c].t0 + (sd.curves[c].t1 - sd.curves[c].t0) * i / n);
+    }
+    gr.fractions.push_back(1.0);
+    gr.fractions.front() = 0.0;
+    out.edge_gradings[e] = std::move(gr);
   }
 }
 
@@ -410,93 +504,7 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       for (std::size_t i = 1; i < gr.fractions.size(); ++i) increasing &= gr.fractions[i] > gr.fractions[i - 1];
       if (increasing) out.edge_gradings[so.target->id] = std::move(gr);
     }
-    // An edge inside a split source side that one face's subdivision cuts into pieces and the
-    // other has whole (a thin ring's corner squares against the wider ring round it): both faces
-    // put its nodes where that face's pieces put them, each piece uniform. Spread evenly over the
-    // edge instead, the pieces' ends move (a corner square 1 wide got its cut end 2.8 along) and
-    // the thin face's corner quads fold.
-    {
-      struct Use {
-        const subdivide::Subdivision2D* sd;
-        std::vector<int> curves;
-        int offset;
-      };
-      std::map<int, std::vector<Use>> uses;  // edge -> its uses by distinct subdivisions
-      for (const auto& [kf, offset] : face_offset) {
-        const auto it = source_sd.find(kf);
-        if (it == source_sd.end() || !it->second) continue;
-        const subdivide::Subdivision2D* sd = it->second.get();
-        std::map<int, std::vector<int>> by_edge;
-        for (std::size_t c = 0; c < sd->curves.size(); ++c)
-          if (sd->curves[c].role == subdivide::CurveRole::Boundary && inner_edges.count(sd->curves[c].object_edge))
-            by_edge[sd->curves[c].object_edge].push_back(static_cast<int>(c));
-        for (auto& [e, cs] : by_edge) {
-          auto& list = uses[e];
-          if (std::none_of(list.begin(), list.end(), [&](const Use& u) { return u.sd == sd; })) list.push_back({sd, cs, offset});
-        }
-      }
-      // Every hex kernel with the edge must mesh it from one of its source faces (where the quad
-      // mesher takes the grading): on a sweep's target face alone it would be the image of another
-      // curve's nodes, and a mapped kernel spaces it evenly. Where a sweep carries the edge onto
-      // its target (a linking edge), that target curve takes the grading's image: no other hex
-      // kernel may have it (it would mesh it evenly or from its own source).
-      auto on_sources_only = [&](int e) {
-        for (const HexKernelIntervals& k : kernels) {
-          const int ei = k.solid->edge_index(e);
-          if (ei < 0) continue;
-          if (!k.sweep) return false;
-          const subdivide::SweepSpec& sw = k.sweep_spec;
-          const std::vector<int> src = source_faces(sw);
-          const SolidEdge& se = k.solid->edges[static_cast<std::size_t>(ei)];
-          if (std::none_of(se.faces.begin(), se.faces.end(), [&](int f) { return std::find(src.begin(), src.end(), f) != src.end(); }))
-            return false;
-          const bool inside = src.size() > 1 && !sw.linking_face_of_edge.count(e);
-          if (inside || se.polyline.empty()) continue;
-          const Vec3 mid = sw.moved(se.polyline[se.polyline.size() / 2], 1);
-          const SolidEdge* image = nullptr;
-          double bd = 1e300;
-          for (const SolidEdge& t : k.solid->edges)
-            if (std::find(t.faces.begin(), t.faces.end(), sw.target_face) != t.faces.end() && !t.polyline.empty())
-              if (const double d = distance_to_polyline(mid, t.polyline); d < bd) bd = d, image = &t;
-          if (!image) return false;
-          for (const HexKernelIntervals& other : kernels)
-            if (&other != &k && other.solid->edge_index(image->id) >= 0) return false;
-        }
-        return true;
-      };
-      for (auto& [e, list] : uses) {
-        if (list.size() < 2 || out.edge_gradings.count(e) || !out.edge_intervals.count(e) || !on_sources_only(e)) continue;
-        const Use* split = nullptr;
-        bool one_split = true;
-        for (const Use& u : list)
-          if (u.curves.size() > 1) {
-            one_split = split == nullptr;
-            split = &u;
-          }
-        if (!split || !one_split) continue;
-        const subdivide::Subdivision2D& sd = *split->sd;
-        std::vector<int> cs = split->curves;
-        std::sort(cs.begin(), cs.end(), [&](int x, int y) { return sd.curves[x].t0 < sd.curves[y].t0; });
-        const ObjectEdge& oe = sd.face->edges[static_cast<std::size_t>(sd.curves[cs.front()].edge_index)];
-        if (oe.kind != CurveKind::Line && oe.kind != CurveKind::Arc) continue;  // t proportional to length
-        bool chain = std::abs(sd.curves[cs.front()].t0) < 1e-9 && std::abs(sd.curves[cs.back()].t1 - 1) < 1e-9;
-        int total = 0;
-        for (std::size_t i = 0; i < cs.size(); ++i) {
-          chain = chain && sd.curves[cs[i]].t1 > sd.curves[cs[i]].t0 && (i == 0 || std::abs(sd.curves[cs[i - 1]].t1 - sd.curves[cs[i]].t0) < 1e-9);
-          total += sol.intervals[static_cast<std::size_t>(split->offset + cs[i])];
-        }
-        if (!chain || total != out.edge_intervals.at(e)) continue;
-        QuadMeshOptions::EdgeGrading gr;
-        gr.start_vertex = sd.face->vertices[static_cast<std::size_t>(oe.v0)].id;
-        for (int c : cs) {
-          const int n = sol.intervals[static_cast<std::size_t>(split->offset + c)];
-          for (int i = 0; i < n; ++i) gr.fractions.push_back(sd.curves[c].t0 + (sd.curves[c].t1 - sd.curves[c].t0) * i / n);
-        }
-        gr.fractions.push_back(1.0);
-        gr.fractions.front() = 0.0;
-        out.edge_gradings[e] = std::move(gr);
-      }
-    }
+    grade_split_source_edges(kernels, source_sd, face_offset, inner_edges, sol.intervals, out);
     for (const Graded& g : graded) {
       // The fractions of the layer planes between the curve's two ends, from its lower end.
       const std::vector<double>& f = out.layer_fractions.at(g.kernel);
