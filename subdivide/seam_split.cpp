@@ -120,4 +120,77 @@ std::vector<CutSheet> seam_sections(const Solid& solid, const SeamSplitOptions& 
   return out;
 }
 
+std::vector<CutSheet> level_sections(const Solid& solid, const SeamSplitOptions& options) {
+  if (!solid.geometry) throw InvalidArgument("level_sections: the solid has no surface geometry");
+  if (options.angle_tolerance < 0 || options.distance_tolerance < 0 || options.margin < 0)
+    throw InvalidArgument("level_sections: negative tolerance or margin");
+  const double tol = options.distance_tolerance * solid.diagonal();
+  const double cos_tol = std::sin(options.angle_tolerance);  // |cos| of a right angle, within the tolerance
+  // Each face's boundary nodes and exact normals there.
+  std::map<int, std::vector<Vec3>> nodes;
+  for (std::size_t t = 0; t < solid.boundary.triangles.size(); ++t)
+    for (int v : solid.boundary.triangles[t]) nodes[solid.boundary.triangle_face[t]].push_back(solid.boundary.nodes[static_cast<std::size_t>(v)]);
+  struct FaceNormals {
+    const SolidFace* face;
+    std::vector<Vec3> n;
+  };
+  std::vector<FaceNormals> faces;
+  for (const SolidFace& f : solid.faces) {
+    FaceNormals fn{&f, {}};
+    for (const Vec3& p : nodes[f.id]) fn.n.push_back(normalized(solid.geometry->closest_point(f.id, p).normal));
+    if (fn.n.empty()) return {};
+    faces.push_back(std::move(fn));
+  }
+  // Candidate directions: the planar faces' normals (up to sign), by total area.
+  std::vector<std::pair<double, Vec3>> dirs;
+  for (const FaceNormals& f : faces) {
+    if (f.face->kind != SurfaceKind::Plane) continue;
+    const Vec3 n = f.n.front();
+    auto it = std::find_if(dirs.begin(), dirs.end(), [&](const auto& d) { return std::fabs(dot(d.second, n)) > 1 - 1e-9; });
+    if (it == dirs.end()) dirs.push_back({f.face->area, n});
+    else it->first += f.face->area;
+  }
+  std::stable_sort(dirs.begin(), dirs.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [area, d] : dirs) {
+    std::vector<double> levels;  // heights of the planar faces across d
+    bool prism = true;
+    for (const FaceNormals& f : faces) {
+      const bool across = f.face->kind == SurfaceKind::Plane && std::fabs(dot(f.n.front(), d)) > 1 - cos_tol;
+      if (across) {
+        levels.push_back(dot(d, nodes[f.face->id].front()));
+        continue;
+      }
+      for (const Vec3& n : f.n) prism = prism && std::fabs(dot(n, d)) < cos_tol;
+      if (!prism) break;
+    }
+    if (!prism) continue;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Vec3& p : solid.boundary.nodes) lo = std::min(lo, dot(d, p)), hi = std::max(hi, dot(d, p));
+    std::sort(levels.begin(), levels.end());
+    std::vector<double> inner;
+    for (double h : levels)
+      if (h > lo + tol && h < hi - tol && (inner.empty() || h > inner.back() + tol)) inner.push_back(h);
+    if (inner.empty() || inner.size() > 16) return {};
+    // The rectangle over the solid's extent across d, grown by the margin.
+    const Vec3 u = normalized(std::fabs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0})), v = cross(d, u);
+    double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+    for (const Vec3& p : solid.boundary.nodes) {
+      u0 = std::min(u0, dot(u, p)), u1 = std::max(u1, dot(u, p));
+      v0 = std::min(v0, dot(v, p)), v1 = std::max(v1, dot(v, p));
+    }
+    const double gu = options.margin * (u1 - u0) + tol, gv = options.margin * (v1 - v0) + tol;
+    u0 -= gu, u1 += gu, v0 -= gv, v1 += gv;
+    std::vector<CutSheet> cuts;
+    for (double h : inner) {
+      CutSheet c;
+      c.section = true;
+      const Vec3 o = d * h;
+      c.directrix = {o + u * u0 + v * v0, o + u * u1 + v * v0, o + u * u1 + v * v1, o + u * u0 + v * v1};
+      cuts.push_back(std::move(c));
+    }
+    return cuts;
+  }
+  return {};
+}
+
 }  // namespace medmesh::subdivide

@@ -36,4 +36,16 @@ struct SeamSplitOptions {
 /// \throw InvalidArgument if solid.geometry is null or an option is negative.
 std::vector<CutSheet> seam_sections(const Solid& solid, const SeamSplitOptions& options = {});
 
+/// Levels of a prism with steps (a stepped shaft, a shaft with a keyway that runs part of its
+/// length, a block with a blind slot): a direction d such that every face of `solid` either is
+/// planar across d (normal along d: the ends and the steps) or contains d (its normal across d at
+/// every boundary node: the sides), the normals of planar faces tried in order of their total
+/// area. The cuts are the sections across d at the heights of the planar faces across d strictly
+/// between the two ends (CutSheet::section, a rectangle over the solid's extent grown by `margin`),
+/// lowest first: the pieces between them are prisms. Empty if no direction qualifies or it has no
+/// such height; at most 16 levels (more: empty).
+/// \pre solid.geometry set (as read_solids gives).
+/// 	hrow InvalidArgument if solid.geometry is null or an option is negative.
+std::vector<CutSheet> level_sections(const Solid& solid, const SeamSplitOptions& options = {});
+
 }  // namespace medmesh::subdivide

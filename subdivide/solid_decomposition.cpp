@@ -1330,9 +1330,11 @@ KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& o
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return km;
   };
-  const std::vector<CutSheet> cuts = seam_sections(solid);
+  // A chain of sweeps at its smooth seams; else a prism with steps at its levels.
+  std::vector<CutSheet> cuts = seam_sections(solid);
+  if (cuts.empty() && options.levels) cuts = level_sections(solid);
   rep.cuts_planned = static_cast<int>(cuts.size());
-  if (cuts.empty()) return none("no smooth planar seam");
+  if (cuts.empty()) return none("no smooth planar seam and no levels of a prism");
   km.brep_path = new_brep_path(options);
   try {
     const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);

@@ -65,6 +65,11 @@ struct DecompositionOptions {
   /// solid by other means (`mesh` gives it tets from the solid it has: the one-kernel BREP would
   /// cost a cut, a write and a surface meshing to read back). Default true.
   bool whole_when_uncut = true;
+  /// decompose_at_seams: where the solid has no smooth planar seams, cut a prism with steps at its
+  /// levels instead (level_sections: a shaft with a keyway along part of it). `mesh` turns it off
+  /// for solids that may have thin regions (plates with ribs and bosses keep the medial
+  /// decomposition). Default true.
+  bool levels = true;
   /// The convenience overload: medial surface sample step (0 = 1% of the diagonal, its default).
   double sample_step = 0;
   /// Folder of the kernels' BREP file. Empty = the system's temporary folder.

@@ -540,7 +540,10 @@ class MeshRun {
     subdivide::DecompositionReport rep;
     subdivide::KernelModel km;
     try {
-      km = subdivide::decompose_at_seams(s, {}, &rep);
+      subdivide::DecompositionOptions o;
+      o.thin_ratio = a_.thin_ratio;
+      o.levels = !subdivide::may_have_thin_regions(s, o);  // plates keep the medial decomposition
+      km = subdivide::decompose_at_seams(s, o, &rep);
     } catch (const UsageError&) {
       throw;
     } catch (const Error& e) {

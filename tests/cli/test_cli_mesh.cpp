@@ -389,6 +389,33 @@ TEST_F(CliMesh, OpenBoxTrayIsAllHex) {
   EXPECT_FALSE(report.at("quality").contains("tetra"));
 }
 
+// A shaft of radius 12 and length 120 with a keyway 5 wide and 5 deep from z = 20 to 60 is no sweep
+// as a whole (its side is split along the axis), but every face is across the axis or contains
+// it. Cut at the heights of the keyway's ends, it is three sweeps: all hex. It was all tets.
+const char* kMakeKeyedShaft = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+o = gmsh.model.occ
+o.cut([(3, o.addCylinder(0, 0, 0, 0, 0, 120, 12))], [(3, o.addBox(-2.5, 9, 20, 5, 5, 40))])
+o.synchronize()
+gmsh.write(sys.argv[1] + "/keyed_shaft.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, ShaftWithAKeywayIsCutAtItsLevels) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const Result r = mesh_generated(kMakeKeyedShaft, "", "keyed_shaft.step", "4.9", "shaft");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const json report = json::parse(slurp(path("shaft.json")));
+  const json& solid = report.at("solids")[0];
+  EXPECT_EQ(solid.at("seams").at("sections").get<int>(), 2) << solid.dump();
+  EXPECT_EQ(solid.at("seams").at("kernels").get<int>(), 3);
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.999);
+  expect_valid_hexes(solid);
+}
+
 // A box with a boss, fragmented into two volumes that share the disc (BREP keeps the shared face;
 // Gmsh's STEP export writes each volume with its own faces).
 const char* kMakeFragmented = R"PY(

@@ -3,6 +3,7 @@
 // volumes sum to the solid's; parts without such seams are left whole.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -82,6 +83,35 @@ TEST(SeamSplit, PartsWithoutSmoothPlanarSeamsStayWhole) {
     EXPECT_TRUE(km.brep_path.empty()) << path;
     EXPECT_FALSE(rep.fallback_reason.empty()) << path;
   }
+}
+
+// A plate 8 x 6 x 0.5 with a boss of radius 1 and height 1.5 on it: every face is across z or
+// contains it, and the plate's top is a level between the ends: one section at z = 0.5 over the
+// whole part. A slanted tube (its ends across its axis, nothing between) and a sphere (no planar
+// face) have no levels.
+TEST(SeamSplit, LevelsOfAPrismWithSteps) {
+  const std::vector<Solid> plate = read_solids(test::thin_plate_with_boss_step());
+  const std::vector<CutSheet> cuts = level_sections(plate.at(0));
+  ASSERT_EQ(cuts.size(), 1u);
+  EXPECT_TRUE(cuts[0].section);
+  ASSERT_EQ(cuts[0].directrix.size(), 4u);
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const Vec3& p : cuts[0].directrix) {
+    EXPECT_NEAR(p.z, 0.5, 1e-9);
+    x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  }
+  EXPECT_LT(x0, 0);
+  EXPECT_GT(x1, 8);
+  EXPECT_LT(y0, 0);
+  EXPECT_GT(y1, 6);
+  DecompositionReport rep;
+  const KernelModel km = decompose_at_seams(plate[0], {}, &rep);
+  ASSERT_EQ(km.kernels.size(), 2u) << rep.fallback_reason;  // the plate, and the boss on it
+  for (const auto& k : km.kernels) EXPECT_EQ(k.scheme, KernelScheme::Sweep) << k.name;
+  std::error_code ec;
+  std::filesystem::remove(km.brep_path, ec);
+  for (const std::string& path : {test::tube_step(1, 0.8, 10, 0, 0, 1, 1, 0), test::sphere_step()})
+    EXPECT_TRUE(level_sections(read_solids(path).at(0)).empty()) << path;
 }
 
 }  // namespace
