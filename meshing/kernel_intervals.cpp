@@ -108,6 +108,32 @@ std::shared_ptr<subdivide::Subdivision2D> source_subdivision(const Solid& s, int
   }
 }
 
+// A sweep's source side: its faces (one, or several for a split side).
+std::vector<int> source_faces_of(const subdivide::SweepSpec& sw) {
+  return sw.source_faces.empty() ? std::vector<int>{sw.source_face} : sw.source_faces;
+}
+
+// The curve among `targets` that sweep `sw` carries source curve `e` onto: the one nearest to e's
+// moved middle (null if none).
+const SolidEdge* swept_image(const subdivide::SweepSpec& sw, const SolidEdge& e, const std::vector<const SolidEdge*>& targets) {
+  if (e.polyline.empty()) return nullptr;
+  const Vec3 mid = sw.moved(e.polyline[e.polyline.size() / 2], 1);
+  const SolidEdge* best = nullptr;
+  double bd = 1e300;
+  for (const SolidEdge* t : targets)
+    if (!t->polyline.empty())
+      if (const double d = distance_to_polyline(mid, t->polyline); d < bd) bd = d, best = t;
+  return best;
+}
+
+// The edges of `s` on face `face`.
+std::vector<const SolidEdge*> edges_on_face(const Solid& s, int face) {
+  std::vector<const SolidEdge*> out;
+  for (const SolidEdge& e : s.edges)
+    if (std::find(e.faces.begin(), e.faces.end(), face) != e.faces.end()) out.push_back(&e);
+  return out;
+}
+
 // An edge inside a split source side (`inner_edges`) that one face's subdivision cuts into pieces
 // and the other has whole (a thin ring's corner squares against the wider ring round it): both
 // faces put its nodes where that face's pieces put them (each piece uniform, with the counts the
@@ -118,9 +144,6 @@ void grade_split_source_edges(const std::vector<HexKernelIntervals>& kernels,
                               const std::map<std::pair<int, int>, std::shared_ptr<const subdivide::Subdivision2D>>& source_sd,
                               const std::map<std::pair<int, int>, int>& face_offset, const std::set<int>& inner_edges,
                               const std::vector<int>& intervals, KernelIntervals& out) {
-  auto source_faces = [](const subdivide::SweepSpec& sw) {
-    return sw.source_faces.empty() ? std::vector<int>{sw.source_face} : sw.source_faces;
-  };
   struct Use {
     const subdivide::Subdivision2D* sd;
     std::vector<int> curves;
@@ -151,18 +174,13 @@ void grade_split_source_edges(const std::vector<HexKernelIntervals>& kernels,
       if (ei < 0) continue;
       if (!k.sweep) return false;
       const subdivide::SweepSpec& sw = k.sweep_spec;
-      const std::vector<int> src = source_faces(sw);
+      const std::vector<int> src = source_faces_of(sw);
       const SolidEdge& se = k.solid->edges[static_cast<std::size_t>(ei)];
       if (std::none_of(se.faces.begin(), se.faces.end(), [&](int f) { return std::find(src.begin(), src.end(), f) != src.end(); }))
         return false;
       const bool inside = src.size() > 1 && !sw.linking_face_of_edge.count(e);
       if (inside || se.polyline.empty()) continue;
-      const Vec3 mid = sw.moved(se.polyline[se.polyline.size() / 2], 1);
-      const SolidEdge* image = nullptr;
-      double bd = 1e300;
-      for (const SolidEdge& t : k.solid->edges)
-        if (std::find(t.faces.begin(), t.faces.end(), sw.target_face) != t.faces.end() && !t.polyline.empty())
-          if (const double d = distance_to_polyline(mid, t.polyline); d < bd) bd = d, image = &t;
+      const SolidEdge* image = swept_image(sw, se, edges_on_face(*k.solid, sw.target_face));
       if (!image) return false;
       for (const HexKernelIntervals& other : kernels)
         if (&other != &k && other.solid->edge_index(image->id) >= 0) return false;
@@ -226,13 +244,10 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
   qopt.size = options.size;
 
   // The source faces' subdivisions (made once; their rows are used in the first attempt only).
-  auto source_faces = [](const subdivide::SweepSpec& sw) {
-    return sw.source_faces.empty() ? std::vector<int>{sw.source_face} : sw.source_faces;
-  };
   std::map<std::pair<int, int>, std::shared_ptr<const subdivide::Subdivision2D>> source_sd;  // (kernel, face)
   for (const HexKernelIntervals& k : kernels) {
     if (!k.sweep) continue;
-    for (int f : source_faces(k.sweep_spec)) {
+    for (int f : source_faces_of(k.sweep_spec)) {
       // A face two sweeps start from (a cap under a boss) is subdivided once.
       if (auto it = out.source_subdivisions.find(f); it != out.source_subdivisions.end()) {
         source_sd[{k.kernel, f}] = it->second;
@@ -294,10 +309,8 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
       const int L = b.add(sw.height / options.size, min_sweep_layers(sw, options.bend_volume_budget),
                           options.layers > 0 ? options.layers : -1);
       layer_var[k.kernel] = L;
-      std::vector<const SolidEdge*> target_edges;
-      for (const SolidEdge& e : s.edges)
-        if (std::find(e.faces.begin(), e.faces.end(), sw.target_face) != e.faces.end()) target_edges.push_back(&e);
-      const std::vector<int> sources = source_faces(sw);
+      const std::vector<const SolidEdge*> target_edges = edges_on_face(s, sw.target_face);
+      const std::vector<int> sources = source_faces_of(sw);
       std::map<const SolidEdge*, std::vector<const SolidEdge*>> onto;  // target curve -> source curves
       const Bands bands = linking_bands(s, sw, sources);
       std::vector<int> band_var;
@@ -334,15 +347,8 @@ KernelIntervals assign_kernel_intervals(const std::vector<HexKernelIntervals>& k
         // Edges between two source faces are inside the swept section: no target curve.
         if (on_source && sources.size() > 1 && !sw.linking_face_of_edge.count(e.id)) inner_edges.insert(e.id);
         if (!on_source || e.polyline.empty() || (sources.size() > 1 && !sw.linking_face_of_edge.count(e.id))) continue;
-        // The target curve this one is swept onto: the one nearest to its moved middle.
-        const Vec3 mid = sw.moved(e.polyline[e.polyline.size() / 2], 1);
-        const SolidEdge* best = nullptr;
-        double bd = 1e300;
-        for (const SolidEdge* t : target_edges) {
-          const double d = distance_to_polyline(mid, t->polyline);
-          if (d < bd) bd = d, best = t;
-        }
-        if (best) onto[best].push_back(&e);
+        // The target curve this one is swept onto.
+        if (const SolidEdge* best = swept_image(sw, e, target_edges)) onto[best].push_back(&e);
       }
       // A source curve whose image is split into several target curves (a target vertex with no
       // source vertex: a neighbour's seam vertex on the shared end): count = the pieces' sum, its

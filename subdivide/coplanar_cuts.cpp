@@ -37,14 +37,9 @@ Vec3 canonical(Vec3 n) {
   return big < 0 ? -n : n;
 }
 
-std::pair<Vec3, Vec3> frame(const Vec3& n) {
-  const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
-  return {u, cross(n, u)};
-}
-
 // The rectangle seen along n (in the frame of n).
 Poly project(const Rect& r, const Vec3& n) {
-  const auto [u, v] = frame(n);
+  const auto [u, v] = plane_axes(n);
   Poly p;
   for (const Vec3& c : r.corner) p.outer().push_back(P2(dot(c, u), dot(c, v)));
   p.outer().push_back(p.outer().front());
@@ -201,7 +196,7 @@ CoplanarCutResult merge_coplanar_cuts(const std::vector<PlannedCut>& cuts, const
     };
     snap(shape.outer());
     for (auto& inner : shape.inners()) snap(inner);
-    const auto [eu, ev] = frame(n);
+    const auto [eu, ev] = plane_axes(n);
     auto to_3d = [&, eu = eu, ev = ev](const auto& closed) {
       std::vector<Vec3> ring;
       const std::size_t m = closed.size() - 1;  // closed ring: last point repeats the first

@@ -97,8 +97,7 @@ std::vector<CutSheet> seam_sections(const Solid& solid, const SeamSplitOptions& 
     for (const auto& [v, n] : p.degree) closed = closed && n == 2;
     if (!closed) continue;
     // The hull in the plane's frame, grown about its centroid.
-    const Vec3 u = normalized(std::fabs(p.n.x) < 0.9 ? cross(p.n, Vec3{1, 0, 0}) : cross(p.n, Vec3{0, 1, 0}));
-    const Vec3 v = cross(p.n, u);
+    const auto [u, v] = plane_axes(p.n);
     std::vector<std::array<double, 2>> q;
     for (const Vec3& x : p.points) q.push_back({dot(x, u), dot(x, v)});
     const auto h = hull(q);
@@ -126,10 +125,8 @@ std::vector<CutSheet> level_sections(const Solid& solid, const SeamSplitOptions&
     throw InvalidArgument("level_sections: negative tolerance or margin");
   const double tol = options.distance_tolerance * solid.diagonal();
   const double cos_tol = std::sin(options.angle_tolerance);  // |cos| of a right angle, within the tolerance
-  // Each face's boundary nodes and exact normals there.
-  std::map<int, std::vector<Vec3>> nodes;
-  for (std::size_t t = 0; t < solid.boundary.triangles.size(); ++t)
-    for (int v : solid.boundary.triangles[t]) nodes[solid.boundary.triangle_face[t]].push_back(solid.boundary.nodes[static_cast<std::size_t>(v)]);
+  // Each face's exact normals at its boundary nodes (a plane's at one of them).
+  std::map<int, std::vector<Vec3>> nodes = boundary_nodes_by_face(solid);
   struct FaceNormals {
     const SolidFace* face;
     std::vector<Vec3> n;
@@ -137,7 +134,10 @@ std::vector<CutSheet> level_sections(const Solid& solid, const SeamSplitOptions&
   std::vector<FaceNormals> faces;
   for (const SolidFace& f : solid.faces) {
     FaceNormals fn{&f, {}};
-    for (const Vec3& p : nodes[f.id]) fn.n.push_back(normalized(solid.geometry->closest_point(f.id, p).normal));
+    for (const Vec3& p : nodes[f.id]) {
+      fn.n.push_back(normalized(solid.geometry->closest_point(f.id, p).normal));
+      if (f.kind == SurfaceKind::Plane) break;
+    }
     if (fn.n.empty()) return {};
     faces.push_back(std::move(fn));
   }
@@ -172,7 +172,7 @@ std::vector<CutSheet> level_sections(const Solid& solid, const SeamSplitOptions&
       if (h > lo + tol && h < hi - tol && (inner.empty() || h > inner.back() + tol)) inner.push_back(h);
     if (inner.empty() || inner.size() > 16) return {};
     // The rectangle over the solid's extent across d, grown by the margin.
-    const Vec3 u = normalized(std::fabs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0})), v = cross(d, u);
+    const auto [u, v] = plane_axes(d);
     double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
     for (const Vec3& p : solid.boundary.nodes) {
       u0 = std::min(u0, dot(u, p)), u1 = std::max(u1, dot(u, p));

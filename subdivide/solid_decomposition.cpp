@@ -102,7 +102,7 @@ bool is_face_pair(const std::vector<ObjectRef>& d) {
 // within rel_tol of its radius (Kasa's algebraic least-squares fit; at least 5 points).
 bool fit_circle(const std::vector<Vec3>& pts, Vec3 n, double rel_tol, Vec3& centre) {
   if (pts.size() < 5) return false;
-  const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
+  const auto [u, v] = plane_axes(n);
   const Vec3 o = pts.front();
   // Minimise sum (x^2 + y^2 + D x + E y + F)^2: normal equations of the 3 unknowns.
   double A[3][4] = {};
@@ -147,26 +147,7 @@ struct RingFit {
   double radius = 0, t0 = 0, t1 = 0;
 };
 
-/// The boundary-mesh nodes of each of `faces` (object face ids), each node once per face, from one
-/// pass over the triangles.
-std::map<int, std::vector<Vec3>> face_nodes(const Solid& s, const std::set<int>& faces) {
-  std::map<int, std::vector<int>> ids;
-  for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
-    if (faces.count(s.boundary.triangle_face[t])) {
-      auto& l = ids[s.boundary.triangle_face[t]];
-      l.insert(l.end(), s.boundary.triangles[t].begin(), s.boundary.triangles[t].end());
-    }
-  std::map<int, std::vector<Vec3>> out;
-  for (auto& [f, l] : ids) {
-    std::sort(l.begin(), l.end());
-    l.erase(std::unique(l.begin(), l.end()), l.end());
-    auto& pts = out[f];
-    for (int v : l) pts.push_back(s.boundary.nodes[static_cast<std::size_t>(v)]);
-  }
-  return out;
-}
-
-/// Fits the ring of object face `face_id` from its boundary-mesh nodes `pts` (face_nodes) and their
+/// Fits the ring of object face `face_id` from its boundary-mesh nodes `pts` (boundary_nodes_by_face) and their
 /// exact normals (normal to the axis on a cylinder); ok false for a face that is not such a ring.
 RingFit fit_ring(const Solid& s, int face_id, const std::vector<Vec3>& pts) {
   RingFit out;
@@ -344,7 +325,7 @@ class Decomposer {
   // A region between two cylinders: coaxial full rings over a common axial range longer than
   // twice the wall (else a ring too short to sweep), or a note why it is not cut.
   void classify_coaxial(Region& reg) const {
-    auto nodes = face_nodes(s_, {reg.info.face_a, reg.info.face_b});  // a face without triangles: none, no fit
+    auto nodes = boundary_nodes_by_face(s_, {reg.info.face_a, reg.info.face_b});  // a face without triangles: none, no fit
     const RingFit a = fit_ring(s_, reg.info.face_a, nodes[reg.info.face_a]), b = fit_ring(s_, reg.info.face_b, nodes[reg.info.face_b]);
     if (!a.ok || !b.ok) {
       reg.info.note = "cylinders not full rings bounded by circles across the axis: not cut";
@@ -375,7 +356,7 @@ class Decomposer {
   void plan_coaxial(Region& reg, std::vector<CutSheet>& cuts) {
     const double wall = reg.info.thickness, r = 0.5 * wall, mid_r = 0.5 * (reg.r_in + reg.r_out);
     const Vec3 c = reg.axis_c, d = reg.axis_d;
-    const auto [u, v] = frame(d);
+    const auto [u, v] = plane_axes(d);
     auto at = [&](double rho, double phi, double t) { return c + d * t + (u * std::cos(phi) + v * std::sin(phi)) * rho; };
     constexpr int kRound = 8;
     for (int end = 0; end < 2; ++end) {
@@ -440,12 +421,6 @@ class Decomposer {
     bool closed = false;
     bool hole = false;         // an inner ring of the overlap (the region lies outside it)
   };
-  // Axes of the plane with normal n (u x v = n).
-  static std::pair<Vec3, Vec3> frame(const Vec3& n) {
-    const Vec3 u = normalized(std::abs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
-    return {u, cross(n, u)};
-  }
-
   // A closed rim moved by `by` into the region: Boost.Geometry's buffer of the ring (mitred
   // corners), which does not fold at concave corners as moving each point would. Points on the
   // mid-plane; empty if the buffer fails or vanishes.
@@ -453,7 +428,7 @@ class Decomposer {
     namespace bg = boost::geometry;
     using P2 = bg::model::d2::point_xy<double>;
     using Poly = bg::model::polygon<P2>;
-    const auto [u, v] = frame(n);
+    const auto [u, v] = plane_axes(n);
     Poly poly;
     for (const Vec3& p : ring) poly.outer().push_back(P2(dot(p, u), dot(p, v)));
     poly.outer().push_back(poly.outer().front());
@@ -522,7 +497,7 @@ class Decomposer {
     using Poly = bg::model::polygon<P2>;
     using Multi = bg::model::multi_polygon<Poly>;
     const Vec3 n = reg.a.n;
-    const auto [u, v] = frame(n);
+    const auto [u, v] = plane_axes(n);
     const double mid = 0.5 * (reg.a.offset - reg.b.offset);
     auto face_poly = [&](int face) {
       Multi out;
@@ -920,9 +895,7 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
             plates_next += pk.volume_value;
     if (!(plates_next > 0) || (K->faces.size() > 24 && sk.volume_value > plates_next)) continue;
     // Boundary nodes per face (for "which side of the plane a face lies on").
-    std::map<int, std::vector<Vec3>> face_nodes;
-    for (std::size_t t = 0; t < K->boundary.triangles.size(); ++t)
-      for (int v : K->boundary.triangles[t]) face_nodes[K->boundary.triangle_face[t]].push_back(K->boundary.nodes[static_cast<std::size_t>(v)]);
+    std::map<int, std::vector<Vec3>> face_nodes = boundary_nodes_by_face(*K);
     for (const SolidFace& F : K->faces) {
       if (F.kind != SurfaceKind::Plane || !km.original_face.count(F.id) || face_nodes[F.id].empty()) continue;
       if (!plate_faces.count(km.original_face.at(F.id))) continue;
@@ -970,7 +943,7 @@ std::vector<CutSheet> plan_junction_caps(const Solid& solid, const KernelModel& 
       // stand round the loop, outside it): the solid's section by the plane, within the box of the
       // kernel's part above it.
       if (sections && !rim.empty()) {
-        const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0})), v = cross(n, u);
+        const auto [u, v] = plane_axes(n);
         double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
         for (const Vec3& q : K->boundary.nodes)
           if (dot(n, q) - c > 100 * eps) {
@@ -1398,7 +1371,7 @@ bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& optio
   std::set<int> cylinders;
   for (const SolidFace& f : solid.faces)
     if (f.kind == SurfaceKind::Cylinder) cylinders.insert(f.id);
-  const auto nodes = face_nodes(solid, cylinders);
+  const auto nodes = boundary_nodes_by_face(solid, cylinders);
   std::vector<std::pair<RingFit, double>> rings;
   for (const SolidFace& f : solid.faces)
     if (const auto it = nodes.find(f.id); it != nodes.end()) {

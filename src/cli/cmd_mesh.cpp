@@ -405,15 +405,20 @@ class MeshRun {
         if (!a_.quiet) print_progress(solid_name(i) + ": not sweepable (" + rec.reason + ")");
       }
       if (!rec.sweepable) {
+        // Whether a thin region may be cut out (a cheap bound, asked once): plates go to the
+        // medial decomposition, other solids may be cut at the levels of a prism.
+        subdivide::DecompositionOptions thin_o;
+        thin_o.thin_ratio = a_.thin_ratio;
+        const bool thin_possible = lower_ext(s.source) != ".stl" && subdivide::may_have_thin_regions(s, thin_o);
         if (std::optional<meshing::Mesh> m = mesh_mapped(i, info, seconds)) {
           scheme = meshing::MeshScheme::Mapped;
           return std::move(*m);
         }
-        if (std::optional<meshing::Mesh> m = mesh_at_seams(i, info, seconds)) {
+        if (std::optional<meshing::Mesh> m = mesh_at_seams(i, thin_possible, info, seconds)) {
           scheme = meshing::MeshScheme::Unspecified;  // several sweeps
           return std::move(*m);
         }
-        if (std::optional<meshing::Mesh> m = mesh_decomposed(i, info, seconds)) {
+        if (std::optional<meshing::Mesh> m = mesh_decomposed(i, thin_possible, info, seconds)) {
           scheme = meshing::MeshScheme::Unspecified;  // several kernels, each with its scheme
           return std::move(*m);
         }
@@ -463,14 +468,15 @@ class MeshRun {
   // The medial decomposition (subdivide/solid_decomposition.hpp): the solid's medial surface, its
   // thin extruded regions cut out, the kernels meshed conformally (mesh_kernel_model). Nothing when
   // the solid stays one kernel (then it gets tets) or is not from a CAD file.
-  std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, json& info, json& seconds) {
+  // `thin_possible`: may_have_thin_regions of the solid (mesh_solid asks it once).
+  std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, bool thin_possible, json& info, json& seconds) {
     const Solid& s = solids_[i];
     if (lower_ext(s.source) == ".stl") return std::nullopt;
     subdivide::DecompositionOptions o;
     o.thin_ratio = a_.thin_ratio;
     o.sample_step = a_.sample_step;
     o.whole_when_uncut = false;  // an uncut solid gets tets from solids_ (mesh_tets), not from a BREP of itself
-    if (!subdivide::may_have_thin_regions(s, o)) {
+    if (!thin_possible) {
       // No pair of planar parallel faces close enough for a thin region: the medial surface would
       // find nothing to cut out.
       if (!a_.quiet) print_progress(solid_name(i) + ": no thin extruded region possible (no close planar parallel faces)");
@@ -533,7 +539,8 @@ class MeshRun {
 
   // A chain of sweeps (a pipe run) cut at its smooth planar seams (decompose_at_seams), the sweeps
   // meshed conformally; nothing when the solid is no such chain.
-  std::optional<meshing::Mesh> mesh_at_seams(std::size_t i, json& info, json& seconds) {
+  // `thin_possible`: may_have_thin_regions of the solid; plates keep the medial decomposition (no levels).
+  std::optional<meshing::Mesh> mesh_at_seams(std::size_t i, bool thin_possible, json& info, json& seconds) {
     const Solid& s = solids_[i];
     if (lower_ext(s.source) == ".stl") return std::nullopt;
     auto t = clock_type::now();
@@ -542,7 +549,7 @@ class MeshRun {
     try {
       subdivide::DecompositionOptions o;
       o.thin_ratio = a_.thin_ratio;
-      o.levels = !subdivide::may_have_thin_regions(s, o);  // plates keep the medial decomposition
+      o.levels = !thin_possible;
       km = subdivide::decompose_at_seams(s, o, &rep);
     } catch (const UsageError&) {
       throw;

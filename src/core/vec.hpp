@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace medmesh {
@@ -53,6 +54,12 @@ inline constexpr Vec3 cross(Vec3 a, Vec3 b) {
 inline double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
 inline double dist(Vec3 a, Vec3 b) { return norm(a - b); }
 inline Vec3 normalized(Vec3 a) { double n = norm(a); return n > 0 ? a / n : Vec3{}; }
+/// Two unit axes (u, v) of the plane with unit normal n, u x v = n (u across the coordinate axis
+/// least along n).
+inline std::pair<Vec3, Vec3> plane_axes(Vec3 n) {
+  const Vec3 u = normalized(std::fabs(n.x) < 0.9 ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
+  return {u, cross(n, u)};
+}
 
 /// Axis-aligned bounding box in 2D.
 struct Box2 {

@@ -9,7 +9,9 @@
 // it. No Gmsh, OCC or CGAL type appears here.
 #pragma once
 #include <array>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -100,5 +102,9 @@ class Solid {
 };
 
 using SolidPtr = std::shared_ptr<const Solid>;
+
+/// The boundary-mesh nodes of each object face in `faces` (all faces when empty), each node once
+/// per face, from one pass over the triangles; a face without triangles has no entry.
+std::map<int, std::vector<Vec3>> boundary_nodes_by_face(const Solid& s, const std::set<int>& faces = {});
 
 }  // namespace medmesh
