@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <new>
 #include <numbers>
 #include <sstream>
@@ -55,18 +54,32 @@ double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 struct DirectedEdge {
   int a, b;   // a -> b as seen in the facet
   int facet;
+  int corner;  // index of the facet's corner a in BoundaryTopology::across
   int lo() const { return std::min(a, b); }
   int hi() const { return std::max(a, b); }
 };
 
-// Checks that the facets form closed, manifold, consistently oriented shells; returns the shell
-// index of every facet (components connected through edges).
-std::vector<int> check_boundary(const Mesh& m, int* num_shells) {
+/// The boundary's facets as closed shells: per facet its shell, and per corner the facet across
+/// the edge that leaves it.
+struct BoundaryTopology {
+  std::vector<int> shell;  // per facet: its shell (components connected through edges)
+  int num_shells = 0;
+  std::vector<std::size_t> first;  // per facet: its first corner in `across` (nf + 1 entries)
+  std::vector<int> across;         // per corner k of facet f: the facet across edge ids[k] -> ids[k + 1]
+  /// The facet across edge k (ids[k] -> ids[k + 1]) of facet f.
+  int neighbour(std::size_t f, std::size_t k) const { return across[first[f] + k]; }
+};
+
+// Checks that the facets form closed, manifold, consistently oriented shells. Arrays throughout
+// (a boundary has tens of thousands of facets); messages are built only for the error thrown.
+BoundaryTopology check_boundary(const Mesh& m) {
   const std::size_t nf = m.num_facets();
   if (nf == 0) throw InputError("tet mesher: the boundary has no facet");
   if (m.facet_entity.size() != nf)
     throw InvalidArgument("tet mesher: facet_entity has " + std::to_string(m.facet_entity.size()) +
                           " entries for " + std::to_string(nf) + " facets");
+  BoundaryTopology top;
+  top.first.assign(nf + 1, 0);
   std::vector<DirectedEdge> edges;
   for (std::size_t f = 0; f < nf; ++f) {
     const CellType t = m.facet_types[f];
@@ -75,6 +88,7 @@ std::vector<int> check_boundary(const Mesh& m, int* num_shells) {
                        " (only triangles and quads bound a volume)");
     const auto ids = m.facet(f);
     const int n = static_cast<int>(ids.size());
+    top.first[f + 1] = top.first[f] + static_cast<std::size_t>(n);
     for (int i = 0; i < n; ++i) {
       if (ids[i] < 0 || ids[i] >= static_cast<int>(m.nodes.size()))
         throw InvalidArgument("tet mesher: facet " + std::to_string(f) + " has node id " +
@@ -95,8 +109,10 @@ std::vector<int> check_boundary(const Mesh& m, int* num_shells) {
     if (!(norm(area) * 0.5 > 1e-12 * l2))
       throw InputError("tet mesher: facet " + std::to_string(f) + " has zero area (at " +
                        pt(m.nodes[static_cast<std::size_t>(ids[0])]) + ")");
-    for (int i = 0; i < n; ++i) edges.push_back({ids[i], ids[(i + 1) % n], static_cast<int>(f)});
+    for (int i = 0; i < n; ++i)
+      edges.push_back({ids[i], ids[(i + 1) % n], static_cast<int>(f), static_cast<int>(top.first[f]) + i});
   }
+  top.across.assign(top.first[nf], -1);
   std::sort(edges.begin(), edges.end(), [](const DirectedEdge& x, const DirectedEdge& y) {
     return std::pair(x.lo(), x.hi()) < std::pair(y.lo(), y.hi());
   });
@@ -112,56 +128,55 @@ std::vector<int> check_boundary(const Mesh& m, int* num_shells) {
     std::size_t j = i;
     while (j < edges.size() && edges[j].lo() == edges[i].lo() && edges[j].hi() == edges[i].hi()) ++j;
     const DirectedEdge& e = edges[i];
-    const std::string where = "edge (" + std::to_string(e.a) + ", " + std::to_string(e.b) + ") at " +
-                              pt(m.nodes[static_cast<std::size_t>(e.a)]) + " of facet " + std::to_string(e.facet);
-    if (j - i == 1) throw InputError("tet mesher: the boundary is open: " + where + " belongs to no other facet");
+    auto where = [&] {
+      return "edge (" + std::to_string(e.a) + ", " + std::to_string(e.b) + ") at " +
+             pt(m.nodes[static_cast<std::size_t>(e.a)]) + " of facet " + std::to_string(e.facet);
+    };
+    if (j - i == 1) throw InputError("tet mesher: the boundary is open: " + where() + " belongs to no other facet");
     if (j - i > 2)
-      throw InputError("tet mesher: the boundary is non-manifold: " + where + " is shared by " +
+      throw InputError("tet mesher: the boundary is non-manifold: " + where() + " is shared by " +
                        std::to_string(j - i) + " facets");
     if (edges[i].a == edges[i + 1].a)
-      throw InputError("tet mesher: the boundary is not consistently oriented: " + where + " runs the same way in facet " +
+      throw InputError("tet mesher: the boundary is not consistently oriented: " + where() + " runs the same way in facet " +
                        std::to_string(edges[i + 1].facet));
+    top.across[static_cast<std::size_t>(edges[i].corner)] = edges[i + 1].facet;
+    top.across[static_cast<std::size_t>(edges[i + 1].corner)] = edges[i].facet;
     parent[static_cast<std::size_t>(find(edges[i].facet))] = find(edges[i + 1].facet);
     i = j;
   }
   // Non-manifold vertices: the facets around a vertex must form one fan (one cycle of corners).
   // Corner (f, v) is followed by the corner at v of the facet across f's edge leaving v.
-  std::map<std::pair<int, int>, int> facet_of_edge;  // directed edge -> facet
-  for (const DirectedEdge& e : edges) facet_of_edge[{e.a, e.b}] = e.facet;
-  std::map<int, int> corners_at;  // vertex -> number of incident facets
-  for (std::size_t f = 0; f < nf; ++f)
-    for (int v : m.facet(f)) ++corners_at[v];
-  std::map<std::pair<int, int>, bool> seen;  // (facet, vertex)
-  std::map<int, int> cycles_at;
-  for (std::size_t f = 0; f < nf; ++f)
-    for (int v : m.facet(f)) {
-      if (seen[{static_cast<int>(f), v}]) continue;
-      ++cycles_at[v];
-      int g = static_cast<int>(f);
-      while (!seen[{g, v}]) {
-        seen[{g, v}] = true;
-        const auto ids = m.facet(static_cast<std::size_t>(g));
-        const int n = static_cast<int>(ids.size());
-        int k = 0;
+  std::vector<char> seen(top.first[nf], 0);  // per corner
+  std::vector<int> cycles_at(m.nodes.size(), 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto fi = m.facet(f);
+    for (std::size_t k0 = 0; k0 < fi.size(); ++k0) {
+      if (seen[top.first[f] + k0]) continue;
+      const int v = fi[k0];
+      ++cycles_at[static_cast<std::size_t>(v)];
+      std::size_t g = f, k = k0;
+      while (!seen[top.first[g] + k]) {
+        seen[top.first[g] + k] = 1;
+        g = static_cast<std::size_t>(top.neighbour(g, k));
+        const auto ids = m.facet(g);
+        k = 0;
         while (ids[k] != v) ++k;
-        const int w = ids[(k + 1) % n];
-        g = facet_of_edge.at({w, v});
       }
     }
-  for (const auto& [v, c] : cycles_at)
-    if (c > 1)
-      throw InputError("tet mesher: the boundary is non-manifold at node " + std::to_string(v) + " " +
-                       pt(m.nodes[static_cast<std::size_t>(v)]) + " (" + std::to_string(c) +
-                       " separate fans of facets meet there)");
-  std::map<int, int> shell_id;
-  std::vector<int> shell(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    const int r = find(static_cast<int>(f));
-    auto [it, fresh] = shell_id.try_emplace(r, static_cast<int>(shell_id.size()));
-    shell[f] = it->second;
   }
-  *num_shells = static_cast<int>(shell_id.size());
-  return shell;
+  for (std::size_t v = 0; v < cycles_at.size(); ++v)
+    if (cycles_at[v] > 1)
+      throw InputError("tet mesher: the boundary is non-manifold at node " + std::to_string(v) + " " +
+                       pt(m.nodes[v]) + " (" + std::to_string(cycles_at[v]) +
+                       " separate fans of facets meet there)");
+  std::vector<int> shell_of_root(nf, -1);
+  top.shell.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    int& id = shell_of_root[static_cast<std::size_t>(find(static_cast<int>(f)))];
+    if (id < 0) id = top.num_shells++;
+    top.shell[f] = id;
+  }
+  return top;
 }
 
 // ------------------------------------------------------------------ geometry helpers
@@ -260,8 +275,7 @@ Vec3 area_vector(const std::vector<Vec3>& nodes, std::span<const int> ids) {
 // neighbour facet (a third of it; half of the rest when the neighbour is a quad with its own
 // pyramid), (2) the apex stays at most a third of the way to the surface met straight inward.
 // `scale` < 1 lowers it further (retry after TetGen found an intersection).
-Vec3 place_apex(const Mesh& m, std::size_t f, const std::map<std::pair<int, int>, int>& facet_of_edge,
-                const RayIndex& rays, double scale) {
+Vec3 place_apex(const Mesh& m, std::size_t f, const BoundaryTopology& top, const RayIndex& rays, double scale) {
   const auto q = m.facet(f);
   std::array<Vec3, 4> p;
   for (int i = 0; i < 4; ++i) p[static_cast<std::size_t>(i)] = m.nodes[static_cast<std::size_t>(q[i])];
@@ -270,7 +284,7 @@ Vec3 place_apex(const Mesh& m, std::size_t f, const std::map<std::pair<int, int>
   double mean_edge = 0;
   for (std::size_t i = 0; i < 4; ++i) mean_edge += dist(p[i], p[(i + 1) % 4]) * 0.25;
   double h = mean_edge / std::numbers::sqrt2;
-  const std::string where = "quad facet " + std::to_string(f) + " at " + pt(c);
+  auto where = [&] { return "quad facet " + std::to_string(f) + " at " + pt(c); };
   for (std::size_t i = 0; i < 4; ++i) {
     const Vec3 a = p[i], b = p[(i + 1) % 4];
     const Vec3 e = normalized(b - a);
@@ -279,8 +293,8 @@ Vec3 place_apex(const Mesh& m, std::size_t f, const std::map<std::pair<int, int>
     const double d = norm(tq);
     tq = tq / d;
     const Vec3 mq = -nq;
-    // Neighbour across the edge: it runs b -> a.
-    const int g = facet_of_edge.at({q[(static_cast<int>(i) + 1) % 4], q[static_cast<int>(i)]});
+    // Neighbour across the edge (it runs b -> a there).
+    const int g = top.neighbour(f, i);
     const auto gi = m.facet(static_cast<std::size_t>(g));
     Vec3 gc{};
     for (int v : gi) gc = gc + m.nodes[static_cast<std::size_t>(v)];
@@ -300,7 +314,7 @@ Vec3 place_apex(const Mesh& m, std::size_t f, const std::map<std::pair<int, int>
   h = std::min(h, straight / 3.0);
   h *= scale;
   if (!(h > 0.05 * mean_edge))
-    throw InputError("tet mesher: no room for the pyramid on " + where +
+    throw InputError("tet mesher: no room for the pyramid on " + where() +
                      " (a sharp edge or a nearby surface leaves a height of " + fmt(h) + " for edges of " +
                      fmt(mean_edge) + ")");
   const Vec3 apex = c - nq * h;
@@ -308,7 +322,7 @@ Vec3 place_apex(const Mesh& m, std::size_t f, const std::map<std::pair<int, int>
   const std::array<Vec3, 5> pyr{p[0], p[3], p[2], p[1], apex};
   const double sj = pyramid_scaled_jacobian(pyr);
   if (!(sj > 0))
-    throw InputError("tet mesher: " + where + " is not convex or too warped for a pyramid (scaled Jacobian " +
+    throw InputError("tet mesher: " + where() + " is not convex or too warped for a pyramid (scaled Jacobian " +
                      fmt(sj) + ")");
   return apex;
 }
@@ -391,8 +405,9 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
   const auto t0 = Clock::now();
   check_options(options);
   if (boundary.dimension != 3) throw InvalidArgument("tet mesher: the boundary mesh must have dimension 3");
-  int num_shells = 0;
-  const std::vector<int> shell = check_boundary(boundary, &num_shells);
+  const BoundaryTopology top = check_boundary(boundary);
+  const std::vector<int>& shell = top.shell;
+  const int num_shells = top.num_shells;
   const std::size_t nf = boundary.num_facets();
 
   // The result starts as the boundary: its nodes and facets (quads split when pyramids are off).
@@ -400,12 +415,6 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
   out.dimension = 3;
   out.nodes = boundary.nodes;
   out.kernel_names = boundary.kernel_names;
-  std::map<std::pair<int, int>, int> facet_of_edge;
-  for (std::size_t f = 0; f < nf; ++f) {
-    const auto ids = boundary.facet(f);
-    for (std::size_t i = 0; i < ids.size(); ++i)
-      facet_of_edge[{ids[i], ids[(i + 1) % ids.size()]}] = static_cast<int>(f);
-  }
 
   // Enclosed volume per shell (fan triangles from each facet's first node; exact for planar facets).
   std::vector<double> shell_volume(static_cast<std::size_t>(num_shells), 0.0);
@@ -508,7 +517,7 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
     }
     const double scale = attempt == 0 ? 1.0 : 0.5;
     std::vector<Vec3> apexes;
-    for (std::size_t f : quads) apexes.push_back(place_apex(boundary, f, facet_of_edge, rays, scale));
+    for (std::size_t f : quads) apexes.push_back(place_apex(boundary, f, top, rays, scale));
     for (std::size_t k = 0; k < quads.size(); ++k) {
       const auto q = boundary.facet(quads[k]);
       const int apex = out.add_node(apexes[k]);
@@ -594,25 +603,30 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
 
   // The result's boundary must be exactly the given facets: each a face of one cell, every other
   // cell face shared by two cells.
-  std::map<FacetKey, int> uses;
+  // (Every cell face's key, sorted: equal keys side by side.)
+  std::vector<FacetKey> keys;
+  keys.reserve(4 * out.num_cells() + pyramids.size());
   for (std::size_t c = 0; c < out.num_cells(); ++c) {
     const auto ids = out.cell(c);
     for (const LocalFacet& lf : local_facets(out.cell_types[c])) {
       std::array<int, 4> g{};
       for (int k = 0; k < lf.n; ++k) g[static_cast<std::size_t>(k)] = ids[static_cast<std::size_t>(lf.v[static_cast<std::size_t>(k)])];
-      ++uses[facet_key(std::span<const int>(g.data(), static_cast<std::size_t>(lf.n)))];
+      keys.push_back(facet_key(std::span<const int>(g.data(), static_cast<std::size_t>(lf.n))));
     }
   }
-  std::size_t boundary_faces = 0;
-  for (const auto& [k, n] : uses) {
-    if (n > 2) throw InternalError("tet mesher: a face is shared by " + std::to_string(n) + " cells");
-    if (n == 1) ++boundary_faces;
+  std::sort(keys.begin(), keys.end());
+  std::vector<FacetKey> once;  // the keys of one cell's face only, sorted
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    if (j - i > 2) throw InternalError("tet mesher: a face is shared by " + std::to_string(j - i) + " cells");
+    if (j - i == 1) once.push_back(keys[i]);
+    i = j;
   }
-  for (std::size_t f = 0; f < out.num_facets(); ++f) {
-    const auto it = uses.find(facet_key(out.facet(f)));
-    if (it == uses.end() || it->second != 1)
+  const std::size_t boundary_faces = once.size();
+  for (std::size_t f = 0; f < out.num_facets(); ++f)
+    if (!std::binary_search(once.begin(), once.end(), facet_key(out.facet(f))))
       throw InternalError("tet mesher: TetGen did not keep boundary facet " + std::to_string(f));
-  }
   if (boundary_faces != out.num_facets())
     throw InternalError("tet mesher: the tets have " + std::to_string(boundary_faces) + " boundary faces for " +
                         std::to_string(out.num_facets()) + " boundary facets");

@@ -164,7 +164,7 @@ class MeshRun {
     auto t = clock_type::now();
     if (!is_solid_file(a_.input))
       throw InputError("mesh: " + a_.input + " is not a solid file (expected .step, .stp, .brep, .brp, .igs, .iges or .stl)");
-    solids_ = read_solids(a_.input);
+    solids_ = read_solids(a_.input, tet_read_options());
     double total_volume = 0;
     for (const Solid& s : solids_) total_volume += s.volume;
     const double estimate = total_volume / (a_.size * a_.size * a_.size);
@@ -596,26 +596,27 @@ class MeshRun {
   }
 
   meshing::Mesh mesh_tets(std::size_t i, json& info) {
-    // The tets take the solid's boundary triangles as they are: read it again with triangles of
-    // the target size (once for the file).
-    if (fine_.empty()) {
-      double diag = 0;
-      for (const Solid& s : solids_) diag = std::max(diag, s.diagonal());
-      SolidReadOptions ro;
-      ro.mesh_size = std::clamp(a_.size / diag, 1e-3, 0.1);
-      // Chords on holes and fillets: volume within 0.5% (issue 5, item 10), as for tet kernels.
-      const meshing::KernelMeshOptions k = kernel_options(false);
-      ro.elements_per_circle = k.elements_per_circle;
-      ro.min_elements_per_circle = k.min_elements_per_circle;
-      ro.volume_tolerance = k.volume_tolerance;
-      fine_ = read_solids(a_.input, ro);
-      if (fine_.size() != solids_.size()) throw InternalError("mesh: " + a_.input + " gave a different number of solids");
-    }
+    // The tets take the solid's boundary triangles as they are: solids_ was read with triangles
+    // of the target size (tet_read_options).
     meshing::TetMeshOptions to;
     meshing::TetMeshStats ts;
-    meshing::Mesh m = meshing::mesh_solid_tets(fine_[i], a_.size, to, &ts);
+    meshing::Mesh m = meshing::mesh_solid_tets(solids_[i], a_.size, to, &ts);
     info["tets"] = {{"min_dihedral_degrees", ts.min_dihedral_degrees}, {"tetgen_seconds", ts.tetgen_seconds}};
     return m;
+  }
+
+  // The solids are read once, with triangles of the target size and the tets' chords on holes and
+  // fillets (volume within 0.5%, issue 5, item 10, as for tet kernels): a solid meshed with tets
+  // takes them as they are, and recognition and the medial surface work from them as from any
+  // triangulation (the medial samples are snapped onto the CAD faces).
+  SolidReadOptions tet_read_options() const {
+    SolidReadOptions ro;
+    ro.absolute_mesh_size = a_.size;
+    const meshing::KernelMeshOptions k = kernel_options(false);
+    ro.elements_per_circle = k.elements_per_circle;
+    ro.min_elements_per_circle = k.min_elements_per_circle;
+    ro.volume_tolerance = k.volume_tolerance;
+    return ro;
   }
 
   // The kernel mesher's options from the arguments (hex: sweeps and mapped kernels allowed).
@@ -648,7 +649,7 @@ class MeshRun {
   }
 
   const MeshArgs& a_;
-  std::vector<Solid> solids_, fine_;
+  std::vector<Solid> solids_;
   std::string kernels_step_;  // --kernels: the STEP text of the kernels (one solid)
 };
 

@@ -1356,7 +1356,11 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
     double diagonal = dist(Vec3{x0, y0, z0}, Vec3{x1, y1, z1});
     if (!(diagonal > 0) || !std::isfinite(diagonal)) throw InputError(path + ": the shapes have an empty bounding box");
-    MeshOptions mesh_options(options.mesh_size * diagonal);
+    // The triangles' size: absolute if asked (within 0.001 and 0.1 of the diagonal), else relative.
+    const double mesh_size = options.absolute_mesh_size > 0
+                                 ? std::clamp(options.absolute_mesh_size, 1e-3 * diagonal, 0.1 * diagonal)
+                                 : options.mesh_size * diagonal;
+    MeshOptions mesh_options(mesh_size);
     std::vector<int> volume_tags;
     for (const auto& dt : volumes) volume_tags.push_back(dt.second);
     std::sort(volume_tags.begin(), volume_tags.end());
@@ -1366,12 +1370,12 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     struct Attempt {
       int algorithm;
       double curvature;  // elements per 2 pi by Gmsh (0: off)
-      double size;       // relative to options.mesh_size
+      double size;       // relative to mesh_size
       bool point_sizes;  // our curvature sizes at the points
     };
     const Attempt attempts[] = {{6, 0, 1, true}, {6, options.elements_per_circle, 1, false}, {6, 0, 0.5, false}, {5, 0, 1, true}, {1, 0, 1, false}};
     auto set_sizes = [&](double curved_scale) {
-      set_curvature_point_sizes(options.mesh_size * diagonal, 1e-7 * diagonal, options.elements_per_circle,
+      set_curvature_point_sizes(mesh_size, 1e-7 * diagonal, options.elements_per_circle,
                                 options.volume_tolerance, std::min(options.min_elements_per_circle, options.elements_per_circle),
                                 curved_scale);
     };
@@ -1387,7 +1391,7 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     std::vector<Solid> first;  // a first triangulation over the volume tolerance, kept if the finer one fails
     for (int k = 0; k < static_cast<int>(std::size(attempts)); ++k) {
       const Attempt& a = attempts[k];
-      mesh_options.set(a.algorithm, a.curvature, a.size * options.mesh_size * diagonal, a.point_sizes);
+      mesh_options.set(a.algorithm, a.curvature, a.size * mesh_size, a.point_sizes);
       MeshData mesh;
       std::string why;
       bool timed_out = false;

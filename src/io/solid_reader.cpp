@@ -61,7 +61,7 @@ class SolidCache {
     std::vector<Solid> solids;
   };
   static bool same(const SolidReadOptions& a, const SolidReadOptions& b) {
-    return a.feature_angle == b.feature_angle && a.mesh_size == b.mesh_size &&
+    return a.feature_angle == b.feature_angle && a.mesh_size == b.mesh_size && a.absolute_mesh_size == b.absolute_mesh_size &&
            a.elements_per_circle == b.elements_per_circle && a.volume_tolerance == b.volume_tolerance &&
            a.min_elements_per_circle == b.min_elements_per_circle && a.sample_free_form == b.sample_free_form &&
            (a.mesher_processes == 1) == (b.mesher_processes == 1);  // all faces at once, or one at a time

@@ -16,6 +16,9 @@ struct SolidReadOptions {
   /// Target edge length of the boundary triangulation (CAD files), relative to the bounding-box
   /// diagonal. Default 0.02; Gmsh also refines it by curvature.
   double mesh_size = 0.02;
+  /// CAD files: when positive, the triangulation's target edge length in model units instead of
+  /// mesh_size (kept within 0.001 and 0.1 of the diagonal). Default 0: mesh_size.
+  double absolute_mesh_size = 0;
   /// CAD files: elements per full circle on curved faces (the boundary triangulation's size there is
   /// 2 pi R / this, R the face's smallest radius of curvature, but at least mesh_size / 50). Default
   /// 20. Tet meshes take the triangles as they are: their chords on a hole of radius R cut the
