@@ -16,7 +16,11 @@ namespace {
 // carves later blocks out of it.
 void heap_in_huge_pages() {
 #if defined(__linux__) && defined(MADV_HUGEPAGE) && defined(M_TOP_PAD)
-  if (const char* off = std::getenv("MEDMESH_NO_HUGE_PAGES"); off && *off && *off != '0') return;
+  // Opt-in: measured on this project's 2-core VMs on 2026-12-24, the first touch of each 2 MB page
+  // cost more than the faults it saved (100k-segment medial axis 1.55x-1.63x the raw Voronoi time
+  // with them, 1.37x-1.48x without; a cold 3D medial surface 10-25% slower).
+  const char* on = std::getenv("MEDMESH_HUGE_PAGES");
+  if (!on || !*on || *on == '0') return;
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
   constexpr int kReserve = 1 << 30;
   const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));

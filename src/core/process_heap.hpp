@@ -6,12 +6,12 @@
 namespace medmesh {
 
 /// Keeps freed memory in the heap (no separate mappings for large blocks, no trimming), so that a
-/// later step reuses pages instead of touching fresh ones, and grows the heap once by a large
-/// reservation (address space only) where the kernel is asked for transparent huge pages (madvise
-/// mode, the usual default). On a virtual machine page faults are dear: a 100k-segment medial axis
-/// goes from about 85k of them to about 5k; CGAL's triangulation of a 300k-cell solid faults its
-/// cell array in at about a tenth of its time otherwise. Does nothing that fails where the kernel
-/// offers no huge pages or the heap cannot grow. MEDMESH_NO_HUGE_PAGES=1 leaves out the huge pages.
+/// later step reuses pages instead of touching fresh ones. With MEDMESH_HUGE_PAGES=1 it also grows
+/// the heap once by a large reservation (address space only) where the kernel is asked for
+/// transparent huge pages (madvise mode): fewer page faults (a 100k-segment medial axis from about
+/// 85k to about 5k), but each first touch clears 2 MB, and on the 2-core VMs measured on 2026-12-24
+/// that cost more than it saved (off by default). Does nothing that fails where the kernel offers
+/// no huge pages or the heap cannot grow.
 /// Call once, first thing in main().
 void configure_process_heap();
 

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   // The heap as the medmesh command has it (core/process_heap.hpp), for both runs alike: freed
-  // memory kept, huge pages where the kernel offers them (MEDMESH_NO_HUGE_PAGES=1: without them).
+  // memory kept (huge pages with MEDMESH_HUGE_PAGES=1).
   configure_process_heap();
   std::string input = argv[1];
   double step = 0;
