@@ -397,6 +397,8 @@ void check_options(const TetMeshOptions& o) {
     throw InvalidArgument("tet mesher: min_dihedral_degrees must be in [0, 60), got " + fmt(o.min_dihedral_degrees));
   if (o.kernel < 0) throw InvalidArgument("tet mesher: kernel must be >= 0");
   if (o.max_steiner_points < 0) throw InvalidArgument("tet mesher: max_steiner_points must be >= 0");
+  if (!(o.volume_factor > 0) || !std::isfinite(o.volume_factor))
+    throw InvalidArgument("tet mesher: volume_factor must be > 0, got " + fmt(o.volume_factor));
 }
 
 }  // namespace
@@ -497,7 +499,7 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
   TetgenSwitches sw;
   sw.radius_edge_ratio = options.radius_edge_ratio;
   sw.min_dihedral = options.min_dihedral_degrees;
-  if (options.size > 0) sw.max_volume = std::pow(options.size, 3) / (6 * std::numbers::sqrt2);
+  if (options.size > 0) sw.max_volume = options.volume_factor * std::pow(options.size, 3) / (6 * std::numbers::sqrt2);
   sw.steiner_left = static_cast<int>(std::min<long>(steiner, INT_MAX));
 
   // Pyramid apexes; if TetGen rejects the surface (self-intersecting) and there are pyramids, try

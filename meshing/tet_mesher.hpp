@@ -33,9 +33,15 @@ namespace medmesh::meshing {
 struct TetMeshOptions {
   /// Target edge length inside the volume. 0 (default): no volume bound, the sizes grade from the
   /// boundary facets (TetGen's quality refinement only). Otherwise TetGen bounds the tets' volume by
-  /// that of the regular tet of this edge length (size^3 / (6 sqrt 2)); since the boundary is kept
-  /// as it is, tets at boundary facets coarser than size stay as large as the facets require.
+  /// volume_factor times that of the regular tet of this edge length (size^3 / (6 sqrt 2)); since
+  /// the boundary is kept as it is, tets at boundary facets coarser than size stay as large as the
+  /// facets require.
   double size = 0;
+  /// TetGen's volume bound over the regular tet's volume of edge `size`, > 0. TetGen's tets fall
+  /// well under the bound (mean volume about half of it): with 1 their edges average 0.91-0.93 of
+  /// the size (a 10 x 6 x 4 box, a cube with a spherical cavity), with 1.4 (default) 1.00 of it,
+  /// 0.7x the tets. (Gmsh's tets at the same size average 1.18 of it.)
+  double volume_factor = 1.4;
   /// Bound on the radius-edge ratio of the tets (TetGen `q`), > 1. Default 1.5.
   double radius_edge_ratio = 1.5;
   /// Minimum dihedral angle TetGen aims for, in degrees (TetGen `q.../angle`). Default 10. A goal,

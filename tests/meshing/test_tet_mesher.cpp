@@ -3,6 +3,8 @@
 // back by meshio (Debian's /usr/bin/python3). Every result is checked against invariants computed
 // here: enclosed volume, face sharing, kept boundary, positive cells.
 #include <gtest/gtest.h>
+
+#include <set>
 #include <unistd.h>
 
 #include <algorithm>
@@ -262,9 +264,10 @@ TEST(TetMesher, CubeOfTrianglesWithSizeAndKernel) {
   TetMeshStats st;
   const Mesh out = mesh_volume_tets(in, o, &st);
   expect_valid(in, out, st, 3);
-  // Volume bound: every tet at most the regular tet of edge 0.1, so at least 1 / that many tets.
-  // Many more tets than from the boundary alone (119 for the 3 x 3 cube); near the bound's count.
-  EXPECT_GE(static_cast<double>(st.tets), 0.5 / (std::pow(0.1, 3) / (6 * std::numbers::sqrt2)));
+  // Volume bound: every tet at most volume_factor regular tets of edge 0.1, so at least 1 / that
+  // many tets. Many more tets than from the boundary alone (119 for the 3 x 3 cube).
+  const double bound = o.volume_factor * std::pow(0.1, 3) / (6 * std::numbers::sqrt2);
+  EXPECT_GE(static_cast<double>(st.tets), 0.5 / bound);
   // The bound holds for the tets away from the boundary; with Y (boundary kept) TetGen cannot split
   // the tets on the boundary facets, which are as coarse as the facets (0.2 here).
   std::size_t interior = 0, within = 0;
@@ -273,12 +276,43 @@ TEST(TetMesher, CubeOfTrianglesWithSizeAndKernel) {
     for (int v : out.cell(c)) inside = inside && v >= static_cast<int>(in.nodes.size());
     if (!inside) continue;
     ++interior;
-    within += cell_volume(out, c) <= std::pow(0.1, 3) / (6 * std::numbers::sqrt2) * (1 + 1e-9);
+    within += cell_volume(out, c) <= bound * (1 + 1e-9);
   }
   EXPECT_GT(interior, st.tets / 2);
   EXPECT_GE(static_cast<double>(within), 0.9 * static_cast<double>(interior));
   EXPECT_GE(st.min_dihedral_degrees, 5.0);
   report("cube 5x5 tris, size 0.1", st);
+}
+
+// The size is the tets' mean edge length (volume_factor's default): a unit cube of boundary
+// triangles of edge 0.1 meshed at size 0.1 has edges of 0.098-0.11 on average; with
+// volume_factor 1 they come out shorter (0.095).
+TEST(TetMesher, MeanEdgeLengthIsTheSize) {
+  const Mesh in = box({0, 0, 0}, {1, 1, 1}, 10);
+  auto mean_edge = [&](double factor) {
+    TetMeshOptions o;
+    o.size = 0.1;
+    o.volume_factor = factor;
+    const Mesh out = mesh_volume_tets(in, o);
+    std::set<std::pair<int, int>> edges;
+    for (std::size_t c = 0; c < out.num_cells(); ++c) {
+      const auto ids = out.cell(c);
+      for (std::size_t a = 0; a < ids.size(); ++a)
+        for (std::size_t b = a + 1; b < ids.size(); ++b) edges.insert({std::min(ids[a], ids[b]), std::max(ids[a], ids[b])});
+    }
+    double sum = 0;
+    for (const auto& [a, b] : edges) sum += dist(out.nodes[static_cast<std::size_t>(a)], out.nodes[static_cast<std::size_t>(b)]);
+    return sum / static_cast<double>(edges.size());
+  };
+  const double by_default = mean_edge(TetMeshOptions{}.volume_factor), regular = mean_edge(1.0);
+  std::printf("[tet] mean edge at size 0.1: %.4f (volume_factor 1: %.4f)\n", by_default, regular);
+  EXPECT_GT(by_default, 0.098);  // 0.104 measured; 0.095 with volume_factor 1
+  EXPECT_LT(by_default, 0.11);
+  EXPECT_LT(regular, 0.97 * by_default);
+  TetMeshOptions bad;
+  bad.size = 0.1;
+  bad.volume_factor = 0;
+  EXPECT_THROW(mesh_volume_tets(in, bad), InvalidArgument);
 }
 
 TEST(TetMesher, CubeWithOneQuadFaceGetsPyramids) {
