@@ -672,21 +672,13 @@ class MeshOptions {
     // result is checked here instead (closed, manifold, volume) and meshed again otherwise.
     gmsh::option::setNumber("General.AbortOnError", 0);
   }
-  /// point_sizes: our sizes (set_curvature_point_sizes) at the points and, through the size
-  /// callback, inside each face (not spread in from its border); else Gmsh's own sizes.
   void set(int algorithm, double curvature, double size_max, bool point_sizes) {
     gmsh::option::setNumber("Mesh.MeshSizeFromPoints", point_sizes ? 1 : 0);
-    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", point_sizes ? 0 : 1);
-    if (!point_sizes) gmsh::model::mesh::removeSizeCallback();
     gmsh::option::setNumber("Mesh.Algorithm", algorithm);
     gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", curvature);
     gmsh::option::setNumber("Mesh.MeshSizeMax", size_max);
   }
   ~MeshOptions() {
-    try {
-      gmsh::model::mesh::removeSizeCallback();
-    } catch (...) {
-    }
     for (const auto& [name, value] : saved_) {
       try {
         gmsh::option::setNumber(name, value);
@@ -1322,7 +1314,6 @@ void set_curvature_point_sizes(double size_max, double fit_tolerance, double per
     if (std::isfinite(curved[i].radius)) face_size[tags[i]] = std::max(face_size[tags[i]] * curved_scale, size_max / 100);
   }
   set_point_sizes_from_faces(face_size, size_max);
-  set_face_size_callback(face_size, size_max);  // used when MeshOptions::set has point_sizes
 }
 
 }  // namespace
@@ -1388,9 +1379,7 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
                                 options.volume_tolerance, std::min(options.min_elements_per_circle, options.elements_per_circle),
                                 curved_scale);
     };
-    double scale = 1;  // of the curved faces' sizes (set_sizes)
-    set_sizes(scale);
-    bool callback_set = true;  // our size callback is in place (attempts without point sizes remove it)
+    set_sizes(1);
     // The faceted volume's error, worst over the solids (relative).
     auto volume_error = [](const std::vector<Solid>& solids) {
       double worst = 0;
@@ -1402,8 +1391,6 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     std::vector<Solid> first;  // a first triangulation over the volume tolerance, kept if the finer one fails
     for (int k = 0; k < static_cast<int>(std::size(attempts)); ++k) {
       const Attempt& a = attempts[k];
-      if (a.point_sizes && !callback_set) set_sizes(scale);
-      callback_set = a.point_sizes;
       mesh_options.set(a.algorithm, a.curvature, a.size * mesh_size, a.point_sizes);
       MeshData mesh;
       std::string why;
@@ -1425,8 +1412,7 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
         const double err = may_refine ? volume_error(solids) : 0;
         if (may_refine && err > options.volume_tolerance) {
           first = std::move(solids);
-          scale = std::max(0.25, std::sqrt(0.8 * options.volume_tolerance / err));
-          set_sizes(scale);
+          set_sizes(std::max(0.25, std::sqrt(0.8 * options.volume_tolerance / err)));
           --k;  // the same attempt, finer
           continue;
         }

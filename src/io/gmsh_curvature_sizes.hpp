@@ -60,37 +60,4 @@ inline void set_point_sizes_from_faces(const std::map<int, double>& face_size, d
   }
 }
 
-/// The same sizes as a Gmsh size callback, per entity: a face's own size inside it, a curve the
-/// smallest of its faces', a point the smallest of its curves'. With Mesh.MeshSizeExtendFromBoundary
-/// off, a planar face next to a fillet keeps `size_max` inside instead of the fillet's fine size
-/// spreading in from its border (a cube with rounded edges: about half the triangles).
-/// Replaces any callback set before; remove it with gmsh::model::mesh::removeSizeCallback().
-inline void set_face_size_callback(const std::map<int, double>& face_size, double size_max) {
-  std::map<std::pair<int, int>, double> size;  // (dim, tag) -> size
-  gmsh::vectorpair curves, points;
-  gmsh::model::getEntities(curves, 1);
-  gmsh::model::getEntities(points, 0);
-  for (const auto& [f, h] : face_size) size[{2, f}] = std::min(h, size_max);
-  for (const auto& [dim, c] : curves) {
-    double h = size_max;
-    std::vector<int> fs, down;
-    gmsh::model::getAdjacencies(1, c, fs, down);
-    for (int f : fs)
-      if (auto it = face_size.find(f); it != face_size.end()) h = std::min(h, it->second);
-    size[{1, c}] = h;
-  }
-  for (const auto& [dim, p] : points) {
-    double h = size_max;
-    std::vector<int> cs, down;
-    gmsh::model::getAdjacencies(0, p, cs, down);
-    for (int c : cs)
-      if (auto it = size.find({1, c}); it != size.end()) h = std::min(h, it->second);
-    size[{0, p}] = h;
-  }
-  gmsh::model::mesh::setSizeCallback([size = std::move(size), size_max](int dim, int tag, double, double, double) {
-    const auto it = size.find({dim, tag});
-    return it == size.end() ? size_max : it->second;
-  });
-}
-
 }  // namespace medmesh::gmsh_io

@@ -782,15 +782,12 @@ TEST(SolidReader, TriangulationDoesNotDependOnTheMesherProcesses) {
   EXPECT_THROW(read_solids(box_step(1, 2, 3), bad), InvalidArgument);
 }
 
-TEST(SolidReader, PointedConeMeshesInOneOrTwoProcesses) {
-  // A pointed cone at sizes for tets, triangulated by one process (all faces at once) and by two
-  // (a face at a time). While the faces' inner sizes spread in from their borders, Gmsh refined
-  // the cone face's curves to mesh it next to the apex (their node count doubled), so the base,
-  // meshed by the other process on the curves as they were, would not fit, and the reader meshed
-  // all faces at once (mesh_in_children's fallback, still there for Gmsh's own sizes). With each
-  // face's own size inside (set_face_size_callback) no curve changes, here or on 26 other cones
-  // tried (radius 10, heights 5-60, mesh_size 0.02-0.15, 4-26 elements per circle): each process
-  // count gives a closed conformal boundary, with about the same nodes (3741 and 3746 measured).
+TEST(SolidReader, FacesThatChangeACurveAreMeshedAllAtOnce) {
+  // A pointed cone at sizes for tets: Gmsh refines the cone face's curves (their node count
+  // doubles) to mesh it next to the apex, so the base, meshed by another process on the curves as
+  // they were, would not fit. The faces are then meshed all at once: the same triangles as with
+  // one process (meshed one at a time they differ: 2535 nodes against 2538 at mesh_size 0.1,
+  // where no curve changes), and a closed conformal boundary. (12 s: the cone face is slow.)
   SolidReadOptions o;
   o.mesh_size = 0.06;
   o.elements_per_circle = 26;
@@ -803,10 +800,14 @@ TEST(SolidReader, PointedConeMeshesInOneOrTwoProcesses) {
     reads.push_back(read_solids(copy.string(), o));
     fs::remove(copy);
     ASSERT_EQ(reads.back().size(), 1u);
-    check_invariants(reads.back()[0], 1e-6 * reads.back()[0].diagonal(), 0.02, 3);
   }
-  const double n1 = static_cast<double>(reads[0][0].boundary.nodes.size()), n2 = static_cast<double>(reads[1][0].boundary.nodes.size());
-  EXPECT_NEAR(n2, n1, 0.01 * n1);
+  for (std::size_t k = 1; k < reads.size(); ++k) {
+    EXPECT_EQ(reads[k][0].boundary.triangles, reads[0][0].boundary.triangles) << k + 1 << " processes";
+    ASSERT_EQ(reads[k][0].boundary.nodes.size(), reads[0][0].boundary.nodes.size());
+    for (std::size_t n = 0; n < reads[0][0].boundary.nodes.size(); ++n)
+      EXPECT_EQ(dist(reads[k][0].boundary.nodes[n], reads[0][0].boundary.nodes[n]), 0.0);
+  }
+  check_invariants(reads[1][0], 1e-6 * reads[1][0].diagonal(), 0.02, 3);
 }
 
 TEST(SolidReader, SharedModels) {
