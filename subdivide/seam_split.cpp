@@ -164,20 +164,20 @@ std::vector<CutSheet> level_sections(const Solid& solid, const SeamSplitOptions&
       if (!prism) break;
     }
     if (!prism) continue;
-    double lo = INFINITY, hi = -INFINITY;
-    for (const Vec3& p : solid.boundary.nodes) lo = std::min(lo, dot(d, p)), hi = std::max(hi, dot(d, p));
+    // The solid's extent along d and across it (in the plane's axes), in one pass.
+    const auto [u, v] = plane_axes(d);
+    double lo = INFINITY, hi = -INFINITY, u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+    for (const Vec3& p : solid.boundary.nodes) {
+      lo = std::min(lo, dot(d, p)), hi = std::max(hi, dot(d, p));
+      u0 = std::min(u0, dot(u, p)), u1 = std::max(u1, dot(u, p));
+      v0 = std::min(v0, dot(v, p)), v1 = std::max(v1, dot(v, p));
+    }
     std::sort(levels.begin(), levels.end());
     std::vector<double> inner;
     for (double h : levels)
       if (h > lo + tol && h < hi - tol && (inner.empty() || h > inner.back() + tol)) inner.push_back(h);
     if (inner.empty() || inner.size() > 16) return {};
     // The rectangle over the solid's extent across d, grown by the margin.
-    const auto [u, v] = plane_axes(d);
-    double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
-    for (const Vec3& p : solid.boundary.nodes) {
-      u0 = std::min(u0, dot(u, p)), u1 = std::max(u1, dot(u, p));
-      v0 = std::min(v0, dot(v, p)), v1 = std::max(v1, dot(v, p));
-    }
     const double gu = options.margin * (u1 - u0) + tol, gv = options.margin * (v1 - v0) + tol;
     u0 -= gu, u1 += gu, v0 -= gv, v1 += gv;
     std::vector<CutSheet> cuts;

@@ -45,7 +45,7 @@ std::vector<CutSheet> seam_sections(const Solid& solid, const SeamSplitOptions& 
 /// lowest first: the pieces between them are prisms. Empty if no direction qualifies or it has no
 /// such height; at most 16 levels (more: empty).
 /// \pre solid.geometry set (as read_solids gives).
-/// 	hrow InvalidArgument if solid.geometry is null or an option is negative.
+/// \throw InvalidArgument if solid.geometry is null or an option is negative.
 std::vector<CutSheet> level_sections(const Solid& solid, const SeamSplitOptions& options = {});
 
 }  // namespace medmesh::subdivide

@@ -612,10 +612,10 @@ class MeshRun {
   SolidReadOptions tet_read_options() const {
     SolidReadOptions ro;
     ro.absolute_mesh_size = a_.size;
-    const meshing::KernelMeshOptions k;  // its defaults, with the arguments as kernel_options sets them
-    ro.elements_per_circle = a_.per_circle;
-    ro.min_elements_per_circle = std::min(k.min_elements_per_circle, a_.per_circle);
-    ro.volume_tolerance = a_.volume_tolerance;
+    const meshing::KernelMeshOptions k = kernel_options(false);  // the tet kernels' chords
+    ro.elements_per_circle = k.elements_per_circle;
+    ro.min_elements_per_circle = k.min_elements_per_circle;
+    ro.volume_tolerance = k.volume_tolerance;
     return ro;
   }
 
