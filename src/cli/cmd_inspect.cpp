@@ -1,5 +1,5 @@
 // `medmesh inspect FACE [--face TAG] [--top N] [--quiet]`: thickness report on stdout.
-// `medmesh inspect SOLID [--top N] [--thin-ratio R] [--sample-step S] [--feature-angle DEG] [--quiet]`:
+// `medmesh inspect SOLID [--top N] [--thin-ratio R] [--sample-step S] [--feature-angle DEG] [--force] [--quiet]`:
 // minimum wall thickness and where, thin regions, constrictions, for every solid of the file.
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -23,6 +23,7 @@ struct InspectArgs {
   double sample_step = 0;
   double feature_angle = 30;
   bool quiet = false;
+  bool force = false;
   CLI::Option* face_opt = nullptr;
   CLI::Option* step_opt = nullptr;
   CLI::Option* angle_opt = nullptr;
@@ -46,6 +47,7 @@ void run_inspect(const InspectArgs& a) {
     ro.feature_angle = a.feature_angle;
     ro.sample_step = a.sample_step;
     ro.quiet = a.quiet;
+    ro.force = a.force;
     SolidRun run = run_solids(a.input, ro);
     SolidInspectOptions so;
     so.top = a.top;
@@ -92,6 +94,8 @@ void register_inspect(CLI::App& app) {
                                    "Solids: edge length of the medial surface triangles (default: 1% of the diagonal)");
   args->angle_opt = sub->add_option("--feature-angle", args->feature_angle, "STL: feature angle of the object faces (degrees)")
                         ->capture_default_str();
+  sub->add_flag("--force", args->force,
+                "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)");
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
   sub->callback([args] { run_inspect(*args); });
 }

@@ -1,5 +1,5 @@
 // `medmesh medial FACE [-o out.json] [--svg out.svg] [--vtu out.vtu] [--sample-step S] [--summary] [--face TAG] [--quiet]`
-// `medmesh medial SOLID [-o out.json] [--vtu out.vtu] [--sample-step S] [--summary] [--feature-angle DEG] [--quiet]`
+// `medmesh medial SOLID [-o out.json] [--vtu out.vtu] [--sample-step S] [--summary] [--feature-angle DEG] [--force] [--quiet]`
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -48,6 +48,7 @@ struct MedialArgs {
   bool summary = false;
   int face_tag = -1;
   bool quiet = false;
+  bool force = false;
   CLI::Option* output_opt = nullptr;
   CLI::Option* svg_opt = nullptr;
   CLI::Option* vtu_opt = nullptr;
@@ -118,6 +119,7 @@ void run_medial_solid(const MedialArgs& a, clock_type::time_point start) {
   ro.feature_angle = a.feature_angle;
   ro.sample_step = a.sample_step;
   ro.quiet = a.quiet;
+  ro.force = a.force;
   SolidRun run = run_solids(a.input, ro);
 
   std::vector<nlohmann::json> summaries;
@@ -302,6 +304,8 @@ void register_medial(CLI::App& app) {
                         ->capture_default_str();
   sub->add_flag("--summary", args->summary, "Print a JSON summary (sizes, radius range, timings) on stdout");
   args->face_opt = sub->add_option("--face", args->face_tag, "Surface tag of the planar face in a CAD file");
+  sub->add_flag("--force", args->force,
+                "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)");
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
   sub->callback([args] { run_medial(*args); });
 }

@@ -174,6 +174,7 @@ class MeshRun {
         << " hexes (more than 20 million); use a larger size, or --force";
       throw InputError(m.str());
     }
+    for (const Solid& s : solids_) check_sample_count(a_.input, s, a_.sample_step, a_.force);
     const double t_read = seconds_since(t);
     if (a_.kernels_opt->count() && solids_.size() != 1)
       throw InputError("mesh: " + a_.input + " has " + std::to_string(solids_.size()) +
@@ -716,7 +717,9 @@ void register_mesh(CLI::App& app) {
                   "Tets: curved faces get the coarsest chords (down to 8 per circle) that keep the volume within this "
                   "share of the CAD volume (default 0.0025; 0: --per-circle everywhere)");
   sub->add_option("--msh-version", args->msh_version, "Gmsh format version for .msh output: 4.1 (default) or 2.2");
-  sub->add_flag("--force", args->force, "Mesh even if more than 20 million elements are expected");
+  sub->add_flag("--force", args->force,
+                "Mesh even if more than 20 million elements are expected, or --sample-step would take more than 2 "
+                "million boundary samples (about 6 GB)");
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
   sub->callback([args] { MeshRun(*args).run(); });
 }

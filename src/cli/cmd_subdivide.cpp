@@ -1,5 +1,5 @@
 // `medmesh subdivide FACE -o kernels.json [--svg kernels.svg] [--face TAG] [--quiet]`
-// `medmesh subdivide SOLID -o kernels.step [--report report.json] [--thin-ratio R] [--sample-step S] [--quiet]`
+// `medmesh subdivide SOLID -o kernels.step [--report report.json] [--thin-ratio R] [--sample-step S] [--force] [--quiet]`
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
@@ -30,6 +30,7 @@ struct SubdivideArgs {
   std::string report;
   double thin_ratio = subdivide::DecompositionOptions{}.thin_ratio;
   double sample_step = 0;
+  bool force = false;
   CLI::Option* report_opt = nullptr;
   CLI::Option* thin_opt = nullptr;
   CLI::Option* step_opt = nullptr;
@@ -59,6 +60,7 @@ void run_subdivide_solid(const SubdivideArgs& a) {
   SolidRunOptions ro;
   ro.sample_step = a.sample_step;
   ro.quiet = a.quiet;
+  ro.force = a.force;
   SolidRun run = run_solids(a.input, ro);
   if (run.medial.size() != 1)
     throw InputError(a.input + ": the file has " + std::to_string(run.medial.size()) +
@@ -185,6 +187,8 @@ void register_subdivide(CLI::App& app) {
                                    "below this (0 = every extruded region; default 0.25)");
   args->step_opt = sub->add_option("--sample-step", args->sample_step,
                                    "Solids: medial surface sample step (default: 1% of the bounding-box diagonal)");
+  sub->add_flag("--force", args->force,
+                "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)");
   args->svg_opt = sub->add_option("--svg", args->svg, "Also write an SVG picture of the kernels");
   args->face_opt = sub->add_option("--face", args->face_tag, "Surface tag of the planar face in a CAD file");
   sub->add_option("--reflex-cuts", args->reflex,

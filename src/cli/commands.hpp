@@ -96,11 +96,20 @@ struct SolidRunOptions {
   double feature_angle = 30;  ///< STL patches (degrees)
   double sample_step = 0;     ///< 0 = 1% of each solid's diagonal
   bool quiet = false;
+  bool force = false;         ///< run even where the samples would pass kMaxMedialSamples
 };
+/// The most boundary samples run_solids takes on one solid without `force` (estimated_boundary_samples;
+/// about 6 GB at 3 kB a sample).
+constexpr double kMaxMedialSamples = 2e6;
+/// Refuses (InputError naming `path`, the solid and the count) a `sample_step` at which the medial
+/// surface of `solid` would take more than kMaxMedialSamples boundary samples, unless `force`.
+void check_sample_count(const std::string& path, const Solid& solid, double sample_step, bool force);
+
 /// Reads the solids of `path` and computes their medial surfaces (validated), with progress lines
 /// on stderr unless quiet ("solid ID: <stage> ..." when the file has several).
 /// \throw InputError for bad input (a CAD file without solids but with planar faces gets a hint
-///        to --face); InternalError if this build has no 3D pipeline or the computation fails.
+///        to --face), or a --sample-step that would take more than kMaxMedialSamples boundary
+///        samples on a solid (unless `force`; checked for every solid before the first run); InternalError if this build has no 3D pipeline or the computation fails.
 SolidRun run_solids(const std::string& path, const SolidRunOptions& options);
 
 /// A progress callback for compute_medial_axis_2d: prints "medmesh: <stage> ..." on stderr once

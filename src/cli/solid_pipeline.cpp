@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -33,6 +34,18 @@ bool is_solid_input(const std::string& path, bool has_face_tag) {
   return !has_face_tag && is_cad_file(path);
 }
 
+void check_sample_count(const std::string& path, const Solid& solid, double sample_step, bool force) {
+  // A small step grows the run as its inverse square: refused before any run, as `mesh` refuses a
+  // size that would make too many elements.
+  const double n = estimated_boundary_samples(solid, sample_step);
+  if (n <= kMaxMedialSamples || force) return;
+  std::ostringstream m;
+  m << path << ": --sample-step " << sample_step << " would take about " << static_cast<long long>(n)
+    << " boundary samples on solid " << solid.id << " (more than " << static_cast<long long>(kMaxMedialSamples)
+    << ", about " << static_cast<long long>(std::ceil(n * 3e3 / 1e9)) << " GB); use a larger step, or --force";
+  throw InputError(m.str());
+}
+
 SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
   SolidRun run;
   const auto start = std::chrono::steady_clock::now();
@@ -59,6 +72,7 @@ SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
   }
   if (solids.empty()) throw InputError(path + ": no solid in the file");
   run.seconds_read = seconds_since(start);
+  for (const Solid& s : solids) check_sample_count(path, s, options.sample_step, options.force);
   for (std::size_t i = 0; i < solids.size(); ++i) {
     auto solid = std::make_shared<const Solid>(std::move(solids[i]));
     MedialSurfaceOptions mo;

@@ -1000,6 +1000,23 @@ void split_long_edges(MedialFace& mf, std::vector<NodeTag>& anchor, double step,
 
 // ------------------------------------------------------------------------------------------------
 
+double estimated_boundary_samples(const Solid& solid, double sample_step) {
+  const double step = sample_step > 0 ? sample_step : 0.01 * solid.diagonal();
+  if (!(step > 0)) return 0;
+  // sample_boundary's count at the step everywhere: a sample per node, the points inside each
+  // edge (every edge is on two triangles of the closed mesh: half per side) and inside each triangle.
+  const BoundaryMesh& m = solid.boundary;
+  double n = static_cast<double>(m.nodes.size());
+  for (const auto& t : m.triangles) {
+    const Vec3 &A = m.nodes[t[0]], &B = m.nodes[t[1]], &C = m.nodes[t[2]];
+    const double len = std::max({dist(A, B), dist(B, C), dist(C, A)});
+    const double g = grid_divisions(0.5 * norm(cross(B - A, C - A)), len, step);
+    n += std::max(0.0, (g - 1) * (g - 2) / 2);
+    for (double l : {dist(A, B), dist(B, C), dist(C, A)}) n += 0.5 * std::max(0, edge_divisions(l, step) - 1);
+  }
+  return n;
+}
+
 MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptions& options, MedialSurfaceStats* stats) {
   if (!solid_ptr) throw InvalidArgument("compute_medial_surface: null solid");
   if (!solid_ptr->geometry) throw InvalidArgument("compute_medial_surface: solid without surface geometry");

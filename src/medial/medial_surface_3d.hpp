@@ -43,6 +43,14 @@ struct MedialSurfaceStats {
   std::vector<std::pair<std::string, long>> counts;
 };
 
+/// About how many boundary samples compute_medial_surface takes at `sample_step` (0: its default,
+/// 1% of the diagonal): those of the boundary sampled at the step everywhere, which most of a
+/// boundary is (a box, a cylinder: 0.76-0.99 of the count); thin regions, sampled down to a quarter
+/// of the step, add up to 16 times that locally. A run holds 2-4 kB per sample at its peak: read
+/// this before a run with a small step.
+/// \pre sample_step >= 0.
+double estimated_boundary_samples(const Solid& solid, double sample_step = 0);
+
 /// The medial object (dimension 3) of `solid`: medial faces with triangulations and radii,
 /// medial edges as polylines with radii, medial vertices with touching points; flaps to convex
 /// edges marked primary = false. The result keeps `solid` for the toolkit.

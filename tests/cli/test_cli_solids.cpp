@@ -3,6 +3,7 @@
 // box, the .vtu read back by meshio (Debian's /usr/bin/python3).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -186,6 +187,27 @@ TEST_F(CliSolids, BadSolidInputExitsThreeWithOneLineAndNoFile) {
       EXPECT_TRUE(work_files().empty()) << "a failed run left a file: " << args;
     }
   }
+}
+
+// A step that would take more samples than memory holds is refused before the run (as `mesh`
+// refuses a size of too many elements): the box's 38 area units at 0.003 come to about 8 million.
+TEST_F(CliSolids, TooSmallASampleStepIsRefusedWithoutForce) {
+  const fs::path in = box();
+  for (const std::string cmd : {"medial", "inspect"}) {
+    std::string args = cmd + " " + quote(in.string()) + " --sample-step 0.003";
+    if (cmd == "medial") args += " -o " + quote(path("out.json").string()) + " --summary";
+    const auto t0 = std::chrono::steady_clock::now();
+    Result r = run(args);
+    EXPECT_EQ(r.code, 3) << args << "\n" << r.err;
+    expect_one_error_line(r);
+    EXPECT_NE(r.err.find("--sample-step 0.003"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_TRUE(work_files().empty());
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  }
+  Result r = run("medial --help");
+  EXPECT_NE(r.out.find("--force"), std::string::npos);
 }
 
 TEST_F(CliSolids, UsageErrorsExitTwo) {

@@ -193,6 +193,28 @@ TEST(MedialSurface3D, SamplesOfTheTwoPassesDoNotCrowd) {
   RecordProperty("crowded_samples", std::to_string(crowded) + " of " + std::to_string(pts.size()));
 }
 
+TEST(MedialSurface3D, EstimatedSamplesFollowTheCount) {
+  // The estimate the commands check a small --sample-step against: within a factor 1.5 of the
+  // samples taken, at the default step and smaller ones (a box, a cylinder; measured 0.76-0.99).
+  for (SolidPtr solid : {test::make_box_solid(10, 8, 2), test::make_cylinder_solid(2, 10)}) {
+    const double d = solid->diagonal();
+    for (double step : {0.0, 0.006 * d, 0.003 * d}) {
+      MedialSurfaceOptions opt;
+      opt.sample_step = step;
+      MedialSurfaceStats st;
+      compute_medial_surface(solid, opt, &st);
+      const double est = estimated_boundary_samples(*solid, step);
+      EXPECT_GT(est, st.boundary_samples / 1.5) << "step " << step;
+      EXPECT_LT(est, st.boundary_samples * 1.5) << "step " << step;
+      RecordProperty("ratio_" + std::to_string(solid->faces.size()) + "_" + std::to_string(step), std::to_string(est / st.boundary_samples));
+    }
+  }
+  // The count goes about as the inverse square of the step.
+  auto box = test::make_box_solid(10, 8, 2);
+  EXPECT_NEAR(estimated_boundary_samples(*box, 0.001) / estimated_boundary_samples(*box, 0.01), 100, 5);
+  EXPECT_DOUBLE_EQ(estimated_boundary_samples(*box, 0), estimated_boundary_samples(*box, 0.01 * box->diagonal()));
+}
+
 TEST(MedialSurface3D, CylinderAxisAndCones) {
   const double R = 2, h = 10;
   auto solid = test::make_cylinder_solid(R, h);
