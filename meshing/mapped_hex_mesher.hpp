@@ -24,6 +24,11 @@ struct MappedHexOptions {
   std::array<int, 3> intervals{0, 0, 0};
   /// Kernel id given to every hex. Default 0.
   int kernel = 0;
+  /// If > 0 (default 0.0025): while the mesh's volume misses the solid's by more than this
+  /// (relative; chords of curved edges and faces cut material off), the logical directions whose
+  /// count is free (not fixed by `intervals` or `edge_nodes`) get more intervals, those along which
+  /// an edge turns first; at most four rounds. 0: the counts from `size` as they are.
+  double volume_tolerance = 0.0025;
   /// Nodes given on some edges (object edge id -> points from the edge's v0 to its v1, ends
   /// included), e.g. those a neighbouring kernel's mesh has there, so that a shared face can agree:
   /// they are used as they are and set the interval count of their logical direction. Default none.
@@ -38,7 +43,7 @@ struct MappedHexStats {
 /// Maps the logical cube `spec` of `solid` with hexes. Hex8 cells carry options.kernel; boundary
 /// Quad4 facets, oriented outwards, carry the object face they lie on.
 /// \pre spec = recognise_mapped(solid).spec with mappable true; solid.geometry set.
-/// \throw InvalidArgument for size <= 0 or a negative interval count.
+/// \throw InvalidArgument for size <= 0, a negative interval count or volume tolerance.
 /// \throw InputError if given edge nodes (or intervals) of one logical direction disagree on its
 ///        interval count, or give fewer than 2 points.
 /// \throw InternalError if a hex comes out inverted (the caller falls back to tets).

@@ -448,6 +448,7 @@ class MeshRun {
     if (!a_.quiet) print_progress(solid_name(i) + ": a logical cube; mapped hexes");
     meshing::MappedHexOptions o;
     o.size = a_.size;
+    o.volume_tolerance = a_.volume_tolerance;
     try {
       meshing::MappedHexStats st;
       meshing::Mesh m = meshing::mapped_hex_mesh(s, rec.spec, o, &st);
@@ -715,7 +716,8 @@ void register_mesh(CLI::App& app) {
                   "Tets: at most N elements per full circle on curved faces (holes, fillets; default 26)");
   sub->add_option("--volume-tolerance", args->volume_tolerance,
                   "Tets: curved faces get the coarsest chords (down to 8 per circle) that keep the volume within this "
-                  "share of the CAD volume (default 0.0025; 0: --per-circle everywhere)");
+                  "share of the CAD volume (default 0.0025; 0: --per-circle everywhere). A mapped solid gets more "
+                  "intervals along its curved edges until its hexes keep the volume within it (0: from --size only)");
   sub->add_option("--msh-version", args->msh_version, "Gmsh format version for .msh output: 4.1 (default) or 2.2");
   sub->add_flag("--force", args->force,
                 "Mesh even if more than 20 million elements are expected, or --sample-step would take more than 2 "

@@ -14,6 +14,7 @@
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
 #include "meshing/mapped_hex_mesher.hpp"
+#include "meshing/quality.hpp"
 #include "subdivide/mapped_recognition.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "support/hex_mesh_checks.hpp"
@@ -133,6 +134,68 @@ TEST(MappedHexMesher, CurvedTopBlock) {
   const Checked c = check_hex_mesh(m.solid, m.mesh, 0.2);
   EXPECT_NEAR(c.volume, m.solid.volume, 5e-3 * m.solid.volume);
   EXPECT_GT(c.min_sj, 0.8);
+}
+
+// A half tube (radii 13 and 15, length 100) at size 7: its arcs get 7 intervals from the size,
+// whose chords cut 4.6% of the volume off; the volume tolerance refines that direction alone until
+// the hexes keep the volume within it (the STL of the part, whose facet patches make it a logical
+// cube, was meshed so by `mesh`).
+std::string half_tube_brep() {
+  return occ_solid("half_tube", [] {
+    using namespace gmsh::model::occ;
+    gmsh::vectorpair tube, half;
+    std::vector<std::vector<std::pair<int, int>>> map;
+    cut({{3, addCylinder(0, 0, 0, 100, 0, 0, 15)}}, {{3, addCylinder(-1, 0, 0, 102, 0, 0, 13)}}, tube, map);
+    cut(tube, {{3, addBox(-1, -20, 0, 102, 40, 20)}}, half, map);
+  });
+}
+
+TEST(MappedHexMesher, CurvedDirectionIsRefinedToTheVolume) {
+  auto solids = read_solids(half_tube_brep());
+  ASSERT_EQ(solids.size(), 1u);
+  const Solid& s = solids[0];
+  const auto rec = subdivide::recognise_mapped(s);
+  ASSERT_TRUE(rec.mappable) << rec.reason;
+  EXPECT_NEAR(s.volume, 0.5 * M_PI * (225 - 169) * 100, 1e-6 * s.volume);
+  MappedHexOptions o;
+  o.size = 7;
+  o.volume_tolerance = 0;  // the counts from the size alone
+  MappedHexStats coarse, fine;
+  auto volume = [](const Mesh& m) {
+    double v = 0;
+    for (std::size_t c = 0; c < m.num_cells(); ++c) v += signed_cell_volume(m, c);
+    return v;
+  };
+  const double v0 = volume(mapped_hex_mesh(s, rec.spec, o, &coarse));
+  o.volume_tolerance = 0.0025;
+  const Mesh m1 = mapped_hex_mesh(s, rec.spec, o, &fine);
+  EXPECT_LT(v0, (1 - 0.02) * s.volume);  // the old counts: more than 2% short
+  EXPECT_NEAR(volume(m1), s.volume, 0.0025 * s.volume);
+  // Only the direction along the arcs has more intervals.
+  int changed = 0;
+  for (int d = 0; d < 3; ++d) {
+    if (fine.intervals[d] != coarse.intervals[d]) {
+      ++changed;
+      EXPECT_GT(fine.intervals[d], 2 * coarse.intervals[d]);
+    }
+  }
+  EXPECT_EQ(changed, 1);
+  EXPECT_EQ(m1.num_cells(), static_cast<std::size_t>(fine.intervals[0] * fine.intervals[1] * fine.intervals[2]));
+  EXPECT_GT(fine.min_scaled_jacobian, 0.9);
+  // Boundary nodes on their faces' surfaces (normal offset, as check_hex_mesh measures it): within
+  // 1e-3 of the radius, not check_hex_mesh's 1e-6 of the diagonal, since the arcs' nodes are
+  // interpolated between the points of the edges' polylines, which are now sparser than they are.
+  double worst = 0;
+  for (std::size_t f = 0; f < m1.num_facets(); ++f)
+    for (int v : m1.facet(f)) {
+      const SurfacePoint q = s.geometry->closest_point(m1.facet_entity[f], m1.nodes[v]);
+      worst = std::max(worst, std::fabs(dot(m1.nodes[v] - q.point, q.normal)));
+    }
+  EXPECT_LT(worst, 1e-3 * 15);
+  RecordProperty("volume_error", std::to_string(v0 / s.volume - 1) + " -> " + std::to_string(volume(m1) / s.volume - 1));
+  RecordProperty("worst_node_offset", std::to_string(worst));
+  o.volume_tolerance = -1;
+  EXPECT_THROW(mapped_hex_mesh(s, rec.spec, o), InvalidArgument);
 }
 
 TEST(MappedHexMesher, FixedIntervals) {
