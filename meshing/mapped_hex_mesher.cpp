@@ -263,7 +263,12 @@ Mesh mapped_hex_mesh(const Solid& solid, const subdivide::MappedSpec& spec, cons
           more[static_cast<std::size_t>(d)] = static_cast<int>(std::ceil(n[static_cast<std::size_t>(d)] * factor));
       if (more == n) break;  // nothing free
       double sj = INFINITY;
-      Mesh finer = build(more, sj);
+      Mesh finer;
+      try {
+        finer = build(more, sj);
+      } catch (const InternalError&) {
+        break;  // an inverted hex in the finer mesh: the valid coarser one stays
+      }
       n = more;
       m = std::move(finer);
       min_sj = sj;
