@@ -101,6 +101,9 @@ struct SolidRunOptions {
 /// The most boundary samples run_solids takes on one solid without `force` (estimated_boundary_samples;
 /// about 6 GB at 3 kB a sample).
 constexpr double kMaxMedialSamples = 2e6;
+/// "1, 2, 3" for a message: the first `most` tags, then ", ... (N in all)" if there are more.
+std::string tag_list(const std::vector<int>& tags, std::size_t most = 12);
+
 /// Refuses (InputError naming `path`, the solid and the count) a `sample_step` at which the medial
 /// surface of `solid` would take more than kMaxMedialSamples boundary samples, unless `force`.
 void check_sample_count(const std::string& path, const Solid& solid, double sample_step, bool force);

@@ -82,9 +82,7 @@ FacePtr load_face(const std::string& path, std::optional<int> face_tag, bool qui
       if (tags.empty()) {
         m << " (it has no planar faces)";
       } else {
-        m << " (planar faces: ";
-        for (std::size_t i = 0; i < tags.size(); ++i) m << (i ? ", " : "") << tags[i];
-        m << ")";
+        m << " (planar faces: " << tag_list(tags) << ")";
       }
       throw InputError(m.str());
     }

@@ -34,13 +34,23 @@ bool is_solid_input(const std::string& path, bool has_face_tag) {
   return !has_face_tag && is_cad_file(path);
 }
 
+std::string tag_list(const std::vector<int>& tags, std::size_t most) {
+  std::ostringstream m;
+  for (std::size_t i = 0; i < tags.size() && i < most; ++i) m << (i ? ", " : "") << tags[i];
+  if (tags.size() > most) m << ", ... (" << tags.size() << " in all)";
+  return m.str();
+}
+
 void check_sample_count(const std::string& path, const Solid& solid, double sample_step, bool force) {
   // A small step grows the run as its inverse square: refused before any run, as `mesh` refuses a
   // size that would make too many elements.
   const double n = estimated_boundary_samples(solid, sample_step);
   if (n <= kMaxMedialSamples || force) return;
   std::ostringstream m;
-  m << path << ": --sample-step " << sample_step << " would take about " << static_cast<long long>(n)
+  m << path << ": ";
+  if (sample_step > 0) m << "--sample-step " << sample_step;
+  else m << "the default --sample-step (1% of the diagonal, " << 0.01 * solid.diagonal() << ")";
+  m << " would take about " << static_cast<long long>(n)
     << " boundary samples on solid " << solid.id << " (more than " << static_cast<long long>(kMaxMedialSamples)
     << ", about " << static_cast<long long>(std::ceil(n * 3e3 / 1e9)) << " GB); use a larger step, or --force";
   throw InputError(m.str());
@@ -55,9 +65,10 @@ SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
   try {
     solids = read_solids(path, ro);
   } catch (const InputError& e) {
-    // A CAD file of planar faces but no solid: say how to get the medial axis of a face.
+    // A CAD file of planar faces but no solid: say how to get the medial axis of a face (not when
+    // its solids failed for another reason).
     std::vector<int> tags;
-    if (is_cad_file(path)) {
+    if (is_cad_file(path) && std::string(e.what()).find("no solid") != std::string::npos) {
       try {
         tags = planar_face_tags(path);
       } catch (...) {
@@ -65,9 +76,8 @@ SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
     }
     if (tags.empty()) throw;
     std::ostringstream m;
-    m << e.what() << "; for the medial axis of a planar face choose it with --face TAG (planar faces: ";
-    for (std::size_t i = 0; i < tags.size(); ++i) m << (i ? ", " : "") << tags[i];
-    m << ")";
+    m << e.what() << "; for the medial axis of a planar face choose it with --face TAG (planar faces: "
+      << tag_list(tags) << ")";
     throw InputError(m.str());
   }
   if (solids.empty()) throw InputError(path + ": no solid in the file");

@@ -251,6 +251,24 @@ TEST_F(CliSolids, StepFileWithoutFaceIsASolidWithFaceAPlanarFace) {
   EXPECT_NEAR(s.at("min_radius").get<double>(), 1.5, 1e-6);
 }
 
+// A STEP file of surfaces only gets the hint to --face, with the planar faces' tags; a long list is
+// cut short (a part of 1606 faces once made a line of 8 kB).
+TEST_F(CliSolids, SurfacesWithoutASolidGetAShortHintToFace) {
+  const fs::path in = step("sheets.step",
+                           "for i in range(20):\n"
+                           "    gmsh.model.occ.addRectangle(0, 0, 2 * i, 4, 3)\n");
+  if (in.empty()) GTEST_SKIP() << "cannot write a STEP file with gmsh here";
+  for (const std::string cmd : {"medial", "inspect"}) {
+    Result r = run(cmd + " " + quote(in.string()) + (cmd == "medial" ? " --summary" : ""));
+    EXPECT_EQ(r.code, 3) << r.err;
+    expect_one_error_line(r);
+    EXPECT_NE(r.err.find("but no solid"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--face TAG"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(", ... (20 in all)"), std::string::npos) << r.err;
+    EXPECT_LT(r.err.size(), 400u) << r.err;
+  }
+}
+
 TEST_F(CliSolids, HelpDocumentsTheSolidOptions) {
   Result r = run("medial --help");
   ASSERT_EQ(r.code, 0);
