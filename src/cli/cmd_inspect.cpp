@@ -94,8 +94,7 @@ void register_inspect(CLI::App& app) {
                                    "Solids: edge length of the medial surface triangles (default: 1% of the diagonal)");
   args->angle_opt = sub->add_option("--feature-angle", args->feature_angle, "STL: feature angle of the object faces (degrees)")
                         ->capture_default_str();
-  sub->add_flag("--force", args->force,
-                "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)");
+  sub->add_flag("--force", args->force, kForceSamplesHelp);
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
   sub->callback([args] { run_inspect(*args); });
 }

@@ -304,8 +304,7 @@ void register_medial(CLI::App& app) {
                         ->capture_default_str();
   sub->add_flag("--summary", args->summary, "Print a JSON summary (sizes, radius range, timings) on stdout");
   args->face_opt = sub->add_option("--face", args->face_tag, "Surface tag of the planar face in a CAD file");
-  sub->add_flag("--force", args->force,
-                "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)");
+  sub->add_flag("--force", args->force, kForceSamplesHelp);
   sub->add_flag("-q,--quiet", args->quiet, "No warnings or progress on stderr");
   sub->callback([args] { run_medial(*args); });
 }

@@ -187,8 +187,7 @@ void register_subdivide(CLI::App& app) {
                                    "below this (0 = every extruded region; default 0.25)");
   args->step_opt = sub->add_option("--sample-step", args->sample_step,
                                    "Solids: medial surface sample step (default: 1% of the bounding-box diagonal)");
-  sub->add_flag("--force", args->force,
-                "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)");
+  sub->add_flag("--force", args->force, kForceSamplesHelp);
   args->svg_opt = sub->add_option("--svg", args->svg, "Also write an SVG picture of the kernels");
   args->face_opt = sub->add_option("--face", args->face_tag, "Surface tag of the planar face in a CAD file");
   sub->add_option("--reflex-cuts", args->reflex,

@@ -101,6 +101,9 @@ struct SolidRunOptions {
 /// The most boundary samples run_solids takes on one solid without `force` (estimated_boundary_samples;
 /// about 6 GB at 3 kB a sample).
 constexpr double kMaxMedialSamples = 2e6;
+/// The help of --force in the commands that take a --sample-step for solids.
+constexpr const char* kForceSamplesHelp =
+    "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)";
 /// "1, 2, 3" for a message: the first `most` tags, then ", ... (N in all)" if there are more.
 std::string tag_list(const std::vector<int>& tags, std::size_t most = 12);
 
@@ -112,7 +115,8 @@ void check_sample_count(const std::string& path, const Solid& solid, double samp
 /// on stderr unless quiet ("solid ID: <stage> ..." when the file has several).
 /// \throw InputError for bad input (a CAD file without solids but with planar faces gets a hint
 ///        to --face), or a --sample-step that would take more than kMaxMedialSamples boundary
-///        samples on a solid (unless `force`; checked for every solid before the first run); InternalError if this build has no 3D pipeline or the computation fails.
+///        samples on a solid (unless `force`; checked for every solid before the first run).
+/// \throw InternalError if this build has no 3D pipeline or the computation fails.
 SolidRun run_solids(const std::string& path, const SolidRunOptions& options);
 
 /// A progress callback for compute_medial_axis_2d: prints "medmesh: <stage> ..." on stderr once

@@ -49,7 +49,7 @@ void check_sample_count(const std::string& path, const Solid& solid, double samp
   std::ostringstream m;
   m << path << ": ";
   if (sample_step > 0) m << "--sample-step " << sample_step;
-  else m << "the default --sample-step (1% of the diagonal, " << 0.01 * solid.diagonal() << ")";
+  else m << "the default --sample-step (1% of the diagonal, " << default_sample_step(solid) << ")";
   m << " would take about " << static_cast<long long>(n)
     << " boundary samples on solid " << solid.id << " (more than " << static_cast<long long>(kMaxMedialSamples)
     << ", about " << static_cast<long long>(std::ceil(n * 3e3 / 1e9)) << " GB); use a larger step, or --force";
@@ -64,11 +64,10 @@ SolidRun run_solids(const std::string& path, const SolidRunOptions& options) {
   std::vector<Solid> solids;
   try {
     solids = read_solids(path, ro);
-  } catch (const InputError& e) {
-    // A CAD file of planar faces but no solid: say how to get the medial axis of a face (not when
-    // its solids failed for another reason).
+  } catch (const NoSolidError& e) {
+    // A CAD file of planar faces but no solid: say how to get the medial axis of a face.
     std::vector<int> tags;
-    if (is_cad_file(path) && std::string(e.what()).find("no solid") != std::string::npos) {
+    if (is_cad_file(path)) {
       try {
         tags = planar_face_tags(path);
       } catch (...) {

@@ -18,6 +18,12 @@ struct InputError : Error {
   using Error::Error;
 };
 
+/// The file holds no solid (only surfaces, or nothing that reads as one): the CLI then points to
+/// the planar faces it has.
+struct NoSolidError : InputError {
+  using InputError::InputError;
+};
+
 /// Interval assignment found no integer solution for a set of linked kernels
 /// (meshing/interval_assignment.hpp); `kernels` lists them, so a mesher can relax their schemes.
 struct IntervalInfeasible : InputError {

@@ -1348,9 +1348,9 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     gmsh::model::getEntities(surfaces, 2);
     if (volumes.empty()) {
       if (!surfaces.empty())
-        throw InputError(path + ": the file has " + std::to_string(surfaces.size()) + (surfaces.size() == 1 ? " surface" : " surfaces") +
-                         " but no solid");
-      throw InputError(path + ": no solid could be read from the file");
+        throw NoSolidError(path + ": the file has " + std::to_string(surfaces.size()) + (surfaces.size() == 1 ? " surface" : " surfaces") +
+                           " but no solid");
+      throw NoSolidError(path + ": no solid could be read from the file");
     }
     double x0, y0, z0, x1, y1, z1;
     gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);

@@ -1001,7 +1001,7 @@ void split_long_edges(MedialFace& mf, std::vector<NodeTag>& anchor, double step,
 // ------------------------------------------------------------------------------------------------
 
 double estimated_boundary_samples(const Solid& solid, double sample_step) {
-  const double step = sample_step > 0 ? sample_step : 0.01 * solid.diagonal();
+  const double step = sample_step > 0 ? sample_step : default_sample_step(solid);
   if (!(step > 0)) return 0;
   // sample_boundary's count at the step everywhere: a sample per node, the points inside each
   // edge (every edge is on two triangles of the closed mesh: half per side) and inside each triangle.
@@ -1035,7 +1035,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     t_lap = now;
   };
   const double diag = solid.diagonal();
-  const double step = options.sample_step > 0 ? options.sample_step : 0.01 * diag;
+  const double step = options.sample_step > 0 ? options.sample_step : default_sample_step(solid);
   const double tol = 1e-9 * diag;
   // Every parallel loop writes only its own items: the result does not depend on the count.
   const int threads = options.threads > 0 ? options.threads : std::max(1, omp_get_max_threads());

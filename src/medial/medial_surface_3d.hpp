@@ -43,6 +43,10 @@ struct MedialSurfaceStats {
   std::vector<std::pair<std::string, long>> counts;
 };
 
+/// The sample step compute_medial_surface takes when MedialSurfaceOptions::sample_step is 0: 1% of
+/// the solid's bounding-box diagonal.
+inline double default_sample_step(const Solid& solid) { return 0.01 * solid.diagonal(); }
+
 /// About how many boundary samples compute_medial_surface takes at `sample_step` (0: its default,
 /// 1% of the diagonal): those of the boundary sampled at the step everywhere, which most of a
 /// boundary is (a box, a cylinder: 0.76-0.99 of the count); thin regions, sampled down to a quarter
