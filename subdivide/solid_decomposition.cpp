@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -1032,9 +1033,13 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     whole(KernelScheme::Sweep, "");
   } else {
     // One try with a set of cuts: fragment, read the kernels back, check the volumes; "" when it holds.
+    // A try that its caller keeps only if the fragment splits the solid in a new way (`splits_more`
+    // of the fragment's result) ends after the fragment when it does not: reading the kernels back
+    // (a surface mesh of each) is most of a try (i04o_m4: 3 of its 4 s of cutting).
     std::vector<int> last_dropped;  // cuts the last attempt left out (occ_cuts.hpp)
     std::vector<int> last_applied;  // cuts that split the solid in the last attempt
-    auto attempt = [&](const std::vector<CutSheet>& cuts) -> std::string {
+    using Filter = std::function<bool(const FragmentResult&)>;
+    auto attempt = [&](const std::vector<CutSheet>& cuts, const Filter& splits_more = {}) -> std::string {
       std::string why;
       last_dropped.clear();
       last_applied.clear();
@@ -1046,16 +1051,20 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         last_applied = fr.applied_cuts;
         rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
         rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
-        fill_kernels(solid, km);
-        if (km.kernels.empty()) why = "the cut solid has no volume";
-        // A lost or doubled piece shows far above this; OpenCASCADE's volume integration on
-        // curved faces alone differs by 1e-6 to 1e-4: a plate with a cylindrical boss 1.24e-6, an
-        // L-bracket 60 x 40 x 50 with a hole of radius 4 through its 5 thick base 7.1e-5 above
-        // the exact 21000 - 80 pi, its kernels 2.3e-5 below it (9.4e-5 apart).
-        else if (volume_error(km) > 5e-4) {
-          std::ostringstream m;
-          m << "the kernels' volumes differ from the solid's by " << volume_error(km) << " (relative)";
-          why = m.str();
+        if (splits_more && !splits_more(fr)) {
+          why = "no further cut splits the solid";
+        } else {
+          fill_kernels(solid, km);
+          if (km.kernels.empty()) why = "the cut solid has no volume";
+          // A lost or doubled piece shows far above this; OpenCASCADE's volume integration on
+          // curved faces alone differs by 1e-6 to 1e-4: a plate with a cylindrical boss 1.24e-6, an
+          // L-bracket 60 x 40 x 50 with a hole of radius 4 through its 5 thick base 7.1e-5 above
+          // the exact 21000 - 80 pi, its kernels 2.3e-5 below it (9.4e-5 apart).
+          else if (volume_error(km) > 5e-4) {
+            std::ostringstream m;
+            m << "the kernels' volumes differ from the solid's by " << volume_error(km) << " (relative)";
+            why = m.str();
+          }
         }
       } catch (const Error& e) {
         why = std::string("cutting failed: ") + e.what();
@@ -1122,7 +1131,8 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       int applied = 0;
       for (const CutSheet& c : cuts) {
         kept.push_back(c);
-        if (attempt(kept).empty() && rep.cuts_applied > applied) applied = rep.cuts_applied;
+        const Filter more = [&](const FragmentResult& fr) { return static_cast<int>(fr.applied_cuts.size()) > applied; };
+        if (attempt(kept, more).empty() && rep.cuts_applied > applied) applied = rep.cuts_applied;
         else kept.pop_back();  // it fails, or it splits nothing
       }
       if (!kept.empty()) {
@@ -1155,7 +1165,12 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         std::vector<CutSheet> all = cuts;
         all.insert(all.end(), kept_caps.begin(), kept_caps.end());
         all.insert(all.end(), extra.begin(), extra.end());
-        const std::string w = attempt(all);
+        // Caps that all drop out (or only lie on the solid's faces) leave the kernels as they were.
+        const int first_extra = static_cast<int>(cuts.size() + kept_caps.size());
+        const Filter a_cap_splits = [&](const FragmentResult& fr) {
+          return std::any_of(fr.applied_cuts.begin(), fr.applied_cuts.end(), [&](int c) { return c >= first_extra; });
+        };
+        const std::string w = attempt(all, a_cap_splits);
         if (w.empty() && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
           std::filesystem::remove(aside, ec);
           // Only the caps that split the solid: a cap on the loop where a tube's inner wall meets
