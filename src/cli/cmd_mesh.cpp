@@ -174,6 +174,8 @@ class MeshRun {
         << " hexes (more than 20 million); use a larger size, or --force";
       throw InputError(m.str());
     }
+    // The default step (1% of the diagonal) is checked where mesh takes a larger one (medial_step):
+    // it takes more samples.
     for (const Solid& s : solids_) check_sample_count(a_.input, s, a_.sample_step, a_.force);
     const double t_read = seconds_since(t);
     if (a_.kernels_opt->count() && solids_.size() != 1)
@@ -467,6 +469,16 @@ class MeshRun {
     }
   }
 
+  // The medial surface's step for the decomposition: --sample-step, else the larger of its default
+  // (1% of the diagonal) and half the element size. The cuts are placed on medial edges refined
+  // onto the exact bisectors, and a medial face finer than the elements only costs time (the
+  // sampling still follows the local feature size down to a quarter of the step): at a size of
+  // diag / 25 the medial surface takes 0.3-0.6 of the time, with the same kernels on the shared
+  // models and the robustness sweep's parts (README).
+  double medial_step(const Solid& s) const {
+    return a_.sample_step > 0 ? a_.sample_step : std::max(default_sample_step(s), 0.5 * a_.size);
+  }
+
   // The medial decomposition (subdivide/solid_decomposition.hpp): the solid's medial surface, its
   // thin extruded regions cut out, the kernels meshed conformally (mesh_kernel_model). Nothing when
   // the solid stays one kernel (then it gets tets) or is not from a CAD file.
@@ -476,7 +488,7 @@ class MeshRun {
     if (lower_ext(s.source) == ".stl") return std::nullopt;
     subdivide::DecompositionOptions o;
     o.thin_ratio = a_.thin_ratio;
-    o.sample_step = a_.sample_step;
+    o.sample_step = medial_step(s);
     o.whole_when_uncut = false;  // an uncut solid gets tets from solids_ (mesh_tets), not from a BREP of itself
     if (!thin_possible) {
       // No pair of planar parallel faces close enough for a thin region: the medial surface would
@@ -491,7 +503,7 @@ class MeshRun {
     subdivide::KernelModel km;
     try {
       MedialSurfaceOptions mo;
-      mo.sample_step = a_.sample_step;
+      mo.sample_step = o.sample_step;
       const MedialObject medial = compute_medial_surface(std::make_shared<Solid>(s), mo);
       seconds["medial"] = seconds_since(t);
       t = clock_type::now();
@@ -511,7 +523,7 @@ class MeshRun {
     info["decomposition"] = {{"kernels", km.kernels.size()},       {"thin_regions", thin},
                              {"cuts_applied", rep.cuts_applied},   {"cuts_planned", rep.cuts_planned},
                              {"junction_caps", rep.junction_caps}, {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
-                             {"notes", rep.notes}};
+                             {"notes", rep.notes},                 {"sample_step", o.sample_step}};
     nlohmann::json regions = nlohmann::json::array();
     for (const auto& r : rep.regions) regions.push_back(region_json(r));
     info["decomposition"]["regions"] = regions;
@@ -710,7 +722,8 @@ void register_mesh(CLI::App& app) {
                   "Medial decomposition: a region is thin when its medial face's radius / sqrt(area) is below this "
                   "(default 0.25; 0 = every extruded region)");
   sub->add_option("--sample-step", args->sample_step,
-                  "Medial decomposition: medial surface sample step (default: 1% of the bounding-box diagonal)");
+                  "Medial decomposition: medial surface sample step (default: the larger of 1% of the bounding-box diagonal "
+                  "and half of --size)");
   sub->add_option("--scheme", args->scheme, "auto (sweep, mapped or kernels where possible, else tets; default) or tet");
   sub->add_option("--per-circle", args->per_circle,
                   "Tets: at most N elements per full circle on curved faces (holes, fillets; default 26)");

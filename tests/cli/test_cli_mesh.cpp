@@ -328,6 +328,14 @@ TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.999);
   for (const json& k : solid.at("kernels")) EXPECT_EQ(k.at("scheme").get<std::string>(), "sweep") << k.dump();
   EXPECT_GE(solid.at("kernels").size(), 3u);
+  // The medial surface's step: half the size (4.1), above 1% of the diagonal (0.985); --sample-step wins.
+  EXPECT_DOUBLE_EQ(solid.at("decomposition").at("sample_step").get<double>(), 4.1);
+  const Result fine = medmesh("mesh " + quote((dir_ / "thin_cup.step").string()) + " --size 8.2 --sample-step 2 -o " +
+                              quote(path("fine.msh").string()) + " --report " + quote(path("fine.json").string()));
+  ASSERT_EQ(fine.code, 0) << fine.err;
+  const json fine_report = json::parse(slurp(path("fine.json")));
+  EXPECT_DOUBLE_EQ(fine_report.at("solids")[0].at("decomposition").at("sample_step").get<double>(), 2.0);
+  EXPECT_GT(fine_report.at("volume").at("hex_share").get<double>(), 0.999);
 }
 
 // A hollow boss (a tube of radii 5 and 6, 15 tall) on a 40 x 40 x 2 plate, at diag / 25. The tube's
