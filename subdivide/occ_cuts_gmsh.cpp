@@ -1,7 +1,11 @@
 // The Gmsh module medmesh_occ: cut faces built with Gmsh's OpenCASCADE API and applied with
 // occ::fragment (see occ_cuts.hpp), and the STEP export of the kernels. Loaded by occ_cuts.cpp.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <string>
@@ -11,6 +15,7 @@
 
 #include "core/errors.hpp"
 #include "io/gmsh_session.hpp"
+#include "io/input_file.hpp"
 #include "subdivide/occ_backend.hpp"
 
 namespace medmesh::subdivide {
@@ -181,18 +186,70 @@ gmsh::vectorpair build_cut(const CutSheet& c, int volume) {
   return faces;
 }
 
-void load_volume(const std::string& path, int volume) {
-  import_quietly(path);
-  gmsh::vectorpair vols, others;
-  gmsh::model::getEntities(vols, 3);
-  bool found = false;
-  for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
-  if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
-  if (!others.empty()) {
-    gmsh::model::occ::remove(others, true);
-    gmsh::model::occ::synchronize();
+// The solid of the last load_volume, written alone as a BREP (OpenCASCADE's own format, read 10x
+// faster than STEP: i02o_m2 0.004 s against 0.05 s). Every try of a decomposition cuts the solid
+// loaded from it, the first one too (so that they all cut the same shape). Keyed on the file's
+// bytes, as the reader's import is.
+struct LoadedVolume {
+  std::string path, bytes, brep;
+  int volume = 0;
+  ~LoadedVolume() { forget(); }
+  void forget() {
+    if (!brep.empty()) std::remove(brep.c_str());
+    path.clear(), bytes.clear(), brep.clear();
   }
-  remove_free_entities();
+};
+LoadedVolume& last_volume() {
+  static LoadedVolume v;
+  return v;
+}
+
+// Removes every entity of the current model.
+void clear_current_model() {
+  gmsh::vectorpair all;
+  gmsh::model::getEntities(all);
+  if (all.empty()) return;
+  gmsh::model::occ::remove(all, true);
+  gmsh::model::occ::synchronize();
+}
+
+// Loads volume `volume` of `path` into the current model, alone; returns its tag there.
+int load_volume(const std::string& path, int volume) {
+  LoadedVolume& last = last_volume();
+  std::string bytes = read_input_file(path);
+  if (!(last.path == path && last.volume == volume && last.bytes == bytes)) {
+    last.forget();
+    import_quietly(path);
+    gmsh::vectorpair vols, others;
+    gmsh::model::getEntities(vols, 3);
+    bool found = false;
+    for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
+    if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
+    if (!others.empty()) {
+      gmsh::model::occ::remove(others, true);
+      gmsh::model::occ::synchronize();
+    }
+    remove_free_entities();
+    static int written = 0;
+    const std::string brep = (std::filesystem::temp_directory_path() /
+                              ("medmesh-occ-" + std::to_string(::getpid()) + "-" + std::to_string(++written) + ".brep"))
+                                 .string();
+    try {
+      QuietTerminal quiet;
+      gmsh::write(brep);
+    } catch (...) {
+      std::remove(brep.c_str());
+      return volume;  // no BREP: this try cuts the solid as loaded, the next loads the file again
+    }
+    last.path = path, last.bytes = std::move(bytes), last.brep = brep, last.volume = volume;
+    clear_current_model();
+  }
+  import_quietly(last.brep);
+  gmsh::vectorpair vols;
+  gmsh::model::getEntities(vols, 3);
+  if (vols.size() != 1) throw InternalError("OpenCASCADE: the solid written to " + last.brep + " reads back as " +
+                                            std::to_string(vols.size()) + " volumes");
+  return vols.front().second;
 }
 
 FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
@@ -206,8 +263,9 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
   // Each round drops the cuts that left a face inside a kernel; a cut that fails to build drops too.
   for (int round = 0; round < 12; ++round) {
     ScratchModel scratch;
+    int vol = volume;  // its tag in the scratch model
     try {
-      load_volume(cad_path, volume);
+      vol = load_volume(cad_path, volume);
     } catch (...) {
       rethrow_as_input_error(cad_path, "cannot read the solid");
     }
@@ -218,7 +276,7 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
       for (int i : active) {
         gmsh::vectorpair f;
         try {
-          f = build_cut(cuts[i], volume);
+          f = build_cut(cuts[i], vol);
         } catch (...) {
           dropped.push_back(i);
           continue;
@@ -242,9 +300,9 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
         // plate's face inside the tube; an open box's section at its floor, over the floor), which
         // has one volume on one side as a slit has, from a slit.
         gmsh::vectorpair own_faces;
-        gmsh::model::getBoundary({{3, volume}}, own_faces, false, false, false);
+        gmsh::model::getBoundary({{3, vol}}, own_faces, false, false, false);
         const std::size_t nbound = own_faces.size();
-        gmsh::vectorpair objects{{3, volume}};
+        gmsh::vectorpair objects{{3, vol}};
         objects.insert(objects.end(), own_faces.begin(), own_faces.end());
         gmsh::model::occ::fragment(objects, tools, out, map);
         gmsh::model::occ::synchronize();

@@ -3,6 +3,7 @@
 // (volumes sum to the solid's, every input face is covered by the kernel faces mapped to it, every
 // cut face is shared by exactly two kernels) and the regions isolated on each part.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -244,6 +245,52 @@ TEST(OccCuts, CapPartlyOnTheBoundaryIsAppliedNotDropped) {
   EXPECT_TRUE(none.applied_cuts.empty());
   EXPECT_TRUE(none.dropped_cuts.empty());
   EXPECT_EQ(none.volumes, 1);
+}
+
+// Further fragments of the same file load its solid from a BREP written by the first one: the
+// same results; a file rewritten under the same path is read again; the BREP is replaced, not
+// piled up in the temporary directory.
+TEST(OccCuts, RepeatedFragmentsOfAFileFollowItsContent) {
+  const fs::path file = fs::temp_directory_path() / ("medmesh_fragment_again_" + std::to_string(::getpid()) + ".step");
+  Cleanup c_file{file.string()};
+  const std::string out = (fs::temp_directory_path() / ("medmesh_fragment_again_" + std::to_string(::getpid()) + ".brep")).string();
+  Cleanup c_out{out};
+  CutSheet across;  // the plane x = 3 over the box's section
+  across.directrix = {{3, -1, -1}, {3, 5, -1}};
+  across.straight = true;
+  across.extrusion = {0, 0, 3};
+  auto occ_files = [] {
+    int n = 0;
+    const std::string prefix = "medmesh-occ-" + std::to_string(::getpid()) + "-";
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+      n += e.path().filename().string().rfind(prefix, 0) == 0;
+    return n;
+  };
+  fs::copy_file(test::box_step(4, 3, 1), file, fs::copy_options::overwrite_existing);
+  const FragmentResult first = fragment_solid(file.string(), 1, {across}, out);
+  EXPECT_EQ(first.volumes, 2);
+  EXPECT_EQ(first.applied_cuts, std::vector<int>{0});
+  std::vector<Solid> pieces = read_solids(out);
+  ASSERT_EQ(pieces.size(), 2u);
+  EXPECT_NEAR(std::min(pieces[0].volume, pieces[1].volume), 3.0, 1e-9);
+  for (int again = 0; again < 2; ++again) {
+    const FragmentResult fr = fragment_solid(file.string(), 1, {across}, out);
+    EXPECT_EQ(fr.volumes, 2);
+    EXPECT_EQ(fr.applied_cuts, first.applied_cuts);
+    pieces = read_solids(out);
+    ASSERT_EQ(pieces.size(), 2u);
+    EXPECT_NEAR(std::min(pieces[0].volume, pieces[1].volume), 3.0, 1e-9);
+  }
+  EXPECT_LE(occ_files(), 1);
+  // The same path, now a box 2 long: the plane x = 3 misses it.
+  fs::copy_file(test::box_step(2, 3, 1), file, fs::copy_options::overwrite_existing);
+  const FragmentResult shorter = fragment_solid(file.string(), 1, {across}, out);
+  EXPECT_EQ(shorter.volumes, 1);
+  EXPECT_TRUE(shorter.applied_cuts.empty());
+  pieces = read_solids(out);
+  ASSERT_EQ(pieces.size(), 1u);
+  EXPECT_NEAR(pieces[0].volume, 6.0, 1e-9);
+  EXPECT_LE(occ_files(), 1);
 }
 
 // The tube's feet on both plates are capped on the plates' faces: every kernel is a sweep (the
