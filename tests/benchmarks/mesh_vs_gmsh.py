@@ -28,7 +28,8 @@ Run with Debian's interpreter:
 (the .md gets the full table and the README's compact one; `--table-from OUT.json` prints the compact one
 again from the JSON summary.)
 
-`--baseline OTHER_MEDMESH` also runs another build (e.g. main's) on each model in the same loop, right
+`--repeat N` times medmesh (and the baseline) and Gmsh's tets N times each, alternating, and keeps
+the best of each. `--baseline OTHER_MEDMESH` also runs another build (e.g. main's) on each model in the same loop, right
 before this one, and adds a table of both times, the speed-up and whether the two meshes have the same
 element count and hex share (a faster build must not change the result).
 """
@@ -209,6 +210,8 @@ def main():
     ap.add_argument("--medmesh", default=os.path.join(root, "build", "medmesh"))
     ap.add_argument("--baseline", default=None, help="another medmesh build to time in the same loop")
     ap.add_argument("--divisions", type=float, default=25)
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="time medmesh (and --baseline) and Gmsh's tets N times, alternating; best of N each")
     ap.add_argument("--timeout", type=float, default=600)
     ap.add_argument("--work", default=os.path.join(root, "out", "bench-mesh-vs-gmsh"))
     ap.add_argument("--out", default=os.path.join(root, "out", "bench-mesh-vs-gmsh.md"))
@@ -226,10 +229,19 @@ def main():
         name = os.path.splitext(os.path.basename(model))[0]
         size = float("%.3g" % (diagonal(model) / a.divisions))
         base = os.path.join(a.work, name)
-        if a.baseline:
-            bs, berr = run_medmesh(a.baseline, model, size, base + "-baseline.msh", base + "-baseline.json", a.timeout)
-        ms, merr = run_medmesh(a.medmesh, model, size, base + "-medmesh.msh", base + "-medmesh.json", a.timeout)
-        ts, twall, terr = run_gmsh(model, size, "tet", base + "-gmsh-tet.msh", a.timeout)
+        # --repeat N: the timed runs alternate N times and each figure is the best of its N, so
+        # that a slow spell of the machine weighs on all of them alike.
+        bs = ms = ts = twall = None
+        berr = merr = terr = None
+        best = lambda old, new: new if old is None or (new is not None and new < old) else old
+        for _ in range(max(1, a.repeat)):
+            if a.baseline:
+                b1, e = run_medmesh(a.baseline, model, size, base + "-baseline.msh", base + "-baseline.json", a.timeout)
+                bs, berr = best(bs, b1), berr or e
+            m1, e = run_medmesh(a.medmesh, model, size, base + "-medmesh.msh", base + "-medmesh.json", a.timeout)
+            ms, merr = best(ms, m1), merr or e
+            t1, w1, e = run_gmsh(model, size, "tet", base + "-gmsh-tet.msh", a.timeout)
+            ts, twall, terr = best(ts, t1), best(twall, w1), terr or e
         hs, _, herr = run_gmsh(model, size, "hex", base + "-gmsh-hex.msh", a.timeout)
         mm = measure(base + "-medmesh.msh") if not merr else None
         tm = measure(base + "-gmsh-tet.msh") if not terr else None
