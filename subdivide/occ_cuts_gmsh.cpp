@@ -217,7 +217,8 @@ void clear_current_model() {
 int load_volume(const std::string& path, int volume) {
   LoadedVolume& last = last_volume();
   std::string bytes = read_input_file(path);
-  if (!(last.path == path && last.volume == volume && last.bytes == bytes)) {
+  std::error_code ec;
+  if (!(last.path == path && last.volume == volume && last.bytes == bytes && std::filesystem::exists(last.brep, ec))) {
     last.forget();
     import_quietly(path);
     gmsh::vectorpair vols, others;
