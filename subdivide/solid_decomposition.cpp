@@ -1344,8 +1344,14 @@ KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& o
   return km;
 }
 
-bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& options) {
-  if (!(options.thin_ratio > 0)) return true;
+namespace {
+
+// The walls between the candidate pairs of may_have_thin_regions: calls wall(t) for each pair that
+// passes its bound (every facing pair when options.thin_ratio is 0) until it returns true.
+template <class Wall>
+void visit_candidate_walls(const Solid& solid, const DecompositionOptions& options, Wall&& wall) {
+  const bool every = !(options.thin_ratio > 0);
+  auto passes = [&](double t, double area) { return every || 0.5 * t / std::sqrt(area) < options.thin_ratio; };
   // Planar faces: area-weighted normal and centroid from the boundary triangles.
   struct Plane {
     Vec3 normal, centroid;
@@ -1380,7 +1386,7 @@ bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& optio
       if (dot(a.normal, c.normal) > -std::cos(options.parallel_tolerance)) continue;  // not opposite
       const double t = -dot(c.centroid - a.centroid, a.normal);  // > 0: facing each other across material
       if (!(t > 0)) continue;
-      if (0.5 * t / std::sqrt(std::min(a.area, c.area)) < options.thin_ratio) return true;
+      if (passes(t, std::min(a.area, c.area)) && wall(t)) return;
     }
   // Coaxial cylinders: the same bound with t the difference of their radii.
   std::set<int> cylinders;
@@ -1397,9 +1403,26 @@ bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& optio
     for (std::size_t j = i + 1; j < rings.size(); ++j) {
       if (!coaxial(rings[i].first, rings[j].first, solid.diagonal())) continue;
       const double t = std::fabs(rings[i].first.radius - rings[j].first.radius);
-      if (t > 0 && 0.5 * t / std::sqrt(std::min(rings[i].second, rings[j].second)) < options.thin_ratio) return true;
+      if (t > 0 && passes(t, std::min(rings[i].second, rings[j].second)) && wall(t)) return;
     }
-  return false;
+}
+
+}  // namespace
+
+bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& options) {
+  if (!(options.thin_ratio > 0)) return true;
+  bool any = false;
+  visit_candidate_walls(solid, options, [&](double) { return any = true; });
+  return any;
+}
+
+double thinnest_candidate_wall(const Solid& solid, const DecompositionOptions& options) {
+  double thinnest = INFINITY;
+  visit_candidate_walls(solid, options, [&](double t) {
+    thinnest = std::min(thinnest, t);
+    return false;
+  });
+  return thinnest;
 }
 
 KernelModel decompose_solid(const Solid& solid, const DecompositionOptions& options, DecompositionReport* report) {

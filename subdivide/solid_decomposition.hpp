@@ -138,6 +138,13 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
 /// \pre solid.boundary tagged by face (as read_solids gives).
 bool may_have_thin_regions(const Solid& solid, const DecompositionOptions& options = {});
 
+/// The thinnest wall of the pairs may_have_thin_regions looks at (every pair of facing planar
+/// faces and of coaxial cylinders for thin_ratio 0): the smallest t among those that pass its
+/// bound; infinite when none does. A medial surface meant to find those regions needs samples
+/// closer than that across them (the medial surface's step: `mesh` takes at most twice it).
+/// \pre as may_have_thin_regions.
+double thinnest_candidate_wall(const Solid& solid, const DecompositionOptions& options = {});
+
 /// A solid that is a chain of sweeps (a pipe run: straight, bend, straight) cut at the planar
 /// sections of its smooth seams (seam_split.hpp) into kernels that are all sweeps (translational
 /// or rotational), sharing their faces. The model has no kernels (and no file is left) when the

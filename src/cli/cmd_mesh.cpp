@@ -470,13 +470,19 @@ class MeshRun {
   }
 
   // The medial surface's step for the decomposition: --sample-step, else the larger of its default
-  // (1% of the diagonal) and half the element size. The cuts are placed on medial edges refined
-  // onto the exact bisectors, and a medial face finer than the elements only costs time (the
-  // sampling still follows the local feature size down to a quarter of the step): at a size of
-  // diag / 25 the medial surface takes 0.3-0.6 of the time, with the same kernels on the shared
-  // models and the robustness sweep's parts (README).
+  // (1% of the diagonal) and half the element size, but at most twice the thinnest candidate wall
+  // (thinnest_candidate_wall). The cuts are placed on medial edges refined onto the exact
+  // bisectors, and a medial face finer than the elements only costs time (the sampling still
+  // follows the local feature size down to a quarter of the step); a wall much thinner than that
+  // quarter (a plate 0.3% of the diagonal thick at size diag / 15, sampled 2.8 thicknesses apart)
+  // loses its sheet. At size diag / 25 the medial surface takes 0.4-0.6 of the time on the shared
+  // models, with the same kernels (README).
   double medial_step(const Solid& s) const {
-    return a_.sample_step > 0 ? a_.sample_step : std::max(default_sample_step(s), 0.5 * a_.size);
+    if (a_.sample_step > 0) return a_.sample_step;
+    subdivide::DecompositionOptions o;
+    o.thin_ratio = a_.thin_ratio;
+    const double wall = subdivide::thinnest_candidate_wall(s, o);
+    return std::max(default_sample_step(s), std::min(0.5 * a_.size, 2 * wall));
   }
 
   // The medial decomposition (subdivide/solid_decomposition.hpp): the solid's medial surface, its

@@ -328,14 +328,47 @@ TEST_F(CliMesh, CoaxialWallIsCutAndSwept) {
   EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.999);
   for (const json& k : solid.at("kernels")) EXPECT_EQ(k.at("scheme").get<std::string>(), "sweep") << k.dump();
   EXPECT_GE(solid.at("kernels").size(), 3u);
-  // The medial surface's step: half the size (4.1), above 1% of the diagonal (0.985); --sample-step wins.
-  EXPECT_DOUBLE_EQ(solid.at("decomposition").at("sample_step").get<double>(), 4.1);
-  const Result fine = medmesh("mesh " + quote((dir_ / "thin_cup.step").string()) + " --size 8.2 --sample-step 2 -o " +
+  // The medial surface's step: twice the wall (2), under half the size (4.1) and above 1% of the
+  // diagonal (0.985); --sample-step wins.
+  EXPECT_DOUBLE_EQ(solid.at("decomposition").at("sample_step").get<double>(), 2.0);
+  const Result fine = medmesh("mesh " + quote((dir_ / "thin_cup.step").string()) + " --size 8.2 --sample-step 3 -o " +
                               quote(path("fine.msh").string()) + " --report " + quote(path("fine.json").string()));
   ASSERT_EQ(fine.code, 0) << fine.err;
   const json fine_report = json::parse(slurp(path("fine.json")));
-  EXPECT_DOUBLE_EQ(fine_report.at("solids")[0].at("decomposition").at("sample_step").get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(fine_report.at("solids")[0].at("decomposition").at("sample_step").get<double>(), 3.0);
   EXPECT_GT(fine_report.at("volume").at("hex_share").get<double>(), 0.999);
+}
+
+// A plate 180 x 120 and 0.65 thick (0.3% of its diagonal) with a boss and a hole, at diag / 15. At
+// half the size (7.2) the medial surface's samples are 2.8 thicknesses apart across the plate, whose
+// sheet is then lost (all tets); its step is at most twice the thinnest candidate wall, so it stays
+// at the default 1% of the diagonal and the plate is swept.
+const char* kMakeVeryThinPlate = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+o = gmsh.model.occ
+p = o.addBox(0, 0, 0, 180, 120, 0.65)
+b = o.addCylinder(60, 60, 0.65, 0, 0, 10, 10)
+u = o.fuse([(3, p)], [(3, b)])[0]
+h = o.addCylinder(130, 60, -1, 0, 0, 3, 12)
+o.cut(u, [(3, h)])
+o.synchronize()
+gmsh.write(sys.argv[1] + "/very_thin_plate.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, VeryThinPlateKeepsItsSheetAtACoarseSize) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const double diag = std::sqrt(180.0 * 180 + 120.0 * 120 + 10.65 * 10.65);
+  const Result r = mesh_generated(kMakeVeryThinPlate, "", "very_thin_plate.step", std::to_string(diag / 15), "thin");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json report = json::parse(slurp(path("thin.json")));
+  const json& solid = report.at("solids")[0];
+  EXPECT_NEAR(solid.at("decomposition").at("sample_step").get<double>(), 0.01 * diag, 1e-6 * diag);
+  EXPECT_GE(solid.at("decomposition").at("thin_regions").get<int>(), 1);
+  EXPECT_GT(report.at("volume").at("hex_share").get<double>(), 0.15);
+  expect_valid_hexes(solid);
 }
 
 // A hollow boss (a tube of radii 5 and 6, 15 tall) on a 40 x 40 x 2 plate, at diag / 25. The tube's

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "core/errors.hpp"
 #include "io/solid_reader.hpp"
@@ -631,6 +632,26 @@ TEST(SolidDecomposition, ThinRegionPrefilterIsALowerBoundOfTheAspect) {
       std::error_code ec;
       std::filesystem::remove(km.brep_path, ec);
     }
+  }
+}
+
+// The thinnest wall among the prefilter's pairs: the box 4 x 3 x 1's two large faces (1; its other
+// pairs fail the bound), the tube's wall (0.2, no planar pair), nothing in a cube at the default
+// ratio, and its side (1) when every pair counts (thin_ratio 0); finite exactly where the prefilter
+// says yes.
+TEST(SolidDecomposition, ThinnestCandidateWallIsThatOfTheThinPairs) {
+  DecompositionOptions every;
+  every.thin_ratio = 0;
+  for (const auto& [path, wall, every_wall] :
+       {std::tuple{test::box_step(4, 3, 1), 1.0, 1.0}, std::tuple{test::tube_step(1, 0.8, 10), 0.2, 0.2},
+        std::tuple{test::box_step(1, 1, 1), double(INFINITY), 1.0}, std::tuple{test::box_step(4, 3, 2), double(INFINITY), 2.0}}) {
+    auto solids = read_solids(path);
+    ASSERT_EQ(solids.size(), 1u);
+    const double t = thinnest_candidate_wall(solids[0]);
+    if (std::isfinite(wall)) EXPECT_NEAR(t, wall, 1e-6) << path;
+    else EXPECT_EQ(t, INFINITY) << path;
+    EXPECT_EQ(std::isfinite(t), may_have_thin_regions(solids[0])) << path;
+    EXPECT_NEAR(thinnest_candidate_wall(solids[0], every), every_wall, 1e-6) << path;
   }
 }
 
