@@ -52,10 +52,13 @@ struct FragmentResult {
 /// disc over a face beyond the material) are neither: they split nothing and stay boundary. With
 /// no cuts the solid alone is written.
 /// \pre cad_path is a STEP/BREP/IGES file read_solids reads; `volume` is one of its volume tags.
-/// \throw InputError if the file cannot be read or has no such volume; InternalError if OCC fails
-///        or the module cannot be loaded.
+/// With cuts, OpenCASCADE runs in a forked child that is stopped after `time_limit_seconds` (a
+/// Boolean of a solid with many cuts can run for many minutes; the shared models' take 0.03-0.9 s).
+/// \throw InputError if the file cannot be read or has no such volume; TimeLimitError past the time
+///        limit (no file written); InternalError if OCC fails or the module cannot be loaded;
+///        InvalidArgument for a malformed cut or a time limit that is not positive.
 FragmentResult fragment_solid(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
-                              const std::string& brep_out);
+                              const std::string& brep_out, double time_limit_seconds = 30);
 
 /// The volumes of the BREP file `brep_path` as one STEP file's text, each solid (product) named:
 /// `names` maps volume tag -> name (volumes without a name keep OCC's). Readers that keep product

@@ -5,14 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gmsh.h>
 
+#include "core/child_process.hpp"
 #include "core/errors.hpp"
 #include "io/gmsh_session.hpp"
 #include "io/input_file.hpp"
@@ -186,10 +189,11 @@ gmsh::vectorpair build_cut(const CutSheet& c, int volume) {
   return faces;
 }
 
-// The solid of the last load_volume, written alone as a BREP (OpenCASCADE's own format, read 10x
+// The solid of the last prepare_volume, written alone as a BREP (OpenCASCADE's own format, read 10x
 // faster than STEP: i02o_m2 0.004 s against 0.05 s). Every try of a decomposition cuts the solid
 // loaded from it, the first one too (so that they all cut the same shape). Keyed on the file's
-// bytes, as the reader's import is.
+// bytes, as the reader's import is. Written by this process, never by a fragment's child (whose
+// files would outlive it).
 struct LoadedVolume {
   std::string path, bytes, brep;
   int volume = 0;
@@ -204,59 +208,73 @@ LoadedVolume& last_volume() {
   return v;
 }
 
-// Removes every entity of the current model.
-void clear_current_model() {
-  gmsh::vectorpair all;
-  gmsh::model::getEntities(all);
-  if (all.empty()) return;
-  gmsh::model::occ::remove(all, true);
-  gmsh::model::occ::synchronize();
-}
-
-// Loads volume `volume` of `path` into the current model, alone; returns its tag there.
-int load_volume(const std::string& path, int volume) {
+// Writes the BREP of volume `volume` of `path` for load_volume, unless the last one is that.
+// \throw InputError if the file has no such volume or cannot be read.
+void prepare_volume(const std::string& path, int volume) {
   LoadedVolume& last = last_volume();
   std::string bytes = read_input_file(path);
   std::error_code ec;
-  if (!(last.path == path && last.volume == volume && last.bytes == bytes && std::filesystem::exists(last.brep, ec))) {
-    last.forget();
+  if (last.path == path && last.volume == volume && last.bytes == bytes && std::filesystem::exists(last.brep, ec)) return;
+  last.forget();
+  ScratchModel scratch;
+  try {
     import_quietly(path);
-    gmsh::vectorpair vols, others;
-    gmsh::model::getEntities(vols, 3);
-    bool found = false;
-    for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
-    if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
-    if (!others.empty()) {
-      gmsh::model::occ::remove(others, true);
-      gmsh::model::occ::synchronize();
-    }
-    remove_free_entities();
-    static int written = 0;
-    const std::string brep = (std::filesystem::temp_directory_path() /
-                              ("medmesh-occ-" + std::to_string(::getpid()) + "-" + std::to_string(++written) + ".brep"))
-                                 .string();
-    try {
-      QuietTerminal quiet;
-      gmsh::write(brep);
-    } catch (...) {
-      std::remove(brep.c_str());
-      return volume;  // no BREP: this try cuts the solid as loaded, the next loads the file again
-    }
-    last.path = path, last.bytes = std::move(bytes), last.brep = brep, last.volume = volume;
-    clear_current_model();
+  } catch (...) {
+    rethrow_as_input_error(path, "cannot read the solid");
   }
-  import_quietly(last.brep);
-  gmsh::vectorpair vols;
+  gmsh::vectorpair vols, others;
   gmsh::model::getEntities(vols, 3);
-  if (vols.size() != 1) throw InternalError("OpenCASCADE: the solid written to " + last.brep + " reads back as " +
-                                            std::to_string(vols.size()) + " volumes");
-  return vols.front().second;
+  bool found = false;
+  for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
+  if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
+  if (!others.empty()) {
+    gmsh::model::occ::remove(others, true);
+    gmsh::model::occ::synchronize();
+  }
+  remove_free_entities();
+  static int written = 0;
+  const std::string brep = (std::filesystem::temp_directory_path() /
+                            ("medmesh-occ-" + std::to_string(::getpid()) + "-" + std::to_string(++written) + ".brep"))
+                               .string();
+  try {
+    QuietTerminal quiet;
+    gmsh::write(brep);
+  } catch (...) {
+    std::remove(brep.c_str());
+    return;  // no BREP: load_volume reads the input file
+  }
+  last.path = path, last.bytes = std::move(bytes), last.brep = brep, last.volume = volume;
 }
 
-FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
-                                   const std::string& brep_out) {
-  std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
-  check_file(cad_path);
+// Loads volume `volume` of `path` into the current model, alone, from prepare_volume's BREP (or the
+// file itself, if there is none); returns its tag there.
+int load_volume(const std::string& path, int volume) {
+  const LoadedVolume& last = last_volume();
+  if (last.path == path && last.volume == volume && !last.brep.empty()) {
+    import_quietly(last.brep);
+    gmsh::vectorpair vols;
+    gmsh::model::getEntities(vols, 3);
+    if (vols.size() != 1) throw InternalError("OpenCASCADE: the solid written to " + last.brep + " reads back as " +
+                                              std::to_string(vols.size()) + " volumes");
+    return vols.front().second;
+  }
+  import_quietly(path);
+  gmsh::vectorpair vols, others;
+  gmsh::model::getEntities(vols, 3);
+  bool found = false;
+  for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
+  if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
+  if (!others.empty()) {
+    gmsh::model::occ::remove(others, true);
+    gmsh::model::occ::synchronize();
+  }
+  remove_free_entities();
+  return volume;
+}
+
+// The fragment's rounds (in the child of fragment_solid_impl).
+FragmentResult fragment_rounds(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
+                               const std::string& brep_out) {
   std::vector<int> active(cuts.size());
   for (std::size_t i = 0; i < cuts.size(); ++i) active[i] = static_cast<int>(i);
   FragmentResult result;
@@ -362,6 +380,76 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
     throw InternalError("OpenCASCADE could not fragment the solid with the cuts (" + failure + ")");
   }
   throw InternalError("OpenCASCADE: the cuts kept leaving faces inside the kernels");
+}
+
+// FragmentResult and errors, child -> parent: a kind byte ('r' result, 'i' InputError, 'e' any
+// other error) and the result's counts or the message.
+std::string encode_result(const FragmentResult& r) {
+  std::string b(1, 'r');
+  auto put = [&](long x) { b.append(reinterpret_cast<const char*>(&x), sizeof x); };
+  put(r.volumes);
+  for (const auto* v : {&r.dropped_cuts, &r.applied_cuts}) {
+    put(static_cast<long>(v->size()));
+    for (int x : *v) put(x);
+  }
+  return b;
+}
+bool decode_result(const std::string& b, FragmentResult& r) {
+  std::size_t at = 1;
+  auto get = [&](long& x) {
+    if (at + sizeof x > b.size()) return false;
+    std::memcpy(&x, b.data() + at, sizeof x);
+    at += sizeof x;
+    return true;
+  };
+  long n = 0;
+  if (!get(n)) return false;
+  r.volumes = static_cast<int>(n);
+  for (auto* v : {&r.dropped_cuts, &r.applied_cuts}) {
+    if (!get(n) || n < 0 || static_cast<std::size_t>(n) > b.size()) return false;
+    v->resize(static_cast<std::size_t>(n));
+    for (int& x : *v) {
+      long y = 0;
+      if (!get(y)) return false;
+      x = static_cast<int>(y);
+    }
+  }
+  return at == b.size();
+}
+
+// In a forked child with a time limit: OpenCASCADE's Boolean fragment of a solid with many cuts
+// can run for many minutes (a waffle plate of 10 crossing ribs: past 300 s in PaveFiller). The
+// solid's BREP is written here first, so that it outlives the child. Without cuts (the solid
+// written alone) in this process.
+FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
+                                   const std::string& brep_out, double time_limit_seconds) {
+  std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
+  check_file(cad_path);
+  prepare_volume(cad_path, volume);
+  if (cuts.empty()) return fragment_rounds(cad_path, volume, cuts, brep_out);  // no Boolean: the solid written alone
+  const ChildResult c = run_in_child([&] {
+    try {
+      return encode_result(fragment_rounds(cad_path, volume, cuts, brep_out));
+    } catch (const InputError& e) {
+      return "i" + std::string(e.what());
+    } catch (const std::exception& e) {
+      return "e" + std::string(e.what());
+    }
+  }, time_limit_seconds);
+  if (c.timed_out) {
+    std::error_code ec;
+    std::filesystem::remove(brep_out, ec);
+    std::ostringstream m;
+    m << "OpenCASCADE's fragment of the solid with " << cuts.size() << " cut" << (cuts.size() == 1 ? "" : "s")
+      << " did not finish in " << time_limit_seconds << " s";
+    throw TimeLimitError(m.str());
+  }
+  if (!c.ok || c.bytes.empty()) throw InternalError("OpenCASCADE's fragment " + (c.ok ? std::string("sent nothing") : c.why));
+  if (c.bytes[0] == 'i') throw InputError(c.bytes.substr(1));
+  if (c.bytes[0] == 'e') throw InternalError(c.bytes.substr(1));
+  FragmentResult r;
+  if (c.bytes[0] != 'r' || !decode_result(c.bytes, r)) throw InternalError("OpenCASCADE's fragment: its result was incomplete");
+  return r;
 }
 
 std::vector<int> write_step_impl(const std::string& brep_path, const std::string& step_out) {

@@ -995,8 +995,9 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
                             DecompositionReport* report) {
   if (medial.dimension != 3) throw InvalidArgument("decompose_solid: the medial object is not a medial surface");
   if (!(options.thin_ratio >= 0) || !(options.min_taper >= 0 && options.min_taper <= 1) ||
-      !(options.parallel_tolerance >= 0) || !(options.overshoot > 0 && options.overshoot < 1))
-    throw InvalidArgument("decompose_solid: thin_ratio >= 0, min_taper in [0, 1], overshoot in (0, 1)");
+      !(options.parallel_tolerance >= 0) || !(options.overshoot > 0 && options.overshoot < 1) ||
+      !(options.fragment_time_limit > 0))
+    throw InvalidArgument("decompose_solid: thin_ratio >= 0, min_taper in [0, 1], overshoot in (0, 1), fragment_time_limit > 0");
   if (!solid.geometry) throw InvalidArgument("decompose_solid: the solid has no surface geometry");
   check_cad_source(solid);
   const auto start = std::chrono::steady_clock::now();
@@ -1017,7 +1018,7 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       km.original_face.clear();
       return;
     }
-    fragment_solid(solid.source, solid.id, {}, km.brep_path);
+    fragment_solid(solid.source, solid.id, {}, km.brep_path, options.fragment_time_limit);
     fill_kernels(solid, km);
     for (auto& k : km.kernels) {
       if (scheme == KernelScheme::Tet) {
@@ -1038,15 +1039,17 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     // (a surface mesh of each) is most of a try (i04o_m4: 3 of its 4 s of cutting).
     std::vector<int> last_dropped;  // cuts the last attempt left out (occ_cuts.hpp)
     std::vector<int> last_applied;  // cuts that split the solid in the last attempt
+    std::string out_of_time;        // set when a fragment ran past its time limit: no more tries
     using Filter = std::function<bool(const FragmentResult&)>;
     auto attempt = [&](const std::vector<CutSheet>& cuts, const Filter& splits_more = {}) -> std::string {
       std::string why;
       last_dropped.clear();
       last_applied.clear();
+      km.kernels.clear();
+      km.original_face.clear();
+      if (!out_of_time.empty()) return out_of_time;
       try {
-        km.kernels.clear();
-        km.original_face.clear();
-        FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
+        FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit);
         last_dropped = fr.dropped_cuts;
         last_applied = fr.applied_cuts;
         rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
@@ -1066,6 +1069,8 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
             why = m.str();
           }
         }
+      } catch (const TimeLimitError& e) {
+        why = out_of_time = std::string("cutting failed: ") + e.what();
       } catch (const Error& e) {
         why = std::string("cutting failed: ") + e.what();
       } catch (const std::exception& e) {
@@ -1280,6 +1285,8 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       if (!kept_caps.empty())
         rep.notes.push_back(std::to_string(kept_caps.size()) + " junction cap" + (kept_caps.size() == 1 ? "" : "s") +
                             " where a rib or boss meets its plate");
+      else if (!out_of_time.empty())
+        rep.notes.push_back("junction caps left out (" + out_of_time + "; no further tries)");
       else if (tries > 0)
         rep.notes.push_back("junction caps left out (no more hex)");
     }
@@ -1325,7 +1332,7 @@ KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& o
   if (cuts.empty()) return none("no smooth planar seam and no levels of a prism");
   km.brep_path = new_brep_path(options);
   try {
-    const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path);
+    const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit);
     rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
     rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
     fill_kernels(solid, km);

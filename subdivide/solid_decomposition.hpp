@@ -74,6 +74,9 @@ struct DecompositionOptions {
   double sample_step = 0;
   /// Folder of the kernels' BREP file. Empty = the system's temporary folder.
   std::string work_dir;
+  /// Seconds each OpenCASCADE fragment may take (fragment_solid). One that runs out ends the
+  /// cutting: no further tries, the solid stays whole (the report says why). Default 30.
+  double fragment_time_limit = 30;
 };
 
 /// One candidate extruded region: medial faces with the same pair of defining object faces.

@@ -47,4 +47,10 @@ struct InternalError : Error {
   using Error::Error;
 };
 
+/// A step ran past its time limit (OpenCASCADE's Boolean fragment of a solid with many cuts): the
+/// caller may fall back to a simpler scheme.
+struct TimeLimitError : InternalError {
+  using InternalError::InternalError;
+};
+
 }  // namespace medmesh

@@ -294,6 +294,38 @@ TEST(OccCuts, RepeatedFragmentsOfAFileFollowItsContent) {
   EXPECT_LE(occ_files(), 1);
 }
 
+// A fragment past its time limit throws TimeLimitError and writes no file; a decomposition whose
+// first fragment runs out of time keeps the solid whole, says why, and tries no more.
+TEST(OccCuts, FragmentPastItsTimeLimitIsATimeLimitError) {
+  const std::string step = test::thin_plate_with_boss_step();
+  const Solid s = read_one(step);
+  CutSheet across;
+  across.directrix = {{-100, 0.5, -100}, {100, 0.5, -100}};
+  across.straight = true;
+  across.extrusion = {0, 0, 200};
+  const std::string out = (fs::temp_directory_path() / ("medmesh_time_limit_" + std::to_string(::getpid()) + ".brep")).string();
+  Cleanup c{out};
+  EXPECT_THROW(fragment_solid(step, s.id, {across}, out, 1e-4), TimeLimitError);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_THROW(fragment_solid(step, s.id, {across}, out, 0), InvalidArgument);
+  EXPECT_NO_THROW(fragment_solid(step, s.id, {across}, out, 60));
+  EXPECT_TRUE(fs::exists(out));
+
+  const MedialObject medial = compute_medial_surface(std::make_shared<Solid>(s));
+  DecompositionOptions quick;
+  quick.fragment_time_limit = 1e-4;
+  DecompositionReport rep;
+  const KernelModel km = decompose_solid(s, medial, quick, &rep);
+  Cleanup c_km{km.brep_path};
+  EXPECT_GT(rep.cuts_planned, 0);
+  EXPECT_EQ(rep.cuts_applied, 0);
+  EXPECT_NE(rep.fallback_reason.find("did not finish in"), std::string::npos) << rep.fallback_reason;
+  ASSERT_EQ(km.kernels.size(), 1u);  // whole (whole_when_uncut): no cut
+  EXPECT_EQ(km.kernels[0].scheme, KernelScheme::Tet);
+  quick.fragment_time_limit = 0;
+  EXPECT_THROW(decompose_solid(s, medial, quick, &rep), InvalidArgument);
+}
+
 // The tube's feet on both plates are capped on the plates' faces: every kernel is a sweep (the
 // junctions were tet kernels while each cap counted as a slit).
 TEST(SolidDecomposition, TubeBetweenPlatesHasItsFeetCapped) {
