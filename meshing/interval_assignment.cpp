@@ -33,7 +33,7 @@
 // when it runs out the best solution is returned with the smallest bound of the open nodes, so
 // the gap cost - lower_bound is proven (0.05-0.15 % on random 2000-curve decompositions).
 //
-// Never gives up. All variables live in the finite box [min, max_intervals], every branching
+// Gives up only after max_search_nodes without a solution. All variables live in the finite box [min, max_intervals], every branching
 // splits the box of one integer variable into two strictly smaller ones, so the tree is finite
 // and the complete search finds an integer solution in the box whenever one exists, or proves
 // there is none (then InputError). The budget only ends the optimisation: while no solution is
@@ -381,6 +381,7 @@ struct Component {
 
 struct BnbResult {
   bool found = false;
+  bool gave_up = false;  // no solution within IntervalOptions::max_search_nodes
   std::vector<int> value;  // per component class
   double cost = 0, bound = 0;
   bool optimal = true;
@@ -461,7 +462,7 @@ class ComponentSolver {
     lp_ = fresh_();
   }
 
-  BnbResult run(int& budget, int& nodes_total) {
+  BnbResult run(int& budget, int& nodes_total, long max_search_nodes) {
     const int nc = static_cast<int>(comp_.classes.size());
     const int nk = static_cast<int>(comp_.kvars.size());
     struct Node {
@@ -492,6 +493,7 @@ class ComponentSolver {
     double open_bound = std::numeric_limits<double>::infinity();  // bound of unexplored nodes
     std::vector<int> ivals(problem_.target.size(), 0);
     int nodes_total_here = 0;
+    long searched = 0;  // nodes solved in this component
     bool retry_next = false;  // `next` is a node solved again on a fresh tableau
     while (next || !open.empty()) {
       Node node;
@@ -512,8 +514,13 @@ class ComponentSolver {
         for (const Node& o : open) open_bound = std::min(open_bound, o.bound);
         break;
       }
+      if (!res.found && searched >= max_search_nodes) {
+        res.gave_up = true;
+        break;
+      }
       --budget;
       ++nodes_total;
+      ++searched;
       apply(node.lo, node.hi);
       int st = lp_->solve();
       if (st == -1) {
@@ -733,6 +740,7 @@ IntervalSolution assign_intervals(const IntervalProblem& problem, const Interval
   const int nc = static_cast<int>(problem.target.size());
   const int cap = options.max_intervals;
   if (cap < 1) throw InvalidArgument("interval assignment: max_intervals must be >= 1");
+  if (options.max_search_nodes < 1) throw InvalidArgument("interval assignment: max_search_nodes must be >= 1");
   if (!problem.min_intervals.empty() && static_cast<int>(problem.min_intervals.size()) != nc)
     throw InvalidArgument("interval assignment: min_intervals has the wrong size");
   if (!problem.fixed.empty() && static_cast<int>(problem.fixed.size()) != nc)
@@ -893,10 +901,13 @@ IntervalSolution assign_intervals(const IntervalProblem& problem, const Interval
   for (const Component& comp : comps) {
     int budget = options.max_branch_nodes;
     ComponentSolver solver(comp, rows, info, problem, curve_class, cap, options.gomory_rounds);
-    BnbResult res = solver.run(budget, sol.branch_nodes);
+    BnbResult res = solver.run(budget, sol.branch_nodes, options.max_search_nodes);
     if (!res.found) {
       std::string msg = kernel_name(comp.kernels.front()) + ": the interval conditions of this kernel";
       if (comp.kernels.size() > 1) msg += " and the " + std::to_string(comp.kernels.size() - 1) + " kernels it is linked to";
+      if (res.gave_up)
+        throw IntervalInfeasible(msg + " have no integer solution found within " + std::to_string(options.max_search_nodes) +
+                                     " branch nodes", comp.kernels);
       throw IntervalInfeasible(msg + " have no integer solution", comp.kernels);
     }
     for (std::size_t i = 0; i < comp.classes.size(); ++i) class_value[comp.classes[i]] = res.value[i];

@@ -77,6 +77,11 @@ struct IntervalOptions {
   /// Largest number of intervals of a curve and of a midpoint k_j: the search box (the LP needs
   /// finite bounds). Default 100000; solutions beyond it are not considered.
   int max_intervals = 100000;
+  /// Branch-and-bound nodes per component after which a search that has found no solution gives
+  /// up (IntervalInfeasible, "no integer solution found within N branch nodes"): the box is finite
+  /// but far too large to exhaust, and a ribbed disc's sweep source face searched past 300 s.
+  /// Default 100000.
+  long max_search_nodes = 100000;
 };
 
 struct IntervalSolution {

@@ -520,6 +520,27 @@ TEST(IntervalAssignment, InfeasibleThrowsInputError) {
   EXPECT_THROW(assign_intervals(c), medmesh::InputError);
 }
 
+TEST(IntervalAssignment, SearchWithoutASolutionGivesUpAtItsNodeLimit) {
+  // A triangle of targets 3, 3, 3: the relaxation's k's are half-integral (odd total), so the first
+  // solution needs branching. With one node allowed the search gives up and says so; by default it
+  // finds the solution.
+  IntervalProblem r;
+  r.target = {3, 3, 3};
+  r.kernels = {midpoint({{0}, {1}, {2}})};
+  IntervalOptions one;
+  one.max_search_nodes = 1;
+  try {
+    assign_intervals(r, one);
+    ADD_FAILURE() << "no IntervalInfeasible";
+  } catch (const medmesh::IntervalInfeasible& e) {
+    EXPECT_NE(std::string(e.what()).find("no integer solution found within 1 branch nodes"), std::string::npos) << e.what();
+  }
+  const IntervalSolution s = assign_intervals(r);
+  expect_valid(r, s);
+  one.max_search_nodes = 0;
+  EXPECT_THROW(assign_intervals(r, one), medmesh::InvalidArgument);
+}
+
 TEST(IntervalAssignment, BadArgumentsThrowInvalidArgument) {
   IntervalProblem p;
   p.target = {3, 5, 3, 5};
