@@ -208,6 +208,21 @@ LoadedVolume& last_volume() {
   return v;
 }
 
+// Removes every volume of the current model but `volume` (read from `path`), and what bounds none.
+// \throw InputError if there is no such volume.
+void keep_only_volume(const std::string& path, int volume) {
+  gmsh::vectorpair vols, others;
+  gmsh::model::getEntities(vols, 3);
+  bool found = false;
+  for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
+  if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
+  if (!others.empty()) {
+    gmsh::model::occ::remove(others, true);
+    gmsh::model::occ::synchronize();
+  }
+  remove_free_entities();
+}
+
 // Writes the BREP of volume `volume` of `path` for load_volume, unless the last one is that.
 // \throw InputError if the file has no such volume or cannot be read.
 void prepare_volume(const std::string& path, int volume) {
@@ -222,16 +237,7 @@ void prepare_volume(const std::string& path, int volume) {
   } catch (...) {
     rethrow_as_input_error(path, "cannot read the solid");
   }
-  gmsh::vectorpair vols, others;
-  gmsh::model::getEntities(vols, 3);
-  bool found = false;
-  for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
-  if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
-  if (!others.empty()) {
-    gmsh::model::occ::remove(others, true);
-    gmsh::model::occ::synchronize();
-  }
-  remove_free_entities();
+  keep_only_volume(path, volume);
   static int written = 0;
   const std::string brep = (std::filesystem::temp_directory_path() /
                             ("medmesh-occ-" + std::to_string(::getpid()) + "-" + std::to_string(++written) + ".brep"))
@@ -259,16 +265,7 @@ int load_volume(const std::string& path, int volume) {
     return vols.front().second;
   }
   import_quietly(path);
-  gmsh::vectorpair vols, others;
-  gmsh::model::getEntities(vols, 3);
-  bool found = false;
-  for (const auto& v : vols) (v.second == volume ? found = true : (others.push_back(v), false));
-  if (!found) throw InputError(path + ": no volume " + std::to_string(volume));
-  if (!others.empty()) {
-    gmsh::model::occ::remove(others, true);
-    gmsh::model::occ::synchronize();
-  }
-  remove_free_entities();
+  keep_only_volume(path, volume);
   return volume;
 }
 
