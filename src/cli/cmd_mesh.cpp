@@ -412,7 +412,11 @@ class MeshRun {
         // medial decomposition, other solids may be cut at the levels of a prism.
         subdivide::DecompositionOptions thin_o;
         thin_o.thin_ratio = a_.thin_ratio;
-        const bool thin_possible = lower_ext(s.source) != ".stl" && subdivide::may_have_thin_regions(s, thin_o);
+        // The thinnest candidate wall also bounds the medial step (medial_step): asked once, it
+        // answers may_have_thin_regions too (finite exactly where that says yes, at thin_ratio > 0).
+        const bool stl = lower_ext(s.source) == ".stl";
+        const double wall = stl ? INFINITY : subdivide::thinnest_candidate_wall(s, thin_o);
+        const bool thin_possible = !stl && (!(a_.thin_ratio > 0) || std::isfinite(wall));
         if (std::optional<meshing::Mesh> m = mesh_mapped(i, info, seconds)) {
           scheme = meshing::MeshScheme::Mapped;
           return std::move(*m);
@@ -421,7 +425,7 @@ class MeshRun {
           scheme = meshing::MeshScheme::Unspecified;  // several sweeps
           return std::move(*m);
         }
-        if (std::optional<meshing::Mesh> m = mesh_decomposed(i, thin_possible, info, seconds)) {
+        if (std::optional<meshing::Mesh> m = mesh_decomposed(i, thin_possible, wall, info, seconds)) {
           scheme = meshing::MeshScheme::Unspecified;  // several kernels, each with its scheme
           return std::move(*m);
         }
@@ -477,24 +481,23 @@ class MeshRun {
   // quarter (a plate 0.3% of the diagonal thick at size diag / 15, sampled 2.8 thicknesses apart)
   // loses its sheet. At size diag / 25 the medial surface takes 0.4-0.6 of the time on the shared
   // models, with the same kernels (README).
-  double medial_step(const Solid& s) const {
+  // `wall`: thinnest_candidate_wall of the solid.
+  double medial_step(const Solid& s, double wall) const {
     if (a_.sample_step > 0) return a_.sample_step;
-    subdivide::DecompositionOptions o;
-    o.thin_ratio = a_.thin_ratio;
-    const double wall = subdivide::thinnest_candidate_wall(s, o);
     return std::max(default_sample_step(s), std::min(0.5 * a_.size, 2 * wall));
   }
 
   // The medial decomposition (subdivide/solid_decomposition.hpp): the solid's medial surface, its
   // thin extruded regions cut out, the kernels meshed conformally (mesh_kernel_model). Nothing when
   // the solid stays one kernel (then it gets tets) or is not from a CAD file.
-  // `thin_possible`: may_have_thin_regions of the solid (mesh_solid asks it once).
-  std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, bool thin_possible, json& info, json& seconds) {
+  // `thin_possible`: may_have_thin_regions of the solid, `wall` its thinnest_candidate_wall (mesh_solid
+  // asks once).
+  std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, bool thin_possible, double wall, json& info, json& seconds) {
     const Solid& s = solids_[i];
     if (lower_ext(s.source) == ".stl") return std::nullopt;
     subdivide::DecompositionOptions o;
     o.thin_ratio = a_.thin_ratio;
-    o.sample_step = medial_step(s);
+    o.sample_step = medial_step(s, wall);
     o.whole_when_uncut = false;  // an uncut solid gets tets from solids_ (mesh_tets), not from a BREP of itself
     if (!thin_possible) {
       // No pair of planar parallel faces close enough for a thin region: the medial surface would
