@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <iostream>
 #include <map>
 #include <set>
@@ -18,6 +17,7 @@
 
 #include <gmsh.h>
 
+#include "core/byte_codec.hpp"
 #include "core/child_process.hpp"
 #include "geometry/curvature_size.hpp"
 #include "io/gmsh_curvature_sizes.hpp"
@@ -30,46 +30,9 @@ using medmesh::meshing::detail::GmshSurfaceOutput;
 using medmesh::CurvedFace;
 using medmesh::curved_face_size;
 
-// Flat byte encoding of the output, child -> parent.
-struct Writer {
-  std::string b;
-  void u64(std::uint64_t x) { b.append(reinterpret_cast<const char*>(&x), 8); }
-  void f64(double x) { b.append(reinterpret_cast<const char*>(&x), 8); }
-  template <class T> void ints(const std::vector<T>& v) {
-    u64(v.size());
-    for (T x : v) u64(static_cast<std::uint64_t>(x));
-  }
-};
-struct Reader {
-  const std::string& b;
-  std::size_t at = 0;
-  bool u64(std::uint64_t& x) {
-    if (at + 8 > b.size()) return false;
-    std::memcpy(&x, b.data() + at, 8);
-    at += 8;
-    return true;
-  }
-  bool f64(double& x) {
-    if (at + 8 > b.size()) return false;
-    std::memcpy(&x, b.data() + at, 8);
-    at += 8;
-    return true;
-  }
-  template <class T> bool ints(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    if (!u64(n) || n > b.size()) return false;
-    v.resize(n);
-    for (auto& x : v) {
-      std::uint64_t y;
-      if (!u64(y)) return false;
-      x = static_cast<T>(y);
-    }
-    return true;
-  }
-};
-
+// The output, child -> parent (core/byte_codec.hpp).
 std::string encode(const GmshSurfaceOutput& o) {
-  Writer w;
+  medmesh::ByteWriter w;
   w.ints(o.node_tags);
   w.u64(o.xyz.size());
   for (double x : o.xyz) w.f64(x);
@@ -81,7 +44,7 @@ std::string encode(const GmshSurfaceOutput& o) {
   return w.b;
 }
 bool decode(const std::string& bytes, GmshSurfaceOutput& o) {
-  Reader r{bytes};
+  medmesh::ByteReader r{bytes};
   std::uint64_t n = 0;
   if (!r.ints(o.node_tags) || !r.u64(n) || n > bytes.size()) return false;
   o.xyz.resize(n);

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -15,6 +14,7 @@
 
 #include <gmsh.h>
 
+#include "core/byte_codec.hpp"
 #include "core/child_process.hpp"
 #include "core/errors.hpp"
 #include "io/gmsh_session.hpp"
@@ -380,38 +380,21 @@ FragmentResult fragment_rounds(const std::string& cad_path, int volume, const st
 }
 
 // FragmentResult and errors, child -> parent: a kind byte ('r' result, 'i' InputError, 'e' any
-// other error) and the result's counts or the message.
+// other error), then the result (core/byte_codec.hpp) or the message.
 std::string encode_result(const FragmentResult& r) {
-  std::string b(1, 'r');
-  auto put = [&](long x) { b.append(reinterpret_cast<const char*>(&x), sizeof x); };
-  put(r.volumes);
-  for (const auto* v : {&r.dropped_cuts, &r.applied_cuts}) {
-    put(static_cast<long>(v->size()));
-    for (int x : *v) put(x);
-  }
-  return b;
+  ByteWriter w;
+  w.b = "r";
+  w.u64(static_cast<std::uint64_t>(r.volumes));
+  w.ints(r.dropped_cuts);
+  w.ints(r.applied_cuts);
+  return w.b;
 }
 bool decode_result(const std::string& b, FragmentResult& r) {
-  std::size_t at = 1;
-  auto get = [&](long& x) {
-    if (at + sizeof x > b.size()) return false;
-    std::memcpy(&x, b.data() + at, sizeof x);
-    at += sizeof x;
-    return true;
-  };
-  long n = 0;
-  if (!get(n)) return false;
-  r.volumes = static_cast<int>(n);
-  for (auto* v : {&r.dropped_cuts, &r.applied_cuts}) {
-    if (!get(n) || n < 0 || static_cast<std::size_t>(n) > b.size()) return false;
-    v->resize(static_cast<std::size_t>(n));
-    for (int& x : *v) {
-      long y = 0;
-      if (!get(y)) return false;
-      x = static_cast<int>(y);
-    }
-  }
-  return at == b.size();
+  ByteReader in{b, 1};
+  std::uint64_t volumes = 0;
+  if (!in.u64(volumes) || !in.ints(r.dropped_cuts) || !in.ints(r.applied_cuts)) return false;
+  r.volumes = static_cast<int>(volumes);
+  return in.done();
 }
 
 // In a forked child with a time limit: OpenCASCADE's Boolean fragment of a solid with many cuts
