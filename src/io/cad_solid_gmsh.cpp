@@ -34,6 +34,7 @@
 #include "geometry/closed_surface.hpp"
 #include "geometry/solid.hpp"
 #include "geometry/triangle_bvh.hpp"
+#include "core/byte_codec.hpp"
 #include "core/child_process.hpp"
 #include "geometry/curvature_size.hpp"
 #include "io/gmsh_curvature_sizes.hpp"
@@ -757,71 +758,49 @@ MeshData collect_mesh() {
   return m;
 }
 
-// A flat byte encoding of MeshData, to pass it from the meshing child process.
-void put_u64(std::string& b, std::uint64_t x) { b.append(reinterpret_cast<const char*>(&x), 8); }
-void put_f64(std::string& b, double x) { b.append(reinterpret_cast<const char*>(&x), 8); }
+// MeshData as bytes (core/byte_codec.hpp), to pass it from the meshing child process.
 std::string encode(const MeshData& m) {
-  std::string b;
-  put_u64(b, m.xyz.size());
+  ByteWriter w;
+  w.u64(m.xyz.size());
   for (const auto& [t, p] : m.xyz) {
-    put_u64(b, t);
-    put_f64(b, p.x), put_f64(b, p.y), put_f64(b, p.z);
+    w.u64(t);
+    w.f64(p.x), w.f64(p.y), w.f64(p.z);
   }
   for (const auto* group : {&m.face_triangles, &m.curve_segments}) {
-    put_u64(b, group->size());
+    w.u64(group->size());
     for (const auto& [tag, nodes] : *group) {
-      put_u64(b, static_cast<std::uint64_t>(tag));
-      put_u64(b, nodes.size());
-      for (std::size_t n : nodes) put_u64(b, n);
+      w.u64(static_cast<std::uint64_t>(tag));
+      w.ints(nodes);
     }
   }
-  put_u64(b, m.point_node.size());
-  for (const auto& [tag, n] : m.point_node) put_u64(b, static_cast<std::uint64_t>(tag)), put_u64(b, n);
-  return b;
+  w.u64(m.point_node.size());
+  for (const auto& [tag, n] : m.point_node) w.u64(static_cast<std::uint64_t>(tag)), w.u64(n);
+  return std::move(w.b);
 }
 bool decode(const std::string& b, MeshData& m) {
-  std::size_t at = 0;
-  auto u64 = [&](std::uint64_t& x) {
-    if (at + 8 > b.size()) return false;
-    std::memcpy(&x, b.data() + at, 8);
-    at += 8;
-    return true;
-  };
-  auto f64 = [&](double& x) {
-    if (at + 8 > b.size()) return false;
-    std::memcpy(&x, b.data() + at, 8);
-    at += 8;
-    return true;
-  };
+  ByteReader r{b};
   std::uint64_t n = 0;
-  if (!u64(n) || n > b.size()) return false;
+  if (!r.u64(n) || n > b.size()) return false;
   for (std::uint64_t i = 0; i < n; ++i) {
     std::uint64_t t;
     Vec3 p;
-    if (!u64(t) || !f64(p.x) || !f64(p.y) || !f64(p.z)) return false;
+    if (!r.u64(t) || !r.f64(p.x) || !r.f64(p.y) || !r.f64(p.z)) return false;
     m.xyz[t] = p;
   }
   for (auto* group : {&m.face_triangles, &m.curve_segments}) {
-    if (!u64(n) || n > b.size()) return false;
+    if (!r.u64(n) || n > b.size()) return false;
     for (std::uint64_t i = 0; i < n; ++i) {
-      std::uint64_t tag, count;
-      if (!u64(tag) || !u64(count) || count > b.size()) return false;
-      auto& nodes = (*group)[static_cast<int>(tag)];
-      nodes.resize(count);
-      for (auto& x : nodes) {
-        std::uint64_t v;
-        if (!u64(v)) return false;
-        x = v;
-      }
+      std::uint64_t tag;
+      if (!r.u64(tag) || !r.ints((*group)[static_cast<int>(tag)])) return false;
     }
   }
-  if (!u64(n) || n > b.size()) return false;
+  if (!r.u64(n) || n > b.size()) return false;
   for (std::uint64_t i = 0; i < n; ++i) {
     std::uint64_t tag, node;
-    if (!u64(tag) || !u64(node)) return false;
+    if (!r.u64(tag) || !r.u64(node)) return false;
     m.point_node[static_cast<int>(tag)] = node;
   }
-  return at == b.size();
+  return r.done();
 }
 
 /// Meshes the current model's surfaces all at once (Gmsh's generate(2)) in a forked child process,
