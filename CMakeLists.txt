@@ -42,6 +42,7 @@ add_library(medmesh_core
   src/core/module_loader.cpp
   src/core/child_process.cpp
   src/core/process_heap.cpp
+  src/core/temp_files.cpp
   src/io/medial_json.cpp
   src/io/medial_svg.cpp
   src/io/medial_vtu.cpp

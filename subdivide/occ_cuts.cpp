@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "core/errors.hpp"
+#include "core/temp_files.hpp"
 #include "subdivide/occ_backend.hpp"
 
 #ifndef MEDMESH_OCC_MODULE
@@ -71,8 +72,8 @@ FragmentResult fragment_solid(const std::string& cad_path, int volume, const std
 
 std::string named_step_text(const std::string& brep_path, const std::vector<std::pair<int, std::string>>& names) {
   namespace fs = std::filesystem;
-  const fs::path tmp = fs::temp_directory_path() / ("medmesh-kernels-" + std::to_string(::getpid()) + "-" +
-                                                    std::to_string(reinterpret_cast<std::uintptr_t>(&names)) + ".step");
+  const fs::path tmp = temp_file_path("medmesh-kernels-" + std::to_string(::getpid()) + "-" +
+                                      std::to_string(reinterpret_cast<std::uintptr_t>(&names)) + ".step");
   std::vector<int> order = backend().write_step(brep_path, tmp.string());
   std::string text;
   {

@@ -223,9 +223,11 @@ void keep_only_volume(const std::string& path, int volume) {
   remove_free_entities();
 }
 
-// Writes the BREP of volume `volume` of `path` for load_volume, unless the last one is that.
+// Writes the BREP of volume `volume` of `path` for load_volume into `folder`, unless the last one
+// is that. (The folder of the kernels' BREP: the caller's temporary folder, which its signal
+// handler clears; this module has its own copy of the core library, and of its globals.)
 // \throw InputError if the file has no such volume or cannot be read.
-void prepare_volume(const std::string& path, int volume) {
+void prepare_volume(const std::string& path, int volume, const std::string& folder) {
   LoadedVolume& last = last_volume();
   std::string bytes = read_input_file(path);
   std::error_code ec;
@@ -239,7 +241,7 @@ void prepare_volume(const std::string& path, int volume) {
   }
   keep_only_volume(path, volume);
   static int written = 0;
-  const std::string brep = (std::filesystem::temp_directory_path() /
+  const std::string brep = (std::filesystem::path(folder) /
                             ("medmesh-occ-" + std::to_string(::getpid()) + "-" + std::to_string(++written) + ".brep"))
                                .string();
   try {
@@ -405,7 +407,8 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
                                    const std::string& brep_out, double time_limit_seconds) {
   std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   check_file(cad_path);
-  prepare_volume(cad_path, volume);
+  std::string folder = std::filesystem::path(brep_out).parent_path().string();
+  prepare_volume(cad_path, volume, folder.empty() ? "." : folder);
   if (cuts.empty()) return fragment_rounds(cad_path, volume, cuts, brep_out);  // no Boolean: the solid written alone
   const ChildResult c = run_in_child([&] {
     try {

@@ -21,6 +21,7 @@
 #include <boost/geometry/geometries/multi_polygon.hpp>
 
 #include "core/errors.hpp"
+#include "core/temp_files.hpp"
 #include "geometry/triangle_bvh.hpp"
 #include "io/solid_reader.hpp"
 #include "medial/medial_surface_3d.hpp"
@@ -802,8 +803,8 @@ class Decomposer {
 std::string new_brep_path(const DecompositionOptions& o) {
   namespace fs = std::filesystem;
   static std::atomic<int> counter{0};
-  const fs::path dir = o.work_dir.empty() ? fs::temp_directory_path() : fs::path(o.work_dir);
-  return (dir / ("medmesh-kernels-" + std::to_string(::getpid()) + "-" + std::to_string(++counter) + ".brep")).string();
+  const std::string name = "medmesh-kernels-" + std::to_string(::getpid()) + "-" + std::to_string(++counter) + ".brep";
+  return o.work_dir.empty() ? temp_file_path(name) : (fs::path(o.work_dir) / name).string();
 }
 
 // The kernels of the BREP file: volumes, schemes and the face map back to the input solid.

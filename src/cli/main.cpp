@@ -3,6 +3,7 @@
 // stderr, "medmesh: error: <message>" (or "medmesh: internal error: <message>").
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
 #include "core/process_heap.hpp"
+#include "core/temp_files.hpp"
 #include "io/atomic_file.hpp"
 #include "io/cad_face.hpp"
 #include "io/face_json.hpp"
@@ -135,11 +137,36 @@ std::function<void(const std::string&, double)> progress_printer(bool quiet) {
 
 }  // namespace medmesh::cli
 
+namespace {
+
+// Ctrl-C, a scheduler's SIGTERM, a closed terminal: the temporary files go, then the signal ends
+// the process as it would have (its exit status says so).
+extern "C" void remove_temp_files_and_die(int sig) {
+  medmesh::remove_temp_files_now();
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void remove_temp_files_on_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = remove_temp_files_and_die;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    // A signal the caller chose to ignore (nohup, a shell's background job) stays ignored.
+    if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    sigaction(sig, &sa, nullptr);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace medmesh;
   // A run allocates a few hundred MB in steps and exits: freed memory stays in the heap, in huge
   // pages where the kernel offers them (core/process_heap.hpp).
   configure_process_heap();
+  remove_temp_files_on_signals();
   CLI::App app{"medmesh: medial objects of planar faces and solids, and the reports and meshes built on them", "medmesh"};
   app.set_version_flag("--version", std::string("medmesh 0.1.0 (layers: core, ") +
                                         std::string(subdivide::layer_name()) + ", " +

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "core/errors.hpp"
+#include "core/temp_files.hpp"
 
 namespace medmesh {
 namespace {
@@ -55,6 +56,7 @@ void write_file_atomic(const std::string& path, const std::string& contents) {
   if (fs::is_directory(target, ec)) fail(path, "it is a folder");
 
   TempGuard guard{temp_name(path)};
+  const TempFileWatch watch(guard.name);  // gone if a signal ends the run before the rename
   {
     errno = 0;
     std::ofstream out(guard.name, std::ios::binary | std::ios::trunc);

@@ -3,6 +3,7 @@
 // in a physical group, the report's figures, and bad input (exit 3, one line, no file).
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 
 #include "support/cli_fixture.hpp"
 
@@ -198,6 +199,55 @@ TEST_F(CliMesh, BadInputIsExit3WithOneLineAndNoFile) {
     EXPECT_TRUE(fs::is_empty(dir_ / "work") || !fs::exists(out)) << "a file was left";
     EXPECT_FALSE(fs::exists(out));
   }
+}
+
+// An interrupted run (a scheduler's SIGTERM, Ctrl-C) leaves no temporary file: the kernels' and
+// the solid's BREP files are in the process's own temporary folder, which the signal handler
+// removes, and the output is not written. The run is stopped (SIGSTOP) as soon as its folder
+// exists, so that the SIGTERM finds it mid-decomposition.
+TEST_F(CliMesh, TerminatedRunLeavesNoTemporaryFile) {
+  const fs::path tmp = dir_ / "tmp";
+  fs::create_directories(tmp);
+  const fs::path out = path("out.msh");
+  const pid_t p = ::fork();
+  ASSERT_GE(p, 0);
+  if (p == 0) {
+    ::setenv("TMPDIR", tmp.c_str(), 1);
+    const std::string input = sample("ribbed_plate.brep");
+    ::execl(kExe.c_str(), kExe.c_str(), "mesh", input.c_str(), "--size", "0.5", "-o", out.c_str(), "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  auto own_folders = [&] {
+    std::vector<fs::path> found;
+    for (const auto& e : fs::directory_iterator(tmp))
+      if (e.path().filename().string().rfind("medmesh-" + std::to_string(p) + "-", 0) == 0) found.push_back(e.path());
+    return found;
+  };
+  bool stopped = false;
+  for (int k = 0; k < 30000 && !stopped; ++k) {  // up to 60 s
+    if (!own_folders().empty()) {
+      ::kill(p, SIGSTOP);
+      stopped = true;
+      break;
+    }
+    int status = 0;
+    if (::waitpid(p, &status, WNOHANG) == p) break;  // ended before making its folder
+    ::usleep(2000);
+  }
+  ASSERT_TRUE(stopped) << "the run made no temporary folder";
+  const std::vector<fs::path> folders = own_folders();
+  ASSERT_EQ(folders.size(), 1u);
+  ::kill(p, SIGTERM);
+  ::kill(p, SIGCONT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(p, &status, 0), p);
+  if (WIFEXITED(status)) GTEST_SKIP() << "the run ended (exit " << WEXITSTATUS(status) << ") before the signal";
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGTERM);
+  EXPECT_FALSE(fs::exists(folders[0])) << folders[0];
+  EXPECT_TRUE(fs::is_empty(tmp)) << "a temporary file was left in " << tmp;
+  EXPECT_TRUE(fs::is_empty(dir_ / "work")) << "an output was left";
 }
 
 TEST_F(CliMesh, UsageErrorsAndHelp) {
