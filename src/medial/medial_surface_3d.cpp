@@ -287,26 +287,69 @@ void build_triangulation(const std::vector<Sample>& samples, Triangulation& T, s
   T.dt.insert(pts.begin(), pts.end());
 }
 
-void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const Solid& solid, int threads) {
-  for (auto c : T.dt.all_cell_handles()) c->info() = -1;
+void classify_cells(const std::vector<Sample>& samples, Triangulation& T, const Solid& solid, int threads, bool sort = false) {
   T.cells.clear();
-  for (auto c : T.dt.finite_cell_handles()) {
-    c->info() = static_cast<int>(T.cells.size());
-    T.cells.push_back(c);
+  for (auto c : T.dt.all_cell_handles()) {
+    if (T.dt.is_infinite(c)) c->info() = -1;
+    else T.cells.push_back(c);
   }
-  T.cell.assign(T.cells.size(), Cell{});
-  T.cv.resize(T.cells.size());
-  const double diag = solid.diagonal();
   const long n = static_cast<long>(T.cells.size());
+  T.cv.resize(T.cells.size());
+  if (sort) {
+    // The cells by their lowest sample (a counting sort, stable: ties in CGAL's order). CGAL's
+    // storage order, after the insertions, is scattered; the samples come face by face, and each
+    // later step reads a cell's neighbours and the cells around its samples.
+    std::vector<std::array<int, 4>> v(T.cells.size());
+    std::vector<int> lowest(T.cells.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long i = 0; i < n; ++i) {
+      for (int k = 0; k < 4; ++k) v[i][k] = T.cells[i]->vertex(k)->info();
+      lowest[i] = *std::min_element(v[i].begin(), v[i].end());
+    }
+    // In `parts` ranges of cells, one per thread: each counts its cells per sample, then places
+    // them after those of the same sample in the ranges before it (the order of one pass).
+    const int parts = std::max(1, threads);
+    const std::size_t ns = samples.size();
+    auto range = [&](int t) { return std::pair<long, long>{n * t / parts, n * (t + 1) / parts}; };
+    std::vector<std::vector<std::size_t>> at(parts, std::vector<std::size_t>(ns, 0));
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+    for (int t = 0; t < parts; ++t) {
+      const auto [i0, i1] = range(t);
+      for (long i = i0; i < i1; ++i) ++at[t][lowest[i]];
+    }
+    std::size_t next = 0;
+    for (std::size_t smp = 0; smp < ns; ++smp)
+      for (int t = 0; t < parts; ++t) {
+        const std::size_t count = at[t][smp];
+        at[t][smp] = next;
+        next += count;
+      }
+    std::vector<DT::Cell_handle> by_sample(T.cells.size());
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+    for (int t = 0; t < parts; ++t) {
+      const auto [i0, i1] = range(t);
+      for (long i = i0; i < i1; ++i) {
+        const std::size_t to = at[t][lowest[i]]++;
+        by_sample[to] = T.cells[i];
+        T.cv[to] = v[i];
+      }
+    }
+    T.cells.swap(by_sample);
+  }
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long i = 0; i < n; ++i) T.cells[i]->info() = static_cast<int>(i);
+  T.cell.assign(T.cells.size(), Cell{});
+  const double diag = solid.diagonal();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long i = 0; i < n; ++i) {
     auto ch = T.cells[i];
-    for (int k = 0; k < 4; ++k) T.cv[i][k] = ch->vertex(k)->info();
+    if (!sort)
+      for (int k = 0; k < 4; ++k) T.cv[i][k] = ch->vertex(k)->info();
     Cell& C = T.cell[i];
     const Sample* s[4];
-    for (int k = 0; k < 4; ++k) s[k] = &samples[ch->vertex(k)->info()];
-    Point cc = CGAL::circumcenter(ch->vertex(0)->point(), ch->vertex(1)->point(), ch->vertex(2)->point(),
-                                  ch->vertex(3)->point());
+    for (int k = 0; k < 4; ++k) s[k] = &samples[T.cv[i][k]];
+    // The vertices' points are the samples' (to_cgal): read from the samples, not the vertices.
+    Point cc = CGAL::circumcenter(to_cgal(s[0]->p), to_cgal(s[1]->p), to_cgal(s[2]->p), to_cgal(s[3]->p));
     C.c = from_cgal(cc);
     C.R = dist(C.c, s[0]->p);
     std::array<int, 4> l{s[0]->face, s[1]->face, s[2]->face, s[3]->face};
@@ -1151,7 +1194,7 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
   // 3. Inner Voronoi vertices and their defining faces.
   t0 = Clock::now();
   progress("grouping", 0);
-  classify_cells(samples, T, solid, threads);
+  classify_cells(samples, T, solid, threads, true);
   const long ncell = static_cast<long>(T.cells.size());
   lap("cells");
   // One-face cells whose samples face each other (normals more than 120 degrees apart): the ball
