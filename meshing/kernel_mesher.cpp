@@ -484,6 +484,7 @@ Mesh mesh_kernels(const subdivide::KernelModel& model, const KernelMeshOptions& 
     SweepMeshOptions so;
     so.size = options.size;
     so.layers = options.layers;
+    so.max_hexes = options.max_hexes_per_sweep;
     so.bend_volume_budget = options.bend_volume_budget;
     so.quad = options.quad;
     so.kernel = ki;

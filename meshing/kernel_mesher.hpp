@@ -49,6 +49,9 @@ struct KernelMeshOptions {
   double size = 1.0;
   /// Layers of every sweep; 0 (default): from the sweep height and the size.
   int layers = 0;
+  /// The most hexes one sweep may make (SweepMeshOptions::max_hexes; UsageError past it). 0
+  /// (default): no limit.
+  double max_hexes_per_sweep = 0;
   /// false: every kernel with tets (the CLI's --scheme tet). Default true.
   bool hex = true;
   /// Interval assignment over all hex kernels together (kernel_intervals.hpp), so that shared

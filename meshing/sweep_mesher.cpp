@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <algorithm>
 #include <map>
 
@@ -221,6 +223,16 @@ int layer_count(const subdivide::SweepSpec& sweep, const SweepMeshOptions& optio
   return std::max(min_sweep_layers(sweep, options.bend_volume_budget), static_cast<int>(std::lround(sweep.height / options.size)));
 }
 
+// Refuses a sweep of more than options.max_hexes hexes before any is made.
+void check_hex_count(std::size_t source_quads, int layers, const SweepMeshOptions& options) {
+  const double hexes = static_cast<double>(source_quads) * layers;
+  if (!(options.max_hexes > 0) || hexes <= options.max_hexes) return;
+  std::ostringstream m;
+  m << "a sweep of " << layers << " layers over " << source_quads << " source quads would make " << std::setprecision(3)
+    << hexes << " hexes (more than " << std::fixed << std::setprecision(0) << options.max_hexes << "); use fewer layers";
+  throw UsageError(m.str());
+}
+
 void check_options(const subdivide::SweepSpec& sweep, const SweepMeshOptions& options) {
   if (!(options.size > 0) || !std::isfinite(options.size))
     throw InvalidArgument("sweep_mesh: the size must be positive");
@@ -253,6 +265,7 @@ Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const s
 
   t = clock_type::now();
   st.layers = layer_count(sweep, options);
+  check_hex_count(st.source_quads, st.layers, options);
   SourceLayer L;
   subdivide::SweepSpec one = sweep;
   one.source_faces = {sweep.source_face};
@@ -328,6 +341,7 @@ Mesh sweep_mesh(const Solid& solid, const subdivide::SweepSpec& sweep, const Swe
   }
   const auto t = clock_type::now();
   st.layers = layer_count(sweep, options);
+  check_hex_count(st.source_quads, st.layers, options);
   subdivide::SweepSpec spec = sweep;
   spec.source_faces = faces;
   Mesh m = extrude(L, spec, st.layers, options.kernel, options.layer_fractions);

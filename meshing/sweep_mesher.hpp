@@ -28,6 +28,10 @@ struct SweepMeshOptions {
   /// min_sweep_layers (kernel_intervals.hpp) with bend_volume_budget (bends: fine enough to keep
   /// their volume).
   int layers = 0;
+  /// The most hexes the sweep may make (source quads x layers): past it, UsageError naming the
+  /// layers, before any hex is made (a --layers of 10^8 would fill the memory). 0 (default): no
+  /// limit.
+  double max_hexes = 0;
   /// Bends: the volume their layers may lose, as a fraction of the bend's. Default 0.0005: with
   /// the source arcs' chords (QuadMeshOptions::arc_area_budget, 0.004 of the section) a swept
   /// kernel keeps its volume within 0.45%.
@@ -65,6 +69,7 @@ struct SweepMeshStats {
 /// \throw InvalidArgument for a size <= 0, layers < 0, or layer_fractions not layers + 1 increasing
 ///        values from 0 to 1.
 /// \throw InternalError if a source boundary edge has no linking face or a hex comes out inverted.
+/// \throw UsageError if the hexes would pass options.max_hexes.
 /// \throw IntervalInfeasible, InternalError from mesh_quads.
 Mesh sweep_mesh(const FacePtr& source, const std::array<Vec3, 3>& frame, const subdivide::SweepSpec& sweep,
                 const SweepMeshOptions& options = {}, SweepMeshStats* stats = nullptr);

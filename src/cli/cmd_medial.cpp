@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -184,9 +185,9 @@ void run_medial(const MedialArgs& a) {
   if (has_vtu && a.vtu.empty()) throw UsageError("medial: --vtu needs a file name");
   if (a.angle_opt->count() > 0 && !(a.feature_angle > 0 && a.feature_angle < 180))
     throw UsageError("medial: --feature-angle must be between 0 and 180 degrees");
-  if (has_output) check_output_folder(a.output);
-  if (has_svg) check_output_folder(a.svg);
-  if (has_vtu) check_output_folder(a.vtu);
+  if (has_output) check_output_folder(a.output, a.input);
+  if (has_svg) check_output_folder(a.svg, a.input);
+  if (has_vtu) check_output_folder(a.vtu, a.input);
   {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -207,6 +208,18 @@ void run_medial(const MedialArgs& a) {
   MedialAxis2DStats stats;
   MedialObject mo = compute_medial_axis_2d(face, options, &stats);
   mo.validate();
+  // The JSON and the SVG write a sample every --sample-step along each medial edge: a tiny step
+  // would fill the memory (a 10 x 10 face at 1e-9: about 10^10 samples), so it is refused first.
+  if ((has_output || has_svg) && a.step_opt->count() > 0 && !a.force) {
+    double n = 0;
+    for (std::size_t e = 0; e < mo.edges.size(); ++e) n += toolkit::edge_length(mo, static_cast<int>(e)) / a.sample_step + 1;
+    if (n > kMaxEdgeSamples) {
+      std::ostringstream m;
+      m << a.input << ": --sample-step " << a.sample_step << " would write about " << count_text(n)
+        << " medial edge samples (more than " << count_text(kMaxEdgeSamples) << "); use a larger step, or --force";
+      throw InputError(m.str());
+    }
+  }
 
   // Radius range: the minimum over primary edges (flaps run to 0 at convex corners; with no primary
   // edge, each flap at its thickest, as `medmesh inspect` takes it), the maximum over all edges.

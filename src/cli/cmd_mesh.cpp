@@ -164,16 +164,21 @@ class MeshRun {
     auto t = clock_type::now();
     if (!is_solid_file(a_.input))
       throw InputError("mesh: " + a_.input + " is not a solid file (expected .step, .stp, .brep, .brp, .igs, .iges or .stl)");
-    solids_ = read_solids(a_.input, tet_read_options());
+    auto too_many = [&](double estimate) {
+      std::ostringstream m;
+      m << "mesh: --size " << a_.size << " would give about " << count_text(estimate)
+        << " hexes (more than 20 million); use a larger size, or --force";
+      return InputError(m.str());
+    };
+    try {
+      solids_ = read_solids(a_.input, tet_read_options());
+    } catch (const ElementBudgetError& e) {  // a CAD file, refused before its triangulation
+      throw too_many(e.estimate);
+    }
     double total_volume = 0;
     for (const Solid& s : solids_) total_volume += s.volume;
     const double estimate = total_volume / (a_.size * a_.size * a_.size);
-    if (estimate > kMaxElements && !a_.force) {
-      std::ostringstream m;
-      m << "mesh: --size " << a_.size << " would give about " << static_cast<long long>(estimate)
-        << " hexes (more than 20 million); use a larger size, or --force";
-      throw InputError(m.str());
-    }
+    if (estimate > kMaxElements && !a_.force) throw too_many(estimate);
     // The default step (1% of the diagonal) is checked where mesh takes a larger one (medial_step):
     // it takes more samples.
     for (const Solid& s : solids_) check_sample_count(a_.input, s, a_.sample_step, a_.force);
@@ -290,6 +295,10 @@ class MeshRun {
       throw InputError("mesh: --size must be a positive number (got " + std::to_string(a_.size) + ")");
     if (a_.scheme != "auto" && a_.scheme != "tet") throw UsageError("mesh: --scheme must be auto or tet");
     if (a_.layers < 0) throw UsageError("mesh: --layers must be >= 1 (or 0: from the size)");
+    // Every sweep has at least one hex per layer.
+    if (a_.layers > kMaxElements && !a_.force)
+      throw UsageError("mesh: --layers " + std::to_string(a_.layers) +
+                       " would give every sweep at least that many hexes (more than 20 million); use fewer layers, or --force");
     if (a_.msh_version != 4.1 && a_.msh_version != 2.2) throw UsageError("mesh: --msh-version must be 4.1 or 2.2");
     const std::string ext = lower_ext(a_.output);
     if (ext != ".msh" && ext != ".vtu" && ext != ".inp")
@@ -298,14 +307,14 @@ class MeshRun {
       throw UsageError("mesh: --vtu must name a .vtu file (got '" + a_.vtu + "')");
     if (a_.inp_opt->count() && lower_ext(a_.inp) != ".inp")
       throw UsageError("mesh: --inp must name a .inp file (got '" + a_.inp + "')");
-    check_output_folder(a_.output);
-    if (a_.vtu_opt->count()) check_output_folder(a_.vtu);
-    if (a_.inp_opt->count()) check_output_folder(a_.inp);
-    if (a_.report_opt->count()) check_output_folder(a_.report);
+    check_output_folder(a_.output, a_.input);
+    if (a_.vtu_opt->count()) check_output_folder(a_.vtu, a_.input);
+    if (a_.inp_opt->count()) check_output_folder(a_.inp, a_.input);
+    if (a_.report_opt->count()) check_output_folder(a_.report, a_.input);
     if (a_.kernels_opt->count()) {
       const std::string ke = lower_ext(a_.kernels);
       if (ke != ".step" && ke != ".stp") throw UsageError("mesh: --kernels must name a .step or .stp file (got '" + a_.kernels + "')");
-      check_output_folder(a_.kernels);
+      check_output_folder(a_.kernels, a_.input);
     }
     if (!(a_.thin_ratio >= 0) || !std::isfinite(a_.thin_ratio)) throw UsageError("mesh: --thin-ratio must be >= 0");
     if (!(a_.sample_step >= 0) || !std::isfinite(a_.sample_step)) throw UsageError("mesh: --sample-step must be > 0");
@@ -379,6 +388,7 @@ class MeshRun {
         meshing::SweepMeshOptions o;
         o.size = a_.size;
         o.layers = a_.layers;
+        o.max_hexes = a_.force ? 0 : kMaxElements;
         meshing::SweepMeshStats st;
         if (!a_.quiet)
           print_progress(solid_name(i) + ": sweepable from face " + std::to_string(sw.source_face) + " to face " +
@@ -639,6 +649,9 @@ class MeshRun {
     ro.elements_per_circle = k.elements_per_circle;
     ro.min_elements_per_circle = k.min_elements_per_circle;
     ro.volume_tolerance = k.volume_tolerance;
+    // A tiny size is refused from the CAD volume before the boundary is triangulated at it.
+    ro.element_size = a_.size;
+    ro.max_elements = a_.force ? 0 : kMaxElements;
     return ro;
   }
 
@@ -647,6 +660,7 @@ class MeshRun {
     meshing::KernelMeshOptions o;
     o.size = a_.size;
     o.layers = a_.layers;
+    o.max_hexes_per_sweep = a_.force ? 0 : kMaxElements;
     o.hex = hex;
     o.elements_per_circle = a_.per_circle;
     o.min_elements_per_circle = std::min(o.min_elements_per_circle, a_.per_circle);

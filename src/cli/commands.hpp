@@ -70,9 +70,10 @@ class RunOutputs {
   std::vector<std::string> written_;
 };
 
-/// The folder of an output path must exist before anything is computed or written.
+/// The folder of an output path must exist before anything is computed or written, and the
+/// output must not be the input file (it would be overwritten).
 /// \throw InputError naming the path otherwise.
-void check_output_folder(const std::string& path);
+void check_output_folder(const std::string& path, const std::string& input);
 
 /// Reads the input face: a JSON face file, or planar face `face_tag` of a CAD file.
 /// Reading warnings are printed unless `quiet`.
@@ -103,7 +104,14 @@ struct SolidRunOptions {
 constexpr double kMaxMedialSamples = 2e6;
 /// The help of --force in the commands that take a --sample-step for solids.
 constexpr const char* kForceSamplesHelp =
-    "Solids: run even if --sample-step would take more than 2 million boundary samples (about 6 GB)";
+    "Run even if --sample-step would take more than 2 million boundary samples on a solid (about 6 GB), or write "
+    "more than 20 million medial edge samples of a face";
+/// The most medial edge samples `medial FACE` writes at a --sample-step without --force (about 1 GB of
+/// JSON at 50 bytes a sample).
+constexpr double kMaxEdgeSamples = 2e7;
+/// A count for a message: the integer up to 10^12, then "1.2e+15" (an estimate past the range of
+/// an integer type, such as the samples at a step of 1e-9, is still a number).
+std::string count_text(double n);
 /// "1, 2, 3" for a message: the first `most` tags, then ", ... (N in all)" if there are more.
 std::string tag_list(const std::vector<int>& tags, std::size_t most = 12);
 

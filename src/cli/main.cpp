@@ -63,12 +63,14 @@ void RunOutputs::write_with(const std::string& path, const std::function<void()>
   }
 }
 
-void check_output_folder(const std::string& path) {
+void check_output_folder(const std::string& path, const std::string& input) {
   namespace fs = std::filesystem;
   fs::path folder = fs::path(path).parent_path();
   std::error_code ec;
   if (!folder.empty() && !fs::is_directory(folder, ec))
     throw InputError("cannot write " + path + ": folder " + folder.string() + " does not exist");
+  if (fs::exists(path, ec) && fs::equivalent(path, input, ec))
+    throw InputError("cannot write " + path + ": it is the input file (write the output to another file)");
 }
 
 FacePtr load_face(const std::string& path, std::optional<int> face_tag, bool quiet) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -41,6 +42,13 @@ std::string tag_list(const std::vector<int>& tags, std::size_t most) {
   return m.str();
 }
 
+std::string count_text(double n) {
+  if (std::isfinite(n) && std::fabs(n) < 1e12) return std::to_string(static_cast<long long>(n));
+  std::ostringstream s;
+  s << std::setprecision(2) << n;
+  return s.str();
+}
+
 void check_sample_count(const std::string& path, const Solid& solid, double sample_step, bool force) {
   // A small step grows the run as its inverse square: refused before any run, as `mesh` refuses a
   // size that would make too many elements.
@@ -50,9 +58,9 @@ void check_sample_count(const std::string& path, const Solid& solid, double samp
   m << path << ": ";
   if (sample_step > 0) m << "--sample-step " << sample_step;
   else m << "the default --sample-step (1% of the diagonal, " << default_sample_step(solid) << ")";
-  m << " would take about " << static_cast<long long>(n)
+  m << " would take about " << count_text(n)
     << " boundary samples on solid " << solid.id << " (more than " << static_cast<long long>(kMaxMedialSamples)
-    << ", about " << static_cast<long long>(std::ceil(n * 3e3 / 1e9)) << " GB); use a larger step, or --force";
+    << ", about " << count_text(std::ceil(n * 3e3 / 1e9)) << " GB); use a larger step, or --force";
   throw InputError(m.str());
 }
 

@@ -24,6 +24,13 @@ struct NoSolidError : InputError {
   using InputError::InputError;
 };
 
+/// Meshing the input at the asked element size would make more elements than allowed
+/// (SolidReadOptions::max_elements): refused before the work. `estimate` is the element count.
+struct ElementBudgetError : InputError {
+  ElementBudgetError(const std::string& message, double estimate_) : InputError(message), estimate(estimate_) {}
+  double estimate;
+};
+
 /// Interval assignment found no integer solution for a set of linked kernels
 /// (meshing/interval_assignment.hpp); `kernels` lists them, so a mesher can relax their schemes.
 struct IntervalInfeasible : InputError {

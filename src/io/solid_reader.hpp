@@ -44,6 +44,11 @@ struct SolidReadOptions {
   /// depends on the faces meshed before it), up to n times faster on n cores. 0 = one per core
   /// (2 to 4: the same triangles on every machine). Default 0.
   int mesher_processes = 0;
+  /// CAD files: when both are positive, a file whose solids' volume (OpenCASCADE's) over
+  /// element_size^3 passes max_elements is refused (ElementBudgetError) before its boundary is
+  /// triangulated, which at a tiny size takes minutes. Default 0: no check.
+  double element_size = 0;
+  double max_elements = 0;
 };
 
 /// True for the extensions read_solids reads (.step .stp .brep .brp .igs .iges .stl, any case).
@@ -55,6 +60,7 @@ bool is_solid_file(const std::string& path);
 /// \throw InputError (one line naming the file and the problem) for a missing, empty, unreadable
 ///        or garbage file, a file with surfaces but no solid, an open or non-manifold STL, or a
 ///        solid whose volume is not positive.
+/// \throw ElementBudgetError (an InputError) as options.max_elements says.
 std::vector<Solid> read_solids(const std::string& path, const SolidReadOptions& options = {});
 
 }  // namespace medmesh
