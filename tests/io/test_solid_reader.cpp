@@ -2,6 +2,8 @@
 // boundary mesh invariants, exact closest points on primitives, (u, v) round trips, STL patch
 // splitting, and one-line InputErrors for every kind of bad input.
 #include <gtest/gtest.h>
+#include <sstream>
+#include <iomanip>
 #include <omp.h>
 
 #include <algorithm>
@@ -633,6 +635,28 @@ TEST(SolidReader, StlBoxAsciiAndBinary) {
     check_invariants(s, 1e-6, 1e-6);
     for (const SolidFace& f : s.faces) check_closest_points(s, f.id, 30, 1e-9);
   }
+}
+
+// An STL whose facets all face inward (the solid's "inside out" file) is oriented and read as the
+// same solid, not refused for its negative volume.
+TEST(SolidReader, StlFacingInwardReadsAsTheSameSolid) {
+  auto cad = read_solids(box_step(4, 3, 1));
+  const BoundaryMesh& m = cad[0].boundary;
+  std::ostringstream o;
+  o << std::setprecision(17) << "solid inward\n";
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.nodes[t[0]], &b = m.nodes[t[2]], &c = m.nodes[t[1]];  // reversed
+    const Vec3 n = normalized(cross(b - a, c - a));
+    o << " facet normal " << n.x << " " << n.y << " " << n.z << "\n  outer loop\n";
+    for (const Vec3* p : {&a, &b, &c}) o << "   vertex " << p->x << " " << p->y << " " << p->z << "\n";
+    o << "  endloop\n endfacet\n";
+  }
+  o << "endsolid inward\n";
+  auto solids = read_solids(write_bytes("inward.stl", o.str()));
+  ASSERT_EQ(solids.size(), 1u);
+  EXPECT_NEAR(solids[0].volume, 12, 1e-5);
+  EXPECT_EQ(solids[0].faces.size(), 6u);
+  check_invariants(solids[0], 1e-6, 1e-6);
 }
 
 TEST(SolidReader, StlFeatureAngleSplitsCylinder) {
