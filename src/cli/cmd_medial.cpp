@@ -185,9 +185,9 @@ void run_medial(const MedialArgs& a) {
   if (has_vtu && a.vtu.empty()) throw UsageError("medial: --vtu needs a file name");
   if (a.angle_opt->count() > 0 && !(a.feature_angle > 0 && a.feature_angle < 180))
     throw UsageError("medial: --feature-angle must be between 0 and 180 degrees");
-  if (has_output) check_output_folder(a.output, a.input);
-  if (has_svg) check_output_folder(a.svg, a.input);
-  if (has_vtu) check_output_folder(a.vtu, a.input);
+  if (has_output) check_output_path(a.output, a.input);
+  if (has_svg) check_output_path(a.svg, a.input);
+  if (has_vtu) check_output_path(a.vtu, a.input);
   {
     namespace fs = std::filesystem;
     std::error_code ec;

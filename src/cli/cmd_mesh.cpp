@@ -164,21 +164,14 @@ class MeshRun {
     auto t = clock_type::now();
     if (!is_solid_file(a_.input))
       throw InputError("mesh: " + a_.input + " is not a solid file (expected .step, .stp, .brep, .brp, .igs, .iges or .stl)");
-    auto too_many = [&](double estimate) {
-      std::ostringstream m;
-      m << "mesh: --size " << a_.size << " would give about " << count_text(estimate)
-        << " hexes (more than 20 million); use a larger size, or --force";
-      return InputError(m.str());
-    };
     try {
-      solids_ = read_solids(a_.input, tet_read_options());
-    } catch (const ElementBudgetError& e) {  // a CAD file, refused before its triangulation
-      throw too_many(e.estimate);
+      solids_ = read_solids(a_.input, tet_read_options());  // refuses a size past kMaxElements
+    } catch (const ElementBudgetError& e) {
+      std::ostringstream m;
+      m << "mesh: --size " << a_.size << " would give about " << count_text(e.estimate)
+        << " hexes (more than 20 million); use a larger size, or --force";
+      throw InputError(m.str());
     }
-    double total_volume = 0;
-    for (const Solid& s : solids_) total_volume += s.volume;
-    const double estimate = total_volume / (a_.size * a_.size * a_.size);
-    if (estimate > kMaxElements && !a_.force) throw too_many(estimate);
     // The default step (1% of the diagonal) is checked where mesh takes a larger one (medial_step):
     // it takes more samples.
     for (const Solid& s : solids_) check_sample_count(a_.input, s, a_.sample_step, a_.force);
@@ -307,14 +300,14 @@ class MeshRun {
       throw UsageError("mesh: --vtu must name a .vtu file (got '" + a_.vtu + "')");
     if (a_.inp_opt->count() && lower_ext(a_.inp) != ".inp")
       throw UsageError("mesh: --inp must name a .inp file (got '" + a_.inp + "')");
-    check_output_folder(a_.output, a_.input);
-    if (a_.vtu_opt->count()) check_output_folder(a_.vtu, a_.input);
-    if (a_.inp_opt->count()) check_output_folder(a_.inp, a_.input);
-    if (a_.report_opt->count()) check_output_folder(a_.report, a_.input);
+    check_output_path(a_.output, a_.input);
+    if (a_.vtu_opt->count()) check_output_path(a_.vtu, a_.input);
+    if (a_.inp_opt->count()) check_output_path(a_.inp, a_.input);
+    if (a_.report_opt->count()) check_output_path(a_.report, a_.input);
     if (a_.kernels_opt->count()) {
       const std::string ke = lower_ext(a_.kernels);
       if (ke != ".step" && ke != ".stp") throw UsageError("mesh: --kernels must name a .step or .stp file (got '" + a_.kernels + "')");
-      check_output_folder(a_.kernels, a_.input);
+      check_output_path(a_.kernels, a_.input);
     }
     if (!(a_.thin_ratio >= 0) || !std::isfinite(a_.thin_ratio)) throw UsageError("mesh: --thin-ratio must be >= 0");
     if (!(a_.sample_step >= 0) || !std::isfinite(a_.sample_step)) throw UsageError("mesh: --sample-step must be > 0");

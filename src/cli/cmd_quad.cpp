@@ -47,9 +47,9 @@ void run_quad(const QuadArgs& a) {
   if (ext != ".msh" && ext != ".vtu" && ext != ".inp")
     throw UsageError("quad: the output file must end in .msh, .vtu or .inp (got '" + a.output + "')");
   const bool has_svg = a.svg_opt->count() > 0, has_report = a.report_opt->count() > 0;
-  check_output_folder(a.output, a.input);
-  if (has_svg) check_output_folder(a.svg, a.input);
-  if (has_report) check_output_folder(a.report, a.input);
+  check_output_path(a.output, a.input);
+  if (has_svg) check_output_path(a.svg, a.input);
+  if (has_report) check_output_path(a.report, a.input);
 
   std::optional<int> tag;
   if (a.face_opt->count() > 0) tag = a.face_tag;

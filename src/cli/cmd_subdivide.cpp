@@ -53,8 +53,8 @@ void run_subdivide_solid(const SubdivideArgs& a) {
   if (!(a.thin_ratio >= 0) || !std::isfinite(a.thin_ratio)) throw UsageError("subdivide: --thin-ratio must be >= 0");
   if (a.step_opt->count() > 0 && !(a.sample_step > 0 && std::isfinite(a.sample_step)))
     throw UsageError("subdivide: --sample-step must be a positive number");
-  check_output_folder(a.output, a.input);
-  if (has_report) check_output_folder(a.report, a.input);
+  check_output_path(a.output, a.input);
+  if (has_report) check_output_path(a.report, a.input);
   if (lower_ext(a.input) == ".stl")
     throw InputError(a.input + ": subdivide needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
   SolidRunOptions ro;
@@ -140,8 +140,8 @@ void run_subdivide(const SubdivideArgs& a) {
   if (a.output.empty()) throw UsageError("subdivide: -o needs a file name");
   const bool has_svg = a.svg_opt->count() > 0;
   if (has_svg && a.svg.empty()) throw UsageError("subdivide: --svg needs a file name");
-  check_output_folder(a.output, a.input);
-  if (has_svg) check_output_folder(a.svg, a.input);
+  check_output_path(a.output, a.input);
+  if (has_svg) check_output_path(a.svg, a.input);
   std::optional<int> tag;
   if (a.face_opt->count() > 0) tag = a.face_tag;
   FacePtr face = load_face(a.input, tag, a.quiet);

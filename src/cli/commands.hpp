@@ -70,10 +70,10 @@ class RunOutputs {
   std::vector<std::string> written_;
 };
 
-/// The folder of an output path must exist before anything is computed or written, and the
+/// An output path is checked before anything is computed or written: its folder must exist, and the
 /// output must not be the input file (it would be overwritten).
 /// \throw InputError naming the path otherwise.
-void check_output_folder(const std::string& path, const std::string& input);
+void check_output_path(const std::string& path, const std::string& input);
 
 /// Reads the input face: a JSON face file, or planar face `face_tag` of a CAD file.
 /// Reading warnings are printed unless `quiet`.

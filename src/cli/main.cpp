@@ -63,7 +63,7 @@ void RunOutputs::write_with(const std::string& path, const std::function<void()>
   }
 }
 
-void check_output_folder(const std::string& path, const std::string& input) {
+void check_output_path(const std::string& path, const std::string& input) {
   namespace fs = std::filesystem;
   fs::path folder = fs::path(path).parent_path();
   std::error_code ec;

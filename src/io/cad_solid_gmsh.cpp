@@ -21,9 +21,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
-#include <iomanip>
 #include <new>
-#include <sstream>
 #include <thread>
 #include <cmath>
 #include <map>
@@ -1337,20 +1335,14 @@ std::vector<Solid> read_cad_solids(const std::string& path, const SolidReadOptio
     gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
     double diagonal = dist(Vec3{x0, y0, z0}, Vec3{x1, y1, z1});
     if (!(diagonal > 0) || !std::isfinite(diagonal)) throw InputError(path + ": the shapes have an empty bounding box");
-    if (options.element_size > 0 && options.max_elements > 0) {
+    if (options.element_size > 0 && options.max_elements > 0) {  // before the triangulation
       double total = 0;
       for (const auto& dt : volumes) {
         double mass = 0;
         gmsh::model::occ::getMass(3, dt.second, mass);
         if (mass > 0) total += mass;
       }
-      const double estimate = total / (options.element_size * options.element_size * options.element_size);
-      if (estimate > options.max_elements) {
-        std::ostringstream m;
-        m << path << ": element size " << options.element_size << " would give about " << std::setprecision(3) << estimate
-          << " elements (more than " << options.max_elements << ")";
-        throw ElementBudgetError(m.str(), estimate);
-      }
+      check_element_budget(path, total, options);
     }
     // The triangles' size: absolute if asked (within 0.001 and 0.1 of the diagonal), else relative.
     const double mesh_size = options.absolute_mesh_size > 0

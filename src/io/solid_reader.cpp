@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 #include <list>
 #include <mutex>
 
@@ -80,6 +82,16 @@ std::vector<Solid> read_uncached(const std::string& path, const SolidReadOptions
 }
 }  // namespace
 
+void check_element_budget(const std::string& path, double volume, const SolidReadOptions& options) {
+  if (!(options.element_size > 0) || !(options.max_elements > 0)) return;
+  const double estimate = volume / (options.element_size * options.element_size * options.element_size);
+  if (!(estimate > options.max_elements)) return;
+  std::ostringstream m;
+  m << path << ": element size " << options.element_size << " would give about " << std::setprecision(3) << estimate
+    << " elements (more than " << std::fixed << std::setprecision(0) << options.max_elements << ")";
+  throw ElementBudgetError(m.str(), estimate);
+}
+
 bool is_solid_file(const std::string& path) { return is_cad_file(path) || lower_extension(path) == ".stl"; }
 
 std::vector<Solid> read_solids(const std::string& path, const SolidReadOptions& options) {
@@ -94,9 +106,14 @@ std::vector<Solid> read_solids(const std::string& path, const SolidReadOptions& 
   }
   std::string bytes = read_input_file(path);  // missing, a directory, unreadable: before loading Gmsh
   std::vector<Solid> out;
-  if (SolidCache::instance().find(path, options, bytes, out)) return out;
-  out = read_uncached(path, options);
-  SolidCache::instance().insert(path, options, std::move(bytes), out);
+  if (!SolidCache::instance().find(path, options, bytes, out)) {
+    out = read_uncached(path, options);
+    SolidCache::instance().insert(path, options, std::move(bytes), out);
+  }
+  // STL files and solids from the cache (a CAD file's first read checked before triangulating).
+  double volume = 0;
+  for (const Solid& s : out) volume += s.volume;
+  check_element_budget(path, volume, options);
   return out;
 }
 

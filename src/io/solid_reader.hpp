@@ -44,9 +44,9 @@ struct SolidReadOptions {
   /// depends on the faces meshed before it), up to n times faster on n cores. 0 = one per core
   /// (2 to 4: the same triangles on every machine). Default 0.
   int mesher_processes = 0;
-  /// CAD files: when both are positive, a file whose solids' volume (OpenCASCADE's) over
-  /// element_size^3 passes max_elements is refused (ElementBudgetError) before its boundary is
-  /// triangulated, which at a tiny size takes minutes. Default 0: no check.
+  /// When both are positive, a file whose solids' volume over element_size^3 passes max_elements
+  /// is refused (ElementBudgetError); a CAD file before its boundary is triangulated (from
+  /// OpenCASCADE's volume), which at a tiny size takes minutes. Default 0: no check.
   double element_size = 0;
   double max_elements = 0;
 };
@@ -62,5 +62,10 @@ bool is_solid_file(const std::string& path);
 ///        solid whose volume is not positive.
 /// \throw ElementBudgetError (an InputError) as options.max_elements says.
 std::vector<Solid> read_solids(const std::string& path, const SolidReadOptions& options = {});
+
+/// The element budget of read_solids: throws ElementBudgetError naming `path` if
+/// options.element_size and options.max_elements are positive and `volume` / element_size^3 passes
+/// max_elements.
+void check_element_budget(const std::string& path, double volume, const SolidReadOptions& options);
 
 }  // namespace medmesh

@@ -66,6 +66,18 @@ TEST_F(CliGuards, TinySizeIsRefusedBeforeTheBoundaryIsTriangulated) {
     EXPECT_LT(seconds, 20);
     EXPECT_TRUE(fs::is_empty(dir_ / "work"));
   }
+  // An STL goes through the same check (read_solids), after its read.
+  const fs::path stl = step("box.stl", "gmsh.model.occ.addBox(0, 0, 0, 10, 8, 2)\ngmsh.model.occ.synchronize()\n"
+                                       "gmsh.model.mesh.generate(2)\n");
+  ASSERT_FALSE(stl.empty());
+  Result r = run("mesh " + quote(stl.string()) + " --size 0.01 -o " + quote(path("out.msh").string()));
+  EXPECT_EQ(r.code, 3) << r.err;
+  expect_one_error_line(r);
+  // 160 / 0.01^3 hexes.
+  const std::size_t at = r.err.find("would give about ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  EXPECT_NEAR(std::stod(r.err.substr(at + 17)), 1.6e8, 10) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir_ / "work"));
 }
 
 // --layers beyond the element limit: refused before any layer is made (it was std::bad_alloc, and
