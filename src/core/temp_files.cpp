@@ -2,6 +2,8 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -90,11 +92,22 @@ std::string temp_file_path(const std::string& name) {
     if (pattern.size() >= kPathBytes) throw InternalError("the temporary directory's path is too long: " + pattern);
     char buf[kPathBytes];
     std::memcpy(buf, pattern.c_str(), pattern.size() + 1);
-    if (!::mkdtemp(buf)) throw InternalError("cannot create a temporary folder " + pattern + ": " + std::strerror(errno));
-    std::memcpy(g_folder.path, buf, std::strlen(buf) + 1);
+    // Signals wait from the folder's creation until it is published: one in between would find
+    // no folder to remove and leave it behind.
+    sigset_t block, before;
+    sigemptyset(&block);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
+    pthread_sigmask(SIG_BLOCK, &block, &before);
+    const bool made = ::mkdtemp(buf) != nullptr;
+    const int err = errno;
+    if (made) {
+      std::memcpy(g_folder.path, buf, std::strlen(buf) + 1);
+      g_folder.owner.store(me);
+    }
+    pthread_sigmask(SIG_SETMASK, &before, nullptr);
+    if (!made) throw InternalError("cannot create a temporary folder " + pattern + ": " + std::strerror(err));
     static const bool registered = std::atexit(remove_folder_at_exit) == 0;
     (void)registered;
-    g_folder.owner.store(me);
   }
   return std::string(g_folder.path) + "/" + name;
 }
