@@ -13,9 +13,10 @@ namespace medmesh::subdivide::detail {
 struct OccBackend {
   FragmentResult (*fragment_solid)(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
                                    const std::string& brep_out, double time_limit_seconds);
-  /// Writes the volumes of brep_path to step_out (OCC's STEP writer) and returns, for the k-th
-  /// solid of the written file (k from 1, the order of its products), the volume tag it came from.
-  std::vector<int> (*write_step)(const std::string& brep_path, const std::string& step_out);
+  /// Writes the volumes of the BREP files brep_paths to one file step_out (OCC's STEP writer) and
+  /// returns, for the k-th solid of the written file (k from 1, the order of its products), the
+  /// file (index into brep_paths) and the volume tag (as that file reads alone) it came from.
+  std::vector<std::pair<int, int>> (*write_step)(const std::vector<std::string>& brep_paths, const std::string& step_out);
 };
 
 inline constexpr const char* kOccBackendSymbol = "medmesh_occ_backend";

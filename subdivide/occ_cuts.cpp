@@ -71,10 +71,17 @@ FragmentResult fragment_solid(const std::string& cad_path, int volume, const std
 }
 
 std::string named_step_text(const std::string& brep_path, const std::vector<std::pair<int, std::string>>& names) {
+  return named_step_text(std::vector<std::string>{brep_path}, {names});
+}
+
+std::string named_step_text(const std::vector<std::string>& brep_paths,
+                            const std::vector<std::vector<std::pair<int, std::string>>>& names) {
+  if (brep_paths.empty() || names.size() != brep_paths.size())
+    throw InvalidArgument("named_step_text: one list of names per BREP file, and at least one file");
   namespace fs = std::filesystem;
   const fs::path tmp = temp_file_path("medmesh-kernels-" + std::to_string(::getpid()) + "-" +
                                       std::to_string(reinterpret_cast<std::uintptr_t>(&names)) + ".step");
-  std::vector<int> order = backend().write_step(brep_path, tmp.string());
+  const std::vector<std::pair<int, int>> order = backend().write_step(brep_paths, tmp.string());
   std::string text;
   {
     std::ifstream in(tmp, std::ios::binary);
@@ -85,7 +92,9 @@ std::string named_step_text(const std::string& brep_path, const std::vector<std:
   std::error_code ec;
   fs::remove(tmp, ec);
   if (text.empty()) throw InternalError("OpenCASCADE wrote an empty STEP file");
-  std::map<int, std::string> by_tag(names.begin(), names.end());
+  std::map<std::pair<int, int>, std::string> by_tag;  // (file, volume tag) -> name
+  for (std::size_t f = 0; f < names.size(); ++f)
+    for (const auto& [tag, name] : names[f]) by_tag[{static_cast<int>(f), tag}] = name;
   // PRODUCT('<translator> 1.k','<translator> 1.k',...): the k-th solid. The root product
   // ('<translator> 1') is the assembly.
   static const std::regex product(R"(PRODUCT\('([^']*) 1\.([0-9]+)',\s*'[^']*')");

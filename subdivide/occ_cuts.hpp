@@ -66,4 +66,11 @@ FragmentResult fragment_solid(const std::string& cad_path, int volume, const std
 /// \throw InternalError if OCC cannot write the file or the solids cannot be matched to the names.
 std::string named_step_text(const std::string& brep_path, const std::vector<std::pair<int, std::string>>& names);
 
+/// The volumes of several BREP files (the kernels of the solids of one input) as one STEP file's
+/// text: `names[f]` names the volumes of `brep_paths[f]` as above (tags as that file reads alone).
+/// \pre names.size() == brep_paths.size().
+/// \throw InvalidArgument if the sizes differ or no file is given; InternalError as above.
+std::string named_step_text(const std::vector<std::string>& brep_paths,
+                            const std::vector<std::vector<std::pair<int, std::string>>>& names);
+
 }  // namespace medmesh::subdivide

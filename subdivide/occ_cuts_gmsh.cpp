@@ -435,18 +435,19 @@ FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, cons
   return r;
 }
 
-std::vector<int> write_step_impl(const std::string& brep_path, const std::string& step_out) {
+std::vector<std::pair<int, int>> write_step_impl(const std::vector<std::string>& brep_paths, const std::string& step_out) {
   std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   struct Centre {  // concentric kernels (a plate round a boss's plug) share a centre: the mass tells them apart
-    int tag;
+    int file, tag;
     Vec3 c;
     double mass;
   };
   std::vector<Centre> centres;
   try {
-    {
+    // Each file's volumes with the tags it has read alone (the tags its kernels are named by).
+    for (std::size_t f = 0; f < brep_paths.size(); ++f) {
       ScratchModel scratch;
-      import_quietly(brep_path);
+      import_quietly(brep_paths[f]);
       gmsh::vectorpair vols;
       gmsh::model::getEntities(vols, 3);
       for (const auto& v : vols) {
@@ -454,8 +455,12 @@ std::vector<int> write_step_impl(const std::string& brep_path, const std::string
         gmsh::model::occ::getCenterOfMass(3, v.second, x, y, z);
         double m = 0;
         gmsh::model::occ::getMass(3, v.second, m);
-        centres.push_back({v.second, {x, y, z}, m});
+        centres.push_back({static_cast<int>(f), v.second, {x, y, z}, m});
       }
+    }
+    {
+      ScratchModel scratch;
+      for (const std::string& path : brep_paths) import_quietly(path);
       QuietTerminal quiet;
       gmsh::write(step_out);
     }
@@ -463,7 +468,9 @@ std::vector<int> write_step_impl(const std::string& brep_path, const std::string
     import_quietly(step_out);
     gmsh::vectorpair vols;
     gmsh::model::getEntities(vols, 3);
-    std::vector<int> order(vols.size(), -1);
+    std::vector<std::pair<int, int>> order(vols.size(), {-1, -1});
+    double scale = 0;
+    for (const Centre& c : centres) scale = std::max(scale, std::cbrt(std::abs(c.mass)));
     for (std::size_t k = 0; k < vols.size(); ++k) {
       // OCC names the k-th product "... 1.k"; take k from the name when it is there.
       std::string name;
@@ -480,12 +487,11 @@ std::vector<int> write_step_impl(const std::string& brep_path, const std::string
       double x, y, z, m = 0;
       gmsh::model::occ::getCenterOfMass(3, vols[k].second, x, y, z);
       gmsh::model::occ::getMass(3, vols[k].second, m);
-      double best = INFINITY, scale = 0;
-      for (const Centre& c : centres) scale = std::max(scale, std::cbrt(std::abs(c.mass)));
+      double best = INFINITY;
       for (const Centre& c : centres) {
         const double d = dist(c.c, Vec3{x, y, z}) / std::max(scale, 1e-300) +
                          std::abs(c.mass - m) / std::max({std::abs(c.mass), std::abs(m), 1e-300});
-        if (d < best) best = d, order[slot] = c.tag;
+        if (d < best) best = d, order[slot] = {c.file, c.tag};
       }
     }
     return order;

@@ -25,6 +25,7 @@
 
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
+#include "core/temp_files.hpp"
 #include "io/solid_reader.hpp"
 #include "meshing/kernel_mesher.hpp"
 #include "medial/medial_surface_3d.hpp"
@@ -176,9 +177,6 @@ class MeshRun {
     // it takes more samples.
     for (const Solid& s : solids_) check_sample_count(a_.input, s, a_.sample_step, a_.force);
     const double t_read = seconds_since(t);
-    if (a_.kernels_opt->count() && solids_.size() != 1)
-      throw InputError("mesh: " + a_.input + " has " + std::to_string(solids_.size()) +
-                       " solids; --kernels writes the kernels of one solid (write each solid to its own file)");
     if (a_.kernels_opt->count() && lower_ext(a_.input) == ".stl")
       throw InputError("mesh: " + a_.input + ": --kernels needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
     if (!a_.quiet)
@@ -196,7 +194,14 @@ class MeshRun {
       if (!a_.quiet)
         print_progress("the solids of " + a_.input + " share faces: meshing them as the kernels of one part, conformally");
       json info;
-      all = mesh_kernel_model(kernel_model(), kernel_options(a_.scheme == "auto"), a_.quiet, info);
+      const subdivide::KernelModel km = kernel_model();
+      if (a_.kernels_opt->count()) {
+        // The input's solids are the kernels: named in the input as it is.
+        std::vector<std::pair<int, std::string>> names;
+        for (const auto& k : km.kernels) names.push_back({k.volume, k.name});
+        kernels_step_ = subdivide::named_step_text(a_.input, names);
+      }
+      all = mesh_kernel_model(km, kernel_options(a_.scheme == "auto"), a_.quiet, info);
       solids.push_back(info);
     }
     for (std::size_t i = 0; i < solids_.size() && !conformal; ++i) {
@@ -209,6 +214,7 @@ class MeshRun {
       if (!decomposed)
         info["kernels"] = json::array({{{"id", all.kernel_names.size()}, {"name", name},
                                         {"scheme", meshing::to_string(scheme)}}});
+      if (!decomposed && a_.kernels_opt->count()) keep_whole_kernel(solids_[i], std::string(meshing::to_string(scheme)));
       summarise(part, solids_[i], info);
       append(all, part, name, scheme);
       solids.push_back(info);
@@ -230,10 +236,11 @@ class MeshRun {
     if (a_.vtu_opt->count()) outputs.write_with(a_.vtu, [&] { meshing::write_vtu(a_.vtu, all, wo); });
     if (a_.inp_opt->count()) outputs.write_with(a_.inp, [&] { meshing::write_inp(a_.inp, all, wo); });
     if (a_.kernels_opt->count()) {
-      // A solid that was not cut is one kernel, named with the scheme it took.
-      if (kernels_step_.empty())
+      // One solid not cut: the input is its one kernel, named with the scheme it took.
+      if (kernels_step_.empty() && kernel_files_.breps.empty())
         kernels_step_ = subdivide::named_step_text(
             a_.input, {{solids_.front().id, "kernel 0 (" + solids.front().value("scheme", std::string("tet")) + ")"}});
+      if (kernels_step_.empty()) kernels_step_ = subdivide::named_step_text(kernel_files_.breps, kernel_files_.names);
       outputs.write(a_.kernels, kernels_step_);
     }
     const double t_write = seconds_since(t);
@@ -601,9 +608,12 @@ class MeshRun {
   // The kernels of `km` meshed conformally (mesh_kernel_model), written to --kernels if asked.
   meshing::Mesh mesh_model(const subdivide::KernelModel& km, json& info, json& seconds) {
     if (a_.kernels_opt->count()) {
+      // The kernels' BREP is the caller's temporary file: a copy of it waits for the STEP file.
+      const std::string copy = kernel_files_.fresh_path(km.solid_id);
+      std::filesystem::copy_file(km.brep_path, copy, std::filesystem::copy_options::overwrite_existing);
       std::vector<std::pair<int, std::string>> names;
-      for (const auto& k : km.kernels) names.push_back({k.volume, k.name});
-      kernels_step_ = subdivide::named_step_text(km.brep_path, names);
+      for (const auto& k : km.kernels) names.push_back({k.volume, kernel_prefix(km.solid_id) + k.name});
+      kernel_files_.add(km.solid_id, copy, std::move(names));
     }
     auto t = clock_type::now();
     json kinfo;
@@ -678,9 +688,47 @@ class MeshRun {
     info["quality"] = quality_by_type(part, sj);
   }
 
+  // --kernels of a file with several solids: each kernel's name starts with its solid's volume tag.
+  std::string kernel_prefix(int solid_id) const {
+    return solids_.size() > 1 ? "solid " + std::to_string(solid_id) + " " : std::string();
+  }
+
+  // --kernels: a solid meshed whole is one kernel. Alone in the file, the input itself is written
+  // (run); among several, the solid is written alone to a BREP file of its own, its one volume
+  // named with the scheme it took.
+  void keep_whole_kernel(const Solid& s, const std::string& scheme) {
+    if (solids_.size() == 1 || kernel_files_.solids.count(s.id)) return;
+    const std::string path = kernel_files_.fresh_path(s.id);
+    subdivide::fragment_solid(s.source, s.id, {}, path);
+    kernel_files_.add(s.id, path, {{1, kernel_prefix(s.id) + "kernel 0 (" + scheme + ")"}});
+  }
+
+  // The kernels' BREP files of the solids meshed so far (for --kernels), removed with the run.
+  struct KernelFiles {
+    std::vector<std::string> breps;
+    std::vector<std::vector<std::pair<int, std::string>>> names;
+    std::string fresh_path(int solid_id) const {
+      return temp_file_path("kernels-solid-" + std::to_string(solid_id) + "-" + std::to_string(breps.size()) + ".brep");
+    }
+    std::set<int> solids;  // whose kernels are in
+    void add(int solid_id, const std::string& path, std::vector<std::pair<int, std::string>> n) {
+      solids.insert(solid_id);
+      breps.push_back(path);
+      names.push_back(std::move(n));
+    }
+    KernelFiles() = default;
+    KernelFiles(const KernelFiles&) = delete;
+    KernelFiles& operator=(const KernelFiles&) = delete;
+    ~KernelFiles() {
+      std::error_code ec;
+      for (const auto& p : breps) std::filesystem::remove(p, ec);
+    }
+  };
+
   const MeshArgs& a_;
   std::vector<Solid> solids_;
-  std::string kernels_step_;  // --kernels: the STEP text of the kernels (one solid)
+  std::string kernels_step_;  // --kernels: the STEP text of the kernels, when made in one piece
+  KernelFiles kernel_files_;  // --kernels: the kernels of each solid, made into one STEP file at the end
 };
 
 }  // namespace

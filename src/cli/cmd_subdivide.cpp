@@ -42,7 +42,7 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-// The kernels of one solid as a STEP file of named solids, and the report.
+// The kernels of each solid of the file, all in one STEP file of named solids, and the report.
 void run_subdivide_solid(const SubdivideArgs& a) {
   if (a.svg_opt->count() > 0) throw UsageError("subdivide: --svg draws the kernels of a planar face, not of a solid");
   const std::string ext = lower_ext(a.output);
@@ -62,47 +62,67 @@ void run_subdivide_solid(const SubdivideArgs& a) {
   ro.quiet = a.quiet;
   ro.force = a.force;
   SolidRun run = run_solids(a.input, ro);
-  if (run.medial.size() != 1)
-    throw InputError(a.input + ": the file has " + std::to_string(run.medial.size()) +
-                     " solids; subdivide cuts one solid (write each to its own file)");
-  const MedialObject& mo = run.medial.front();
+  const std::size_t n = run.medial.size();
   subdivide::DecompositionOptions opt;
   opt.thin_ratio = a.thin_ratio;
   opt.sample_step = a.sample_step;
-  subdivide::DecompositionReport rep;
-  subdivide::KernelModel km = subdivide::decompose_solid(*mo.solid, mo, opt, &rep);
+  // The solids one by one, each cut into its own kernels (several solids: each kernel's name
+  // starts with its solid's volume tag, so that the names stay distinct in the one STEP file).
   struct Cleanup {
-    std::string path;
+    std::vector<std::string> paths;
     ~Cleanup() {
       std::error_code ec;
-      std::filesystem::remove(path, ec);
+      for (const auto& p : paths) std::filesystem::remove(p, ec);
     }
-  } cleanup{km.brep_path};
-  std::vector<std::pair<int, std::string>> names;
+  } cleanup;
+  std::vector<std::string> breps;
+  std::vector<std::vector<std::pair<int, std::string>>> names;
+  nlohmann::json solids = nlohmann::json::array();
   double hex_volume = 0, total = 0;
-  nlohmann::json kernels = nlohmann::json::array();
-  for (const auto& k : km.kernels) {
-    names.push_back({k.volume, k.name});
-    total += k.volume_value;
-    if (k.scheme != subdivide::KernelScheme::Tet) hex_volume += k.volume_value;
-    kernels.push_back({{"name", k.name},           {"volume_tag", k.volume},          {"scheme", to_string(k.scheme)},
-                       {"volume", k.volume_value}, {"medial_face", k.medial_face},    {"source_face", k.source_face},
-                       {"target_face", k.target_face}});
-  }
-  const std::string step = subdivide::named_step_text(km.brep_path, names);
-  nlohmann::json regions = nlohmann::json::array();
-  int thin = 0;
-  for (const auto& r : rep.regions) {
-    regions.push_back(region_json(r));
-    thin += r.thin ? 1 : 0;
-  }
-  nlohmann::json j = {{"input", a.input},
-                      {"solid", km.solid_id},
+  int n_kernels = 0, n_sweeps = 0, n_cuts = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const MedialObject& mo = run.medial[i];
+    subdivide::DecompositionReport rep;
+    subdivide::KernelModel km = subdivide::decompose_solid(*mo.solid, mo, opt, &rep);
+    if (!km.brep_path.empty()) cleanup.paths.push_back(km.brep_path);
+    const std::string prefix = n > 1 ? "solid " + std::to_string(km.solid_id) + " " : "";
+    if (n > 1 && !a.quiet)
+      print_progress("solid " + std::to_string(i + 1) + "/" + std::to_string(n) + " (volume " +
+                     std::to_string(km.solid_id) + "): " + std::to_string(km.kernels.size()) +
+                     (km.kernels.size() == 1 ? " kernel" : " kernels"));
+    if (!rep.fallback_reason.empty() && !a.quiet)
+      print_warning((n > 1 ? "solid " + std::to_string(km.solid_id) + ": " : std::string()) +
+                    "one tet kernel: " + rep.fallback_reason);
+    double s_hex = 0, s_total = 0;
+    nlohmann::json kernels = nlohmann::json::array();
+    std::vector<std::pair<int, std::string>> solid_names;
+    for (const auto& k : km.kernels) {
+      solid_names.push_back({k.volume, prefix + k.name});
+      s_total += k.volume_value;
+      if (k.scheme != subdivide::KernelScheme::Tet) s_hex += k.volume_value;
+      n_sweeps += k.scheme == subdivide::KernelScheme::Sweep ? 1 : 0;
+      kernels.push_back({{"name", prefix + k.name},   {"volume_tag", k.volume},          {"scheme", to_string(k.scheme)},
+                         {"volume", k.volume_value}, {"medial_face", k.medial_face},    {"source_face", k.source_face},
+                         {"target_face", k.target_face}});
+    }
+    breps.push_back(km.brep_path);
+    names.push_back(std::move(solid_names));
+    hex_volume += s_hex;
+    total += s_total;
+    n_kernels += static_cast<int>(km.kernels.size());
+    n_cuts += rep.cuts_applied;
+    nlohmann::json regions = nlohmann::json::array();
+    int thin = 0;
+    for (const auto& r : rep.regions) {
+      regions.push_back(region_json(r));
+      thin += r.thin ? 1 : 0;
+    }
+    solids.push_back({{"solid", km.solid_id},
                       {"solid_volume", km.solid_volume},
                       {"kernels", kernels},
-                      {"kernel_volume_sum", total},
+                      {"kernel_volume_sum", s_total},
                       {"volume_error", rep.volume_error},
-                      {"hex_share", total > 0 ? hex_volume / total : 0.0},
+                      {"hex_share", s_total > 0 ? s_hex / s_total : 0.0},
                       {"whole_sweep", rep.whole_sweep},
                       {"candidate_medial_faces", rep.candidate_faces},
                       {"thin_regions", thin},
@@ -114,20 +134,30 @@ void run_subdivide_solid(const SubdivideArgs& a) {
                                 {"snapped", rep.snapped_cuts}}},
                       {"fallback_reason", rep.fallback_reason},
                       {"notes", rep.notes},
-                      {"thin_ratio", a.thin_ratio},
-                      {"seconds", {{"read", run.seconds_read}, {"medial", run.seconds_medial.front()},
-                                   {"decomposition", rep.seconds}}}};
+                      {"seconds", {{"medial", run.seconds_medial[i]}, {"decomposition", rep.seconds}}}});
+  }
+  const std::string step = subdivide::named_step_text(breps, names);
+  // One solid: its fields at the top (as before several solids were taken); several: `solids`,
+  // one such object each, and the totals.
+  nlohmann::json j;
+  if (n == 1) {
+    j = solids.front();
+  } else {
+    j = {{"solids", solids}, {"kernel_volume_sum", total}, {"hex_share", total > 0 ? hex_volume / total : 0.0}};
+    j["seconds"] = nlohmann::json::object();
+  }
+  j["input"] = a.input;
+  j["thin_ratio"] = a.thin_ratio;
+  j["seconds"]["read"] = run.seconds_read;
   RunOutputs outputs;
   outputs.write(a.output, step);
   if (has_report) outputs.write(a.report, j.dump(1));
-  if (!rep.fallback_reason.empty() && !a.quiet) print_warning("one tet kernel: " + rep.fallback_reason);
   if (!a.quiet) {
-    int sweeps = 0;
-    for (const auto& k : km.kernels) sweeps += k.scheme == subdivide::KernelScheme::Sweep ? 1 : 0;
     char share[32];
     std::snprintf(share, sizeof share, "%.1f%%", total > 0 ? 100 * hex_volume / total : 0.0);
-    print_progress(std::to_string(km.kernels.size()) + " kernels (" + std::to_string(sweeps) + " sweep), " +
-                   std::to_string(rep.cuts_applied) + " cuts, hex share " + share + " of the volume; wrote " + a.output +
+    print_progress(std::to_string(n_kernels) + " kernels (" + std::to_string(n_sweeps) + " sweep)" +
+                   (n > 1 ? " in " + std::to_string(n) + " solids" : std::string()) + ", " + std::to_string(n_cuts) +
+                   " cuts, hex share " + share + " of the volume; wrote " + a.output +
                    (has_report ? " and " + a.report : std::string()));
   }
 }

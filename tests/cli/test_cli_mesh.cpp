@@ -647,32 +647,60 @@ TEST_F(CliMesh, MainJobCutsAPartIntoKernelsAndMeshesThemConformally) {
   EXPECT_FALSE(fs::exists(path("x.msh")));
 }
 
-// A file of two solids with --kernels (which writes the kernels of one solid): exit 3, one line
-// naming the file, no output file.
-const char* kMakeTwoBoxes = R"PY(
+// A file of two solids with --kernels: a block meshed whole and a plate with a boss cut into
+// kernels; the STEP file holds the kernels of both, each name starting with its solid, their
+// volumes summing to the two solids'.
+const char* kMakeBlockAndBossPlate = R"PY(
 import sys, gmsh
 gmsh.initialize()
 gmsh.option.setNumber("General.Terminal", 0)
 gmsh.model.occ.addBox(0, 0, 0, 1, 1, 1)
-gmsh.model.occ.addBox(3, 0, 0, 1, 1, 1)
+p = gmsh.model.occ.addBox(3, 0, 0, 8, 6, 0.5)
+b = gmsh.model.occ.addBox(6, 2, 0.5, 2, 2, 1.5)
+gmsh.model.occ.fuse([(3, p)], [(3, b)])
 gmsh.model.occ.synchronize()
 gmsh.write(sys.argv[1])
 gmsh.finalize()
 )PY";
 
-TEST_F(CliMesh, KernelsOfAFileOfTwoSolidsIsExit3) {
+const char* kStepVolumes = R"PY(
+import sys, gmsh
+gmsh.initialize(['', '-v', '0'])
+gmsh.model.occ.importShapes(sys.argv[1])
+gmsh.model.occ.synchronize()
+for d, t in gmsh.model.getEntities(3):
+    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, KernelsOfAFileOfTwoSolidsAreAllWritten) {
   if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
-  const fs::path make = dir_ / "make_two.py", two = dir_ / "two.step";
-  spit(make, kMakeTwoBoxes);
+  const fs::path make = dir_ / "make_two.py", two = dir_ / "two.step", vols = dir_ / "vols.py";
+  spit(make, kMakeBlockAndBossPlate);
+  spit(vols, kStepVolumes);
   ASSERT_EQ(python(quote(make.string()) + " " + quote(two.string())).code, 0);
   const fs::path out = path("two.msh"), kernels = path("two-kernels.step");
-  Result r = medmesh("mesh " + quote(two.string()) + " --size 0.5 -o " + quote(out.string()) + " --kernels " +
+  Result r = medmesh("mesh " + quote(two.string()) + " --size 0.25 -o " + quote(out.string()) + " --kernels " +
                      quote(kernels.string()));
-  EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_NE(r.err.find("2 solids"), std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_FALSE(fs::exists(out));
-  EXPECT_FALSE(fs::exists(kernels));
+  ASSERT_EQ(r.code, 0) << r.err;
+  Result py = python(quote(vols.string()) + " " + quote(kernels.string()));
+  ASSERT_EQ(py.code, 0) << py.err;
+  std::istringstream lines(py.out);
+  std::string line;
+  std::map<std::string, int> per_solid;
+  double sum = 0;
+  while (std::getline(lines, line)) {
+    const auto bar = line.find('|');
+    ASSERT_NE(bar, std::string::npos) << line;
+    sum += std::stod(line.substr(0, bar));
+    const std::string name = line.substr(line.rfind('/') + 1);
+    ASSERT_EQ(name.rfind("solid ", 0), 0u) << name;  // "solid <tag> kernel <k> (<scheme>)"
+    ++per_solid[name.substr(0, name.find(" kernel"))];
+  }
+  ASSERT_EQ(per_solid.size(), 2u) << py.out;
+  EXPECT_EQ(per_solid["solid 1"], 1) << py.out;  // the block: one kernel, meshed whole
+  EXPECT_GE(per_solid["solid 2"], 2) << py.out;  // the plate with its boss: cut
+  EXPECT_NEAR(sum, 1 + 8 * 6 * 0.5 + 2 * 2 * 1.5, 1e-6 * 30) << py.out;
 }
 
 }  // namespace

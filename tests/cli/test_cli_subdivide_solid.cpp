@@ -78,6 +78,73 @@ TEST_F(CliSubdivideSolid, KernelsAreNamedSolidsOfTheStepFile) {
   EXPECT_NEAR(sum, volume, 1e-6 * volume);
 }
 
+// A file of three solids (a plate, a block, a plate with a boss): each is cut on its own and all
+// kernels go to the one STEP file, each name starting with its solid's tag; the report has one
+// object per solid and the totals.
+TEST_F(CliSubdivideSolid, EverySolidOfAFileIsCut) {
+  const fs::path in = step("three.step",
+                           "gmsh.model.occ.addBox(0, 0, 0, 10, 8, 1)\n"
+                           "gmsh.model.occ.addBox(20, 0, 0, 4, 4, 4)\n"
+                           "p = gmsh.model.occ.addBox(30, 0, 0, 10, 10, 1)\n"
+                           "b = gmsh.model.occ.addBox(34, 4, 1, 2, 2, 5)\n"
+                           "gmsh.model.occ.fuse([(3, p)], [(3, b)])\n");
+  if (in.empty()) GTEST_SKIP() << "cannot write a STEP file with gmsh here";
+  const fs::path out = path("kernels.step"), rep = path("report.json");
+  Result r = run("subdivide " + quote(in.string()) + " -o " + quote(out.string()) + " --report " + quote(rep.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json j = json::parse(slurp(rep));
+  const auto& solids = j.at("solids");
+  ASSERT_EQ(solids.size(), 3u);
+  const double volumes[3] = {80, 64, 100 + 20};
+  std::size_t kernels = 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& s = solids[i];
+    EXPECT_EQ(s.at("solid").get<int>(), static_cast<int>(i + 1));
+    EXPECT_NEAR(s.at("solid_volume").get<double>(), volumes[i], 1e-6 * volumes[i]);
+    EXPECT_NEAR(s.at("kernel_volume_sum").get<double>(), volumes[i], 1e-6 * volumes[i]);
+    for (const auto& k : s.at("kernels"))
+      EXPECT_EQ(k.at("name").get<std::string>().rfind("solid " + std::to_string(i + 1) + " kernel ", 0), 0u) << k.dump();
+    kernels += s.at("kernels").size();
+    sum += s.at("kernel_volume_sum").get<double>();
+  }
+  EXPECT_GE(solids[2].at("kernels").size(), 2u);  // the plate with its boss is cut
+  EXPECT_NEAR(j.at("kernel_volume_sum").get<double>(), sum, 1e-9 * sum);
+  // Read back with Gmsh: every kernel of every solid, with its name and volume.
+  const fs::path script = dir_ / "names.py";
+  spit(script, "import sys, gmsh\n"
+               "gmsh.initialize(['', '-v', '0'])\n"
+               "gmsh.model.occ.importShapes(sys.argv[1])\n"
+               "gmsh.model.occ.synchronize()\n"
+               "for d, t in gmsh.model.getEntities(3):\n"
+               "    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))\n"
+               "gmsh.finalize()\n");
+  Result py = run_program(kPython, quote(script.string()) + " " + quote(out.string()));
+  ASSERT_EQ(py.code, 0) << py.err;
+  std::istringstream lines_in(py.out);
+  std::string line;
+  std::size_t n = 0;
+  double read_sum = 0;
+  while (std::getline(lines_in, line)) {
+    const auto bar = line.find('|');
+    ASSERT_NE(bar, std::string::npos) << line;
+    const double v = std::stod(line.substr(0, bar));
+    const std::string name = line.substr(line.rfind('/') + 1);
+    bool found = false;
+    for (const auto& s : solids)
+      for (const auto& k : s.at("kernels"))
+        if (k.at("name").get<std::string>() == name) {
+          found = true;
+          EXPECT_NEAR(v, k.at("volume").get<double>(), 1e-6 * v) << name;
+        }
+    EXPECT_TRUE(found) << "no kernel named " << name;
+    read_sum += v;
+    ++n;
+  }
+  EXPECT_EQ(n, kernels);
+  EXPECT_NEAR(read_sum, 264, 1e-6 * 264);
+}
+
 TEST_F(CliSubdivideSolid, BadInputExitsThreeUsageTwoAndNoFile) {
   const fs::path garbage = dir_ / "garbage.step", stl = dir_ / "part.stl";
   spit(garbage, "ISO-10303-21;\nthis is not a STEP file\n");
