@@ -1028,7 +1028,35 @@ Solid build_solid(const std::string& path, const std::string& model, int volume,
     for (std::size_t t = 0; t < s.boundary.triangles.size(); ++t)
       if (s.boundary.triangle_face[t] == f) tris.push_back(s.boundary.triangles[t]);
     g.triangles = TriangleBVH(s.boundary.nodes, tris);
-    g.border = TriangleBVH::of_segments(s.boundary.nodes, TriangleBVH::border_edges(tris));
+    {
+      // The border of the face's triangles, and the face's vertices off it: a cone's apex (a
+      // degenerate edge of the face) is no border segment, yet beyond the apex the closest point
+      // of the face is the apex (the foot on the cone's other nappe is off the face).
+      std::vector<std::array<int, 2>> segments = TriangleBVH::border_edges(tris);
+      TriangleBVH border = TriangleBVH::of_segments(s.boundary.nodes, segments);
+      std::vector<Vec3> apexes;
+      // (A face without a border, a whole sphere, falls back on all its triangles: no apex needed.)
+      gmsh::vectorpair points;
+      if (!border.empty()) gmsh::model::getBoundary({{2, f}}, points, false, false, true);
+      for (const auto& [dim, tag] : points) {
+        if (dim != 0) continue;
+        std::vector<double> xyz;
+        gmsh::model::getValue(0, tag, {}, xyz);
+        if (xyz.size() < 3) continue;
+        const Vec3 q{xyz[0], xyz[1], xyz[2]};
+        if (border.closest(q).distance > fit_tol) apexes.push_back(q);
+      }
+      if (!apexes.empty()) {
+        std::vector<Vec3> nodes = s.boundary.nodes;
+        for (const Vec3& q : apexes) {
+          nodes.push_back(q);
+          const int k = static_cast<int>(nodes.size() - 1);
+          segments.push_back({k, k});
+        }
+        border = TriangleBVH::of_segments(nodes, segments);
+      }
+      g.border = std::move(border);
+    }
 
     // Points of the triangles off the surface (centroids, edge midpoints): the mesh tolerance,
     // and the orientation of the surface's normal against the outward triangles.

@@ -406,6 +406,41 @@ TEST(MedialSurface3DCad, TorusSegmentCoreIsAnOpenArc) {
   expect_invariants(mo, 0.01 * solid->diagonal());
 }
 
+// A pointed cone (base radius 2, apex at height 5): its lateral face alone defines the axis, from
+// the centre of the largest ball (radius r h / (r + sqrt(r^2 + h^2)), touching the base) towards
+// the apex, where the radius falls to 0; the sheet between the lateral face and the base meets it
+// there. Past the apex the closest point of the lateral face is the apex (a degenerate edge, not
+// on the border of its triangles): the axis end was put there, outside the cone, with the radius
+// to the base's rim (5.44 for a largest ball of 1.354).
+TEST(MedialSurface3DCad, ConeAxisEndsInsideAtTheApex) {
+  const double r = 2, h = 5, largest = r * h / (r + std::hypot(r, h));
+  auto solid = read_one(test::cone_step(r, h));
+  MedialObject mo = compute_medial_surface(solid);
+  int axes = 0;
+  double top = 0;
+  for (const auto& e : mo.edges) {
+    if (e.defining.size() != 1) continue;
+    ++axes;
+    for (const auto& q : e.geometry) {
+      EXPECT_LT(std::hypot(q.p.x, q.p.y), 1e-3 * solid->diagonal());
+      EXPECT_LE(q.p.z, h);
+      EXPECT_LE(q.r, largest * 1.001);
+      EXPECT_NEAR(q.r, (h - q.p.z) * r / std::hypot(r, h), 1e-3 * solid->diagonal()) << "at z = " << q.p.z;
+      top = std::max(top, q.p.z);
+    }
+    EXPECT_NEAR(e.geometry.front().p.z, largest, 0.01 * largest);
+  }
+  EXPECT_EQ(axes, 1);
+  EXPECT_GT(top, h - 0.05 * h);  // it runs on to near the apex
+  for (const auto& v : mo.vertices) {
+    EXPECT_LE(v.point.z, h);
+    EXPECT_LE(v.radius, largest * 1.001);
+  }
+  for (const auto& f : mo.faces)
+    for (const auto& q : f.points) EXPECT_LE(q.r, largest * 1.001);
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
 // A B-spline cylinder (a sampled free-form face, round only within its accuracy) has the axis too.
 TEST(MedialSurface3DCad, BSplineCylinderAxis) {
   expect_cylinder_axis(test::bspline_cylinder_brep(1, 5), 1, 5, SurfaceKind::BSpline);
