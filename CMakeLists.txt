@@ -46,6 +46,7 @@ add_library(medmesh_core
   src/io/medial_json.cpp
   src/io/medial_svg.cpp
   src/io/medial_vtu.cpp
+  src/medial/degenerate_edges_3d.cpp
   src/medial/medial_object.cpp
   src/medial/medial_axis_2d.cpp
   src/medial/medial_surface_3d.cpp

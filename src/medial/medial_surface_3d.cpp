@@ -43,6 +43,7 @@
 #include <omp.h>
 
 #include "core/errors.hpp"
+#include "medial/degenerate_edges_3d.hpp"
 
 namespace medmesh {
 namespace {
@@ -2357,6 +2358,16 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       f.edges = std::move(es);
     }
   }
+
+  // 5d'. A curve equidistant from four or more faces (a square bar's axis) comes out of the cells
+  // in many short edges: one edge each (degenerate_edges_3d.hpp).
+  {
+    DegenerateEdgeOptions dopt;
+    dopt.step = step;
+    dopt.tolerance = merge_tol;
+    merge_degenerate_edges(mo, dopt);
+  }
+  lap("degenerate curves");
 
   // 5e. Flaps: a sheet between two faces that meet at a convex edge and that reaches down to it.
   {

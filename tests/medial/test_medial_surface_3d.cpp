@@ -441,6 +441,39 @@ TEST(MedialSurface3DCad, ConeAxisEndsInsideAtTheApex) {
   expect_invariants(mo, 0.01 * solid->diagonal());
 }
 
+// A square bar 10 x 1 x 1: its axis is equidistant from the four lateral faces, which the cells
+// see three or four at a time (it came out as 155 edges and 267 vertices): one edge defined by the
+// four, from one end's ball (touching an end face too) to the other's, length 10 - 1, radius 0.5;
+// the four sheets between neighbouring lateral faces bounded by it. (merge_degenerate_edges)
+TEST(MedialSurface3DCad, SquareBarAxisIsOneEdgeOfFourFaces) {
+  auto solid = read_one(test::box_step(10, 1, 1));
+  MedialObject mo = compute_medial_surface(solid);
+  std::vector<const MedialEdge*> axes;
+  for (const auto& e : mo.edges)
+    if (e.defining.size() >= 4) axes.push_back(&e);
+  ASSERT_EQ(axes.size(), 1u);
+  const MedialEdge& axis = *axes.front();
+  EXPECT_EQ(axis.defining.size(), 4u);
+  EXPECT_NEAR(edge_length(axis), 9, 0.01 * 9);
+  for (const auto& q : axis.geometry) {
+    EXPECT_NEAR(q.r, 0.5, 1e-3);
+    EXPECT_NEAR(q.p.y, 0.5, 1e-3);
+    EXPECT_NEAR(q.p.z, 0.5, 1e-3);
+  }
+  EXPECT_NE(axis.v0, axis.v1);
+  for (int v : {axis.v0, axis.v1}) EXPECT_GE(mo.vertices[v].defining.size(), 5u);  // the ends' balls touch an end face
+  int bounded = 0;
+  for (int f : axis.faces) {
+    const auto& sheet = mo.faces[f];
+    EXPECT_NE(std::find(sheet.edges.begin(), sheet.edges.end(), static_cast<int>(&axis - mo.edges.data())), sheet.edges.end());
+    bounded += 1;
+  }
+  EXPECT_EQ(bounded, 4);
+  // The eight edges to the corners and the axis; no fragment left.
+  EXPECT_EQ(mo.edges.size(), 9u);
+  expect_invariants(mo, 0.01 * solid->diagonal());
+}
+
 // A B-spline cylinder (a sampled free-form face, round only within its accuracy) has the axis too.
 TEST(MedialSurface3DCad, BSplineCylinderAxis) {
   expect_cylinder_axis(test::bspline_cylinder_brep(1, 5), 1, 5, SurfaceKind::BSpline);

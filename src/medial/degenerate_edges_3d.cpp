@@ -1,0 +1,333 @@
+#include "medial/degenerate_edges_3d.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <set>
+#include <unordered_map>
+
+#include "core/errors.hpp"
+
+namespace medmesh {
+namespace {
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int a) {
+    while (p[a] != a) a = p[a] = p[p[a]];
+    return a;
+  }
+  void unite(int a, int b) { p[find(a)] = find(b); }
+};
+
+/// A hash grid of cell size h over points, each with the entity it belongs to.
+class PointGrid {
+ public:
+  explicit PointGrid(double h) : h_(h) {}
+  void add(const Vec3& p, int item) { cells_[key(cell(p.x), cell(p.y), cell(p.z))].push_back(item); }
+  /// Items with a point in the 27 cells around p (a superset of those within h).
+  template <class F>
+  void near(const Vec3& p, F&& visit) const {
+    const long long i = cell(p.x), j = cell(p.y), k = cell(p.z);
+    for (long long di = -1; di <= 1; ++di)
+      for (long long dj = -1; dj <= 1; ++dj)
+        for (long long dk = -1; dk <= 1; ++dk) {
+          auto it = cells_.find(key(i + di, j + dj, k + dk));
+          if (it != cells_.end())
+            for (int item : it->second) visit(item);
+        }
+  }
+
+ private:
+  long long cell(double v) const { return static_cast<long long>(std::floor(v / h_)); }
+  static std::uint64_t key(long long i, long long j, long long k) {
+    return (static_cast<std::uint64_t>(i & 0x1FFFFF) << 42) | (static_cast<std::uint64_t>(j & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(k & 0x1FFFFF);
+  }
+  double h_;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+std::vector<int> face_ids(const std::vector<ObjectRef>& refs) {
+  std::vector<int> ids;
+  for (const ObjectRef& r : refs)
+    if (r.kind == EntityKind::Face) ids.push_back(r.id);
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+}  // namespace
+
+DegenerateEdgeStats merge_degenerate_edges(MedialObject& mo, const DegenerateEdgeOptions& options) {
+  if (mo.dimension != 3 || !mo.solid || !mo.solid->geometry)
+    throw InvalidArgument("merge_degenerate_edges: a 3D medial object with its solid's geometry");
+  if (!(options.step > 0) || !(options.tolerance > 0))
+    throw InvalidArgument("merge_degenerate_edges: the step and the tolerance must be positive");
+  DegenerateEdgeStats stats;
+  const SurfaceGeometry& geom = *mo.solid->geometry;
+  const double reach = 2 * options.step;
+  // Fragments of one curve may lie further apart than the reach (the cells between them have
+  // other, generic, defining sets): the same faces within a few steps are one curve.
+  const double join = 5 * options.step;
+  const std::size_t ne = mo.edges.size(), nv = mo.vertices.size();
+
+  // Every edge's samples and every vertex in one grid (edges as e, vertices as ne + v).
+  PointGrid grid(reach);
+  for (std::size_t e = 0; e < ne; ++e)
+    for (const MedialSample& s : mo.edges[e].geometry) grid.add(s.p, static_cast<int>(e));
+  for (std::size_t v = 0; v < nv; ++v) grid.add(mo.vertices[v].point, static_cast<int>(ne + v));
+
+  // Each edge of three or more faces: all the faces, from those of the entities around its middle
+  // and of its end vertices, that every one of its samples is equidistant from (the middle sample
+  // first: a generic edge is equidistant from a fourth face at most at its ends). Four or more: a
+  // fragment of a degenerate curve.
+  std::vector<std::vector<int>> key(ne);
+  std::vector<int> candidates;
+  for (std::size_t e = 0; e < ne; ++e) {
+    const MedialEdge& me = mo.edges[e];
+    const std::vector<int> own = face_ids(me.defining);
+    if (own.size() < 3 || own.size() != me.defining.size() || me.geometry.empty()) continue;
+    const std::size_t mid = me.geometry.size() / 2;
+    candidates.clear();
+    auto take = [&](const std::vector<ObjectRef>& d) {
+      for (const ObjectRef& r : d)
+        if (r.kind == EntityKind::Face && !std::binary_search(own.begin(), own.end(), r.id)) candidates.push_back(r.id);
+    };
+    grid.near(me.geometry[mid].p, [&](int item) {
+      take(item < static_cast<int>(ne) ? mo.edges[item].defining : mo.vertices[item - ne].defining);
+    });
+    take(mo.vertices[me.v0].defining);
+    take(mo.vertices[me.v1].defining);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    std::vector<int> u = own;
+    for (int f : candidates) {
+      auto equal_at = [&](std::size_t i) {
+        const MedialSample& s = me.geometry[i];
+        return std::fabs(geom.closest_point(f, s.p).distance - s.r) <= options.tolerance;
+      };
+      bool equal = equal_at(mid);
+      for (std::size_t i = 0; equal && i < me.geometry.size(); ++i) equal = i == mid || equal_at(i);
+      if (equal) u.push_back(f);
+    }
+    if (u.size() < 4) continue;
+    std::sort(u.begin(), u.end());
+    key[e] = std::move(u);
+  }
+
+  // Fragments of one curve: the same faces, and a shared vertex or samples within `join`.
+  std::vector<int> fragments;
+  for (std::size_t e = 0; e < ne; ++e)
+    if (!key[e].empty()) fragments.push_back(static_cast<int>(e));
+  if (fragments.size() < 2) return stats;
+  PointGrid fragment_grid(join);
+  for (int e : fragments)
+    for (const MedialSample& s : mo.edges[e].geometry) fragment_grid.add(s.p, e);
+  UnionFind uf(ne);
+  for (int e : fragments)
+    for (const MedialSample& s : mo.edges[e].geometry)
+      fragment_grid.near(s.p, [&](int item) {
+        if (item == e || key[item] != key[e] || uf.find(item) == uf.find(e)) return;
+        for (const MedialSample& t : mo.edges[item].geometry)
+          if (dist(s.p, t.p) <= join) {
+            uf.unite(e, item);
+            return;
+          }
+      });
+  for (int e : fragments)
+    for (int v : {mo.edges[e].v0, mo.edges[e].v1})
+      for (int o : mo.vertices[v].edges)
+        if (!key[o].empty() && key[o] == key[e]) uf.unite(e, o);
+  std::map<int, std::vector<int>> groups;
+  for (int e : fragments) groups[uf.find(e)].push_back(e);
+
+  std::vector<char> drop_edge(ne, 0), drop_vertex(nv, 0);
+  std::vector<MedialEdge> added;
+  std::vector<MedialVertex> new_vertices;  // appended after the existing ones
+  const double diag = mo.solid->diagonal();
+  for (auto& [root, group] : groups) {
+    if (group.size() < 2) continue;
+    const std::vector<int>& faces = key[group.front()];
+    std::set<int> in_group(group.begin(), group.end());
+    // Vertices that only join fragments go; the others are where the curve meets the rest.
+    std::set<int> touched, inner, attach;
+    for (int e : group) touched.insert(mo.edges[e].v0), touched.insert(mo.edges[e].v1);
+    for (int v : touched) {
+      bool only = true;
+      for (int o : mo.vertices[v].edges) only = only && in_group.count(o) > 0;
+      (only ? inner : attach).insert(v);
+    }
+    if (attach.size() > 2) continue;
+    // Vertices without edges on the curve (cells of three of its faces, left alone) go too.
+    for (int e : group)
+      for (const MedialSample& sm : mo.edges[e].geometry)
+        grid.near(sm.p, [&](int item) {
+          if (item < static_cast<int>(ne)) return;
+          const int v = item - static_cast<int>(ne);
+          const MedialVertex& mv = mo.vertices[v];
+          if (!mv.edges.empty() || inner.count(v) || dist(mv.point, sm.p) > reach) return;
+          const std::vector<int> d = face_ids(mv.defining);
+          if (d.size() == mv.defining.size() && std::includes(faces.begin(), faces.end(), d.begin(), d.end()))
+            inner.insert(v);
+        });
+    // The curve's points, ordered along its principal axis, or by angle round its centre when it
+    // bends (a ring's core).
+    std::vector<MedialSample> pts;
+    for (int e : group)
+      for (const MedialSample& s : mo.edges[e].geometry) pts.push_back(s);
+    for (int v : inner) pts.push_back({mo.vertices[v].point, mo.vertices[v].radius});
+    Vec3 mean{};
+    for (const auto& s : pts) mean = mean + s.p;
+    mean = mean / static_cast<double>(pts.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    double extent = 0;
+    for (const auto& s : pts) {
+      const Vec3 d = s.p - mean;
+      const Eigen::Vector3d w(d.x, d.y, d.z);
+      cov += w * w.transpose();
+      extent = std::max(extent, norm(d));
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    const Eigen::Vector3d e2 = es.eigenvectors().col(2), e1 = es.eigenvectors().col(1);
+    const Vec3 ax{e2(0), e2(1), e2(2)}, ay{e1(0), e1(1), e1(2)};
+    double off_line = 0;
+    for (const auto& s : pts) {
+      const Vec3 d = s.p - mean;
+      off_line = std::max(off_line, norm(d - ax * dot(d, ax)));
+    }
+    const bool straight = off_line < std::max(1e-4 * diag, 0.05 * extent);
+    std::vector<std::pair<double, int>> order;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Vec3 d = pts[i].p - mean;
+      order.push_back({straight ? dot(d, ax) : std::atan2(dot(d, ay), dot(d, ax)), static_cast<int>(i)});
+    }
+    std::sort(order.begin(), order.end());
+    bool closed = false;
+    if (!straight) {
+      // Opened at its widest gap; closed when no gap is wider than the fragments may lie apart.
+      std::size_t gap_at = 0;
+      double gap = -1;
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        const double d = dist(pts[order[i].second].p, pts[order[(i + 1) % order.size()].second].p);
+        if (d > gap) gap = d, gap_at = i;
+      }
+      std::rotate(order.begin(), order.begin() + static_cast<long>((gap_at + 1) % order.size()), order.end());
+      closed = gap <= join && attach.empty();
+    }
+    std::vector<MedialSample> geo{pts[order.front().second]};
+    for (std::size_t i = 1; i < order.size(); ++i) {
+      const MedialSample& s = pts[order[i].second];
+      if (dist(s.p, geo.back().p) >= 0.5 * options.step || i + 1 == order.size()) geo.push_back(s);
+    }
+    if (geo.size() < 2) continue;
+    // Its ends: the attachment vertices nearest them (each within reach of an end), else new
+    // vertices at the ends.
+    std::vector<int> ends_at{-1, -1};
+    bool fits = true;
+    for (int v : attach) {
+      const Vec3& p = mo.vertices[v].point;
+      const double d0 = dist(p, geo.front().p), d1 = dist(p, geo.back().p);
+      const int end = d0 <= d1 ? 0 : 1;
+      if (std::min(d0, d1) > reach || ends_at[end] >= 0) {
+        fits = false;
+        break;
+      }
+      ends_at[end] = v;
+    }
+    if (!fits || (closed && !attach.empty())) continue;
+    auto new_vertex = [&](const MedialSample& s) {
+      MedialVertex v;
+      v.point = s.p;
+      v.radius = s.r;
+      for (int f : faces) {
+        v.defining.push_back({EntityKind::Face, f});
+        const SurfacePoint q = geom.closest_point(f, s.p);
+        v.touching.push_back({{EntityKind::Face, f}, q.point, q.u, q.v});
+      }
+      new_vertices.push_back(std::move(v));
+      return static_cast<int>(nv + new_vertices.size() - 1);
+    };
+    MedialEdge me;
+    me.kind = BisectorKind::Sampled;
+    for (int f : faces) me.defining.push_back({EntityKind::Face, f});
+    if (closed) {
+      ends_at[0] = ends_at[1] = new_vertex(geo.front());
+      geo.push_back(geo.front());
+    } else {
+      for (int end : {0, 1})
+        if (ends_at[end] < 0) ends_at[end] = new_vertex(end == 0 ? geo.front() : geo.back());
+    }
+    auto vertex_point = [&](int v) { return v < static_cast<int>(nv) ? mo.vertices[v].point : new_vertices[v - nv].point; };
+    auto vertex_radius = [&](int v) { return v < static_cast<int>(nv) ? mo.vertices[v].radius : new_vertices[v - nv].radius; };
+    geo.front() = {vertex_point(ends_at[0]), vertex_radius(ends_at[0])};
+    geo.back() = {vertex_point(ends_at[1]), vertex_radius(ends_at[1])};
+    me.v0 = ends_at[0];
+    me.v1 = ends_at[1];
+    me.geometry = std::move(geo);
+    std::set<int> sheets;
+    for (int e : group) sheets.insert(mo.edges[e].faces.begin(), mo.edges[e].faces.end());
+    me.faces.assign(sheets.begin(), sheets.end());
+    for (int e : group) drop_edge[e] = 1;
+    for (int v : inner) drop_vertex[v] = 1;
+    added.push_back(std::move(me));
+    ++stats.curves;
+    stats.edges_replaced += static_cast<int>(group.size());
+    stats.vertices_removed += static_cast<int>(inner.size());
+  }
+  if (added.empty()) return stats;
+
+  // Renumber: the kept vertices, then the new ones; the kept edges, then the new ones.
+  std::vector<int> vertex_id(nv + new_vertices.size(), -1);
+  std::vector<MedialVertex> vertices;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (!drop_vertex[v]) {
+      vertex_id[v] = static_cast<int>(vertices.size());
+      vertices.push_back(std::move(mo.vertices[v]));
+    }
+  for (std::size_t k = 0; k < new_vertices.size(); ++k) {
+    vertex_id[nv + k] = static_cast<int>(vertices.size());
+    vertices.push_back(std::move(new_vertices[k]));
+  }
+  std::vector<int> edge_id(ne, -1);
+  std::vector<MedialEdge> edges;
+  for (std::size_t e = 0; e < ne; ++e)
+    if (!drop_edge[e]) {
+      edge_id[e] = static_cast<int>(edges.size());
+      edges.push_back(std::move(mo.edges[e]));
+    }
+  std::map<int, std::vector<int>> sheet_new_edges;  // sheet -> the new edges bounding it
+  for (auto& me : added) {
+    for (int f : me.faces) sheet_new_edges[f].push_back(static_cast<int>(edges.size()));
+    edges.push_back(std::move(me));
+  }
+  for (auto& me : edges) {
+    me.v0 = vertex_id[me.v0];
+    me.v1 = vertex_id[me.v1];
+  }
+  for (auto& v : vertices) v.edges.clear();
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    vertices[edges[e].v0].edges.push_back(static_cast<int>(e));
+    vertices[edges[e].v1].edges.push_back(static_cast<int>(e));
+  }
+  for (std::size_t f = 0; f < mo.faces.size(); ++f) {
+    std::vector<int> es;
+    for (int e : mo.faces[f].edges)
+      if (e >= 0 && e < static_cast<int>(ne) && edge_id[e] >= 0) es.push_back(edge_id[e]);
+    if (auto it = sheet_new_edges.find(static_cast<int>(f)); it != sheet_new_edges.end())
+      es.insert(es.end(), it->second.begin(), it->second.end());
+    std::sort(es.begin(), es.end());
+    es.erase(std::unique(es.begin(), es.end()), es.end());
+    mo.faces[f].edges = std::move(es);
+  }
+  mo.vertices = std::move(vertices);
+  mo.edges = std::move(edges);
+  return stats;
+}
+
+}  // namespace medmesh
