@@ -14,6 +14,9 @@ namespace medmesh::subdivide {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+/// With strips allowed (add_cut), a cut is refused next to another only where an end of one lies
+/// within this fraction of the shorter length of an end of the other.
+constexpr double kStripEnd = 0.02;
 
 // ------------------------------------------------------------------ cut requests
 
@@ -93,11 +96,13 @@ class Subdivider {
   bool chord_at(int chain, double S, Vec2& pa, Vec2& pb) const;
   End attach(Vec2 p, double snap = 0) const;
   void collect_cuts();
-  void add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point = nullptr);
+  // strips_ok: a cut next to an existing one with no end near it (a strip between them, as under
+  // the teeth of a saw) is no sliver; only cuts that nearly share an end and diverge little are.
+  void add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point = nullptr, bool strips_ok = false);
   /// Cuts across medial edge e at radii sharp_ratio^k r_far from its end vf, towards a tip.
   void add_sharp_cuts(int e, int vf, double len, double r_far, double r_near);
   bool meets_boundary_well(const End& e, Vec2 toward) const;
-  bool add_chain_cut(int chain, double S, const std::string& reason);
+  bool add_chain_cut(int chain, double S, const std::string& reason, bool strips_ok = false);
   void avoid_crossings();
 
   // graph
@@ -239,7 +244,7 @@ End Subdivider::attach(Vec2 p, double snap) const {
 
 // ------------------------------------------------------------------ cuts
 
-void Subdivider::add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point) {
+void Subdivider::add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2* medial_point, bool strips_ok) {
   Cut c;
   const double snap = opt_.vertex_snap * dist(pa, pb);
   c.a = attach(pa, snap);
@@ -256,6 +261,12 @@ void Subdivider::add_cut(Vec2 pa, Vec2 pb, const std::string& reason, const Vec2
     if (o.reason == "core") continue;
     double lo = std::min(len, dist(o.a.p, o.b.p));
     double d1 = dist(c.a.p, o.a.p) + dist(c.b.p, o.b.p), d2 = dist(c.a.p, o.b.p) + dist(c.b.p, o.a.p);
+    if (strips_ok) {
+      // The ends paired as the nearer pairing pairs them: both apart, a strip lies between.
+      const double e1 = d1 <= d2 ? dist(c.a.p, o.a.p) : dist(c.a.p, o.b.p);
+      const double e2 = d1 <= d2 ? dist(c.b.p, o.b.p) : dist(c.b.p, o.a.p);
+      if (std::min(e1, e2) >= kStripEnd * lo) continue;
+    }
     if (std::min(d1, d2) < opt_.sliver_ratio * lo) return;
   }
   cuts_.push_back(std::move(c));
@@ -295,12 +306,12 @@ bool Subdivider::meets_boundary_well(const End& e, Vec2 toward) const {
   return true;
 }
 
-bool Subdivider::add_chain_cut(int chain, double S, const std::string& reason) {
+bool Subdivider::add_chain_cut(int chain, double S, const std::string& reason, bool strips_ok) {
   Vec2 a, b;
   if (!chord_at(chain, S, a, b)) return false;
   Vec2 m = chain_point(chains_[chain], S).p.xy();
   std::size_t before = cuts_.size();
-  add_cut(a, b, reason, &m);
+  add_cut(a, b, reason, &m, strips_ok);
   if (cuts_.size() == before) return false;
   cuts_.back().chain = chain;
   cuts_.back().S = S;
@@ -1117,7 +1128,9 @@ bool Subdivider::repair_reflex(const Subdivision2D& sd, int node, Vec2 dout, Vec
   }
   if (best_chain < 0) return false;
   std::size_t before = cuts_.size();
-  if (!add_chain_cut(best_chain, best_S, "reflex")) return false;
+  // A reflex corner left inside a kernel gives inverted quads whatever its mesh; a narrow strip
+  // beside a neighbouring cut (the teeth of a saw over a deep block) meshes: no sliver refusal here.
+  if (!add_chain_cut(best_chain, best_S, "reflex", true)) return false;
   // A repeat of an existing cut would loop: refuse it here.
   const Cut& c = cuts_.back();
   for (std::size_t i = 0; i < before; ++i) {

@@ -175,6 +175,31 @@ TEST(MeshQuads, SharpCornerGetsMappedStripsAndATip) {
   EXPECT_GE(quality_report(m).min_scaled_jacobian, 0.9 * std::sin(a));
 }
 
+// Rows of V teeth on a block (a thread's profile, a saw): each valley is a reflex corner whose cut
+// runs down through the block beside its neighbour's, a strip apart. Such a cut was refused as a
+// sliver (its ends within 0.4 of its length of the neighbour's), the valleys stayed inside the
+// kernels' sides and the quads there inverted (exit 1 at every size): 20 teeth of 60 degrees on a
+// 10 x 5 block, and 49 teeth 0.2 high on a 5 x 5 square.
+TEST(MeshQuads, RowsOfTeethOnABlockMeshValidly) {
+  auto teeth = [](int n, double width, double depth, double height) {
+    LoopInput loop;
+    loop.points = {{0, 0}, {width, 0}, {width, depth}};
+    const double pitch = width / n;
+    for (int i = 0; i < n; ++i) {
+      const double x = width - i * pitch;
+      loop.points.push_back({x - pitch / 2, depth + height});
+      if (i + 1 < n) loop.points.push_back({x - pitch, depth});
+    }
+    loop.points.push_back({0, depth});
+    return std::make_shared<const Face>(build_face({loop}, "teeth"));
+  };
+  const std::vector<std::pair<std::string, FacePtr>> faces = {
+      {"thread 20 x 60 degrees", teeth(20, 10, 5, 0.5 * std::sqrt(3.0) * 0.5)},
+      {"saw 49 x 0.2", teeth(49, 5, 5, 0.2)}};
+  for (const auto& [name, f] : faces)
+    for (double size : {0.5, 0.1}) check_mesh(mesh_face(f, size), *f, name + " at size " + std::to_string(size));
+}
+
 TEST(MeshQuads, CuspsBetweenTangentCurvesMeshValidly) {
   // Two tangent curves meet at a cusp (interior angle 0), where the width falls with the square of
   // the distance: a line and a tangent arc, and two internally tangent arcs (the face inside a
