@@ -58,6 +58,7 @@
 #include <utility>
 
 #include "core/errors.hpp"
+#include "core/union_find.hpp"
 
 namespace medmesh::meshing {
 
@@ -291,15 +292,6 @@ class DualSimplex {
 };
 
 // ------------------------------------------------------------------ problem reduction
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-};
 
 /// A linear row over classes (coefficient map) and midpoint k's: sum a_c x_c - sum k = rhs.
 struct Row {

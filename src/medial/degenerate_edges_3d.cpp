@@ -11,19 +11,10 @@
 #include <unordered_map>
 
 #include "core/errors.hpp"
+#include "core/union_find.hpp"
 
 namespace medmesh {
 namespace {
-
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  int find(int a) {
-    while (p[a] != a) a = p[a] = p[p[a]];
-    return a;
-  }
-  void unite(int a, int b) { p[find(a)] = find(b); }
-};
 
 /// A hash grid of cell size h over points, each with the entity it belongs to.
 class PointGrid {

@@ -43,6 +43,7 @@
 #include <omp.h>
 
 #include "core/errors.hpp"
+#include "core/union_find.hpp"
 #include "medial/degenerate_edges_3d.hpp"
 
 namespace medmesh {
@@ -674,16 +675,6 @@ struct Refiner {
 
 // ------------------------------------------------------------------------------------------------
 // Small helpers
-
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  int find(int a) {
-    while (p[a] != a) a = p[a] = p[p[a]];
-    return a;
-  }
-  void unite(int a, int b) { p[find(a)] = find(b); }
-};
 
 /// What a sheet node stands for: a sample near it (to start nearest-sample walks) and the cell
 /// whose Voronoi vertex it is (-1: a point added by splitting an edge, -2: such a point not yet

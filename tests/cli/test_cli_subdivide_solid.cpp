@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "support/cli_fixture.hpp"
 
@@ -19,6 +21,29 @@ using nlohmann::json;
 
 class CliSubdivideSolid : public Cli {
  protected:
+  // The volumes of a STEP file read back by Gmsh's Python API: (volume, name) each, in its order.
+  std::vector<std::pair<double, std::string>> step_volumes(const fs::path& file) {
+    const fs::path script = dir_ / "names.py";
+    spit(script, "import sys, gmsh\n"
+                 "gmsh.initialize(['', '-v', '0'])\n"
+                 "gmsh.model.occ.importShapes(sys.argv[1])\n"
+                 "gmsh.model.occ.synchronize()\n"
+                 "for d, t in gmsh.model.getEntities(3):\n"
+                 "    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))\n"
+                 "gmsh.finalize()\n");
+    Result py = run_program(kPython, quote(script.string()) + " " + quote(file.string()));
+    EXPECT_EQ(py.code, 0) << py.err;
+    std::vector<std::pair<double, std::string>> out;
+    std::istringstream lines(py.out);
+    std::string line;
+    while (std::getline(lines, line)) {
+      const auto bar = line.find('|');
+      EXPECT_NE(bar, std::string::npos) << line;
+      if (bar == std::string::npos) continue;
+      out.push_back({std::stod(line.substr(0, bar)), line.substr(bar + 1)});
+    }
+    return out;
+  }
   fs::path plate_with_boss() {
     return step("boss.step",
                 "p = gmsh.model.occ.addBox(0, 0, 0, 8, 6, 0.5)\n"
@@ -43,25 +68,9 @@ TEST_F(CliSubdivideSolid, KernelsAreNamedSolidsOfTheStepFile) {
   EXPECT_LE(j.at("hex_share").get<double>(), 1);
   EXPECT_GE(j.at("cuts").at("applied").get<int>(), 1);
   // Read back with Gmsh: one volume per kernel, the names of the report, the volumes of the report.
-  const fs::path script = dir_ / "names.py";
-  spit(script, "import sys, gmsh\n"
-               "gmsh.initialize(['', '-v', '0'])\n"
-               "gmsh.model.occ.importShapes(sys.argv[1])\n"
-               "gmsh.model.occ.synchronize()\n"
-               "for d, t in gmsh.model.getEntities(3):\n"
-               "    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))\n"
-               "gmsh.finalize()\n");
-  Result py = run_program(kPython, quote(script.string()) + " " + quote(out.string()));
-  ASSERT_EQ(py.code, 0) << py.err;
-  std::istringstream lines_in(py.out);
-  std::string line;
   std::size_t n = 0;
   double sum = 0;
-  while (std::getline(lines_in, line)) {
-    const auto bar = line.find('|');
-    ASSERT_NE(bar, std::string::npos) << line;
-    const double v = std::stod(line.substr(0, bar));
-    const std::string name = line.substr(bar + 1);
+  for (const auto& [v, name] : step_volumes(out)) {
     sum += v;
     bool found = false;
     for (const auto& k : kernels) {
@@ -111,25 +120,10 @@ TEST_F(CliSubdivideSolid, EverySolidOfAFileIsCut) {
   EXPECT_GE(solids[2].at("kernels").size(), 2u);  // the plate with its boss is cut
   EXPECT_NEAR(j.at("kernel_volume_sum").get<double>(), sum, 1e-9 * sum);
   // Read back with Gmsh: every kernel of every solid, with its name and volume.
-  const fs::path script = dir_ / "names.py";
-  spit(script, "import sys, gmsh\n"
-               "gmsh.initialize(['', '-v', '0'])\n"
-               "gmsh.model.occ.importShapes(sys.argv[1])\n"
-               "gmsh.model.occ.synchronize()\n"
-               "for d, t in gmsh.model.getEntities(3):\n"
-               "    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))\n"
-               "gmsh.finalize()\n");
-  Result py = run_program(kPython, quote(script.string()) + " " + quote(out.string()));
-  ASSERT_EQ(py.code, 0) << py.err;
-  std::istringstream lines_in(py.out);
-  std::string line;
   std::size_t n = 0;
   double read_sum = 0;
-  while (std::getline(lines_in, line)) {
-    const auto bar = line.find('|');
-    ASSERT_NE(bar, std::string::npos) << line;
-    const double v = std::stod(line.substr(0, bar));
-    const std::string name = line.substr(line.rfind('/') + 1);
+  for (const auto& [v, full] : step_volumes(out)) {
+    const std::string name = full.substr(full.rfind('/') + 1);
     bool found = false;
     for (const auto& s : solids)
       for (const auto& k : s.at("kernels"))
