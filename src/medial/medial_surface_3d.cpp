@@ -2358,6 +2358,20 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
     dopt.tolerance = merge_tol;
     merge_degenerate_edges(mo, dopt);
   }
+  // Vertices left without an edge that are neither a four-face point nor a degenerate touch (a
+  // chain's end near a corner, replaced by the corner's vertex: a box had 8 besides its 12).
+  {
+    std::vector<int> vertex_id(mo.vertices.size(), -1);
+    std::vector<MedialVertex> kept;
+    for (std::size_t v = 0; v < mo.vertices.size(); ++v) {
+      const MedialVertex& mv = mo.vertices[v];
+      if (mv.edges.empty() && mv.defining.size() >= 2 && mv.defining.size() <= 3) continue;
+      vertex_id[v] = static_cast<int>(kept.size());
+      kept.push_back(std::move(mo.vertices[v]));
+    }
+    for (auto& me : mo.edges) me.v0 = vertex_id[me.v0], me.v1 = vertex_id[me.v1];
+    mo.vertices = std::move(kept);
+  }
   lap("degenerate curves");
 
   // 5e. Flaps: a sheet between two faces that meet at a convex edge and that reaches down to it.

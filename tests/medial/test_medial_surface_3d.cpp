@@ -331,6 +331,13 @@ TEST(MedialSurface3DCad, BoxSheet) {
     ASSERT_NE(flap, nullptr) << "edge " << e.id;
     EXPECT_FALSE(flap->primary);
   }
+  // The topology of the hand-built box (support/box_medial.hpp): the sheet and 12 flaps; its 4
+  // rim edges and the 8 edges to the corners; the sheet's 4 corners and the box's 8. (Before,
+  // 8 more vertices without edges stood near the corners: chain ends replaced by the corners'.)
+  EXPECT_EQ(mo.faces.size(), 13u);
+  EXPECT_EQ(mo.edges.size(), 12u);
+  EXPECT_EQ(mo.vertices.size(), 12u);
+  for (const auto& v : mo.vertices) EXPECT_FALSE(v.edges.empty());
   expect_invariants(mo, 0.01 * solid->diagonal());
 }
 
