@@ -34,6 +34,7 @@ add_library(medmesh_core
   src/geometry/triangle_bvh.cpp
   src/geometry/curvature_size.cpp
   src/geometry/closed_surface.cpp
+  src/geometry/curve_order.cpp
   src/io/face_json.cpp
   src/io/cad_face.cpp
   src/io/solid_reader.cpp

@@ -1,48 +1,18 @@
 #include "medial/degenerate_edges_3d.hpp"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <map>
 #include <numeric>
 #include <set>
-#include <unordered_map>
 
 #include "core/errors.hpp"
 #include "core/union_find.hpp"
+#include "geometry/curve_order.hpp"
+#include "geometry/point_grid.hpp"
 
 namespace medmesh {
 namespace {
-
-/// A hash grid of cell size h over points, each with the entity it belongs to.
-class PointGrid {
- public:
-  explicit PointGrid(double h) : h_(h) {}
-  void add(const Vec3& p, int item) { cells_[key(cell(p.x), cell(p.y), cell(p.z))].push_back(item); }
-  /// Items with a point in the 27 cells around p (a superset of those within h).
-  template <class F>
-  void near(const Vec3& p, F&& visit) const {
-    const long long i = cell(p.x), j = cell(p.y), k = cell(p.z);
-    for (long long di = -1; di <= 1; ++di)
-      for (long long dj = -1; dj <= 1; ++dj)
-        for (long long dk = -1; dk <= 1; ++dk) {
-          auto it = cells_.find(key(i + di, j + dj, k + dk));
-          if (it != cells_.end())
-            for (int item : it->second) visit(item);
-        }
-  }
-
- private:
-  long long cell(double v) const { return static_cast<long long>(std::floor(v / h_)); }
-  static std::uint64_t key(long long i, long long j, long long k) {
-    return (static_cast<std::uint64_t>(i & 0x1FFFFF) << 42) | (static_cast<std::uint64_t>(j & 0x1FFFFF) << 21) |
-           static_cast<std::uint64_t>(k & 0x1FFFFF);
-  }
-  double h_;
-  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
-};
 
 std::vector<int> face_ids(const std::vector<ObjectRef>& refs) {
   std::vector<int> ids;
@@ -167,53 +137,24 @@ DegenerateEdgeStats merge_degenerate_edges(MedialObject& mo, const DegenerateEdg
           if (d.size() == mv.defining.size() && std::includes(faces.begin(), faces.end(), d.begin(), d.end()))
             inner.insert(v);
         });
-    // The curve's points, ordered along its principal axis, or by angle round its centre when it
-    // bends (a ring's core).
+    // The curve's points, ordered along it (geometry/curve_order.hpp); a bent one (a ring's core)
+    // is opened at its widest gap, closed when no gap is wider than the fragments may lie apart.
     std::vector<MedialSample> pts;
     for (int e : group)
       for (const MedialSample& s : mo.edges[e].geometry) pts.push_back(s);
     for (int v : inner) pts.push_back({mo.vertices[v].point, mo.vertices[v].radius});
-    Vec3 mean{};
-    for (const auto& s : pts) mean = mean + s.p;
-    mean = mean / static_cast<double>(pts.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    double extent = 0;
-    for (const auto& s : pts) {
-      const Vec3 d = s.p - mean;
-      const Eigen::Vector3d w(d.x, d.y, d.z);
-      cov += w * w.transpose();
-      extent = std::max(extent, norm(d));
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    const Eigen::Vector3d e2 = es.eigenvectors().col(2), e1 = es.eigenvectors().col(1);
-    const Vec3 ax{e2(0), e2(1), e2(2)}, ay{e1(0), e1(1), e1(2)};
-    double off_line = 0;
-    for (const auto& s : pts) {
-      const Vec3 d = s.p - mean;
-      off_line = std::max(off_line, norm(d - ax * dot(d, ax)));
-    }
-    const bool straight = off_line < std::max(1e-4 * diag, 0.05 * extent);
-    std::vector<std::pair<double, int>> order;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const Vec3 d = pts[i].p - mean;
-      order.push_back({straight ? dot(d, ax) : std::atan2(dot(d, ay), dot(d, ax)), static_cast<int>(i)});
-    }
-    std::sort(order.begin(), order.end());
+    std::vector<Vec3> xs;
+    for (const auto& s : pts) xs.push_back(s.p);
+    const CurveOrder co = order_along_curve(xs, diag);
+    std::vector<int> order = co.order;
     bool closed = false;
-    if (!straight) {
-      // Opened at its widest gap; closed when no gap is wider than the fragments may lie apart.
-      std::size_t gap_at = 0;
-      double gap = -1;
-      for (std::size_t i = 0; i < order.size(); ++i) {
-        const double d = dist(pts[order[i].second].p, pts[order[(i + 1) % order.size()].second].p);
-        if (d > gap) gap = d, gap_at = i;
-      }
-      std::rotate(order.begin(), order.begin() + static_cast<long>((gap_at + 1) % order.size()), order.end());
-      closed = gap <= join && attach.empty();
+    if (!co.straight) {
+      std::rotate(order.begin(), order.begin() + static_cast<long>((co.gap_after + 1) % order.size()), order.end());
+      closed = co.widest_gap <= join && attach.empty();
     }
-    std::vector<MedialSample> geo{pts[order.front().second]};
+    std::vector<MedialSample> geo{pts[order.front()]};
     for (std::size_t i = 1; i < order.size(); ++i) {
-      const MedialSample& s = pts[order[i].second];
+      const MedialSample& s = pts[order[i]];
       if (dist(s.p, geo.back().p) >= 0.5 * options.step || i + 1 == order.size()) geo.push_back(s);
     }
     if (geo.size() < 2) continue;

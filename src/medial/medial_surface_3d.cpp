@@ -44,6 +44,8 @@
 
 #include "core/errors.hpp"
 #include "core/union_find.hpp"
+#include "geometry/curve_order.hpp"
+#include "geometry/point_grid.hpp"
 #include "medial/degenerate_edges_3d.hpp"
 
 namespace medmesh {
@@ -2076,31 +2078,19 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
       // A hash grid of cell size `link`; points that coincide (a sphere's centre) are united with
       // the first point of their grid cell only, so that this stays linear.
       const double link = 3 * step;
-      std::unordered_map<std::uint64_t, std::vector<int>> grid;
-      auto gkey = [&](long long i, long long j, long long k) {
-        return (static_cast<std::uint64_t>(i & 0x1FFFFF) << 42) | (static_cast<std::uint64_t>(j & 0x1FFFFF) << 21) |
-               static_cast<std::uint64_t>(k & 0x1FFFFF);
-      };
-      auto gcoord = [&](double v) { return static_cast<long long>(std::floor(v / link)); };
+      PointGrid grid(link);
       for (std::size_t a = 0; a < dcells.size(); ++a) {
         const Cell& A = T.cell[dcells[a]];
-        long long gi = gcoord(A.x.x), gj = gcoord(A.x.y), gk = gcoord(A.x.z);
         bool merged_close = false;
-        for (long long di = -1; di <= 1; ++di)
-          for (long long dj = -1; dj <= 1; ++dj)
-            for (long long dk = -1; dk <= 1; ++dk) {
-              auto it = grid.find(gkey(gi + di, gj + dj, gk + dk));
-              if (it == grid.end()) continue;
-              for (int b : it->second) {
-                const Cell& B = T.cell[dcells[b]];
-                double d = dist(A.x, B.x);
-                if (A.labels[0] == B.labels[0] && d < link) {
-                  duf.unite(static_cast<int>(a), b);
-                  if (d < 0.25 * step) merged_close = true;
-                }
-              }
-            }
-        if (!merged_close) grid[gkey(gi, gj, gk)].push_back(static_cast<int>(a));
+        grid.near(A.x, [&](int b) {
+          const Cell& B = T.cell[dcells[b]];
+          const double d = dist(A.x, B.x);
+          if (A.labels[0] == B.labels[0] && d < link) {
+            duf.unite(static_cast<int>(a), b);
+            if (d < 0.25 * step) merged_close = true;
+          }
+        });
+        if (!merged_close) grid.add(A.x, static_cast<int>(a));
       }
     }
     std::map<int, std::vector<int>> comps;
@@ -2126,56 +2116,28 @@ MedialObject compute_medial_surface(SolidPtr solid_ptr, const MedialSurfaceOptio
         continue;
       }
       if (cs.size() < 3) continue;
-      // A curve: principal axes of the points.
-      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-      for (int c : cs) {
-        Vec3 d = T.cell[c].x - mean;
-        Eigen::Vector3d v(d.x, d.y, d.z);
-        cov += v * v.transpose();
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-      Eigen::Vector3d e2 = es.eigenvectors().col(2), e1 = es.eigenvectors().col(1), e0 = es.eigenvectors().col(0);
-      Vec3 ax{e2(0), e2(1), e2(2)}, ay{e1(0), e1(1), e1(2)}, az{e0(0), e0(1), e0(2)};
-      double off_line = 0;
-      for (int c : cs) {
-        Vec3 d = T.cell[c].x - mean;
-        off_line = std::max(off_line, norm(d - ax * dot(d, ax)));
-      }
-      std::vector<std::pair<double, int>> order;
-      bool closed = false;  // ordered by angle around the mean: a circle, or an arc once opened
+      // A curve: its points along their principal axis, or round their mean (geometry/curve_order.hpp).
+      std::vector<Vec3> xs;
+      for (int c : cs) xs.push_back(T.cell[c].x);
+      const CurveOrder co = order_along_curve(xs, diag);
+      const Vec3 ax = co.axis;
+      std::vector<int> order;
+      for (int i : co.order) order.push_back(cs[i]);
+      bool closed = !co.straight;  // ordered by angle around the mean: a circle, or an arc once opened
       bool arc = false;
-      if (off_line < std::max(1e-4 * diag, 0.05 * extent)) {
-        for (int c : cs) order.push_back({dot(T.cell[c].x - mean, ax), c});
-      } else {
-        for (int c : cs) {
-          Vec3 d = T.cell[c].x - mean;
-          order.push_back({std::atan2(dot(d, ay), dot(d, ax)), c});
-        }
-        closed = true;
-        (void)az;
-      }
-      std::sort(order.begin(), order.end());
       // An arc, not a full circle (the core of a torus segment): its two ends lie far apart
       // (neighbours along it are within the components' link): it is opened there.
-      if (closed && order.size() > 2) {
-        std::size_t gap_at = 0;
-        double gap = -1;
-        for (std::size_t i = 0; i < order.size(); ++i) {
-          const double d = dist(T.cell[order[i].second].x, T.cell[order[(i + 1) % order.size()].second].x);
-          if (d > gap) gap = d, gap_at = i;
-        }
-        if (gap > 3 * step) {
-          std::rotate(order.begin(), order.begin() + static_cast<long>((gap_at + 1) % order.size()), order.end());
-          closed = false;
-          arc = true;
-        }
+      if (closed && co.widest_gap > 3 * step) {
+        std::rotate(order.begin(), order.begin() + static_cast<long>((co.gap_after + 1) % order.size()), order.end());
+        closed = false;
+        arc = true;
       }
       // Resample at about the step along the ordering: average the points in each bin.
       MedialEdge me;
       me.kind = BisectorKind::Sampled;
       me.defining = {{EntityKind::Face, face}};
       std::vector<MedialSample> pts;
-      for (const auto& [t, c] : order) pts.push_back({T.cell[c].x, T.cell[c].r});
+      for (int c : order) pts.push_back({T.cell[c].x, T.cell[c].r});
       std::vector<MedialSample> geo{pts.front()};
       for (std::size_t i = 1; i < pts.size(); ++i)
         if (dist(pts[i].p, geo.back().p) >= 0.5 * step || i + 1 == pts.size()) geo.push_back(pts[i]);

@@ -663,44 +663,29 @@ gmsh.write(sys.argv[1])
 gmsh.finalize()
 )PY";
 
-const char* kStepVolumes = R"PY(
-import sys, gmsh
-gmsh.initialize(['', '-v', '0'])
-gmsh.model.occ.importShapes(sys.argv[1])
-gmsh.model.occ.synchronize()
-for d, t in gmsh.model.getEntities(3):
-    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))
-gmsh.finalize()
-)PY";
-
 TEST_F(CliMesh, KernelsOfAFileOfTwoSolidsAreAllWritten) {
   if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
-  const fs::path make = dir_ / "make_two.py", two = dir_ / "two.step", vols = dir_ / "vols.py";
+  const fs::path make = dir_ / "make_two.py", two = dir_ / "two.step";
   spit(make, kMakeBlockAndBossPlate);
-  spit(vols, kStepVolumes);
   ASSERT_EQ(python(quote(make.string()) + " " + quote(two.string())).code, 0);
   const fs::path out = path("two.msh"), kernels = path("two-kernels.step");
   Result r = medmesh("mesh " + quote(two.string()) + " --size 0.25 -o " + quote(out.string()) + " --kernels " +
                      quote(kernels.string()));
   ASSERT_EQ(r.code, 0) << r.err;
-  Result py = python(quote(vols.string()) + " " + quote(kernels.string()));
-  ASSERT_EQ(py.code, 0) << py.err;
-  std::istringstream lines(py.out);
-  std::string line;
   std::map<std::string, int> per_solid;
   double sum = 0;
-  while (std::getline(lines, line)) {
-    const auto bar = line.find('|');
-    ASSERT_NE(bar, std::string::npos) << line;
-    sum += std::stod(line.substr(0, bar));
-    const std::string name = line.substr(line.rfind('/') + 1);
+  std::string listing;
+  for (const auto& [v, full] : step_volumes(kernels)) {
+    sum += v;
+    const std::string name = full.substr(full.rfind('/') + 1);
+    listing += name + "\n";
     ASSERT_EQ(name.rfind("solid ", 0), 0u) << name;  // "solid <tag> kernel <k> (<scheme>)"
     ++per_solid[name.substr(0, name.find(" kernel"))];
   }
-  ASSERT_EQ(per_solid.size(), 2u) << py.out;
-  EXPECT_EQ(per_solid["solid 1"], 1) << py.out;  // the block: one kernel, meshed whole
-  EXPECT_GE(per_solid["solid 2"], 2) << py.out;  // the plate with its boss: cut
-  EXPECT_NEAR(sum, 1 + 8 * 6 * 0.5 + 2 * 2 * 1.5, 1e-6 * 30) << py.out;
+  ASSERT_EQ(per_solid.size(), 2u) << listing;
+  EXPECT_EQ(per_solid["solid 1"], 1) << listing;  // the block: one kernel, meshed whole
+  EXPECT_GE(per_solid["solid 2"], 2) << listing;  // the plate with its boss: cut
+  EXPECT_NEAR(sum, 1 + 8 * 6 * 0.5 + 2 * 2 * 1.5, 1e-6 * 30) << listing;
 }
 
 }  // namespace

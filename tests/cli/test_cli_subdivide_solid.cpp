@@ -21,29 +21,6 @@ using nlohmann::json;
 
 class CliSubdivideSolid : public Cli {
  protected:
-  // The volumes of a STEP file read back by Gmsh's Python API: (volume, name) each, in its order.
-  std::vector<std::pair<double, std::string>> step_volumes(const fs::path& file) {
-    const fs::path script = dir_ / "names.py";
-    spit(script, "import sys, gmsh\n"
-                 "gmsh.initialize(['', '-v', '0'])\n"
-                 "gmsh.model.occ.importShapes(sys.argv[1])\n"
-                 "gmsh.model.occ.synchronize()\n"
-                 "for d, t in gmsh.model.getEntities(3):\n"
-                 "    print('%.12g|%s' % (gmsh.model.occ.getMass(3, t), gmsh.model.getEntityName(3, t)))\n"
-                 "gmsh.finalize()\n");
-    Result py = run_program(kPython, quote(script.string()) + " " + quote(file.string()));
-    EXPECT_EQ(py.code, 0) << py.err;
-    std::vector<std::pair<double, std::string>> out;
-    std::istringstream lines(py.out);
-    std::string line;
-    while (std::getline(lines, line)) {
-      const auto bar = line.find('|');
-      EXPECT_NE(bar, std::string::npos) << line;
-      if (bar == std::string::npos) continue;
-      out.push_back({std::stod(line.substr(0, bar)), line.substr(bar + 1)});
-    }
-    return out;
-  }
   fs::path plate_with_boss() {
     return step("boss.step",
                 "p = gmsh.model.occ.addBox(0, 0, 0, 8, 6, 0.5)\n"
