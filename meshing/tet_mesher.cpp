@@ -347,6 +347,7 @@ struct TetgenSwitches {
   double radius_edge_ratio = 1.5, min_dihedral = 10;
   double max_volume = -1;  // <= 0: none
   int steiner_left = -1;   // < 0: no bound
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // The three pieces: our triangles -> the module's arrays (-> tetgenio), tetrahedralize, back.
@@ -361,8 +362,10 @@ TetgenResult run_tetgen(const std::vector<Vec3>& points, const std::vector<std::
   in.min_dihedral = s.min_dihedral;
   in.max_volume = s.max_volume;
   in.steiner_left = s.steiner_left;
+  in.cancel = s.cancel;
   detail::TetgenOutput out;
   tetgen_entry()(in, out);
+  if (out.code == -3) throw Cancelled("tet mesher: cancelled");
   if (out.code == -1) throw std::bad_alloc();
   if (out.code == -2) throw InternalError("tet mesher: TetGen failed: " + out.message);
   if (out.code != 0) throw out.code;
@@ -501,6 +504,7 @@ Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options, TetMe
   sw.min_dihedral = options.min_dihedral_degrees;
   if (options.size > 0) sw.max_volume = options.volume_factor * std::pow(options.size, 3) / (6 * std::numbers::sqrt2);
   sw.steiner_left = static_cast<int>(std::min<long>(steiner, INT_MAX));
+  sw.cancel = options.cancel;
 
   // Pyramid apexes; if TetGen rejects the surface (self-intersecting) and there are pyramids, try
   // once more with lower pyramids before blaming the input.

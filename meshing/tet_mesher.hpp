@@ -23,6 +23,7 @@
 // assembled mesh: the caller drops them from the boundary facets when assembling (every interior
 // face is then shared by exactly one pyramid and one hex).
 #pragma once
+#include <atomic>
 #include <cstddef>
 
 #include "geometry/solid.hpp"
@@ -56,6 +57,9 @@ struct TetMeshOptions {
   /// Safety bound on the number of nodes TetGen may add (TetGen `S`), so that refinement always
   /// ends. 0 (default): max(1e5, 20 times the number of nodes estimated from size and volume).
   long max_steiner_points = 0;
+  /// If set (default: none), the caller may set it to true from another thread to withdraw the
+  /// call: TetGen is stopped and the call throws Cancelled. It must outlive the call.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// What one call did, measured on the result.
@@ -87,6 +91,7 @@ struct TetMeshStats {
 ///        inconsistently oriented, degenerate (repeated node, zero area), enclosing no positive volume,
 ///        or self-intersecting (found by TetGen), or where a quad's pyramid cannot be placed.
 /// \throw InternalError when TetGen fails otherwise or does not keep the boundary.
+/// \throw Cancelled when options.cancel turned true while TetGen ran.
 /// Not thread safe with respect to other TetGen calls (TetGen keeps global state): one at a time.
 Mesh mesh_volume_tets(const Mesh& boundary, const TetMeshOptions& options = {},
                       TetMeshStats* stats = nullptr);

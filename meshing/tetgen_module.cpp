@@ -2,6 +2,8 @@
 // the adapter (our arrays -> tetgenio, tetrahedralize) and the copy out of tetgenio. The only file
 // that includes tetgen.h.
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -147,6 +149,17 @@ bool read_all(int fd, void* data, std::size_t n) {
   return true;
 }
 
+// Waits until `fd` has data or is closed (true), polling `cancel` every 20 ms (false once it is set).
+bool wait_readable(int fd, const std::atomic<bool>& cancel) {
+  for (;;) {
+    if (cancel.load()) return false;
+    pollfd p{fd, POLLIN, 0};
+    const int k = ::poll(&p, 1, 20);
+    if (k > 0) return true;
+    if (k < 0 && errno != EINTR) return true;  // let the reads report it
+  }
+}
+
 }  // namespace
 
 // TetGen runs in a child process: on some failures (e.g. a self-intersecting boundary) TetGen 1.5
@@ -181,6 +194,16 @@ extern "C" __attribute__((visibility("default"))) void medmesh_tetgen_run(const 
     ::_exit(ok ? 0 : 1);
   }
   ::close(fds[1]);
+  if (s.cancel && !wait_readable(fds[0], *s.cancel)) {
+    ::kill(pid, SIGKILL);
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    r = TetgenOutput{};
+    r.code = -3;
+    return;
+  }
   std::int64_t head[4] = {0, 0, 0, 0};
   bool ok = read_all(fds[0], head, sizeof head) && head[1] >= 0 && head[2] >= 0 && head[3] >= 0;
   if (ok) {

@@ -7,6 +7,7 @@
 // RTLD_LOCAL | RTLD_DEEPBIND, so libtet resolves its own symbols first and stays out of the global
 // scope (Gmsh keeps its own copies too).
 #pragma once
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,12 @@ struct TetgenInput {
   double min_dihedral = 10;    ///< degrees
   double max_volume = -1;      ///< <= 0: none
   int steiner_left = -1;       ///< < 0: no bound
+  /// If set: polled while TetGen runs; once true, TetGen is stopped and the code is -3.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct TetgenOutput {
-  int code = 0;                ///< 0 ok; TetGen's terminatetetgen code; -1 out of memory; -2 other
+  int code = 0;                ///< 0 ok; TetGen's terminatetetgen code; -1 out of memory; -2 other; -3 cancelled
   std::string message;         ///< for code -2
   std::vector<double> points;  ///< input points first
   std::vector<int> tets;       ///< 4 point indices per tet

@@ -12,10 +12,15 @@
 // already cut into kernels) is meshed as the kernels of one part through mesh_kernel_model.
 // All outputs are written at the end, all or nothing.
 #include <CLI/CLI.hpp>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -362,10 +367,31 @@ class MeshRun {
            std::to_string(solids_[i].id) + ")";
   }
 
+  // The whole solid's tets, meshed on another thread at the lowest priority while the medial
+  // decomposition runs: the solid often stays whole (nothing to cut out, OpenCASCADE cannot cut
+  // it, only tet kernels), and its tets, from the same boundary triangles, are then ready.
+  // Withdrawn (TetGen stopped) before kernels are meshed instead, so that one TetGen runs at a time.
+  struct TetsAhead {
+    std::atomic<bool> cancel{false};
+    std::future<meshing::Mesh> job;
+    json info = json::object();  // mesh_tets' "tets" entry
+    double seconds = 0;          // the job's own wall time
+    void withdraw() {
+      if (!job.valid()) return;
+      cancel = true;
+      try {
+        job.get();
+      } catch (...) {  // Cancelled, or a failure nobody asks for any more
+      }
+    }
+    ~TetsAhead() { withdraw(); }
+  };
+
   // Seam (issue 5): with the medial decomposition, a solid cut into several kernels goes to
   // mesh_kernel_model(decompose_solid(...), kernel_options(...), a_.quiet, info).
   meshing::Mesh mesh_solid(std::size_t i, json& info, meshing::MeshScheme& scheme) {
     const Solid& s = solids_[i];
+    TetsAhead ahead;
     info["id"] = s.id;
     info["cad_volume"] = s.volume;
     json seconds = json::object();
@@ -435,7 +461,7 @@ class MeshRun {
           scheme = meshing::MeshScheme::Unspecified;  // several sweeps
           return std::move(*m);
         }
-        if (std::optional<meshing::Mesh> m = mesh_decomposed(i, thin_possible, wall, info, seconds)) {
+        if (std::optional<meshing::Mesh> m = mesh_decomposed(i, thin_possible, wall, info, seconds, ahead)) {
           scheme = meshing::MeshScheme::Unspecified;  // several kernels, each with its scheme
           return std::move(*m);
         }
@@ -443,8 +469,16 @@ class MeshRun {
     }
     if (!a_.quiet) print_progress(solid_name(i) + ": meshing it with tets");
     auto t = clock_type::now();
-    meshing::Mesh m = mesh_tets(i, info);
-    seconds["tets"] = seconds_since(t);
+    meshing::Mesh m;
+    if (ahead.job.valid()) {
+      m = ahead.job.get();
+      info["tets"] = ahead.info["tets"];
+      seconds["tets"] = ahead.seconds;
+      seconds["tets_waited"] = seconds_since(t);
+    } else {
+      m = mesh_tets(i, info);
+      seconds["tets"] = seconds_since(t);
+    }
     info["seconds"] = seconds;
     info["scheme"] = "tet";
     scheme = meshing::MeshScheme::Tet;
@@ -501,8 +535,9 @@ class MeshRun {
   // thin extruded regions cut out, the kernels meshed conformally (mesh_kernel_model). Nothing when
   // the solid stays one kernel (then it gets tets) or is not from a CAD file.
   // `thin_possible`: may_have_thin_regions of the solid, `wall` its thinnest_candidate_wall (mesh_solid
-  // asks once).
-  std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, bool thin_possible, double wall, json& info, json& seconds) {
+  // asks once). With the medial surface, the solid's tets start in `ahead` (withdrawn if kernels come out).
+  std::optional<meshing::Mesh> mesh_decomposed(std::size_t i, bool thin_possible, double wall, json& info, json& seconds,
+                                               TetsAhead& ahead) {
     const Solid& s = solids_[i];
     if (lower_ext(s.source) == ".stl") return std::nullopt;
     subdivide::DecompositionOptions o;
@@ -517,6 +552,15 @@ class MeshRun {
       return std::nullopt;
     }
     if (!a_.quiet) print_progress(solid_name(i) + ": computing the medial surface and cutting it into kernels");
+    if (std::thread::hardware_concurrency() >= 2)
+      ahead.job = std::async(std::launch::async, [this, i, &ahead] {
+        // Linux: a thread's own nice value (TetGen's child inherits it); where refused, normal priority.
+        ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);
+        auto t0 = clock_type::now();
+        meshing::Mesh m = mesh_tets(i, ahead.info, &ahead.cancel);
+        ahead.seconds = seconds_since(t0);
+        return m;
+      });
     auto t = clock_type::now();
     subdivide::DecompositionReport rep;
     subdivide::KernelModel km;
@@ -565,6 +609,7 @@ class MeshRun {
       info["seconds"] = seconds;
       return std::nullopt;
     }
+    ahead.withdraw();
     if (!a_.quiet)
       print_progress(solid_name(i) + ": " + std::to_string(km.kernels.size()) + " kernels; meshing them conformally");
     return mesh_model(km, info, seconds);
@@ -631,10 +676,12 @@ class MeshRun {
     return m;
   }
 
-  meshing::Mesh mesh_tets(std::size_t i, json& info) {
+  // `cancel`: TetMeshOptions::cancel.
+  meshing::Mesh mesh_tets(std::size_t i, json& info, const std::atomic<bool>* cancel = nullptr) {
     // The tets take the solid's boundary triangles as they are: solids_ was read with triangles
     // of the target size (tet_read_options).
     meshing::TetMeshOptions to;
+    to.cancel = cancel;
     meshing::TetMeshStats ts;
     meshing::Mesh m = meshing::mesh_solid_tets(solids_[i], a_.size, to, &ts);
     info["tets"] = {{"min_dihedral_degrees", ts.min_dihedral_degrees}, {"tetgen_seconds", ts.tetgen_seconds}};

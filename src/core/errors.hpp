@@ -60,4 +60,9 @@ struct TimeLimitError : InternalError {
   using InternalError::InternalError;
 };
 
+/// The caller withdrew the request while it ran (a result computed ahead that is no longer needed).
+struct Cancelled : Error {
+  using Error::Error;
+};
+
 }  // namespace medmesh

@@ -286,6 +286,40 @@ TEST_F(CliMesh, NonSweepableSolidGoesToTets) {
   EXPECT_TRUE(report.at("quality").at("tetra").contains("min_dihedral_degrees"));
 }
 
+// A block 2.2 x 2.2 x 1 with a spherical dent: its top and bottom pass the cheap bound for a thin
+// region, so the medial surface is computed, but its sheet is not thin and the block stays whole.
+// Its tets, meshed on another thread meanwhile (seconds.tets_waited in the report), are those of
+// --scheme tet byte for byte.
+const char* kMakeDentedBlock = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+occ = gmsh.model.occ
+b = occ.addBox(0, 0, 0, 2.2, 2.2, 1)
+s = occ.addSphere(1.1, 1.1, 1.3, 0.6)
+occ.cut([(3, b)], [(3, s)])
+occ.synchronize()
+gmsh.write(sys.argv[1] + "/dented_block.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, SolidLeftWholeByTheMedialSurfaceGetsTheTetsOfSchemeTet) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  Result r = mesh_generated(kMakeDentedBlock, "", "dented_block.step", "0.15", "auto");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("no thin extruded region to cut out"), std::string::npos) << r.err;
+  const json solid = json::parse(slurp(path("auto.json"))).at("solids")[0];
+  EXPECT_EQ(solid.at("scheme"), "tet");
+  EXPECT_TRUE(solid.at("seconds").contains("medial"));
+  EXPECT_TRUE(solid.at("seconds").contains("tets_waited"));
+  const fs::path tet = path("tet.msh");
+  r = medmesh("mesh " + quote((dir_ / "dented_block.step").string()) + " --size 0.15 --scheme tet -o " + quote(tet.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string a = slurp(path("auto.msh")), b = slurp(tet);
+  EXPECT_GT(a.size(), 10000u);
+  EXPECT_TRUE(a == b) << "the tets differ from --scheme tet's";
+}
+
 // --per-circle and --volume-tolerance size the tets' curved faces: more elements per circle, more
 // tets and a smaller volume error; with the volume budget alone (a high cap) the error of a sphere
 // stays within the tolerance asked for.

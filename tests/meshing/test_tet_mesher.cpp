@@ -8,6 +8,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -629,5 +632,39 @@ print(json.dumps(out))
   EXPECT_EQ(r["msh"]["cells"]["triangle"], 40);  // 5 faces x 2 x 2 x 2
 }
 
+
+// ------------------------------------------------------------------ cancel
+
+// A call withdrawn through options.cancel stops TetGen and throws Cancelled, at once when the flag
+// is set before the call, and soon after it is set during a run that would take seconds (a unit
+// cube at size 0.015: 2.4 million tets in 12.6 s uncancelled, measured once); the next call meshes as usual.
+TEST(TetMesher, CancelStopsTetGen) {
+  const Mesh in = box({0, 0, 0}, {1, 1, 1}, 10);
+  std::atomic<bool> cancel{true};
+  TetMeshOptions o;
+  o.cancel = &cancel;
+  EXPECT_THROW(mesh_volume_tets(in, o), Cancelled);
+
+  cancel = false;
+  o.size = 0.015;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    cancel = true;
+  });
+  EXPECT_THROW(mesh_volume_tets(in, o), Cancelled);
+  stopper.join();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("[tet] cancelled after 0.2 s, returned after %.3f s\n", s);
+  EXPECT_LT(s, 1.0);
+
+  cancel = false;
+  o.size = 0;
+  TetMeshStats st;
+  const Mesh out = mesh_volume_tets(in, o, &st);
+  expect_valid(in, out, st);
+}
+
 }  // namespace
 }  // namespace medmesh::meshing
+
