@@ -38,6 +38,35 @@ DegenerateEdgeStats merge_degenerate_edges(MedialObject& mo, const DegenerateEdg
   const double join = 5 * options.step;
   const std::size_t ne = mo.edges.size(), nv = mo.vertices.size();
 
+  // Each face's box from its boundary triangles, grown by its longest triangle edge (the face
+  // bulges out of its nodes' box by a chord's sagitta, far less): a face whose box lies further
+  // from a sample than the sample's radius is not equidistant there, without asking the geometry.
+  struct Box {
+    Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    double grow = 0;
+  };
+  std::map<int, Box> face_box;
+  {
+    const BoundaryMesh& bm = mo.solid->boundary;
+    for (std::size_t t = 0; t < bm.triangles.size(); ++t) {
+      Box& b = face_box[bm.triangle_face[t]];
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& p = bm.nodes[static_cast<std::size_t>(bm.triangles[t][k])];
+        b.lo = {std::min(b.lo.x, p.x), std::min(b.lo.y, p.y), std::min(b.lo.z, p.z)};
+        b.hi = {std::max(b.hi.x, p.x), std::max(b.hi.y, p.y), std::max(b.hi.z, p.z)};
+        b.grow = std::max(b.grow, dist(p, bm.nodes[static_cast<std::size_t>(bm.triangles[t][(k + 1) % 3])]));
+      }
+    }
+  }
+  auto box_distance = [&](int f, const Vec3& p) {
+    auto it = face_box.find(f);
+    if (it == face_box.end()) return 0.0;  // no triangles: no bound
+    const Box& b = it->second;
+    const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x}), dy = std::max({b.lo.y - p.y, 0.0, p.y - b.hi.y}),
+                 dz = std::max({b.lo.z - p.z, 0.0, p.z - b.hi.z});
+    return std::max(0.0, std::sqrt(dx * dx + dy * dy + dz * dz) - b.grow);
+  };
+
   // Every edge's samples and every vertex in one grid (edges as e, vertices as ne + v).
   PointGrid grid(reach);
   for (std::size_t e = 0; e < ne; ++e)
@@ -50,6 +79,7 @@ DegenerateEdgeStats merge_degenerate_edges(MedialObject& mo, const DegenerateEdg
   // fragment of a degenerate curve.
   std::vector<std::vector<int>> key(ne);
   std::vector<int> candidates;
+  std::vector<int> seen(ne + nv, -1);  // the edge whose candidates last took each entity
   for (std::size_t e = 0; e < ne; ++e) {
     const MedialEdge& me = mo.edges[e];
     const std::vector<int> own = face_ids(me.defining);
@@ -61,6 +91,9 @@ DegenerateEdgeStats merge_degenerate_edges(MedialObject& mo, const DegenerateEdg
         if (r.kind == EntityKind::Face && !std::binary_search(own.begin(), own.end(), r.id)) candidates.push_back(r.id);
     };
     grid.near(me.geometry[mid].p, [&](int item) {
+      // The grid holds every sample of an edge: each entity once.
+      if (seen[static_cast<std::size_t>(item)] == static_cast<int>(e)) return;
+      seen[static_cast<std::size_t>(item)] = static_cast<int>(e);
       take(item < static_cast<int>(ne) ? mo.edges[item].defining : mo.vertices[item - ne].defining);
     });
     take(mo.vertices[me.v0].defining);
@@ -71,6 +104,7 @@ DegenerateEdgeStats merge_degenerate_edges(MedialObject& mo, const DegenerateEdg
     for (int f : candidates) {
       auto equal_at = [&](std::size_t i) {
         const MedialSample& s = me.geometry[i];
+        if (box_distance(f, s.p) > s.r + options.tolerance) return false;
         return std::fabs(geom.closest_point(f, s.p).distance - s.r) <= options.tolerance;
       };
       bool equal = equal_at(mid);
