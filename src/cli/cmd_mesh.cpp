@@ -12,6 +12,8 @@
 // already cut into kernels) is meshed as the kernels of one part through mesh_kernel_model.
 // All outputs are written at the end, all or nothing.
 #include <CLI/CLI.hpp>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -367,7 +369,7 @@ class MeshRun {
            std::to_string(solids_[i].id) + ")";
   }
 
-  // The whole solid's tets, meshed on another thread at the lowest priority while the medial
+  // The whole solid's tets, meshed on another thread at the idle priority while the medial
   // decomposition runs: the solid often stays whole (nothing to cut out, OpenCASCADE cannot cut
   // it, only tet kernels), and its tets, from the same boundary triangles, are then ready.
   // Withdrawn (TetGen stopped) before kernels are meshed instead, so that one TetGen runs at a time.
@@ -554,8 +556,11 @@ class MeshRun {
     if (!a_.quiet) print_progress(solid_name(i) + ": computing the medial surface and cutting it into kernels");
     if (std::thread::hardware_concurrency() >= 2)
       ahead.job = std::async(std::launch::async, [this, i, &ahead] {
-        // Linux: a thread's own nice value (TetGen's child inherits it); where refused, normal priority.
-        ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);
+        // Linux: this thread alone at the idle policy (TetGen's child inherits it), so that the
+        // medial surface's threads keep the cores; nice 19 where that is refused.
+        const sched_param idle{};
+        if (::pthread_setschedparam(::pthread_self(), SCHED_IDLE, &idle) != 0)
+          ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);
         auto t0 = clock_type::now();
         meshing::Mesh m = mesh_tets(i, ahead.info, &ahead.cancel);
         ahead.seconds = seconds_since(t0);
