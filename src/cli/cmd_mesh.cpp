@@ -29,6 +29,8 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 #include "cli/commands.hpp"
 #include "core/errors.hpp"
@@ -378,6 +380,26 @@ class MeshRun {
     std::future<meshing::Mesh> job;
     json info = json::object();  // mesh_tets' "tets" entry
     double seconds = 0;          // the job's own wall time
+    // Runs mesh(&cancel, info) on its own thread; nothing starts on one core or where no thread
+    // can be made (the end then meshes the tets itself).
+    template <class F>
+    void start(F mesh) {
+      if (std::thread::hardware_concurrency() < 2) return;
+      try {
+        job = std::async(std::launch::async, [this, mesh] {
+          // Linux: this thread alone at the idle policy (TetGen's child inherits it), so that the
+          // medial surface's threads keep the cores; nice 19 where that is refused.
+          const sched_param idle{};
+          if (::pthread_setschedparam(::pthread_self(), SCHED_IDLE, &idle) != 0)
+            ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);
+          auto t0 = clock_type::now();
+          meshing::Mesh m = mesh(&cancel, info);
+          seconds = seconds_since(t0);
+          return m;
+        });
+      } catch (const std::system_error&) {
+      }
+    }
     void withdraw() {
       if (!job.valid()) return;
       cancel = true;
@@ -554,18 +576,7 @@ class MeshRun {
       return std::nullopt;
     }
     if (!a_.quiet) print_progress(solid_name(i) + ": computing the medial surface and cutting it into kernels");
-    if (std::thread::hardware_concurrency() >= 2)
-      ahead.job = std::async(std::launch::async, [this, i, &ahead] {
-        // Linux: this thread alone at the idle policy (TetGen's child inherits it), so that the
-        // medial surface's threads keep the cores; nice 19 where that is refused.
-        const sched_param idle{};
-        if (::pthread_setschedparam(::pthread_self(), SCHED_IDLE, &idle) != 0)
-          ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);
-        auto t0 = clock_type::now();
-        meshing::Mesh m = mesh_tets(i, ahead.info, &ahead.cancel);
-        ahead.seconds = seconds_since(t0);
-        return m;
-      });
+    ahead.start([this, i](const std::atomic<bool>* cancel, json& tets_info) { return mesh_tets(i, tets_info, cancel); });
     auto t = clock_type::now();
     subdivide::DecompositionReport rep;
     subdivide::KernelModel km;
