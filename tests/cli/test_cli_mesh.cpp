@@ -286,6 +286,47 @@ TEST_F(CliMesh, NonSweepableSolidGoesToTets) {
   EXPECT_TRUE(report.at("quality").at("tetra").contains("min_dihedral_degrees"));
 }
 
+// A plate 60 x 40 x 10 with two countersunk holes (cylinder r 3, cone to r 6 at the top), its
+// circles meshed at 8 per circle: the plate's rim round each countersink is an octagon of chords,
+// whose 45-degree turns are no corners of the faces. One closed cut per hole, as at finer meshes
+// (16 straight cuts before, and no kernel a sweep: 0% hex), and the plate swept.
+const char* kMakeCountersunkPlate = R"PY(
+import sys, gmsh
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+occ = gmsh.model.occ
+p = occ.addBox(0, 0, 0, 60, 40, 10)
+tools = []
+for cx in (18, 42):
+    tools.append((3, occ.addCylinder(cx, 20, -1, 0, 0, 12, 3)))
+    tools.append((3, occ.addCone(cx, 20, 7, 0, 0, 4, 3, 7)))
+occ.cut([(3, p)], tools)
+occ.synchronize()
+gmsh.write(sys.argv[1] + "/countersunk.step")
+gmsh.finalize()
+)PY";
+
+TEST_F(CliMesh, CountersunkHolesMeshedAtEightPerCircleGetOneCutEach) {
+  if (!fs::exists(kPython)) GTEST_SKIP() << kPython << " is missing";
+  const fs::path make = dir_ / "cs.py";
+  spit(make, kMakeCountersunkPlate);
+  ASSERT_EQ(python(quote(make.string()) + " " + quote(dir_.string())).code, 0);
+  const fs::path out = path("cs.msh"), rep = path("cs.json");
+  Result r = medmesh("mesh " + quote((dir_ / "countersunk.step").string()) + " --size 2.912 --per-circle 8 -o " +
+                     quote(out.string()) + " --report " + quote(rep.string()));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json solid = json::parse(slurp(rep)).at("solids")[0];
+  int thin = 0;
+  for (const json& g : solid.at("decomposition").at("regions"))
+    if (g.at("thin").get<bool>()) {
+      ++thin;
+      EXPECT_EQ(g.at("cuts").get<int>(), 2) << g.dump();
+    }
+  EXPECT_EQ(thin, 1);
+  EXPECT_GT(solid.at("hex_share").get<double>(), 0.6);
+  EXPECT_LE(std::fabs(solid.at("volume_relative_error").get<double>()), 0.005);
+}
+
 // A block 2.2 x 2.2 x 1 with a spherical dent: its top and bottom pass the cheap bound for a thin
 // region, so the medial surface is computed, but its sheet is not thin and the block stays whole.
 // Its tets, meshed on another thread meanwhile (seconds.tets_waited in the report), are those of
