@@ -70,12 +70,14 @@ struct KernelMeshOptions {
   /// Curved faces of the tet kernels: at most `elements_per_circle` and at least
   /// `min_elements_per_circle` elements per full circle, in between the chords that keep the
   /// faceted model's volume within `volume_tolerance` of the CAD volume with the fewest triangles
-  /// (geometry/curvature_size.hpp; 0: elements_per_circle alone). Defaults 26, 8, 0.0025: 26 per
+  /// (geometry/curvature_size.hpp; 0: elements_per_circle alone). Defaults 26, 8, 0.004: 26 per
   /// circle alone keeps every shared model within 0.45%, and the budget thins out small holes
-  /// and fillets without raising that.
+  /// and fillets within 0.4%, four fifths of the 0.5% the meshes promise (0.0025 before
+  /// 2026-12-25: 1.2x-1.6x the triangles on the shared models' fillets and holes, for errors the
+  /// promise does not need).
   double elements_per_circle = 26;
   double min_elements_per_circle = 8;
-  double volume_tolerance = 0.0025;
+  double volume_tolerance = 0.004;
   /// Longest time Gmsh's surface mesher may take, in seconds. Default 120.
   double surface_timeout_seconds = 120;
   /// Called with one line per stage and per kernel (progress for a command line); may be empty.

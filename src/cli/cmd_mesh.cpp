@@ -329,7 +329,7 @@ class MeshRun {
     if (!(a_.sample_step >= 0) || !std::isfinite(a_.sample_step)) throw UsageError("mesh: --sample-step must be > 0");
     if (!(a_.per_circle >= 3) || !std::isfinite(a_.per_circle)) throw UsageError("mesh: --per-circle must be at least 3");
     if (!(a_.volume_tolerance >= 0 && a_.volume_tolerance < 1))
-      throw UsageError("mesh: --volume-tolerance must be in [0, 1) (a share of the volume: 0.0025 is 0.25%)");
+      throw UsageError("mesh: --volume-tolerance must be in [0, 1) (a share of the volume: 0.004 is 0.4%)");
   }
 
   // True when two solids of the file have a face in common (a fragmented multi-volume file).
@@ -856,7 +856,7 @@ void register_mesh(CLI::App& app) {
                   "Tets: at most N elements per full circle on curved faces (holes, fillets; default 26)");
   sub->add_option("--volume-tolerance", args->volume_tolerance,
                   "Tets: curved faces get the coarsest chords (down to 8 per circle) that keep the volume within this "
-                  "share of the CAD volume (default 0.0025; 0: --per-circle everywhere). A mapped solid gets more "
+                  "share of the CAD volume (default 0.004; 0: --per-circle everywhere). A mapped solid gets more "
                   "intervals along its curved edges until its hexes keep the volume within it (0: from --size only)");
   sub->add_option("--msh-version", args->msh_version, "Gmsh format version for .msh output: 4.1 (default) or 2.2");
   sub->add_flag("--force", args->force,
