@@ -12,10 +12,6 @@
 // already cut into kernels) is meshed as the kernels of one part through mesh_kernel_model.
 // All outputs are written at the end, all or nothing.
 #include <CLI/CLI.hpp>
-#include <pthread.h>
-#include <sched.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
 #include <unistd.h>
 #include <algorithm>
 #include <atomic>
@@ -371,7 +367,7 @@ class MeshRun {
            std::to_string(solids_[i].id) + ")";
   }
 
-  // The whole solid's tets, meshed on another thread at the idle priority while the medial
+  // The whole solid's tets, meshed on another thread while the medial
   // decomposition runs: the solid often stays whole (nothing to cut out, OpenCASCADE cannot cut
   // it, only tet kernels), and its tets, from the same boundary triangles, are then ready.
   // Withdrawn (TetGen stopped) before kernels are meshed instead, so that one TetGen runs at a time.
@@ -386,12 +382,11 @@ class MeshRun {
     void start(F mesh) {
       if (std::thread::hardware_concurrency() < 2) return;
       try {
+        // At normal priority: once the end waits for it, a lower one would let other processes of
+        // a busy machine starve it (i15o_s8 at the idle policy beside a build: 11-37 s in four runs,
+        // 1.4-1.6 s at normal priority), and an unprivileged process cannot raise it again. Beside the medial surface's
+        // threads it costs that step 0.03-0.07 s at most (the idle policy saved 0.02 s of it).
         job = std::async(std::launch::async, [this, mesh] {
-          // Linux: this thread alone at the idle policy (TetGen's child inherits it), so that the
-          // medial surface's threads keep the cores; nice 19 where that is refused.
-          const sched_param idle{};
-          if (::pthread_setschedparam(::pthread_self(), SCHED_IDLE, &idle) != 0)
-            ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 19);
           auto t0 = clock_type::now();
           meshing::Mesh m = mesh(&cancel, info);
           seconds = seconds_since(t0);
