@@ -567,25 +567,38 @@ class Decomposer {
     }
   }
 
+  // Points where a polyline turns only because it is a chain of chords: the nodes inside the edge
+  // polylines of curved edges (not their ends), for straight_pieces.
+  struct ChordNodes {
+    std::vector<Vec3> points;
+    PointGrid grid;
+    double tol;
+    explicit ChordNodes(double t) : grid(t), tol(t) {}
+    void add(const Vec3& p) {
+      grid.add(p, static_cast<int>(points.size()));
+      points.push_back(p);
+    }
+    bool contains(const Vec3& p) const {
+      bool hit = false;
+      grid.near(p, [&](int k) { hit = hit || dist(points[static_cast<std::size_t>(k)], p) <= tol; });
+      return hit;
+    }
+  };
+
   // Straight pieces of the offset curve (index ranges), if it is a polygon of a few sides meeting
-  // at real corners; empty if it is a curve. A corner at one of `chord_nodes` (a node inside a
-  // curved edge's polyline: an octagon of a circle meshed at 8 per circle turns by 45 degrees
-  // there) is no real corner: the rim is then a curve, as at finer meshes.
+  // at real corners; empty if it is a curve. A corner at one of `chords` (a circle meshed at 8 per
+  // circle is an octagon turning by 45 degrees there) is no real corner: the rim is then a curve,
+  // as at finer meshes.
   static std::vector<std::pair<std::size_t, std::size_t>> straight_pieces(const std::vector<Vec3>& q, bool closed,
-                                                                          double tol, const PointGrid& chord_nodes,
-                                                                          const std::vector<Vec3>& node_points,
-                                                                          double node_tol) {
+                                                                          double tol, const ChordNodes& chords) {
     std::vector<std::size_t> v{0};
     if (q.size() < 2) return {};
     std::vector<Vec3> w = q;
     if (closed) w.push_back(q.front());
     split(w, 0, w.size() - 1, tol, v);
     v.push_back(w.size() - 1);
-    for (std::size_t i = closed ? 0 : 1; i + 1 < v.size(); ++i) {
-      bool at_node = false;
-      chord_nodes.near(w[v[i]], [&](int k) { at_node = at_node || dist(node_points[static_cast<std::size_t>(k)], w[v[i]]) <= node_tol; });
-      if (at_node) return {};
-    }
+    for (std::size_t i = closed ? 0 : 1; i + 1 < v.size(); ++i)
+      if (chords.contains(w[v[i]])) return {};
     std::vector<std::pair<std::size_t, std::size_t>> pieces;
     for (std::size_t i = 0; i + 1 < v.size(); ++i) pieces.push_back({v[i], v[i + 1]});
     if (pieces.size() > 16) return {};
@@ -611,8 +624,7 @@ class Decomposer {
     const int before = static_cast<int>(cuts.size());
     // The nodes inside the edge polylines of the two faces that are not straight (on the
     // mid-plane, where the rim lies): straight_pieces takes no corner there.
-    const double node_tol = 1e-7 * diag_;
-    std::vector<Vec3> chord_points;
+    ChordNodes chords(1e-7 * diag_);
     for (int face : {reg.info.face_a, reg.info.face_b}) {
       const int fi = s_.face_index(face);
       if (fi < 0) continue;
@@ -624,12 +636,10 @@ class Decomposer {
           const Vec3 d = normalized(pl.back() - pl.front());
           const Vec3 x = pl[k] - pl.front();
           const bool on_chord = pl.front() != pl.back() && norm(x - d * dot(x, d)) <= 1e-6 * diag_;
-          if (!on_chord) chord_points.push_back(to_mid(pl[k]));
+          if (!on_chord) chords.add(to_mid(pl[k]));
         }
       }
     }
-    PointGrid chord_grid(std::max(node_tol, 1e-6 * diag_));
-    for (std::size_t k = 0; k < chord_points.size(); ++k) chord_grid.add(chord_points[k], static_cast<int>(k));
     for (Rim& rim : rims(reg, step)) {
       std::vector<Vec3> P;
       for (const Vec3& p : rim.p) P.push_back(to_mid(p));
@@ -697,7 +707,7 @@ class Decomposer {
         const double tol = std::max({0.05 * t, 2 * mo_.tolerance, 1e-6 * diag_});
         // Straight sides of the rim (exact where the faces' edges are lines): each side's line moved
         // one radius into the region.
-        auto pieces = straight_pieces(R, closed, tol, chord_grid, chord_points, node_tol);
+        auto pieces = straight_pieces(R, closed, tol, chords);
         if (!pieces.empty()) {
           std::vector<Vec3> W = R;
           if (closed) W.push_back(R.front());
