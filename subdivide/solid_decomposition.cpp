@@ -632,11 +632,12 @@ class Decomposer {
         const int ei = s_.edge_index(e);
         if (ei < 0) continue;
         const std::vector<Vec3>& pl = s_.edges[static_cast<std::size_t>(ei)].polyline;
+        if (pl.size() < 3) continue;
+        const bool closed = pl.front() == pl.back();
+        const Vec3 d = closed ? Vec3{} : normalized(pl.back() - pl.front());
         for (std::size_t k = 1; k + 1 < pl.size(); ++k) {
-          const Vec3 d = normalized(pl.back() - pl.front());
           const Vec3 x = pl[k] - pl.front();
-          const bool on_chord = pl.front() != pl.back() && norm(x - d * dot(x, d)) <= 1e-6 * diag_;
-          if (!on_chord) chords.add(to_mid(pl[k]));
+          if (closed || norm(x - d * dot(x, d)) > 1e-6 * diag_) chords.add(to_mid(pl[k]));
         }
       }
     }

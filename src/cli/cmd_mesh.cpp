@@ -12,7 +12,6 @@
 // already cut into kernels) is meshed as the kernels of one part through mesh_kernel_model.
 // All outputs are written at the end, all or nothing.
 #include <CLI/CLI.hpp>
-#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>

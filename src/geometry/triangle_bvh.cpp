@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/box.hpp"
+
 namespace medmesh {
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
@@ -45,13 +47,6 @@ Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, cons
 
 namespace {
 constexpr int kLeafSize = 4;
-
-double box_dist2(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  double dx = std::max({lo.x - p.x, 0.0, p.x - hi.x});
-  double dy = std::max({lo.y - p.y, 0.0, p.y - hi.y});
-  double dz = std::max({lo.z - p.z, 0.0, p.z - hi.z});
-  return dx * dx + dy * dy + dz * dz;
-}
 }  // namespace
 
 TriangleBVH::TriangleBVH(std::vector<Vec3> nodes, std::vector<std::array<int, 3>> triangles)
@@ -148,7 +143,7 @@ TriangleBVH::Hit TriangleBVH::closest(const Vec3& p) const {
   double stack_d[128];
   int top = 0;
   stack[top] = 0;
-  stack_d[top++] = box_dist2(p, tree_[0].lo, tree_[0].hi);
+  stack_d[top++] = box_distance2(p, tree_[0].lo, tree_[0].hi);
   while (top > 0) {
     --top;
     if (stack_d[top] >= best2) continue;
@@ -170,7 +165,7 @@ TriangleBVH::Hit TriangleBVH::closest(const Vec3& p) const {
       continue;
     }
     int a = n.first, b = n.right;
-    double da = box_dist2(p, tree_[a].lo, tree_[a].hi), db = box_dist2(p, tree_[b].lo, tree_[b].hi);
+    double da = box_distance2(p, tree_[a].lo, tree_[a].hi), db = box_distance2(p, tree_[b].lo, tree_[b].hi);
     if (da < db) {
       std::swap(a, b);
       std::swap(da, db);
@@ -210,7 +205,7 @@ bool TriangleBVH::within(const Vec3& p, double tol, int* hint) const {
   const double reach2 = tol * tol * (1 + 1e-9) + 1e-300;
   int stack[128];
   int top = 0;
-  if (box_dist2(p, tree_[0].lo, tree_[0].hi) > reach2) return false;
+  if (box_distance2(p, tree_[0].lo, tree_[0].hi) > reach2) return false;
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = tree_[stack[--top]];
@@ -223,7 +218,7 @@ bool TriangleBVH::within(const Vec3& p, double tol, int* hint) const {
       continue;
     }
     int a = n.first, b = n.right;
-    double da = box_dist2(p, tree_[a].lo, tree_[a].hi), db = box_dist2(p, tree_[b].lo, tree_[b].hi);
+    double da = box_distance2(p, tree_[a].lo, tree_[a].hi), db = box_distance2(p, tree_[b].lo, tree_[b].hi);
     if (da < db) {
       std::swap(a, b);
       std::swap(da, db);

@@ -8,6 +8,7 @@
 
 #include "core/errors.hpp"
 #include "core/union_find.hpp"
+#include "geometry/box.hpp"
 #include "geometry/curve_order.hpp"
 #include "geometry/point_grid.hpp"
 
@@ -41,30 +42,26 @@ DegenerateEdgeStats merge_degenerate_edges(MedialObject& mo, const DegenerateEdg
   // Each face's box from its boundary triangles, grown by its longest triangle edge (the face
   // bulges out of its nodes' box by a chord's sagitta, far less): a face whose box lies further
   // from a sample than the sample's radius is not equidistant there, without asking the geometry.
-  struct Box {
-    Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-    double grow = 0;
-  };
-  std::map<int, Box> face_box;
-  {
-    const BoundaryMesh& bm = mo.solid->boundary;
-    for (std::size_t t = 0; t < bm.triangles.size(); ++t) {
-      Box& b = face_box[bm.triangle_face[t]];
-      for (int k = 0; k < 3; ++k) {
-        const Vec3& p = bm.nodes[static_cast<std::size_t>(bm.triangles[t][k])];
-        b.lo = {std::min(b.lo.x, p.x), std::min(b.lo.y, p.y), std::min(b.lo.z, p.z)};
-        b.hi = {std::max(b.hi.x, p.x), std::max(b.hi.y, p.y), std::max(b.hi.z, p.z)};
-        b.grow = std::max(b.grow, dist(p, bm.nodes[static_cast<std::size_t>(bm.triangles[t][(k + 1) % 3])]));
-      }
+  // Indexed by face id (Gmsh's tags, or STL patch numbers: small and positive).
+  const BoundaryMesh& bm = mo.solid->boundary;
+  int max_face = 0;
+  for (int f : bm.triangle_face) max_face = std::max(max_face, f);
+  std::vector<Box3> face_box(static_cast<std::size_t>(max_face) + 1);
+  std::vector<double> face_grow(face_box.size(), 0);
+  for (std::size_t t = 0; t < bm.triangles.size(); ++t) {
+    const int f = bm.triangle_face[t];
+    if (f < 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = bm.nodes[static_cast<std::size_t>(bm.triangles[t][k])];
+      face_box[static_cast<std::size_t>(f)].add(p);
+      face_grow[static_cast<std::size_t>(f)] =
+          std::max(face_grow[static_cast<std::size_t>(f)], dist(p, bm.nodes[static_cast<std::size_t>(bm.triangles[t][(k + 1) % 3])]));
     }
   }
   auto box_distance = [&](int f, const Vec3& p) {
-    auto it = face_box.find(f);
-    if (it == face_box.end()) return 0.0;  // no triangles: no bound
-    const Box& b = it->second;
-    const double dx = std::max({b.lo.x - p.x, 0.0, p.x - b.hi.x}), dy = std::max({b.lo.y - p.y, 0.0, p.y - b.hi.y}),
-                 dz = std::max({b.lo.z - p.z, 0.0, p.z - b.hi.z});
-    return std::max(0.0, std::sqrt(dx * dx + dy * dy + dz * dz) - b.grow);
+    if (f < 0 || f > max_face || face_box[static_cast<std::size_t>(f)].empty()) return 0.0;  // no triangles: no bound
+    const Box3& b = face_box[static_cast<std::size_t>(f)];
+    return std::max(0.0, std::sqrt(box_distance2(p, b.lo, b.hi)) - face_grow[static_cast<std::size_t>(f)]);
   };
 
   // Every edge's samples and every vertex in one grid (edges as e, vertices as ne + v).
