@@ -1083,11 +1083,13 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     std::vector<int> last_dropped;  // cuts the last attempt left out (occ_cuts.hpp)
     std::vector<int> last_applied;  // cuts that split the solid in the last attempt
     std::string out_of_time;        // set when a fragment ran past its time limit: no more tries
+    bool split_nothing = false;     // the last attempt's fragment left the solid in one piece
     using Filter = std::function<bool(const FragmentResult&)>;
     auto attempt = [&](const std::vector<CutSheet>& cuts, const Filter& splits_more = {}) -> std::string {
       std::string why;
       last_dropped.clear();
       last_applied.clear();
+      split_nothing = false;
       km.kernels.clear();
       km.original_face.clear();
       if (!out_of_time.empty()) return out_of_time;
@@ -1099,6 +1101,10 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
         if (splits_more && !splits_more(fr)) {
           why = "no further cut splits the solid";
+        } else if (fr.volumes <= 1 && !options.whole_when_uncut) {
+          // One piece: the kernel would be the solid itself, which the caller does not want
+          // (whole_when_uncut); reading it back would cost a surface mesh (i18o_s22: 0.3 s).
+          split_nothing = true;
         } else {
           fill_kernels(solid, km);
           if (km.kernels.empty()) why = "the cut solid has no volume";
@@ -1197,6 +1203,10 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       rep.cuts_applied = 0;
       rep.cuts_dropped = rep.cuts_planned;
       whole(KernelScheme::Tet, why);
+    } else if (split_nothing) {
+      // The cuts split nothing: the solid stays whole, as when no cut is planned (no plate
+      // kernel, so no junction cap either).
+      whole(KernelScheme::Tet, "the planned cuts split nothing");
     } else if (options.junction_caps && !uncut) {
       // Junctions left to tets: cap them where a rib or a boss meets its plate, each set kept when
       // the hex share grows (the kernels are cut again from the input with the caps added). First

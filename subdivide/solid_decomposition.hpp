@@ -59,11 +59,12 @@ struct DecompositionOptions {
   /// that joins kernels at no loss of hex share (the ribs above a capped crossing: one sweep).
   /// Default true.
   bool merge_coplanar_cuts = true;
-  /// When the solid stays whole (no cut planned, or the cuts failed and the result falls back to
-  /// one tet kernel): true = the model is that one kernel, its BREP written (what `subdivide`
-  /// writes out); false = a model with no kernels and no file, for callers that mesh an uncut
-  /// solid by other means (`mesh` gives it tets from the solid it has: the one-kernel BREP would
-  /// cost a cut, a write and a surface meshing to read back). Default true.
+  /// When the solid stays whole (no cut planned, the cuts split nothing, or the cuts failed and
+  /// the result falls back to one tet kernel): true = the model is that one kernel, its BREP
+  /// written (what `subdivide` writes out); false = a model with no kernels and no file, for
+  /// callers that mesh an uncut solid by other means (`mesh` gives it tets from the solid it has:
+  /// the one-kernel BREP would cost a cut, a write and a surface meshing to read back; cuts that
+  /// split nothing are then not read back either, and fallback_reason says so). Default true.
   bool whole_when_uncut = true;
   /// decompose_at_seams: where the solid has no smooth planar seams, cut a prism with steps at its
   /// levels instead (level_sections: a shaft with a keyway along part of it). `mesh` turns it off

@@ -160,6 +160,41 @@ TEST(SolidDecomposition, UncutSolidNeedsNoBrepWhenTheCallerMeshesItItself) {
   EXPECT_EQ(rep2.regions.size(), rep.regions.size());
 }
 
+TEST(SolidDecomposition, CutsThatSplitNothingLeaveNoKernelWhenTheCallerMeshesItItself) {
+  // i18o_s22 at `mesh`'s medial step for its size (diagonal / 25): thin regions are found and cuts
+  // planned, but the fragment leaves the solid in one piece. By default the model is that piece
+  // (read back, one tet kernel); with whole_when_uncut false it is not read back: no kernel, no file,
+  // and the report says why (the rest of the report as before).
+  const fs::path p = fs::path(MEDMESH_SHARED_DIR) / "models" / "i18o_s22.step";
+  if (!fs::exists(p)) GTEST_SKIP() << "no shared model " << p;
+  const auto s = std::make_shared<const Solid>(read_one(p.string()));
+  DecompositionOptions o;
+  o.sample_step = 0.02 * s->diagonal();
+  MedialSurfaceOptions mo;
+  mo.sample_step = o.sample_step;
+  const MedialObject medial = compute_medial_surface(s, mo);
+  DecompositionReport rep;
+  const KernelModel whole = decompose_solid(*s, medial, o, &rep);
+  Cleanup c{whole.brep_path};
+  ASSERT_GT(rep.cuts_planned, 0);
+  EXPECT_EQ(rep.cuts_applied, 0);
+  ASSERT_EQ(whole.kernels.size(), 1u);
+  EXPECT_EQ(whole.kernels[0].scheme, KernelScheme::Tet);
+  EXPECT_NEAR(whole.kernels[0].volume_value, s->volume, 1e-6 * s->volume);
+
+  o.whole_when_uncut = false;
+  DecompositionReport rep2;
+  const KernelModel none = decompose_solid(*s, medial, o, &rep2);
+  Cleanup c2{none.brep_path};
+  EXPECT_TRUE(none.kernels.empty());
+  EXPECT_FALSE(fs::exists(none.brep_path));
+  EXPECT_EQ(rep2.fallback_reason, "the planned cuts split nothing");
+  EXPECT_EQ(rep2.cuts_planned, rep.cuts_planned);
+  EXPECT_EQ(rep2.cuts_applied, 0);
+  EXPECT_EQ(rep2.regions.size(), rep.regions.size());
+  EXPECT_EQ(rep2.junction_caps, 0);
+}
+
 TEST(SolidDecomposition, PlateWithBossHasItsThinRegionIsolated) {
   const Solid s = read_one(test::thin_plate_with_boss_step());
   DecompositionReport rep;
