@@ -12,7 +12,7 @@ namespace medmesh::subdivide::detail {
 
 struct OccBackend {
   FragmentResult (*fragment_solid)(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
-                                   const std::string& brep_out, double time_limit_seconds);
+                                   const std::string& brep_out, double time_limit_seconds, bool trim_cuts);
   /// Writes the volumes of the BREP files brep_paths to one file step_out (OCC's STEP writer) and
   /// returns, for the k-th solid of the written file (k from 1, the order of its products), the
   /// file (index into brep_paths) and the volume tag (as that file reads alone) it came from.

@@ -59,7 +59,7 @@ std::string step_string(const std::string& s) {
 }  // namespace
 
 FragmentResult fragment_solid(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
-                              const std::string& brep_out, double time_limit_seconds) {
+                              const std::string& brep_out, double time_limit_seconds, bool trim_cuts) {
   if (!(time_limit_seconds > 0)) throw InvalidArgument("fragment_solid: the time limit must be positive");
   for (const CutSheet& c : cuts) {
     if (c.cap_curves.empty() && !(c.section && c.directrix.size() >= 3) && (c.directrix.size() < 2 || !(norm(c.extrusion) > 0)))
@@ -67,7 +67,7 @@ FragmentResult fragment_solid(const std::string& cad_path, int volume, const std
     for (const auto& hole : c.holes)
       if (!c.section || hole.size() < 3) throw InvalidArgument("fragment_solid: a hole needs a section and at least 3 points");
   }
-  return backend().fragment_solid(cad_path, volume, cuts, brep_out, time_limit_seconds);
+  return backend().fragment_solid(cad_path, volume, cuts, brep_out, time_limit_seconds, trim_cuts);
 }
 
 std::string named_step_text(const std::string& brep_path, const std::vector<std::pair<int, std::string>>& names) {

@@ -43,6 +43,9 @@ struct FragmentResult {
   std::vector<int> dropped_cuts;   ///< indices of cuts left out: they did not split the solid where
                                    ///< they entered it (a piece of the face stayed inside a kernel)
   std::vector<int> applied_cuts;   ///< indices of cuts that split the solid
+  std::vector<int> trimmed_cuts;   ///< the applied cuts of which only some pieces were kept (trim_cuts)
+  std::vector<int> trimmable_cuts; ///< dropped cuts with pieces that split: kept in part with trim_cuts
+                                   ///< (without it, or when the trimmed fragment was refused)
 };
 
 /// Fragments volume `volume` of the CAD file `cad_path` with `cuts` and writes the resulting volumes
@@ -51,6 +54,11 @@ struct FragmentResult {
 /// and the fragment redone without it. Pieces of caps and sections on the solid's own faces (a
 /// disc over a face beyond the material) are neither: they split nothing and stay boundary. With
 /// no cuts the solid alone is written.
+/// With `trim_cuts`, a cut of which some pieces split the solid and others do not (cut apart by the
+/// other cuts or by the solid's faces: a cut along a medial edge that runs on past its region into
+/// a wider flange, where it is a slit) keeps the pieces that split: the solid is cut again by them
+/// alone. If that leaves a piece that splits nothing, or a volume under 1e-3 of the solid's (a far
+/// piece that clips a sliver), such cuts are dropped as without trim_cuts.
 /// \pre cad_path is a STEP/BREP/IGES file read_solids reads; `volume` is one of its volume tags.
 /// With cuts, OpenCASCADE runs in a forked child that is stopped after `time_limit_seconds` (a
 /// Boolean of a solid with many cuts can run for many minutes; the shared models' take 0.03-0.9 s).
@@ -58,7 +66,7 @@ struct FragmentResult {
 ///        limit (no file written); InternalError if OCC fails or the module cannot be loaded;
 ///        InvalidArgument for a malformed cut or a time limit that is not positive.
 FragmentResult fragment_solid(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
-                              const std::string& brep_out, double time_limit_seconds = 30);
+                              const std::string& brep_out, double time_limit_seconds = 30, bool trim_cuts = true);
 
 /// The volumes of the BREP file `brep_path` as one STEP file's text, each solid (product) named:
 /// `names` maps volume tag -> name (volumes without a name keep OCC's). Readers that keep product

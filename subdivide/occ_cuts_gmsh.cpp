@@ -273,7 +273,7 @@ int load_volume(const std::string& path, int volume) {
 
 // The fragment's rounds (in the child of fragment_solid_impl).
 FragmentResult fragment_rounds(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
-                               const std::string& brep_out) {
+                               const std::string& brep_out, bool trim_cuts) {
   std::vector<int> active(cuts.size());
   for (std::size_t i = 0; i < cuts.size(); ++i) active[i] = static_cast<int>(i);
   FragmentResult result;
@@ -310,7 +310,12 @@ FragmentResult fragment_rounds(const std::string& cad_path, int volume, const st
         continue;
       }
       std::set<int> applied;
-      if (!tools.empty()) {
+      std::vector<int> kept_trimmed;  // applied cuts cut again by their splitting pieces alone
+      // Fragments `vol` with `tools` (tool_cut[k]: the cut of tools[k]) and sorts each cut's pieces:
+      // `inside` gets the cuts with a piece that splits nothing (embedded in a volume, or a slit with
+      // one volume on both sides), `splitting` every piece between two volumes by cut.
+      auto fragment_with = [&](int v, const gmsh::vectorpair& with, const std::vector<int>& with_cut, std::set<int>& inside_cuts,
+                               std::map<int, std::vector<int>>& splitting) {
         gmsh::vectorpair out;
         std::vector<gmsh::vectorpair> map;
         // The solid's own faces go in as objects too: their images tell a piece of a cap or a
@@ -318,37 +323,81 @@ FragmentResult fragment_rounds(const std::string& cad_path, int volume, const st
         // plate's face inside the tube; an open box's section at its floor, over the floor), which
         // has one volume on one side as a slit has, from a slit.
         gmsh::vectorpair own_faces;
-        gmsh::model::getBoundary({{3, vol}}, own_faces, false, false, false);
+        gmsh::model::getBoundary({{3, v}}, own_faces, false, false, false);
         const std::size_t nbound = own_faces.size();
-        gmsh::vectorpair objects{{3, vol}};
+        gmsh::vectorpair objects{{3, v}};
         objects.insert(objects.end(), own_faces.begin(), own_faces.end());
-        gmsh::model::occ::fragment(objects, tools, out, map);
+        gmsh::model::occ::fragment(objects, with, out, map);
         gmsh::model::occ::synchronize();
         std::set<int> on_boundary;  // images of the solid's faces
         for (std::size_t j = 1; j <= nbound && j < map.size(); ++j)
           for (const auto& e : map[j])
             if (e.first == 2) on_boundary.insert(e.second);
         std::map<int, std::vector<int>> pieces;  // cut index -> face tags made from it
-        for (std::size_t j = 0; j < tools.size() && j + 1 + nbound < map.size(); ++j)
+        for (std::size_t j = 0; j < with.size() && j + 1 + nbound < map.size(); ++j)
           for (const auto& e : map[j + 1 + nbound])
             if (e.first == 2 && !on_boundary.count(e.second))
-              pieces[tool_cut[j]].push_back(e.second);
+              pieces[with_cut[j]].push_back(e.second);
         remove_free_entities();
         gmsh::vectorpair faces;
         gmsh::model::getEntities(faces, 2);
         std::set<int> alive;
         for (const auto& f : faces) alive.insert(f.second);
-        for (const auto& [cut, tags] : pieces) {
-          bool inside = false, splits = false;
+        for (const auto& [cut, tags] : pieces)
           for (int t : tags) {
             if (!alive.count(t)) continue;
             const std::size_t n = upward(2, t).size();
-            if (n == 0 || n == 1) inside = true;  // embedded in a volume, or a slit on one side
-            if (n == 2) splits = true;
+            if (n == 0 || n == 1) inside_cuts.insert(cut);  // embedded in a volume, or a slit on one side
+            if (n == 2) splitting[cut].push_back(t);
           }
-          if (inside) dropped.push_back(cut);
-          else if (splits) applied.insert(cut);
+      };
+      if (!tools.empty()) {
+        std::set<int> inside;
+        std::map<int, std::vector<int>> splitting;
+        fragment_with(vol, tools, tool_cut, inside, splitting);
+        std::vector<int> trimmed;  // cuts with pieces that split and pieces that do not
+        for (int c : inside) (splitting.count(c) ? trimmed.push_back(c) : dropped.push_back(c));
+        for (const auto& [c, tags] : splitting)
+          if (!inside.count(c)) applied.insert(c);
+        if (trim_cuts && dropped.empty() && !trimmed.empty() && !last_volume().brep.empty()) {
+          // Only the pieces that split: a cut along a medial edge that runs on past its region
+          // (into a flange, where the material is wider than the cut) leaves a slit there, and
+          // the rest of it still bounds the region. The solid is cut again by those pieces alone.
+          gmsh::vectorpair keep;
+          std::vector<int> keep_cut;
+          for (const auto& [c, tags] : splitting)
+            for (int t : tags) {
+              gmsh::vectorpair copy;
+              gmsh::model::occ::copy({{2, t}}, copy);
+              for (const auto& e : copy) keep.push_back(e), keep_cut.push_back(c);
+            }
+          gmsh::vectorpair vols;
+          gmsh::model::getEntities(vols, 3);
+          gmsh::model::occ::remove(vols, true);
+          gmsh::model::occ::synchronize();
+          const int v2 = load_volume(cad_path, volume);
+          std::set<int> inside2;
+          std::map<int, std::vector<int>> splitting2;
+          fragment_with(v2, keep, keep_cut, inside2, splitting2);
+          // A piece far from its region may split a sliver off the solid: then the trimmed cuts
+          // are left out as before (the next round cuts again without them).
+          double total = 0, least = INFINITY;
+          gmsh::vectorpair pieces3;
+          gmsh::model::getEntities(pieces3, 3);
+          for (const auto& e : pieces3) {
+            double m = 0;
+            gmsh::model::occ::getMass(3, e.second, m);
+            total += m, least = std::min(least, m);
+          }
+          if (!inside2.empty() || !(least > 1e-3 * total)) {
+            dropped = trimmed;
+          } else {
+            for (int c : trimmed) applied.insert(c), kept_trimmed.push_back(c);
+          }
+        } else {
+          for (int c : trimmed) dropped.push_back(c);
         }
+        if (kept_trimmed.empty()) result.trimmable_cuts.insert(result.trimmable_cuts.end(), trimmed.begin(), trimmed.end());
         std::sort(dropped.begin(), dropped.end());
         dropped.erase(std::unique(dropped.begin(), dropped.end()), dropped.end());
       }
@@ -361,6 +410,10 @@ FragmentResult fragment_rounds(const std::string& cad_path, int volume, const st
       gmsh::model::getEntities(vols, 3);
       result.volumes = static_cast<int>(vols.size());
       result.applied_cuts.assign(applied.begin(), applied.end());
+      result.trimmed_cuts = kept_trimmed;
+      std::sort(result.trimmed_cuts.begin(), result.trimmed_cuts.end());
+      std::sort(result.trimmable_cuts.begin(), result.trimmable_cuts.end());
+      result.trimmable_cuts.erase(std::unique(result.trimmable_cuts.begin(), result.trimmable_cuts.end()), result.trimmable_cuts.end());
       {
         QuietTerminal quiet;
         gmsh::write(brep_out);
@@ -389,12 +442,14 @@ std::string encode_result(const FragmentResult& r) {
   w.u64(static_cast<std::uint64_t>(r.volumes));
   w.ints(r.dropped_cuts);
   w.ints(r.applied_cuts);
+  w.ints(r.trimmed_cuts);
+  w.ints(r.trimmable_cuts);
   return w.b;
 }
 bool decode_result(const std::string& b, FragmentResult& r) {
   ByteReader in{b, 1};
   std::uint64_t volumes = 0;
-  if (!in.u64(volumes) || !in.ints(r.dropped_cuts) || !in.ints(r.applied_cuts)) return false;
+  if (!in.u64(volumes) || !in.ints(r.dropped_cuts) || !in.ints(r.applied_cuts) || !in.ints(r.trimmed_cuts) || !in.ints(r.trimmable_cuts)) return false;
   r.volumes = static_cast<int>(volumes);
   return in.done();
 }
@@ -404,15 +459,15 @@ bool decode_result(const std::string& b, FragmentResult& r) {
 // solid's BREP is written here first, so that it outlives the child. Without cuts (the solid
 // written alone) in this process.
 FragmentResult fragment_solid_impl(const std::string& cad_path, int volume, const std::vector<CutSheet>& cuts,
-                                   const std::string& brep_out, double time_limit_seconds) {
+                                   const std::string& brep_out, double time_limit_seconds, bool trim_cuts) {
   std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
   check_file(cad_path);
   std::string folder = std::filesystem::path(brep_out).parent_path().string();
   prepare_volume(cad_path, volume, folder.empty() ? "." : folder);
-  if (cuts.empty()) return fragment_rounds(cad_path, volume, cuts, brep_out);  // no Boolean: the solid written alone
+  if (cuts.empty()) return fragment_rounds(cad_path, volume, cuts, brep_out, trim_cuts);  // no Boolean: the solid written alone
   const ChildResult c = run_in_child([&] {
     try {
-      return encode_result(fragment_rounds(cad_path, volume, cuts, brep_out));
+      return encode_result(fragment_rounds(cad_path, volume, cuts, brep_out, trim_cuts));
     } catch (const InputError& e) {
       return "i" + std::string(e.what());
     } catch (const std::exception& e) {

@@ -1084,9 +1084,12 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     std::vector<int> last_applied;  // cuts that split the solid in the last attempt
     std::string out_of_time;        // set when a fragment ran past its time limit: no more tries
     bool split_nothing = false;     // the last attempt's fragment left the solid in one piece
+    std::vector<int> last_trimmable;  // cuts the last attempt dropped that have pieces that split
+    bool trim_mode = false;           // every try keeps the splitting pieces of its cuts (try_trimmed)
     using Filter = std::function<bool(const FragmentResult&)>;
-    auto attempt = [&](const std::vector<CutSheet>& cuts, const Filter& splits_more = {}) -> std::string {
+    auto attempt = [&](const std::vector<CutSheet>& cuts, const Filter& splits_more = {}, bool trim = false) -> std::string {
       std::string why;
+      last_trimmable.clear();
       last_dropped.clear();
       last_applied.clear();
       split_nothing = false;
@@ -1094,11 +1097,13 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       km.original_face.clear();
       if (!out_of_time.empty()) return out_of_time;
       try {
-        FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit);
+        FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit, trim || trim_mode);
+        last_trimmable = fr.trimmable_cuts;
         last_dropped = fr.dropped_cuts;
         last_applied = fr.applied_cuts;
         rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
         rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
+        rep.cuts_trimmed = static_cast<int>(fr.trimmed_cuts.size());
         if (splits_more && !splits_more(fr)) {
           why = "no further cut splits the solid";
         } else if (fr.volumes <= 1 && !options.whole_when_uncut) {
@@ -1176,6 +1181,31 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         }
       }
     }
+    // Cuts dropped that have pieces that split the solid (run on past their region into a wider
+    // flange): the cuts again with those pieces kept (trim_mode: every later try too), where the
+    // whole cuts split nothing, or at the end where tet kernels are left; kept if the hex volume grows.
+    const bool could_trim = why.empty() && options.trim_cuts && !last_trimmable.empty();
+    auto try_trimmed = [&](const std::vector<CutSheet>& set) {
+      const KernelModel before = km;
+      const DecompositionReport rep_before = rep;
+      const bool nothing_before = split_nothing;
+      const std::string aside = km.brep_path + ".before-trim";
+      std::error_code ec;
+      std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
+      if (ec) return;
+      if (attempt(set, {}, true).empty() && !split_nothing && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
+        std::filesystem::remove(aside, ec);
+        trim_mode = true;
+        rep.notes.push_back(std::to_string(rep.cuts_trimmed) + " cut" + (rep.cuts_trimmed == 1 ? "" : "s") +
+                            " kept in part: the pieces that split the solid");
+        return;
+      }
+      km = before;
+      rep = rep_before;
+      split_nothing = nothing_before;
+      std::filesystem::rename(aside, km.brep_path, ec);
+    };
+    if (could_trim && split_nothing) try_trimmed(cuts);
     // All cuts together failed (a sliver face OCC or the mesher cannot take): keep the cuts one by
     // one, each only if the kernels with it still hold (a few cuts only: each try re-cuts and
     // re-reads the part; at most 12 tries, and no time limit, so that the result does not depend
@@ -1199,8 +1229,10 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         }
       }
     }
+    std::vector<CutSheet> kept_caps;  // junction caps kept (below)
     if (!why.empty()) {
       rep.cuts_applied = 0;
+      rep.cuts_trimmed = 0;
       rep.cuts_dropped = rep.cuts_planned;
       whole(KernelScheme::Tet, why);
     } else if (split_nothing) {
@@ -1212,7 +1244,6 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       // the hex share grows (the kernels are cut again from the input with the caps added). First
       // the caps on closed loops, all at once; then, while tet kernels are left, the sections all at
       // once, then one at a time, largest plate face first (a few tries: each re-cuts the part).
-      std::vector<CutSheet> kept_caps;
       auto try_caps = [&](const std::vector<CutSheet>& extra) -> bool {
         const KernelModel before = km;
         const DecompositionReport rep_before = rep;
@@ -1343,6 +1374,12 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       else if (tries > 0)
         rep.notes.push_back("junction caps left out (no more hex)");
     }
+    if (could_trim && !trim_mode && !split_nothing && why.empty() &&
+        std::any_of(km.kernels.begin(), km.kernels.end(), [](const SolidKernel& k) { return k.scheme == KernelScheme::Tet; })) {
+      std::vector<CutSheet> all = cuts;
+      all.insert(all.end(), kept_caps.begin(), kept_caps.end());
+      try_trimmed(all);
+    }
   }
   // Thin regions the kernels were cut around: a sweep kernel between the two faces of a region.
   for (auto& k : km.kernels) {
@@ -1385,7 +1422,7 @@ KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& o
   if (cuts.empty()) return none("no smooth planar seam and no levels of a prism");
   km.brep_path = new_brep_path(options);
   try {
-    const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit);
+    const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit, false);
     rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
     rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
     fill_kernels(solid, km);

@@ -78,6 +78,13 @@ struct DecompositionOptions {
   /// Seconds each OpenCASCADE fragment may take (fragment_solid). One that runs out ends the
   /// cutting: no further tries, the solid stays whole (the report says why). Default 30.
   double fragment_time_limit = 30;
+  /// Where the cuts leave out a cut of which some pieces split the solid (a cut along a medial
+  /// edge that runs on past its region into a wider flange), cut again keeping those pieces
+  /// (fragment_solid's trim_cuts), and keep that when the hex volume grows (i18o_s22: a wall
+  /// boxed in as a sweep where all three cuts were dropped; i11o_s1 20% -> 29% hex). The whole
+  /// cuts come first: trimmed pieces can split the kernels that the junction caps make sweeps
+  /// (crossing ribs). false: never trimmed, as before 2026-12-25. Default true.
+  bool trim_cuts = true;
 };
 
 /// One candidate extruded region: medial faces with the same pair of defining object faces.
@@ -103,6 +110,7 @@ struct DecompositionReport {
   int candidate_faces = 0;        ///< medial faces defined by two object faces
   std::vector<ExtrudedRegion> regions;
   int cuts_planned = 0, cuts_applied = 0, cuts_dropped = 0;
+  int cuts_trimmed = 0;  ///< of the applied cuts, those kept in part (DecompositionOptions::trim_cuts)
   int junction_caps = 0;          ///< caps applied at junctions (DecompositionOptions::junction_caps)
   int straight_cuts = 0, curved_cuts = 0, closed_cuts = 0;
   int merged_cuts = 0;            ///< planned cuts merged into coplanar sections (coplanar_cuts.hpp)

@@ -594,7 +594,7 @@ class MeshRun {
     int thin = 0;
     for (const auto& r : rep.regions) thin += r.thin ? 1 : 0;
     info["decomposition"] = {{"kernels", km.kernels.size()},       {"thin_regions", thin},
-                             {"cuts_applied", rep.cuts_applied},   {"cuts_planned", rep.cuts_planned},
+                             {"cuts_applied", rep.cuts_applied},   {"cuts_planned", rep.cuts_planned}, {"cuts_trimmed", rep.cuts_trimmed},
                              {"junction_caps", rep.junction_caps}, {"volume_error", rep.volume_error},   {"fallback_reason", rep.fallback_reason},
                              {"notes", rep.notes},                 {"sample_step", o.sample_step}};
     nlohmann::json regions = nlohmann::json::array();

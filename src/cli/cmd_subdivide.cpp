@@ -128,7 +128,7 @@ void run_subdivide_solid(const SubdivideArgs& a) {
                       {"thin_regions", thin},
                       {"regions", regions},
                       {"cuts", {{"planned", rep.cuts_planned}, {"applied", rep.cuts_applied},
-                                {"dropped", rep.cuts_dropped}, {"straight", rep.straight_cuts},
+                                {"dropped", rep.cuts_dropped}, {"trimmed", rep.cuts_trimmed}, {"straight", rep.straight_cuts},
                                 {"curved", rep.curved_cuts}, {"closed", rep.closed_cuts},
                                 {"junction_caps", rep.junction_caps}, {"merged", rep.merged_cuts},
                                 {"snapped", rep.snapped_cuts}}},

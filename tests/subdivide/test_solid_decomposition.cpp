@@ -161,14 +161,16 @@ TEST(SolidDecomposition, UncutSolidNeedsNoBrepWhenTheCallerMeshesItItself) {
 }
 
 TEST(SolidDecomposition, CutsThatSplitNothingLeaveNoKernelWhenTheCallerMeshesItItself) {
-  // i18o_s22 at `mesh`'s medial step for its size (diagonal / 25): thin regions are found and cuts
-  // planned, but the fragment leaves the solid in one piece. By default the model is that piece
-  // (read back, one tet kernel); with whole_when_uncut false it is not read back: no kernel, no file,
-  // and the report says why (the rest of the report as before).
+  // i18o_s22 at `mesh`'s medial step for its size (diagonal / 25), its cuts not trimmed: thin regions
+  // are found and cuts planned, but each cut runs on past its region and is dropped, and the fragment
+  // leaves the solid in one piece. By default the model is that piece (read back, one tet kernel);
+  // with whole_when_uncut false it is not read back: no kernel, no file, and the report says why
+  // (the rest of the report as before).
   const fs::path p = fs::path(MEDMESH_SHARED_DIR) / "models" / "i18o_s22.step";
   if (!fs::exists(p)) GTEST_SKIP() << "no shared model " << p;
   const auto s = std::make_shared<const Solid>(read_one(p.string()));
   DecompositionOptions o;
+  o.trim_cuts = false;
   o.sample_step = 0.02 * s->diagonal();
   MedialSurfaceOptions mo;
   mo.sample_step = o.sample_step;
@@ -193,6 +195,35 @@ TEST(SolidDecomposition, CutsThatSplitNothingLeaveNoKernelWhenTheCallerMeshesItI
   EXPECT_EQ(rep2.cuts_applied, 0);
   EXPECT_EQ(rep2.regions.size(), rep.regions.size());
   EXPECT_EQ(rep2.junction_caps, 0);
+}
+
+TEST(SolidDecomposition, CutsRunningPastTheirRegionAreTrimmedToIt) {
+  // The same part and step with trim_cuts (the default): the three cuts round the wall between
+  // faces 3 and 21 (planes z = 55, z = 66, y = -42 across x in [0, 12]) each run on into the flange
+  // at y < -48, where they are slits; their pieces between the others split the wall's box off, and
+  // it is a sweep.
+  const fs::path p = fs::path(MEDMESH_SHARED_DIR) / "models" / "i18o_s22.step";
+  if (!fs::exists(p)) GTEST_SKIP() << "no shared model " << p;
+  const auto s = std::make_shared<const Solid>(read_one(p.string()));
+  DecompositionOptions o;
+  o.sample_step = 0.02 * s->diagonal();
+  MedialSurfaceOptions mo;
+  mo.sample_step = o.sample_step;
+  const MedialObject medial = compute_medial_surface(s, mo);
+  DecompositionReport rep;
+  KernelModel km = decompose_solid(*s, medial, o, &rep);
+  Cleanup c{km.brep_path};
+  check_model(*s, km);
+  EXPECT_EQ(rep.cuts_planned, 3);
+  EXPECT_EQ(rep.cuts_applied, 3);
+  EXPECT_EQ(rep.cuts_trimmed, 3);
+  ASSERT_EQ(km.kernels.size(), 2u);
+  const SolidKernel* sweep = nullptr;
+  for (const auto& k : km.kernels)
+    if (k.scheme == KernelScheme::Sweep) sweep = &k;
+  ASSERT_NE(sweep, nullptr);
+  EXPECT_NEAR(sweep->volume_value, 12.0 * 42 * 11, 1e-6 * 12 * 42 * 11);  // x 0..12, y -42..0, z 55..66
+  EXPECT_LE(rep.volume_error, 1e-6);
 }
 
 TEST(SolidDecomposition, PlateWithBossHasItsThinRegionIsolated) {
@@ -281,6 +312,43 @@ TEST(OccCuts, CapPartlyOnTheBoundaryIsAppliedNotDropped) {
   EXPECT_TRUE(none.applied_cuts.empty());
   EXPECT_TRUE(none.dropped_cuts.empty());
   EXPECT_EQ(none.volumes, 1);
+}
+
+// An L bracket (legs 0.5 thick: the base x in [0, 4], z in [0, 0.5]; the upright x in [0, 0.5] up to
+// z = 3; 2 wide in y). Cut b, the plane z = 1.5 across the upright, splits its top off; cut a, the
+// plane y = 1 across the upright from z = 0.25 up, splits that top in two, but below b it is a slit
+// (the body joins round its lower edge). Trimmed, a keeps its upper piece: 3 volumes; not trimmed,
+// a is dropped: 2.
+TEST(OccCuts, CutRunningPastItsRegionKeepsThePiecesThatSplit) {
+  const std::string step = test::l_bracket_step(4, 3, 0.5, 2);
+  const Solid s = read_one(step);
+  CutSheet a, b;
+  a.straight = true;
+  a.directrix = {{-0.25, 1, 0.25}, {-0.25, 1, 3.5}};
+  a.extrusion = {1, 0, 0};
+  b.straight = true;
+  b.directrix = {{-0.25, -0.5, 1.5}, {-0.25, 2.5, 1.5}};
+  b.extrusion = {1, 0, 0};
+  const std::string out = (fs::temp_directory_path() / ("medmesh_trim_" + std::to_string(::getpid()) + ".brep")).string();
+  Cleanup c{out};
+  const FragmentResult fr = fragment_solid(step, s.id, {a, b}, out);
+  EXPECT_EQ(fr.volumes, 3);
+  EXPECT_EQ(fr.applied_cuts, (std::vector<int>{0, 1}));
+  EXPECT_EQ(fr.trimmed_cuts, std::vector<int>{0});
+  EXPECT_TRUE(fr.dropped_cuts.empty());
+  std::vector<double> v;
+  for (const Solid& k : read_solids(out)) v.push_back(k.volume);
+  std::sort(v.begin(), v.end());
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_NEAR(v[0], 0.75, 1e-6);  // the two halves of the top, 0.5 x 1 x 1.5
+  EXPECT_NEAR(v[1], 0.75, 1e-6);
+  EXPECT_NEAR(v[0] + v[1] + v[2], s.volume, 1e-6 * s.volume);
+
+  const FragmentResult whole = fragment_solid(step, s.id, {a, b}, out, 30, false);
+  EXPECT_EQ(whole.volumes, 2);
+  EXPECT_EQ(whole.applied_cuts, std::vector<int>{1});
+  EXPECT_EQ(whole.dropped_cuts, std::vector<int>{0});
+  EXPECT_TRUE(whole.trimmed_cuts.empty());
 }
 
 // Further fragments of the same file load its solid from a BREP written by the first one: the
