@@ -1034,6 +1034,37 @@ void check_cad_source(const Solid& solid) {
 
 }  // namespace
 
+namespace {
+
+// The kernels and the report as they are, their BREP copied aside: a try that is not kept goes
+// back to them (restore), one that is kept drops the copy (keep). `ok` false: no copy, no try.
+struct Checkpoint {
+  KernelModel& km;
+  DecompositionReport& rep;
+  const KernelModel km0;
+  const DecompositionReport rep0;
+  const std::string aside;
+  bool ok = false;
+  Checkpoint(KernelModel& k, DecompositionReport& r, const std::string& suffix)
+      : km(k), rep(r), km0(k), rep0(r), aside(k.brep_path + suffix) {
+    std::error_code ec;
+    std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
+    ok = !ec;
+  }
+  void keep() const {
+    std::error_code ec;
+    std::filesystem::remove(aside, ec);
+  }
+  void restore() const {
+    km = km0;
+    rep = rep0;
+    std::error_code ec;
+    std::filesystem::rename(aside, km.brep_path, ec);
+  }
+};
+
+}  // namespace
+
 KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, const DecompositionOptions& options,
                             DecompositionReport* report) {
   if (medial.dimension != 3) throw InvalidArgument("decompose_solid: the medial object is not a medial surface");
@@ -1186,24 +1217,18 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
     // whole cuts split nothing, or at the end where tet kernels are left; kept if the hex volume grows.
     const bool could_trim = why.empty() && options.trim_cuts && !last_trimmable.empty();
     auto try_trimmed = [&](const std::vector<CutSheet>& set) {
-      const KernelModel before = km;
-      const DecompositionReport rep_before = rep;
+      const Checkpoint cp(km, rep, ".before-trim");
       const bool nothing_before = split_nothing;
-      const std::string aside = km.brep_path + ".before-trim";
-      std::error_code ec;
-      std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
-      if (ec) return;
-      if (attempt(set, {}, true).empty() && !split_nothing && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
-        std::filesystem::remove(aside, ec);
+      if (!cp.ok) return;
+      if (attempt(set, {}, true).empty() && !split_nothing && hex_volume(km) > hex_volume(cp.km0) * (1 + 1e-9)) {
+        cp.keep();
         trim_mode = true;
         rep.notes.push_back(std::to_string(rep.cuts_trimmed) + " cut" + (rep.cuts_trimmed == 1 ? "" : "s") +
                             " kept in part: the pieces that split the solid");
         return;
       }
-      km = before;
-      rep = rep_before;
+      cp.restore();
       split_nothing = nothing_before;
-      std::filesystem::rename(aside, km.brep_path, ec);
     };
     if (could_trim && split_nothing) try_trimmed(cuts);
     // All cuts together failed (a sliver face OCC or the mesher cannot take): keep the cuts one by
@@ -1245,12 +1270,8 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       // the caps on closed loops, all at once; then, while tet kernels are left, the sections all at
       // once, then one at a time, largest plate face first (a few tries: each re-cuts the part).
       auto try_caps = [&](const std::vector<CutSheet>& extra) -> bool {
-        const KernelModel before = km;
-        const DecompositionReport rep_before = rep;
-        const std::string aside = km.brep_path + ".before-caps";
-        std::error_code ec;
-        std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
-        if (ec) return false;
+        const Checkpoint cp(km, rep, ".before-caps");
+        if (!cp.ok) return false;
         std::vector<CutSheet> all = cuts;
         all.insert(all.end(), kept_caps.begin(), kept_caps.end());
         all.insert(all.end(), extra.begin(), extra.end());
@@ -1260,8 +1281,8 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
           return std::any_of(fr.applied_cuts.begin(), fr.applied_cuts.end(), [&](int c) { return c >= first_extra; });
         };
         const std::string w = attempt(all, a_cap_splits);
-        if (w.empty() && hex_volume(km) > hex_volume(before) * (1 + 1e-9)) {
-          std::filesystem::remove(aside, ec);
+        if (w.empty() && hex_volume(km) > hex_volume(cp.km0) * (1 + 1e-9)) {
+          cp.keep();
           // Only the caps that split the solid: a cap on the loop where a tube's inner wall meets
           // the plate lies on the plate's face inside the tube, and splits nothing.
           const std::size_t first = cuts.size() + kept_caps.size();
@@ -1270,9 +1291,7 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
               kept_caps.push_back(extra[k]);
           return true;
         }
-        km = before;
-        rep = rep_before;
-        std::filesystem::rename(aside, km.brep_path, ec);
+        cp.restore();
         return false;
       };
       auto any_tet = [&] {
@@ -1333,29 +1352,23 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
         for (std::size_t i = 0; !kept_caps.empty() && unmerged.size() == cuts.size() && i < cuts.size() && tries < 10; ++i) {
           if (unmerged[i].empty() || !parallel_to_a_cap(cuts[i])) continue;  // merged sections over a cap only
           ++tries;
-          const KernelModel before = km;
-          const DecompositionReport rep_before = rep;
-          const std::string aside = km.brep_path + ".before-removal";
-          std::error_code ec;
-          std::filesystem::copy_file(km.brep_path, aside, std::filesystem::copy_options::overwrite_existing, ec);
-          if (ec) break;
+          const Checkpoint cp(km, rep, ".before-removal");
+          if (!cp.ok) break;
           std::vector<CutSheet> fewer;
           for (std::size_t j = 0; j < cuts.size(); ++j)
             if (j != i) fewer.push_back(cuts[j]);
           std::vector<CutSheet> all = fewer;
           all.insert(all.end(), kept_caps.begin(), kept_caps.end());
-          if (attempt(all).empty() && km.kernels.size() < before.kernels.size() &&
-              hex_volume(km) >= hex_volume(before) * (1 - 1e-9)) {
-            std::filesystem::remove(aside, ec);
+          if (attempt(all).empty() && km.kernels.size() < cp.km0.kernels.size() &&
+              hex_volume(km) >= hex_volume(cp.km0) * (1 - 1e-9)) {
+            cp.keep();
             cuts = std::move(fewer);
             unmerged.erase(unmerged.begin() + static_cast<std::ptrdiff_t>(i));
             --i;
             ++removed;
             continue;
           }
-          km = before;
-          rep = rep_before;
-          std::filesystem::rename(aside, km.brep_path, ec);
+          cp.restore();
         }
       } catch (const Error& e) {
         rep.notes.push_back(std::string("leaving out merged cuts: ") + e.what());
