@@ -57,8 +57,9 @@ struct FragmentResult {
 /// With `trim_cuts`, a cut of which some pieces split the solid and others do not (cut apart by the
 /// other cuts or by the solid's faces: a cut along a medial edge that runs on past its region into
 /// a wider flange, where it is a slit) keeps the pieces that split: the solid is cut again by them
-/// alone. If that leaves a piece that splits nothing, or a volume under 1e-3 of the solid's (a far
-/// piece that clips a sliver), such cuts are dropped as without trim_cuts.
+/// alone (after the cuts that split nothing anywhere are dropped). If that leaves a piece that
+/// splits nothing, a volume next to the trimmed pieces under 1e-3 of the solid's (a far piece that
+/// clips a sliver), or fails, such cuts are dropped as without trim_cuts.
 /// \pre cad_path is a STEP/BREP/IGES file read_solids reads; `volume` is one of its volume tags.
 /// With cuts, OpenCASCADE runs in a forked child that is stopped after `time_limit_seconds` (a
 /// Boolean of a solid with many cuts can run for many minutes; the shared models' take 0.03-0.9 s).

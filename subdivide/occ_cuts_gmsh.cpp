@@ -359,45 +359,71 @@ FragmentResult fragment_rounds(const std::string& cad_path, int volume, const st
         for (int c : inside) (splitting.count(c) ? trimmed.push_back(c) : dropped.push_back(c));
         for (const auto& [c, tags] : splitting)
           if (!inside.count(c)) applied.insert(c);
-        if (trim_cuts && dropped.empty() && !trimmed.empty() && !last_volume().brep.empty()) {
+        const bool can_trim = trim_cuts && !last_volume().brep.empty();
+        if (can_trim && !dropped.empty()) {
+          // Cuts that split nothing go first; the trimmable ones stay for the next round.
+        } else if (can_trim && !trimmed.empty()) {
           // Only the pieces that split: a cut along a medial edge that runs on past its region
           // (into a flange, where the material is wider than the cut) leaves a slit there, and
           // the rest of it still bounds the region. The solid is cut again by those pieces alone.
-          gmsh::vectorpair keep;
-          std::vector<int> keep_cut;
-          for (const auto& [c, tags] : splitting)
-            for (int t : tags) {
-              gmsh::vectorpair copy;
-              gmsh::model::occ::copy({{2, t}}, copy);
-              for (const auto& e : copy) keep.push_back(e), keep_cut.push_back(c);
+          // Any failure of this optional step drops the trimmed cuts, as without trim_cuts (the
+          // next round starts from a fresh model).
+          bool kept = false;
+          try {
+            gmsh::vectorpair keep;
+            std::vector<int> keep_cut;
+            std::set<int> copied;  // a face made from two coincident cuts is copied once
+            for (const auto& [c, tags] : splitting)
+              for (int t : tags) {
+                if (!copied.insert(t).second) continue;
+                gmsh::vectorpair copy;
+                gmsh::model::occ::copy({{2, t}}, copy);
+                for (const auto& e : copy) keep.push_back(e), keep_cut.push_back(c);
+              }
+            gmsh::vectorpair vols;
+            gmsh::model::getEntities(vols, 3);
+            gmsh::model::occ::remove(vols, true);
+            gmsh::model::occ::synchronize();
+            const int v2 = load_volume(cad_path, volume);
+            std::set<int> inside2;
+            std::map<int, std::vector<int>> splitting2;
+            fragment_with(v2, keep, keep_cut, inside2, splitting2);
+            // A piece far from its region may split a sliver off the solid: the volumes next to
+            // the trimmed cuts' pieces must each hold 1e-3 of the solid (other small kernels, as a
+            // capped boss, do not count).
+            double total = 0;
+            gmsh::vectorpair all_vols;
+            gmsh::model::getEntities(all_vols, 3);
+            std::map<int, double> mass;
+            for (const auto& e : all_vols) {
+              double m = 0;
+              gmsh::model::occ::getMass(3, e.second, m);
+              mass[e.second] = m;
+              total += m;
             }
-          gmsh::vectorpair vols;
-          gmsh::model::getEntities(vols, 3);
-          gmsh::model::occ::remove(vols, true);
-          gmsh::model::occ::synchronize();
-          const int v2 = load_volume(cad_path, volume);
-          std::set<int> inside2;
-          std::map<int, std::vector<int>> splitting2;
-          fragment_with(v2, keep, keep_cut, inside2, splitting2);
-          // A piece far from its region may split a sliver off the solid: then the trimmed cuts
-          // are left out as before (the next round cuts again without them).
-          double total = 0, least = INFINITY;
-          gmsh::vectorpair pieces3;
-          gmsh::model::getEntities(pieces3, 3);
-          for (const auto& e : pieces3) {
-            double m = 0;
-            gmsh::model::occ::getMass(3, e.second, m);
-            total += m, least = std::min(least, m);
+            double least = INFINITY;
+            bool all_split = true;  // every trimmed cut still has a piece between two volumes
+            for (int c : trimmed) {
+              const auto it = splitting2.find(c);
+              all_split = all_split && it != splitting2.end();
+              if (it != splitting2.end())
+                for (int t : it->second)
+                  for (int v : upward(2, t)) least = std::min(least, mass[v]);
+            }
+            kept = inside2.empty() && all_split && least > 1e-3 * total;
+          } catch (...) {
+            kept = false;
           }
-          if (!inside2.empty() || !(least > 1e-3 * total)) {
-            dropped = trimmed;
-          } else {
+          if (kept) {
             for (int c : trimmed) applied.insert(c), kept_trimmed.push_back(c);
+          } else {
+            dropped = trimmed;
+            result.trimmable_cuts.insert(result.trimmable_cuts.end(), trimmed.begin(), trimmed.end());
           }
         } else {
           for (int c : trimmed) dropped.push_back(c);
+          result.trimmable_cuts.insert(result.trimmable_cuts.end(), trimmed.begin(), trimmed.end());
         }
-        if (kept_trimmed.empty()) result.trimmable_cuts.insert(result.trimmable_cuts.end(), trimmed.begin(), trimmed.end());
         std::sort(dropped.begin(), dropped.end());
         dropped.erase(std::unique(dropped.begin(), dropped.end()), dropped.end());
       }

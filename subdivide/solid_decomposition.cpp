@@ -1220,7 +1220,9 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       const Checkpoint cp(km, rep, ".before-trim");
       const bool nothing_before = split_nothing;
       if (!cp.ok) return;
-      if (attempt(set, {}, true).empty() && !split_nothing && hex_volume(km) > hex_volume(cp.km0) * (1 + 1e-9)) {
+      // A fragment that trims nothing gives the kernels already had: no read-back.
+      const Filter trims = [](const FragmentResult& fr) { return !fr.trimmed_cuts.empty(); };
+      if (attempt(set, trims, true).empty() && !split_nothing && hex_volume(km) > hex_volume(cp.km0) * (1 + 1e-9)) {
         cp.keep();
         trim_mode = true;
         rep.notes.push_back(std::to_string(rep.cuts_trimmed) + " cut" + (rep.cuts_trimmed == 1 ? "" : "s") +
