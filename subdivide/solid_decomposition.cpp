@@ -1394,6 +1394,11 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       std::vector<CutSheet> all = cuts;
       all.insert(all.end(), kept_caps.begin(), kept_caps.end());
       try_trimmed(all);
+      // The caps that still split the solid once the cuts are trimmed.
+      if (trim_mode && !kept_caps.empty())
+        rep.junction_caps = static_cast<int>(std::count_if(last_applied.begin(), last_applied.end(), [&](int c) {
+          return c >= static_cast<int>(cuts.size());
+        }));
     }
   }
   // Thin regions the kernels were cut around: a sweep kernel between the two faces of a region.
