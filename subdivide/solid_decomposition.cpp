@@ -22,12 +22,12 @@
 
 #include "core/errors.hpp"
 #include "core/temp_files.hpp"
+#include "geometry/point_grid.hpp"
 #include "geometry/triangle_bvh.hpp"
 #include "io/solid_reader.hpp"
 #include "medial/medial_surface_3d.hpp"
 #include "subdivide/coplanar_cuts.hpp"
 #include "subdivide/occ_cuts.hpp"
-#include "geometry/point_grid.hpp"
 #include "subdivide/seam_split.hpp"
 #include "subdivide/sweep_recognition.hpp"
 #include "toolkit/toolkit.hpp"
@@ -1032,10 +1032,6 @@ void check_cad_source(const Solid& solid) {
     throw InputError(solid.source + ": subdivide needs a CAD solid (STEP, BREP or IGES); an STL has no BREP to cut");
 }
 
-}  // namespace
-
-namespace {
-
 // The kernels and the report as they are, their BREP copied aside: a try that is not kept goes
 // back to them (restore), one that is kept drops the copy (keep). `ok` false: no copy, no try.
 struct Checkpoint {
@@ -1257,6 +1253,9 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       }
     }
     std::vector<CutSheet> kept_caps;  // junction caps kept (below)
+    auto any_tet = [&] {
+      return std::any_of(km.kernels.begin(), km.kernels.end(), [](const SolidKernel& k) { return k.scheme == KernelScheme::Tet; });
+    };
     if (!why.empty()) {
       rep.cuts_applied = 0;
       rep.cuts_trimmed = 0;
@@ -1294,11 +1293,6 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
           return true;
         }
         cp.restore();
-        return false;
-      };
-      auto any_tet = [&] {
-        for (const auto& k : km.kernels)
-          if (k.scheme == KernelScheme::Tet) return true;
         return false;
       };
       int tries = 0;
@@ -1389,8 +1383,7 @@ KernelModel decompose_solid(const Solid& solid, const MedialObject& medial, cons
       else if (tries > 0)
         rep.notes.push_back("junction caps left out (no more hex)");
     }
-    if (could_trim && !trim_mode && !split_nothing && why.empty() &&
-        std::any_of(km.kernels.begin(), km.kernels.end(), [](const SolidKernel& k) { return k.scheme == KernelScheme::Tet; })) {
+    if (could_trim && !trim_mode && !split_nothing && why.empty() && any_tet()) {
       std::vector<CutSheet> all = cuts;
       all.insert(all.end(), kept_caps.begin(), kept_caps.end());
       try_trimmed(all);
@@ -1442,7 +1435,8 @@ KernelModel decompose_at_seams(const Solid& solid, const DecompositionOptions& o
   if (cuts.empty()) return none("no smooth planar seam and no levels of a prism");
   km.brep_path = new_brep_path(options);
   try {
-    const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit, false);
+    const FragmentResult fr = fragment_solid(solid.source, solid.id, cuts, km.brep_path, options.fragment_time_limit,
+                                              /*trim_cuts=*/false);  // a section splits whole or not at all
     rep.cuts_applied = static_cast<int>(fr.applied_cuts.size());
     rep.cuts_dropped = static_cast<int>(cuts.size() - fr.applied_cuts.size());
     fill_kernels(solid, km);

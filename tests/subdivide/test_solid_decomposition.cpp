@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 #include <tuple>
 
@@ -160,33 +161,51 @@ TEST(SolidDecomposition, UncutSolidNeedsNoBrepWhenTheCallerMeshesItItself) {
   EXPECT_EQ(rep2.regions.size(), rep.regions.size());
 }
 
-TEST(SolidDecomposition, CutsThatSplitNothingLeaveNoKernelWhenTheCallerMeshesItItself) {
-  // i18o_s22 at `mesh`'s medial step for its size (diagonal / 25), its cuts not trimmed: thin regions
-  // are found and cuts planned, but each cut runs on past its region and is dropped, and the fragment
-  // leaves the solid in one piece. By default the model is that piece (read back, one tet kernel);
-  // with whole_when_uncut false it is not read back: no kernel, no file, and the report says why
-  // (the rest of the report as before).
-  const fs::path p = fs::path(MEDMESH_SHARED_DIR) / "models" / "i18o_s22.step";
-  if (!fs::exists(p)) GTEST_SKIP() << "no shared model " << p;
-  const auto s = std::make_shared<const Solid>(read_one(p.string()));
-  DecompositionOptions o;
+// i18o_s22 at `mesh`'s medial step for its size (diagonal / 25), read and its medial surface computed
+// once for the tests below.
+class I18oAtMeshStep : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const fs::path p = fs::path(MEDMESH_SHARED_DIR) / "models" / "i18o_s22.step";
+    if (!fs::exists(p)) return;
+    solid_ = std::make_shared<const Solid>(read_one(p.string()));
+    MedialSurfaceOptions mo;
+    mo.sample_step = 0.02 * solid_->diagonal();
+    medial_ = std::make_shared<const MedialObject>(compute_medial_surface(solid_, mo));
+  }
+  static void TearDownTestSuite() { medial_.reset(), solid_.reset(); }
+  void SetUp() override {
+    if (!solid_) GTEST_SKIP() << "no shared model i18o_s22.step";
+  }
+  DecompositionOptions options() const {
+    DecompositionOptions o;
+    o.sample_step = 0.02 * solid_->diagonal();
+    return o;
+  }
+  static inline std::shared_ptr<const Solid> solid_;
+  static inline std::shared_ptr<const MedialObject> medial_;
+};
+
+TEST_F(I18oAtMeshStep, CutsThatSplitNothingLeaveNoKernelWhenTheCallerMeshesItItself) {
+  // Its cuts not trimmed: thin regions are found and cuts planned, but each cut runs on past its
+  // region and is dropped, and the fragment leaves the solid in one piece. By default the model is
+  // that piece (read back, one tet kernel); with whole_when_uncut false it is not read back: no
+  // kernel, no file, and the report says why (the rest of the report as before).
+  const Solid& s = *solid_;
+  DecompositionOptions o = options();
   o.trim_cuts = false;
-  o.sample_step = 0.02 * s->diagonal();
-  MedialSurfaceOptions mo;
-  mo.sample_step = o.sample_step;
-  const MedialObject medial = compute_medial_surface(s, mo);
   DecompositionReport rep;
-  const KernelModel whole = decompose_solid(*s, medial, o, &rep);
+  const KernelModel whole = decompose_solid(s, *medial_, o, &rep);
   Cleanup c{whole.brep_path};
   ASSERT_GT(rep.cuts_planned, 0);
   EXPECT_EQ(rep.cuts_applied, 0);
   ASSERT_EQ(whole.kernels.size(), 1u);
   EXPECT_EQ(whole.kernels[0].scheme, KernelScheme::Tet);
-  EXPECT_NEAR(whole.kernels[0].volume_value, s->volume, 1e-6 * s->volume);
+  EXPECT_NEAR(whole.kernels[0].volume_value, s.volume, 1e-6 * s.volume);
 
   o.whole_when_uncut = false;
   DecompositionReport rep2;
-  const KernelModel none = decompose_solid(*s, medial, o, &rep2);
+  const KernelModel none = decompose_solid(s, *medial_, o, &rep2);
   Cleanup c2{none.brep_path};
   EXPECT_TRUE(none.kernels.empty());
   EXPECT_FALSE(fs::exists(none.brep_path));
@@ -197,23 +216,15 @@ TEST(SolidDecomposition, CutsThatSplitNothingLeaveNoKernelWhenTheCallerMeshesItI
   EXPECT_EQ(rep2.junction_caps, 0);
 }
 
-TEST(SolidDecomposition, CutsRunningPastTheirRegionAreTrimmedToIt) {
-  // The same part and step with trim_cuts (the default): the three cuts round the wall between
-  // faces 3 and 21 (planes z = 55, z = 66, y = -42 across x in [0, 12]) each run on into the flange
-  // at y < -48, where they are slits; their pieces between the others split the wall's box off, and
-  // it is a sweep.
-  const fs::path p = fs::path(MEDMESH_SHARED_DIR) / "models" / "i18o_s22.step";
-  if (!fs::exists(p)) GTEST_SKIP() << "no shared model " << p;
-  const auto s = std::make_shared<const Solid>(read_one(p.string()));
-  DecompositionOptions o;
-  o.sample_step = 0.02 * s->diagonal();
-  MedialSurfaceOptions mo;
-  mo.sample_step = o.sample_step;
-  const MedialObject medial = compute_medial_surface(s, mo);
+TEST_F(I18oAtMeshStep, CutsRunningPastTheirRegionAreTrimmedToIt) {
+  // With trim_cuts (the default): the three cuts round the wall between faces 3 and 21 (planes
+  // z = 55, z = 66, y = -42 across x in [0, 12]) each run on into the flange at y < -48, where they
+  // are slits; their pieces between the others split the wall's box off, and it is a sweep.
+  const Solid& s = *solid_;
   DecompositionReport rep;
-  KernelModel km = decompose_solid(*s, medial, o, &rep);
+  KernelModel km = decompose_solid(s, *medial_, options(), &rep);
   Cleanup c{km.brep_path};
-  check_model(*s, km);
+  check_model(s, km);
   EXPECT_EQ(rep.cuts_planned, 3);
   EXPECT_EQ(rep.cuts_applied, 3);
   EXPECT_EQ(rep.cuts_trimmed, 3);
